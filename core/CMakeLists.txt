@@ -1,0 +1,19 @@
+# quadcage_core: every pipeline stage. One folder per stage; sources are collected
+# per folder so a new stage file needs no edit here.
+set(QUADCAGE_CORE_STAGES mesh io solve field cut param local comb subdiv quality session)
+set(QUADCAGE_CORE_SOURCES "")
+foreach(stage ${QUADCAGE_CORE_STAGES})
+  file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)
+  list(APPEND QUADCAGE_CORE_SOURCES ${stage_sources})
+endforeach()
+
+add_library(quadcage_core STATIC ${QUADCAGE_CORE_SOURCES})
+target_include_directories(quadcage_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadcage_core
+  PUBLIC OpenMeshCore Eigen3::Eigen quadcage_extract
+  PRIVATE quadcage_opensubdiv OpenMP::OpenMP_CXX)
+if(QUADCAGE_USE_CHOLMOD)
+  target_link_libraries(quadcage_core PUBLIC quadcage_cholmod)
+endif()
+# OpenMesh's headers warn about their own code at -Wextra.
+target_compile_definitions(quadcage_core PUBLIC _USE_MATH_DEFINES)

@@ -1,0 +1,11 @@
+add_executable(quadcage quadcage_main.cpp CommandInfo.cpp CommandSubdiv.cpp Report.cpp)
+target_link_libraries(quadcage PRIVATE quadcage_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(QUADCAGE_BUILD_BENCHMARKS)
+  file(GLOB QUADCAGE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+  foreach(source ${QUADCAGE_BENCH_SOURCES})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE quadcage_core benchmark::benchmark)
+  endforeach()
+endif()

@@ -1,0 +1,17 @@
+#pragma once
+// Subcommands of the quadcage program. Each adds itself to the CLI11 app and sets
+// `run` to the function that executes it after parsing.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace quadcage::cli {
+
+// Exit codes (documented in README).
+enum ExitCode { kOk = 0, kBadInput = 1, kUsage = 2, kInternal = 3 };
+
+using RunFunction = std::function<int()>;
+
+void addInfoCommand(CLI::App& app, RunFunction& run);
+void addSubdivCommand(CLI::App& app, RunFunction& run);
+
+}  // namespace quadcage::cli
