@@ -1,0 +1,194 @@
+// End-to-end tests of quadcage-viewer's screenshot mode: the real binary under
+// `xvfb-run -a`, its PNG read back with OpenImageIO.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <array>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "../viewer/Style.h"
+#include "TestPaths.h"
+
+namespace {
+
+using quadcage::test::fileExists;
+using quadcage::test::runCommand;
+using quadcage::test::samplePath;
+using quadcage::test::scratchDir;
+using quadcage::test::writeFile;
+
+std::string quoted(const std::string& text) { return "'" + text + "'"; }
+
+int runViewer(const std::string& arguments, std::string* output) {
+  return runCommand("xvfb-run -a " + quoted(QUADCAGE_VIEWER_PATH) + " " + arguments, output);
+}
+
+bool haveXvfb() { return runCommand("command -v xvfb-run >/dev/null") == 0; }
+
+struct Png {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<uint8_t> pixels;
+  std::array<int, 3> at(int x, int y) const {
+    const size_t i = (static_cast<size_t>(y) * width + x) * channels;
+    return {pixels[i], pixels[i + 1], pixels[i + 2]};
+  }
+};
+
+Png readPng(const std::string& path) {
+  Png png;
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) return png;
+  const OIIO::ImageSpec& spec = in->spec();
+  png.width = spec.width;
+  png.height = spec.height;
+  png.channels = spec.nchannels;
+  png.pixels.resize(static_cast<size_t>(png.width) * png.height * png.channels);
+  if (!in->read_image(0, 0, 0, png.channels, OIIO::TypeDesc::UINT8, png.pixels.data())) png = Png{};
+  in->close();
+  return png;
+}
+
+bool isBackground(const std::array<int, 3>& rgb) {
+  const auto& bg = quadcage::viewer::style::kBackgroundRGB8;
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(rgb[k] - bg[k]) > 6) return false;
+  return true;
+}
+
+double meshFraction(const Png& png) {
+  size_t mesh = 0;
+  for (int y = 0; y < png.height; ++y)
+    for (int x = 0; x < png.width; ++x) mesh += isBackground(png.at(x, y)) ? 0 : 1;
+  return static_cast<double>(mesh) / (static_cast<double>(png.width) * png.height);
+}
+
+// The checks every screenshot must pass: requested size, RGB, the mesh in the middle
+// and covering a fair part of the image, the background where there is no mesh.
+void expectMeshScreenshot(const std::string& path, int width, int height) {
+  ASSERT_TRUE(fileExists(path)) << path;
+  const Png png = readPng(path);
+  ASSERT_EQ(png.width, width);
+  ASSERT_EQ(png.height, height);
+  ASSERT_GE(png.channels, 3);
+  EXPECT_GT(meshFraction(png), 0.05);
+  EXPECT_FALSE(isBackground(png.at(width / 2, height / 2))) << "centre pixel is background";
+  EXPECT_TRUE(isBackground(png.at(0, 0))) << "corner pixel should be the documented background colour";
+}
+
+// A unit cube of six quads (side 1, centred at the origin), outward orientation.
+std::string writeQuadCube(const std::string& dir) {
+  const std::string path = dir + "/cube.obj";
+  writeFile(path,
+            "v -0.5 -0.5 -0.5\nv 0.5 -0.5 -0.5\nv 0.5 0.5 -0.5\nv -0.5 0.5 -0.5\n"
+            "v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv 0.5 0.5 0.5\nv -0.5 0.5 0.5\n"
+            "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+  return path;
+}
+
+class ViewerScreenshot : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed";
+    dir_ = scratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+  std::string dir_;
+};
+
+TEST_F(ViewerScreenshot, SpotIsDrawnCentredOnTheBackground) {
+  const std::string out = dir_ + "/out.png";
+  std::string log;
+  const int rc = runViewer(quoted(samplePath("spot.obj")) + " --screenshot " + quoted(out) + " --size 320x240", &log);
+  ASSERT_EQ(rc, 0) << log;
+  expectMeshScreenshot(out, 320, 240);
+  // Nothing but the PNG is left in the folder (the temporary was renamed).
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_)) files += entry.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(files, 1u);
+}
+
+TEST_F(ViewerScreenshot, QuadCubeSubdividedToTheLimitSurface) {
+  const std::string cube = writeQuadCube(dir_);
+  const std::string out = dir_ + "/out.png";
+  std::string log;
+  const int rc = runViewer(quoted(cube) + " --screenshot " + quoted(out) + " --size 320x240 --subdiv 2 --limit", &log);
+  ASSERT_EQ(rc, 0) << log;
+  expectMeshScreenshot(out, 320, 240);
+}
+
+TEST_F(ViewerScreenshot, WireframeOfAQuadMeshDrawsPolygonEdgesNotDiagonals) {
+  // Front view of the cube shows exactly one quad. The wireframe must change the
+  // pixels along the quad's border but not along either diagonal (a triangulated
+  // drawing would show one of them).
+  const std::string cube = writeQuadCube(dir_);
+  const std::string plain = dir_ + "/plain.png";
+  const std::string wire = dir_ + "/wire.png";
+  std::string log;
+  const std::string common = quoted(cube) + " --size 320x240 --view front --shading flat";
+  ASSERT_EQ(runViewer(common + " --screenshot " + quoted(plain), &log), 0) << log;
+  ASSERT_EQ(runViewer(common + " --wireframe --screenshot " + quoted(wire), &log), 0) << log;
+  const Png a = readPng(plain);
+  const Png b = readPng(wire);
+  ASSERT_EQ(a.width, 320);
+  ASSERT_EQ(b.width, 320);
+  ASSERT_EQ(a.height, b.height);
+
+  // The quad's extent on the centre row and column of the plain image.
+  const int cx = a.width / 2, cy = a.height / 2;
+  int left = cx, right = cx, top = cy, bottom = cy;
+  while (left > 0 && !isBackground(a.at(left - 1, cy))) --left;
+  while (right + 1 < a.width && !isBackground(a.at(right + 1, cy))) ++right;
+  while (top > 0 && !isBackground(a.at(cx, top - 1))) --top;
+  while (bottom + 1 < a.height && !isBackground(a.at(cx, bottom + 1))) ++bottom;
+  ASSERT_GT(right - left, 40);
+  ASSERT_GT(bottom - top, 40);
+
+  auto maxDifference = [&](int x0, int y0, int radius) {
+    int worst = 0;
+    for (int y = y0 - radius; y <= y0 + radius; ++y)
+      for (int x = x0 - radius; x <= x0 + radius; ++x) {
+        const auto p = a.at(x, y), q = b.at(x, y);
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(p[k] - q[k]));
+      }
+    return worst;
+  };
+  // Border: the wireframe darkens the left and right edges of the quad.
+  EXPECT_GT(maxDifference(left, cy, 2), 30);
+  EXPECT_GT(maxDifference(right, cy, 2), 30);
+  // Diagonals: untouched.
+  for (double t : {0.25, 0.4, 0.6, 0.75}) {
+    const int x = left + static_cast<int>(t * (right - left));
+    const int yDown = top + static_cast<int>(t * (bottom - top));
+    const int yUp = bottom - static_cast<int>(t * (bottom - top));
+    EXPECT_LE(maxDifference(x, yDown, 2), 8) << "a diagonal is drawn at t=" << t;
+    EXPECT_LE(maxDifference(x, yUp, 2), 8) << "a diagonal is drawn at t=" << t;
+  }
+}
+
+TEST_F(ViewerScreenshot, MissingFileExitsOneAndWritesNoPng) {
+  const std::string out = dir_ + "/out.png";
+  std::string log;
+  const int rc = runViewer(quoted(dir_ + "/no-such-mesh.obj") + " --screenshot " + quoted(out) + " --size 320x240", &log);
+  EXPECT_EQ(rc, 1) << log;
+  EXPECT_FALSE(fileExists(out));
+  EXPECT_NE(log.find("no-such-mesh.obj"), std::string::npos) << log;
+  EXPECT_TRUE(std::filesystem::is_empty(dir_));
+}
+
+TEST_F(ViewerScreenshot, BadUsageExitsTwo) {
+  const std::string out = dir_ + "/out.png";
+  std::string log;
+  EXPECT_EQ(runViewer(quoted(samplePath("spot.obj")) + " --screenshot " + quoted(out) + " --size big", &log), 2) << log;
+  EXPECT_EQ(runViewer(quoted(samplePath("spot.obj")) + " --screenshot " + quoted(out) + " --subdiv 9", &log), 2) << log;
+  EXPECT_EQ(runViewer(quoted(samplePath("spot.obj")) + " --screenshot " + quoted(out) + " --view diagonal", &log), 2)
+      << log;
+  EXPECT_FALSE(fileExists(out));
+}
+
+}  // namespace

@@ -1,0 +1,50 @@
+#pragma once
+// GPU buffers for one mesh (RenderData) and the draw calls: filled surface with flat
+// or smooth shading, and an optional wireframe overlay of the mesh's real edges.
+#include <Eigen/Core>
+#include <cstddef>
+
+#include "GL.h"
+#include "RenderData.h"
+#include "Shader.h"
+
+namespace quadcage::viewer {
+
+enum class Shading { Flat, Smooth };
+
+struct DrawOptions {
+  Shading shading = Shading::Smooth;
+  bool wireframe = false;
+};
+
+class MeshRenderer {
+ public:
+  MeshRenderer();  // needs a current GL 3.3 context; throws std::runtime_error
+  ~MeshRenderer();
+  MeshRenderer(const MeshRenderer&) = delete;
+  MeshRenderer& operator=(const MeshRenderer&) = delete;
+
+  void upload(const RenderData& data);
+  void clear();
+  bool empty() const { return triangleIndexCount_ == 0; }
+
+  // Draws into the currently bound framebuffer (viewport already set).
+  void draw(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, const DrawOptions& options) const;
+
+ private:
+  Shader surface_;
+  Shader lines_;
+  GLuint vao_ = 0;
+  GLuint positionBuffer_ = 0;
+  GLuint normalBuffer_ = 0;
+  GLuint triangleBuffer_ = 0;
+  GLuint edgeVao_ = 0;
+  GLuint edgeBuffer_ = 0;
+  GLsizei triangleIndexCount_ = 0;
+  GLsizei edgeIndexCount_ = 0;
+};
+
+// Clears the bound framebuffer to the background colour (viewer/Style.h) and depth.
+void clearToBackground();
+
+}  // namespace quadcage::viewer

@@ -1,0 +1,565 @@
+#include "ViewerApp.h"
+
+// GL first (prototypes), then GLFW without its own GL include.
+#include "GL.h"
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "LoadedMesh.h"
+#include "Scene.h"
+#include "Screenshot.h"
+#include "SubdivisionPreview.h"
+#include "Window.h"
+
+namespace quadcage::viewer {
+
+namespace {
+
+std::string baseName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+SubdivisionSettings settingsFrom(const ViewerOptions& options) { return {options.subdivLevel, options.limit}; }
+
+// ---------------------------------------------------------------------------------
+// Screenshot mode
+// ---------------------------------------------------------------------------------
+
+int runScreenshot(const ViewerOptions& options) {
+  // Input first: a bad file is exit 1 even where no window can be opened.
+  std::optional<LoadedMesh> mesh;
+  try {
+    mesh = loadMesh(options.meshPath);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const RenderData cageData = mesh->renderData();
+  std::optional<SubdivisionOutput> subdivided;
+  const SubdivisionSettings settings = settingsFrom(options);
+  if (!settings.isIdentity()) {
+    try {
+      subdivided = computeSubdivision(*mesh->cage(), settings);
+    } catch (const std::exception& e) {
+      std::cerr << "cannot subdivide " << options.meshPath << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+
+  Image image;
+  try {
+    WindowOptions windowOptions;
+    windowOptions.width = 64;  // the image is rendered off-screen at the requested size
+    windowOptions.height = 64;
+    windowOptions.visible = false;
+    windowOptions.samples = 0;
+    Window window(windowOptions);
+    MeshRenderer renderer;
+    renderer.upload(subdivided ? subdivided->render : cageData);
+    Camera camera;
+    camera.setPreset(options.view);
+    camera.fit(cageData.boxMin, cageData.boxMax,
+               static_cast<float>(options.width) / static_cast<float>(options.height));
+    DrawOptions draw;
+    draw.shading = options.shading;
+    draw.wireframe = options.wireframe;
+    image = renderImage(renderer, camera, draw, options.width, options.height);
+  } catch (const WindowError& e) {
+    std::cerr << "quadcage-viewer: " << e.what() << "\n";
+    return kExitNoWindow;
+  } catch (const std::exception& e) {
+    std::cerr << "quadcage-viewer: OpenGL failure: " << e.what() << "\n";
+    return kExitNoWindow;
+  }
+
+  try {
+    writePng(options.screenshotPath, image);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------------------------
+// Interactive mode
+// ---------------------------------------------------------------------------------
+
+// Dear ImGui context + GLFW/OpenGL3 backends for one window, torn down in order.
+class ImGuiLayer {
+ public:
+  explicit ImGuiLayer(GLFWwindow* window) {
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini in the working directory
+    ImGui::StyleColorsDark();
+    if (!ImGui_ImplGlfw_InitForOpenGL(window, true) || !ImGui_ImplOpenGL3_Init("#version 330 core")) {
+      ImGui::DestroyContext();
+      throw WindowError("cannot initialise Dear ImGui's GLFW/OpenGL3 backends");
+    }
+  }
+  ~ImGuiLayer() {
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+  }
+  ImGuiLayer(const ImGuiLayer&) = delete;
+  ImGuiLayer& operator=(const ImGuiLayer&) = delete;
+};
+
+const ImVec4 kRed(1.0f, 0.45f, 0.40f, 1.0f);
+const ImVec4 kYellow(1.0f, 0.85f, 0.35f, 1.0f);
+const ImVec4 kGrey(0.65f, 0.65f, 0.68f, 1.0f);
+const ImVec4 kGreen(0.55f, 0.90f, 0.55f, 1.0f);
+
+ImVec4 severityColour(Severity severity) {
+  // Error: refused; Repaired: fixed while loading; anything else (warnings): kept as is.
+  if (severity == Severity::Error) return kRed;
+  if (severity == Severity::Repaired) return kYellow;
+  return kGrey;
+}
+
+void reportRow(const char* name, const std::string& value) {
+  ImGui::TableNextRow();
+  ImGui::TableSetColumnIndex(0);
+  ImGui::TextUnformatted(name);
+  ImGui::TableSetColumnIndex(1);
+  ImGui::TextUnformatted(value.c_str());
+}
+
+std::string yesNo(bool value) { return value ? "yes" : "no"; }
+
+std::string formatDouble(double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
+// Core's validation report, as is.
+void drawReport(const ValidationReport& report) {
+  if (ImGui::BeginTable("report", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+    reportRow("file vertices / faces", std::to_string(report.fileVertices) + " / " + std::to_string(report.fileFaces));
+    reportRow("vertices", std::to_string(report.vertices));
+    reportRow("edges", std::to_string(report.edges));
+    reportRow("triangles", std::to_string(report.faces));
+    reportRow("components", std::to_string(report.components));
+    reportRow("boundary loops", std::to_string(report.boundaryLoops));
+    reportRow("Euler characteristic", std::to_string(report.eulerCharacteristic));
+    reportRow("genus", std::to_string(report.genus));
+    reportRow("manifold", yesNo(report.manifold));
+    reportRow("orientable", yesNo(report.orientable));
+    reportRow("signed volume", formatDouble(report.signedVolume));
+    reportRow("bbox diagonal", formatDouble(report.bboxDiagonal));
+    ImGui::EndTable();
+  }
+  if (report.problems.empty()) {
+    ImGui::TextColored(kGreen, "no problems");
+    return;
+  }
+  ImGui::Text("problems (%d):", static_cast<int>(report.problems.size()));
+  if (ImGui::BeginTable("problems", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+    ImGui::TableSetupColumn("kind");
+    ImGui::TableSetupColumn("severity");
+    ImGui::TableSetupColumn("count");
+    ImGui::TableSetupColumn("first");
+    ImGui::TableHeadersRow();
+    for (const MeshProblem& problem : report.problems) {
+      ImGui::TableNextRow();
+      ImGui::TableSetColumnIndex(0);
+      ImGui::TextColored(severityColour(problem.severity), "%s", describeProblem(problem).c_str());
+      ImGui::TableSetColumnIndex(1);
+      ImGui::TextColored(severityColour(problem.severity), "%s", toString(problem.severity));
+      ImGui::TableSetColumnIndex(2);
+      ImGui::Text("%lld", static_cast<long long>(problem.count));
+      ImGui::TableSetColumnIndex(3);
+      if (problem.firstIndex >= 0)
+        ImGui::Text("%s %lld", problem.element.c_str(), static_cast<long long>(problem.firstIndex));
+    }
+    ImGui::EndTable();
+  }
+}
+
+class App {
+ public:
+  App(const ViewerOptions& options, std::optional<LoadedMesh> initial)
+      : options_(options), window_(windowOptions(options)), imgui_(window_.handle()) {
+    renderer_ = std::make_unique<MeshRenderer>();
+    draw_.shading = options.shading;
+    draw_.wireframe = options.wireframe;
+    camera_.setPreset(options.view);
+    glfwSetWindowUserPointer(window_.handle(), this);
+    glfwSetDropCallback(window_.handle(), &App::onDrop);
+    const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const char* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    glInfo_ = std::string(renderer ? renderer : "?") + ", OpenGL " + (version ? version : "?");
+    if (initial) {
+      pathInput_ = initial->path;
+      setMesh(std::move(*initial));
+      subdivUi_ = settingsFrom(options);
+      requestSubdivision();
+    }
+  }
+
+  int run() {
+    int eagerFrames = 3;
+    const bool snapshotRun = !options_.uiScreenshotPath.empty();
+    for (int frame = 0; !window_.shouldClose(); ++frame) {
+      if (preview_ && preview_->poll()) refreshUpload();
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      handleInput();
+      drawPanel();
+      ImGui::Render();
+      int width = 0, height = 0;
+      window_.framebufferSize(&width, &height);
+      if (width > 0 && height > 0) {
+        drawScene(*renderer_, camera_, draw_, width, height);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        // The window as the user sees it, once ImGui has laid out its panel and any
+        // subdivision asked for on the command line has arrived.
+        if (snapshotRun && frame >= 4 && !(preview_ && preview_->busy())) return writeWindowSnapshot(width, height);
+        window_.swap();
+      }
+      if (!pendingOpen_.empty()) {
+        std::string path;
+        path.swap(pendingOpen_);
+        pathInput_ = path;
+        open(path);
+      }
+      // Sleep while nothing happens; a few frames after every wake-up let ImGui settle.
+      if (eagerFrames > 0 || snapshotRun) {
+        glfwPollEvents();
+        --eagerFrames;
+      } else {
+        glfwWaitEventsTimeout(preview_ && preview_->busy() ? 0.05 : 1.0);
+        eagerFrames = 2;
+      }
+    }
+    return kExitOk;
+  }
+
+ private:
+  static WindowOptions windowOptions(const ViewerOptions& options) {
+    WindowOptions w;
+    w.width = options.sizeGiven ? options.width : 1280;
+    w.height = options.sizeGiven ? options.height : 800;
+    w.title = options.meshPath.empty() ? "quadcage-viewer" : "quadcage-viewer - " + baseName(options.meshPath);
+    return w;
+  }
+
+  int writeWindowSnapshot(int width, int height) {
+    try {
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+      glReadBuffer(GL_BACK);
+      writePng(options_.uiScreenshotPath, readPixels(width, height));
+      return kExitOk;
+    } catch (const std::exception& e) {
+      std::cerr << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+
+  static void onDrop(GLFWwindow* window, int count, const char** paths) {
+    auto* app = static_cast<App*>(glfwGetWindowUserPointer(window));
+    if (app && count > 0 && paths[0]) app->pendingOpen_ = paths[0];
+  }
+
+  // Never throws: errors (and, when the file parses, core's report of it) go to the panel.
+  void open(const std::string& path) {
+    try {
+      LoadedMesh mesh = loadMesh(path);
+      loadError_.clear();
+      failedReport_.reset();
+      setMesh(std::move(mesh));
+      subdivUi_ = {};
+      requestSubdivision();
+    } catch (const std::exception& e) {
+      loadError_ = e.what();
+      failedReport_ = validateFile(path);
+    }
+  }
+
+  void setMesh(LoadedMesh mesh) {
+    preview_.reset();  // waits for a job on the old cage
+    mesh_ = std::make_unique<LoadedMesh>(std::move(mesh));
+    cageRender_ = mesh_->renderData();
+    maxValence_ = mesh_->maxFaceValence();
+    faceCorners_ = 0;
+    cageFaces_ = mesh_->poly ? mesh_->poly->n_faces() : mesh_->tri->n_faces();
+    if (mesh_->poly)
+      for (auto fh : mesh_->poly->faces()) faceCorners_ += mesh_->poly->valence(fh);
+    else
+      faceCorners_ = 3 * mesh_->tri->n_faces();
+    preview_ = std::make_unique<SubdivisionPreview>(mesh_->cage());
+    renderer_->upload(cageRender_);
+    uploaded_ = SubdivisionSettings{};
+    shownFaces_ = cageFaces_;
+    fit();
+    window_.setTitle("quadcage-viewer - " + baseName(mesh_->path));
+  }
+
+  void fit() {
+    if (!mesh_) return;
+    int width = 0, height = 0;
+    window_.framebufferSize(&width, &height);
+    camera_.fit(cageRender_.boxMin, cageRender_.boxMax,
+                width > 0 && height > 0 ? static_cast<float>(width) / static_cast<float>(height) : 1.0f);
+  }
+
+  void requestSubdivision() {
+    if (!preview_) return;
+    preview_->request(subdivUi_);
+    refreshUpload();
+  }
+
+  // Shows the cage at level 0, the subdivided mesh once core has computed it.
+  void refreshUpload() {
+    if (!mesh_) return;
+    if (subdivUi_.isIdentity()) {
+      if (!uploaded_.isIdentity()) {
+        renderer_->upload(cageRender_);
+        uploaded_ = subdivUi_;
+        shownFaces_ = cageFaces_;
+      }
+      return;
+    }
+    const auto& result = preview_->result();
+    if (result && result->settings == subdivUi_ && uploaded_ != subdivUi_) {
+      renderer_->upload(result->render);
+      uploaded_ = subdivUi_;
+      shownFaces_ = result->faces;
+    }
+  }
+
+  void handleInput() {
+    ImGuiIO& io = ImGui::GetIO();
+    int windowWidth = 0, windowHeight = 0;
+    window_.windowSize(&windowWidth, &windowHeight);
+    if (!io.WantCaptureMouse) {
+      const bool panButton = io.MouseDown[1] || io.MouseDown[2] || (io.MouseDown[0] && io.KeyShift);
+      if (panButton)
+        camera_.pan(io.MouseDelta.x, io.MouseDelta.y, static_cast<float>(windowHeight));
+      else if (io.MouseDown[0])
+        camera_.orbit(io.MouseDelta.x, io.MouseDelta.y);
+      if (io.MouseWheel != 0.0f) camera_.zoom(io.MouseWheel);
+    }
+    if (!io.WantCaptureKeyboard) {
+      if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) fit();
+      if (ImGui::IsKeyPressed(GLFW_KEY_W, false)) draw_.wireframe = !draw_.wireframe;
+      if (ImGui::IsKeyPressed(GLFW_KEY_1, false)) setView(ViewPreset::Front);
+      if (ImGui::IsKeyPressed(GLFW_KEY_2, false)) setView(ViewPreset::Side);
+      if (ImGui::IsKeyPressed(GLFW_KEY_3, false)) setView(ViewPreset::Top);
+      if (ImGui::IsKeyPressed(GLFW_KEY_4, false)) setView(ViewPreset::Iso);
+    }
+  }
+
+  void setView(ViewPreset preset) {
+    camera_.setPreset(preset);
+    fit();
+  }
+
+  void drawPanel() {
+    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(360, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowBgAlpha(0.85f);
+    ImGui::Begin("quadcage");
+    panelFile();
+    panelDisplay();
+    panelReport();
+    panelSubdivision();
+    panelScreenshot();
+    panelHelp();
+    ImGui::End();
+  }
+
+  void panelFile() {
+    ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);
+    if (!ImGui::CollapsingHeader("File")) return;
+    bool go = ImGui::InputText("path", &pathInput_, ImGuiInputTextFlags_EnterReturnsTrue);
+    go |= ImGui::Button("Open");
+    if (mesh_) {
+      ImGui::SameLine();
+      if (ImGui::Button("Reload")) {
+        pathInput_ = mesh_->path;
+        go = true;
+      }
+    }
+    if (go) open(pathInput_);
+    if (!loadError_.empty()) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(kRed, "%s", loadError_.c_str());
+      ImGui::PopTextWrapPos();
+      if (failedReport_ && ImGui::TreeNode("report of the file that failed")) {
+        drawReport(*failedReport_);
+        ImGui::TreePop();
+      }
+    }
+    if (mesh_) {
+      ImGui::TextWrapped("%s", mesh_->path.c_str());
+      if (mesh_->polygonal)
+        ImGui::Text("polygon mesh: %d faces, up to %d-gons", static_cast<int>(mesh_->poly->n_faces()),
+                    static_cast<int>(maxValence_));
+      else
+        ImGui::Text("triangle mesh: %d triangles", static_cast<int>(mesh_->tri->n_faces()));
+      ImGui::Text("showing %d faces", static_cast<int>(shownFaces_));
+    } else if (loadError_.empty()) {
+      ImGui::TextColored(kGrey, "no mesh: type a path, or drop a file on the window");
+    }
+  }
+
+  void panelDisplay() {
+    ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);
+    if (!ImGui::CollapsingHeader("Display")) return;
+    int shading = draw_.shading == Shading::Flat ? 0 : 1;
+    ImGui::RadioButton("flat", &shading, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("smooth", &shading, 1);
+    draw_.shading = shading == 0 ? Shading::Flat : Shading::Smooth;
+    ImGui::SameLine();
+    ImGui::Checkbox("wireframe", &draw_.wireframe);
+    if (ImGui::Button("front")) setView(ViewPreset::Front);
+    ImGui::SameLine();
+    if (ImGui::Button("side")) setView(ViewPreset::Side);
+    ImGui::SameLine();
+    if (ImGui::Button("top")) setView(ViewPreset::Top);
+    ImGui::SameLine();
+    if (ImGui::Button("iso")) setView(ViewPreset::Iso);
+    ImGui::SameLine();
+    if (ImGui::Button("fit (F)")) fit();
+  }
+
+  void panelReport() {
+    if (!mesh_) return;
+    ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);
+    if (!ImGui::CollapsingHeader("Validation report")) return;
+    drawReport(mesh_->report);
+    if (!mesh_->repairs.empty() && ImGui::TreeNode("repairs", "repairs made while loading (%d)",
+                                                   static_cast<int>(mesh_->repairs.size()))) {
+      for (const std::string& repair : mesh_->repairs) ImGui::BulletText("%s", repair.c_str());
+      ImGui::TreePop();
+    }
+  }
+
+  void panelSubdivision() {
+    if (!mesh_ || !preview_) return;
+    ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);
+    if (!ImGui::CollapsingHeader("Subdivision preview")) return;
+    if (!mesh_->polygonal) ImGui::TextColored(kGrey, "triangle mesh: Catmull-Clark of the triangles");
+    bool changed = ImGui::SliderInt("level", &subdivUi_.level, 0, 4);
+    changed |= ImGui::Checkbox("limit surface", &subdivUi_.limit);
+    if (changed) requestSubdivision();
+    if (preview_->busy()) {
+      const int level = preview_->wanted().level;
+      const double faces = level == 0 ? static_cast<double>(cageFaces_)
+                                      : static_cast<double>(faceCorners_) * static_cast<double>(1u << (2 * (level - 1)));
+      ImGui::TextColored(kYellow, "computing level %d%s: %.0f faces ...", level,
+                         preview_->wanted().limit ? " (limit)" : "", faces);
+    } else if (!preview_->error().empty()) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(kRed, "subdivision failed: %s", preview_->error().c_str());
+      ImGui::PopTextWrapPos();
+    } else if (const auto& result = preview_->result(); result && !subdivUi_.isIdentity()) {
+      ImGui::Text("%d faces, %d vertices, %.0f ms", static_cast<int>(result->faces),
+                  static_cast<int>(result->vertices), result->milliseconds);
+    }
+  }
+
+  void panelScreenshot() {
+    if (!ImGui::CollapsingHeader("Screenshot")) return;
+    ImGui::InputText("png", &screenshotPath_);
+    if (ImGui::Button("Save PNG (window size)")) {
+      try {
+        int width = 0, height = 0;
+        window_.framebufferSize(&width, &height);
+        writePng(screenshotPath_, renderImage(*renderer_, camera_, draw_, width, height));
+        screenshotStatus_ = "wrote " + screenshotPath_;
+        screenshotFailed_ = false;
+      } catch (const std::exception& e) {
+        screenshotStatus_ = e.what();
+        screenshotFailed_ = true;
+      }
+    }
+    if (!screenshotStatus_.empty()) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(screenshotFailed_ ? kRed : kGreen, "%s", screenshotStatus_.c_str());
+      ImGui::PopTextWrapPos();
+    }
+  }
+
+  void panelHelp() {
+    if (!ImGui::CollapsingHeader("Help")) return;
+    ImGui::BulletText("left drag: orbit");
+    ImGui::BulletText("right / middle / shift+left drag: pan");
+    ImGui::BulletText("wheel: zoom");
+    ImGui::BulletText("F: fit   W: wireframe   1-4: front/side/top/iso");
+    ImGui::BulletText("drop a mesh file on the window to open it");
+    ImGui::TextColored(kGrey, "%s", glInfo_.c_str());
+  }
+
+  ViewerOptions options_;
+  Window window_;
+  ImGuiLayer imgui_;
+  std::unique_ptr<MeshRenderer> renderer_;
+  Camera camera_;
+  DrawOptions draw_;
+
+  std::unique_ptr<LoadedMesh> mesh_;
+  RenderData cageRender_;
+  size_t maxValence_ = 0;
+  size_t faceCorners_ = 0;  // sum of face valences: level 1 has this many quads
+  size_t cageFaces_ = 0;
+  size_t shownFaces_ = 0;
+  std::unique_ptr<SubdivisionPreview> preview_;
+  SubdivisionSettings subdivUi_;
+  SubdivisionSettings uploaded_;
+
+  std::string pathInput_;
+  std::string pendingOpen_;
+  std::string loadError_;
+  std::optional<ValidationReport> failedReport_;
+  std::string screenshotPath_ = "quadcage-screenshot.png";
+  std::string screenshotStatus_;
+  bool screenshotFailed_ = false;
+  std::string glInfo_;
+};
+
+int runInteractive(const ViewerOptions& options) {
+  std::optional<LoadedMesh> initial;
+  if (!options.meshPath.empty()) {
+    try {
+      initial = loadMesh(options.meshPath);
+    } catch (const std::exception& e) {
+      std::cerr << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  try {
+    App app(options, std::move(initial));
+    return app.run();
+  } catch (const WindowError& e) {
+    std::cerr << "quadcage-viewer: " << e.what() << "\n";
+    return kExitNoWindow;
+  } catch (const std::exception& e) {
+    std::cerr << "quadcage-viewer: OpenGL failure: " << e.what() << "\n";
+    return kExitNoWindow;
+  }
+}
+
+}  // namespace
+
+int runViewer(const ViewerOptions& options) {
+  return options.screenshotPath.empty() ? runInteractive(options) : runScreenshot(options);
+}
+
+}  // namespace quadcage::viewer

@@ -1,0 +1,38 @@
+#pragma once
+// The viewer application: screenshot mode (one frame off-screen, written as a PNG) and
+// interactive mode (window, Dear ImGui panel, mouse navigation). Everything it shows
+// comes from core: loading and validation (mesh/MeshIO.h), subdivision (subdiv/).
+#include <string>
+
+#include "Camera.h"
+#include "MeshRenderer.h"
+
+namespace quadcage::viewer {
+
+// Exit codes of quadcage-viewer.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitBadInput = 1,   // the mesh cannot be loaded or subdivided, the PNG cannot be written
+  kExitUsage = 2,      // bad command line
+  kExitNoWindow = 3,   // no display, no OpenGL 3.3 context, GL failure
+};
+
+struct ViewerOptions {
+  std::string meshPath;        // empty: start with no mesh (interactive only)
+  std::string screenshotPath;  // non-empty: screenshot mode
+  std::string uiScreenshotPath;  // non-empty: interactive mode that writes the whole window
+                                 // (panel included) after its first frames, then exits
+  int width = 1024;            // screenshot size; initial window size otherwise
+  int height = 768;
+  bool sizeGiven = false;
+  ViewPreset view = ViewPreset::Iso;
+  Shading shading = Shading::Smooth;
+  bool wireframe = false;
+  int subdivLevel = 0;         // 0..4
+  bool limit = false;
+};
+
+// Runs the viewer; returns one of the exit codes. Messages go to stderr.
+int runViewer(const ViewerOptions& options);
+
+}  // namespace quadcage::viewer

@@ -1,0 +1,93 @@
+// quadcage-viewer [MESH] [--screenshot OUT.png] [--size WxH] [--view front|side|top|iso]
+//                 [--shading flat|smooth] [--wireframe] [--subdiv LEVEL] [--limit]
+//                 [--ui-screenshot OUT.png]
+//
+// Exit codes: 0 ok, 1 bad input (mesh cannot be loaded or subdivided, PNG cannot be
+// written), 2 bad usage, 3 no window / OpenGL failure (run under `xvfb-run -a`).
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <regex>
+#include <string>
+
+#include "ViewerApp.h"
+
+namespace {
+
+using quadcage::viewer::kExitUsage;
+
+bool parseSize(const std::string& text, int* width, int* height) {
+  static const std::regex pattern(R"(^\s*(\d{1,5})\s*[xX]\s*(\d{1,5})\s*$)");
+  std::smatch match;
+  if (!std::regex_match(text, match, pattern)) return false;
+  *width = std::stoi(match[1].str());
+  *height = std::stoi(match[2].str());
+  return *width > 0 && *height > 0 && *width <= 16384 && *height <= 16384;
+}
+
+bool endsWithPng(const std::string& path) {
+  if (path.size() < 4) return false;
+  std::string tail = path.substr(path.size() - 4);
+  for (char& c : tail) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return tail == ".png";
+}
+
+int usageError(const CLI::App& app, const std::string& message) {
+  std::cerr << "quadcage-viewer: " << message << "\n" << "Run with --help for more information.\n";
+  return kExitUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  quadcage::viewer::ViewerOptions options;
+  std::string size;
+  std::string view = "iso";
+  std::string shading = "smooth";
+
+  CLI::App app{"quadcage-viewer: look at a mesh, its validation report and its Catmull-Clark subdivision.\n"
+               "Without --screenshot it opens a window (left drag orbit, right/middle drag pan, wheel zoom, F fit).\n"
+               "Exit codes: 0 ok, 1 bad input, 2 bad usage, 3 no window/OpenGL (run under xvfb-run -a)."};
+  app.add_option("mesh", options.meshPath, "mesh file (.obj .off .ply .stl)");
+  app.add_option("--screenshot", options.screenshotPath, "render one frame off-screen, write it to OUT.png, exit")
+      ->type_name("OUT.png");
+  app.add_option("--ui-screenshot", options.uiScreenshotPath,
+                 "open the window, write it with its panel to OUT.png after the first frames, exit")
+      ->type_name("OUT.png");
+  app.add_option("--size", size, "image size (screenshot, default 1024x768) or window size")->type_name("WxH");
+  app.add_option("--view", view, "camera preset (default iso)")
+      ->check(CLI::IsMember({"front", "side", "top", "iso"}));
+  app.add_option("--shading", shading, "surface shading (default smooth)")->check(CLI::IsMember({"flat", "smooth"}));
+  app.add_flag("--wireframe", options.wireframe, "draw the mesh edges (polygon edges for polygon meshes)");
+  app.add_option("--subdiv", options.subdivLevel, "Catmull-Clark levels through core (0-4)")
+      ->check(CLI::Range(0, 4))
+      ->type_name("LEVEL");
+  app.add_flag("--limit", options.limit, "project the subdivided mesh onto the limit surface");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+
+  if (!size.empty()) {
+    if (!parseSize(size, &options.width, &options.height))
+      return usageError(app, "--size must be WxH with 1..16384 pixels each, got '" + size + "'");
+    options.sizeGiven = true;
+  }
+  options.view = *quadcage::viewer::parseViewPreset(view);
+  options.shading = shading == "flat" ? quadcage::viewer::Shading::Flat : quadcage::viewer::Shading::Smooth;
+  if (!options.screenshotPath.empty()) {
+    if (options.meshPath.empty()) return usageError(app, "--screenshot needs a MESH file");
+    if (!options.uiScreenshotPath.empty()) return usageError(app, "--screenshot and --ui-screenshot exclude each other");
+  }
+  for (const std::string* path : {&options.screenshotPath, &options.uiScreenshotPath})
+    if (!path->empty() && !endsWithPng(*path))
+      return usageError(app, "screenshots are PNG files: the path must end in .png, got '" + *path + "'");
+  return quadcage::viewer::runViewer(options);
+}
