@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   RunFunction run;
   addInfoCommand(app, run);
   addSubdivCommand(app, run);
+  addFieldCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -41,7 +41,8 @@ struct MixedIntegerOptions {
   int maxCgIterations = 50;           // 0 disables CG
   double cgTolerance = 1e-3;          // on max |r_i| / A_ii
   double constraintEpsilon = 1e-8;    // pivot / dependency threshold during elimination
-  double regularization = 1e-10;      // relative diagonal shift for semi-definite systems
+  double regularization = 1e-10;      // diagonal shift relative to the largest reduced diagonal,
+                                      // always added (raised up to 1e-6 if Cholesky still fails)
   bool finalFullSolve = true;         // one exact solve after the last integer is fixed
   bool cgCholeskyPreconditioner = true; // PCG with the last full factor; false: Jacobi
 };
@@ -64,7 +65,7 @@ struct MixedIntegerResult {
   double maxConstraintResidual = 0.0;
   double seconds = 0.0;
   bool success = false;
-  std::string message;             // why not, when success is false
+  std::string message;             // why not, when success is false; warnings otherwise
 };
 
 MixedIntegerResult solveMixedInteger(const MixedIntegerProblem& problem,

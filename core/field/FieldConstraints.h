@@ -1,0 +1,65 @@
+#pragma once
+// Where the cross field is told its direction: mesh boundaries, sharp features,
+// reliable principal curvature directions and the user's strokes. Each constraint
+// fixes one face's angle (mod pi/2).
+#include <string>
+#include <vector>
+
+#include "field/SurfaceGeometry.h"
+#include "mesh/MeshTypes.h"
+
+namespace quadcage {
+
+enum class ConstraintSource { Boundary, Feature, Curvature, User };
+const char* toString(ConstraintSource source);
+
+struct FaceDirection {
+  int face;
+  double theta;  // angle of the direction in the face frame
+  ConstraintSource source;
+};
+
+struct UserDirection {
+  int face;
+  Vec3 direction;  // any 3D vector; projected to the face plane
+};
+
+struct FieldConstraintOptions {
+  bool alignToBoundary = true;
+  bool alignToFeatures = true;
+  double featureAngleDegrees = 50.0;   // dihedral angle (between normals) above which an edge is sharp
+  int featureMinChainEdges = 6;        // shorter connected runs of sharp edges are noise
+  bool useCurvature = true;
+  // A face's curvature direction is used when its anisotropy |k1 - k2| times the
+  // smoothing radius (a dimensionless bend across the neighbourhood) exceeds this,
+  // and it is also strongly anisotropic (|k1 - k2| > 0.5 max(|k1|, |k2|)).
+  double curvatureThreshold = 0.5;
+  int curvatureRings = 2;              // face rings of the smoothing neighbourhood
+  double curvatureMaxFraction = 0.02;  // at most this fraction of the faces becomes constrained
+  std::vector<UserDirection> user;
+};
+
+struct FieldConstraints {
+  std::vector<FaceDirection> directions;  // at most one per face (priority: user, boundary, feature, curvature)
+  std::vector<char> featureEdge;          // per edge: sharp feature
+  int count(ConstraintSource source) const;
+};
+
+FieldConstraints collectFieldConstraints(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                         const FieldConstraintOptions& options);
+
+// Sharp edges: dihedral angle above the threshold, in chains of at least
+// featureMinChainEdges edges. All zero when alignToFeatures is off.
+std::vector<char> detectFeatureEdges(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                     const FieldConstraintOptions& options);
+
+// Per face: principal direction (angle of the k1 direction in the face frame) and
+// anisotropy measure used for curvature constraints.
+struct CurvatureDirections {
+  std::vector<double> theta;
+  std::vector<double> anisotropy;  // |k1 - k2| * radius
+  std::vector<double> ratio;       // |k1 - k2| / max(|k1|, |k2|)
+};
+CurvatureDirections estimateCurvatureDirections(const TriMesh& mesh, const SurfaceGeometry& geometry, int rings);
+
+}  // namespace quadcage

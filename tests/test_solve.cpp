@@ -1,0 +1,563 @@
+// Mixed-integer quadratic solver: constraint elimination, relaxed solve, greedy rounding.
+#include "solve/ConstraintElimination.h"
+#include "solve/MixedIntegerSolver.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace quadcage {
+namespace {
+
+Eigen::SparseMatrix<double> toSparse(const Eigen::MatrixXd& dense) { return dense.sparseView(); }
+
+double energyOf(const MixedIntegerProblem& problem, const Eigen::VectorXd& x) {
+  return 0.5 * x.dot(problem.A * x) - problem.b.dot(x);
+}
+
+// min 1/2 x^T A x - b^T x  s.t. constraints and x_i = fixedValues[i] for the listed
+// variables, by a dense KKT solve. Returns false when the equalities are infeasible.
+bool denseConstrainedMinimum(const MixedIntegerProblem& problem, const std::vector<int>& fixedVariables,
+                             const std::vector<double>& fixedValues, Eigen::VectorXd& x) {
+  const int n = int(problem.b.size());
+  const int rows = int(problem.constraints.size() + fixedVariables.size());
+  Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + rows, n + rows);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + rows);
+  kkt.topLeftCorner(n, n) = Eigen::MatrixXd(problem.A);
+  rhs.head(n) = problem.b;
+  int row = n;
+  for (const LinearConstraint& constraint : problem.constraints) {
+    for (const auto& [variable, coefficient] : constraint.terms) {
+      kkt(row, variable) += coefficient;
+      kkt(variable, row) += coefficient;
+    }
+    rhs[row++] = -constraint.constant;
+  }
+  for (size_t k = 0; k < fixedVariables.size(); ++k) {
+    kkt(row, fixedVariables[k]) = 1.0;
+    kkt(fixedVariables[k], row) = 1.0;
+    rhs[row++] = fixedValues[k];
+  }
+  const Eigen::VectorXd solution = kkt.fullPivLu().solve(rhs);
+  if ((kkt * solution - rhs).norm() > 1e-7 * (1.0 + rhs.norm())) return false;
+  x = solution.head(n);
+  return true;
+}
+
+// Best energy over all integer assignments within +-radius of the relaxed rounding.
+double bruteForceOptimum(const MixedIntegerProblem& problem, int radius = 2) {
+  Eigen::VectorXd relaxed;
+  EXPECT_TRUE(denseConstrainedMinimum(problem, {}, {}, relaxed));
+  const std::vector<int>& integers = problem.integerVariables;
+  std::vector<double> values(integers.size());
+  double best = std::numeric_limits<double>::infinity();
+  std::function<void(size_t)> enumerate = [&](size_t k) {
+    if (k == integers.size()) {
+      Eigen::VectorXd x;
+      if (denseConstrainedMinimum(problem, integers, values, x)) best = std::min(best, energyOf(problem, x));
+      return;
+    }
+    const double center = std::round(relaxed[integers[k]]);
+    for (int offset = -radius; offset <= radius; ++offset) {
+      values[k] = center + offset;
+      enumerate(k + 1);
+    }
+  };
+  enumerate(0);
+  return best;
+}
+
+// Random SPD problem whose relaxed optimum spreads over a few integers. Constraints
+// each own a distinct continuous variable (so they are independent) and may mention
+// integers when constraintsTouchIntegers.
+MixedIntegerProblem randomProblem(std::mt19937& rng, double coupling, bool constraintsTouchIntegers) {
+  std::uniform_int_distribution<int> sizeDist(3, 8);
+  const int n = sizeDist(rng);
+  const int integerCount = std::uniform_int_distribution<int>(1, std::min(4, n - 1))(rng);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+
+  Eigen::MatrixXd M(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) M(i, j) = unit(rng);
+  Eigen::MatrixXd dense = coupling * (M.transpose() * M);
+  for (int i = 0; i < n; ++i) dense(i, i) += 1.0 + 0.5 * (unit(rng) + 1.0);
+  Eigen::VectorXd target(n);
+  for (int i = 0; i < n; ++i) target[i] = 3.0 * unit(rng);
+
+  MixedIntegerProblem problem;
+  problem.A = toSparse(dense);
+  problem.b = dense * target;
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), rng);
+  problem.integerVariables.assign(order.begin(), order.begin() + integerCount);
+  std::sort(problem.integerVariables.begin(), problem.integerVariables.end());
+  std::vector<int> continuous(order.begin() + integerCount, order.end());
+
+  const int constraintCount = std::uniform_int_distribution<int>(0, std::min<int>(2, int(continuous.size()) - 1))(rng);
+  for (int c = 0; c < constraintCount; ++c) {
+    LinearConstraint constraint;
+    constraint.terms.emplace_back(continuous[c], 1.0 + unit(rng) * 0.5);
+    std::vector<int> pool = constraintsTouchIntegers ? order : continuous;
+    for (int extra = 0; extra < 2; ++extra) {
+      const int variable = pool[std::uniform_int_distribution<int>(0, int(pool.size()) - 1)(rng)];
+      if (variable != continuous[c]) constraint.terms.emplace_back(variable, unit(rng));
+    }
+    constraint.constant = unit(rng);
+    problem.constraints.push_back(constraint);
+  }
+  return problem;
+}
+
+bool isExactInteger(double value) { return value == std::round(value); }
+
+const RoundingStrategy kAllStrategies[] = {RoundingStrategy::GreedySingle, RoundingStrategy::GreedyMultiple,
+                                           RoundingStrategy::Direct};
+
+TEST(MixedIntegerSolver, NeverBeatsBruteForceAndSatisfiesConstraints) {
+  std::mt19937 rng(12345);
+  for (int trial = 0; trial < 60; ++trial) {
+    const MixedIntegerProblem problem = randomProblem(rng, 0.6, /*constraintsTouchIntegers=*/true);
+    const double optimum = bruteForceOptimum(problem);
+    for (RoundingStrategy strategy : kAllStrategies) {
+      MixedIntegerOptions options;
+      options.rounding = strategy;
+      const MixedIntegerResult result = solveMixedInteger(problem, options);
+      ASSERT_TRUE(result.success) << result.message;
+      EXPECT_GE(result.energy, optimum - 1e-9) << "trial " << trial;
+      EXPECT_LE(result.relaxedEnergy, result.energy + 1e-9) << "trial " << trial;
+      EXPECT_LE(maxConstraintResidual(problem.constraints, result.x), 1e-10) << "trial " << trial;
+      EXPECT_LE(result.maxConstraintResidual, 1e-10);
+      for (int i : problem.integerVariables) EXPECT_NEAR(result.x[i], std::round(result.x[i]), 1e-9);
+    }
+  }
+}
+
+TEST(MixedIntegerSolver, GreedyFindsTheOptimumWhenCouplingIsWeak) {
+  std::mt19937 rng(777);
+  for (int trial = 0; trial < 60; ++trial) {
+    const MixedIntegerProblem problem = randomProblem(rng, 1e-3, /*constraintsTouchIntegers=*/false);
+    const double optimum = bruteForceOptimum(problem);
+    for (RoundingStrategy strategy : {RoundingStrategy::GreedySingle, RoundingStrategy::GreedyMultiple}) {
+      MixedIntegerOptions options;
+      options.rounding = strategy;
+      const MixedIntegerResult result = solveMixedInteger(problem, options);
+      ASSERT_TRUE(result.success) << result.message;
+      EXPECT_NEAR(result.energy, optimum, 1e-8 * (1.0 + std::abs(optimum))) << "trial " << trial;
+      for (int i : problem.integerVariables) EXPECT_TRUE(isExactInteger(result.x[i]));
+    }
+  }
+}
+
+// Relaxed optimum (0.6, 0.45) with strong coupling: rounding both at once gives (1, 0);
+// greedy rounds x0 first, which drags x1 to 0.81, and ends at the optimum (1, 1).
+TEST(MixedIntegerSolver, DirectRoundingIsNoBetterThanGreedyOnCoupledPair) {
+  MixedIntegerProblem problem;
+  Eigen::MatrixXd dense(2, 2);
+  dense << 1.0, -0.9, -0.9, 1.0;
+  problem.A = toSparse(dense);
+  problem.b = dense * Eigen::Vector2d(0.6, 0.45);
+  problem.integerVariables = {0, 1};
+  const double optimum = bruteForceOptimum(problem);
+
+  MixedIntegerOptions options;
+  options.rounding = RoundingStrategy::Direct;
+  const MixedIntegerResult direct = solveMixedInteger(problem, options);
+  options.rounding = RoundingStrategy::GreedySingle;
+  const MixedIntegerResult single = solveMixedInteger(problem, options);
+  options.rounding = RoundingStrategy::GreedyMultiple;
+  const MixedIntegerResult multiple = solveMixedInteger(problem, options);
+
+  EXPECT_EQ(direct.x, Eigen::Vector2d(1.0, 0.0));
+  EXPECT_EQ(single.x, Eigen::Vector2d(1.0, 1.0));
+  EXPECT_EQ(multiple.x, Eigen::Vector2d(1.0, 1.0));
+  EXPECT_NEAR(single.energy, optimum, 1e-12);
+  EXPECT_GT(direct.energy, single.energy);
+  EXPECT_NEAR(direct.relaxedEnergy, energyOf(problem, Eigen::Vector2d(0.6, 0.45)), 1e-9);
+  EXPECT_EQ(direct.roundingSteps, 1);
+  EXPECT_EQ(single.roundingSteps, 2);
+  EXPECT_EQ(multiple.roundingSteps, 2);  // 0.4 + 0.45 exceeds the 0.5 budget
+}
+
+TEST(MixedIntegerSolver, WithoutIntegersEqualsConstrainedLeastSquares) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    const int n = 12;
+    Eigen::MatrixXd M(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) M(i, j) = unit(rng);
+    const Eigen::MatrixXd dense = M.transpose() * M + 0.1 * Eigen::MatrixXd::Identity(n, n);
+    MixedIntegerProblem problem;
+    problem.A = toSparse(dense);
+    problem.b = Eigen::VectorXd::NullaryExpr(n, [&]() { return unit(rng); });
+    for (int c = 0; c < 4; ++c) {
+      LinearConstraint constraint;
+      for (int k = 0; k < 4; ++k) constraint.terms.emplace_back((c * 3 + k * 5) % n, unit(rng));
+      constraint.constant = unit(rng);
+      problem.constraints.push_back(constraint);
+    }
+    Eigen::VectorXd expected;
+    ASSERT_TRUE(denseConstrainedMinimum(problem, {}, {}, expected));
+
+    MixedIntegerOptions options;
+    options.regularization = 0.0;
+    const MixedIntegerResult exact = solveMixedInteger(problem, options);
+    ASSERT_TRUE(exact.success) << exact.message;
+    EXPECT_LE((exact.x - expected).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + expected.norm()));
+    EXPECT_EQ(exact.roundingSteps, 0);
+    EXPECT_EQ(exact.fullSolves, 1);
+    EXPECT_EQ(exact.eliminatedVariables, 4);
+    EXPECT_DOUBLE_EQ(exact.energy, exact.relaxedEnergy);
+    EXPECT_LE(exact.maxConstraintResidual, 1e-10);
+
+    const MixedIntegerResult regularised = solveMixedInteger(problem);  // default tiny shift
+    EXPECT_LE((regularised.x - expected).lpNorm<Eigen::Infinity>(), 1e-6 * (1.0 + expected.norm()));
+  }
+}
+
+TEST(ConstraintElimination, DropsDependentRowsAndCountsInconsistentOnes) {
+  MixedIntegerProblem problem;
+  const int n = 4;
+  problem.A = toSparse(Eigen::MatrixXd::Identity(n, n) * 2.0);
+  problem.b = Eigen::VectorXd::Constant(n, 1.0);
+  auto row = [](std::vector<std::pair<int, double>> terms, double constant) {
+    LinearConstraint constraint;
+    constraint.terms = std::move(terms);
+    constraint.constant = constant;
+    return constraint;
+  };
+  problem.constraints = {
+      row({{0, 1.0}, {1, 1.0}}, -1.0),              // x0 + x1 = 1
+      row({{1, 1.0}, {2, -1.0}}, -2.0),             // x1 - x2 = 2
+      row({{1, 1.0}, {0, 1.0}}, -1.0),              // duplicate of the first
+      row({{0, 1.0}, {1, 2.0}, {2, -1.0}}, -3.0),   // sum of the first two
+      row({{0, 2.0}, {1, 1.0}, {0, -1.0}}, -5.0),   // x0 + x1 = 5 (repeated term): inconsistent
+  };
+  const MixedIntegerResult result = solveMixedInteger(problem);
+  ASSERT_TRUE(result.success) << result.message;
+  EXPECT_EQ(result.droppedConstraints, 3);
+  EXPECT_EQ(result.inconsistentConstraints, 1);
+  EXPECT_EQ(result.eliminatedVariables, 2);
+  EXPECT_FALSE(result.message.empty());  // the warning
+  std::vector<LinearConstraint> consistent(problem.constraints.begin(), problem.constraints.begin() + 4);
+  EXPECT_LE(maxConstraintResidual(consistent, result.x), 1e-12);
+  EXPECT_NEAR(result.maxConstraintResidual, 4.0, 1e-12);  // the inconsistent row
+
+  Eigen::VectorXd expected;
+  MixedIntegerProblem independent = problem;
+  independent.constraints.resize(2);
+  ASSERT_TRUE(denseConstrainedMinimum(independent, {}, {}, expected));
+  EXPECT_LE((result.x - expected).lpNorm<Eigen::Infinity>(), 1e-8);
+}
+
+TEST(ConstraintElimination, SparsestRowFirstAndReverseBackSubstitution) {
+  // Row 0 is dense, row 1 sparse: row 1 must be processed first; back substitution of
+  // the earlier pivot then needs the later one.
+  std::vector<LinearConstraint> constraints(2);
+  constraints[0].terms = {{0, 1.0}, {1, 1.0}, {2, 1.0}, {3, 1.0}};
+  constraints[0].constant = -10.0;
+  constraints[1].terms = {{1, 3.0}, {3, -1.0}};
+  constraints[1].constant = 1.0;
+  const ConstraintElimination elimination = eliminateConstraints(5, constraints, {});
+  ASSERT_EQ(elimination.pivots.size(), 2u);
+  EXPECT_EQ(elimination.pivots[0].variable, 1);  // largest |coefficient| of the sparse row
+  EXPECT_EQ(elimination.droppedConstraints, 0);
+  EXPECT_EQ(elimination.T.rows(), 5);
+  EXPECT_EQ(elimination.T.cols(), 3);
+  const Eigen::VectorXd y = Eigen::Vector3d(0.5, -2.0, 7.0);
+  const Eigen::VectorXd x = backSubstitute(elimination, y);
+  EXPECT_LE(maxConstraintResidual(constraints, x), 1e-12);
+  EXPECT_LE((elimination.T * y + elimination.t0 - x).lpNorm<Eigen::Infinity>(), 1e-12);
+}
+
+TEST(ConstraintElimination, IntegerPivotsAndGcdNormalisation) {
+  // 2a - 2b - 2t = 0 over integers: the gcd makes a's coefficient 1, a = b + t.
+  std::vector<LinearConstraint> constraints(1);
+  constraints[0].terms = {{0, 2.0}, {1, -2.0}, {2, -2.0}};
+  ConstraintElimination elimination = eliminateConstraints(3, constraints, {0, 1, 2});
+  ASSERT_EQ(elimination.pivots.size(), 1u);
+  EXPECT_TRUE(elimination.pivots[0].integer);
+  EXPECT_EQ(elimination.integersNotGuaranteed, 0);
+  EXPECT_EQ(elimination.freeIntegers, (std::vector<int>{0, 1}));  // the pivot left the set
+
+  // 2a + 3b = 1: no unit coefficient, the pivot is not guaranteed integral.
+  constraints[0].terms = {{0, 2.0}, {1, 3.0}};
+  constraints[0].constant = -1.0;
+  elimination = eliminateConstraints(2, constraints, {0, 1});
+  EXPECT_EQ(elimination.integersNotGuaranteed, 1);
+
+  // A continuous variable in the row is always preferred, whatever its coefficient.
+  constraints[0].terms = {{0, 1.0}, {1, 0.25}};
+  constraints[0].constant = 0.0;
+  elimination = eliminateConstraints(2, constraints, {0});
+  EXPECT_EQ(elimination.pivots[0].variable, 1);
+  EXPECT_FALSE(elimination.pivots[0].integer);
+}
+
+// x0 - x1 - t = 0, the MIQ seam shape with an integer translation t.
+TEST(MixedIntegerSolver, SeamTranslationRows) {
+  MixedIntegerProblem problem;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Identity(3, 3);
+  dense(2, 2) = 1e-3;  // t carries almost no energy of its own
+  problem.A = toSparse(dense);
+  problem.b = Eigen::Vector3d(0.3, -2.4, 0.0);  // pulls x0 to 0.3, x1 to -2.4
+  LinearConstraint seam;
+  seam.terms = {{0, 1.0}, {1, -1.0}, {2, -1.0}};
+  problem.constraints = {seam};
+
+  problem.integerVariables = {2};  // continuous x0, x1: x0 is eliminated, t stays integer
+  MixedIntegerResult result = solveMixedInteger(problem);
+  ASSERT_TRUE(result.success) << result.message;
+  EXPECT_TRUE(isExactInteger(result.x[2]));
+  EXPECT_EQ(result.x[2], 3.0);
+  EXPECT_LE(result.maxConstraintResidual, 1e-12);
+  EXPECT_NEAR(result.energy, bruteForceOptimum(problem), 1e-9);
+
+  problem.integerVariables = {0, 1, 2};  // all integer: x0 = x1 + t is integral implicitly
+  result = solveMixedInteger(problem);
+  ASSERT_TRUE(result.success) << result.message;
+  EXPECT_EQ(result.integersNotGuaranteed, 0);
+  EXPECT_EQ(result.eliminatedVariables, 1);
+  EXPECT_EQ(result.roundingSteps, 2);  // x1 and t; the pivot x0 is not rounded itself
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(result.x[i], std::round(result.x[i]), 1e-12);
+  EXPECT_LE(result.maxConstraintResidual, 1e-12);
+  // Greedy rounds t (error 0.3) before x1 (0.4) and misses the optimum here.
+  EXPECT_GE(result.energy, bruteForceOptimum(problem) - 1e-9);
+}
+
+TEST(MixedIntegerSolver, SemiDefiniteEnergy) {
+  // x2 has no energy at all; only the constraint x2 = x0 + 1.5 determines it.
+  MixedIntegerProblem problem;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(3, 3);
+  dense.topLeftCorner(2, 2) << 2.0, -1.0, -1.0, 2.0;
+  problem.A = toSparse(dense);
+  problem.b = Eigen::Vector3d(1.0, 0.2, 0.0);
+  LinearConstraint pin;
+  pin.terms = {{2, 1.0}, {0, -1.0}};
+  pin.constant = -1.5;
+  problem.constraints = {pin};
+  problem.integerVariables = {1};
+  MixedIntegerResult result = solveMixedInteger(problem);
+  ASSERT_TRUE(result.success) << result.message;
+  EXPECT_LE(result.maxConstraintResidual, 1e-12);
+  EXPECT_NEAR(result.energy, bruteForceOptimum(problem), 1e-8);
+
+  // A free translation (graph Laplacian, no anchor) with a consistent right-hand side:
+  // singular, settled by the tiny diagonal shift.
+  const int n = 6;
+  Eigen::MatrixXd laplacian = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i + 1 < n; ++i) {
+    laplacian(i, i) += 1.0;
+    laplacian(i + 1, i + 1) += 1.0;
+    laplacian(i, i + 1) -= 1.0;
+    laplacian(i + 1, i) -= 1.0;
+  }
+  MixedIntegerProblem floating;
+  floating.A = toSparse(laplacian);
+  floating.b = Eigen::VectorXd::Zero(n);
+  floating.b[0] = 1.0;
+  floating.b[n - 1] = -1.0;
+  floating.integerVariables = {2};
+  result = solveMixedInteger(floating);
+  ASSERT_TRUE(result.success) << result.message;
+  EXPECT_TRUE(isExactInteger(result.x[2]));
+  EXPECT_TRUE(result.x.allFinite());
+  // Minimisers differ by translations; with x2 integer the energy is the relaxed one.
+  EXPECT_NEAR(result.energy, result.relaxedEnergy, 1e-6);
+}
+
+TEST(MixedIntegerSolver, SingularFactorisationRetriesWithShift) {
+  // x1 has no energy and no constraint; without the default shift the first
+  // factorisation meets an exact zero pivot.
+  MixedIntegerProblem problem;
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(3, 3);
+  dense(0, 0) = 2.0;
+  dense(2, 2) = 1.0;
+  problem.A = toSparse(dense);
+  problem.b = Eigen::Vector3d(1.4, 0.0, 0.7);
+  problem.integerVariables = {0};
+  MixedIntegerOptions options;
+  options.regularization = 0.0;
+  MixedIntegerResult result = solveMixedInteger(problem, options);
+  ASSERT_TRUE(result.success) << result.message;
+  EXPECT_EQ(result.x[0], 1.0);
+  EXPECT_NEAR(result.x[1], 0.0, 1e-12);
+  EXPECT_NEAR(result.x[2], 0.7, 1e-6);
+
+#ifdef QUADCAGE_HAVE_CHOLMOD
+  // Indefinite: no admissible shift makes it positive definite. (The SimplicialLDLT
+  // fallback accepts negative pivots, so this only holds with CHOLMOD's LL^T.)
+  dense(1, 1) = -1.0;
+  problem.A = toSparse(dense);
+  result = solveMixedInteger(problem, options);
+  EXPECT_FALSE(result.success);
+  EXPECT_FALSE(result.message.empty());
+#endif
+}
+
+TEST(MixedIntegerSolver, RejectsMalformedProblems) {
+  MixedIntegerProblem problem;
+  problem.A = toSparse(Eigen::MatrixXd::Identity(3, 3));
+  problem.b = Eigen::VectorXd::Zero(2);
+  MixedIntegerResult result = solveMixedInteger(problem);
+  EXPECT_FALSE(result.success);
+  EXPECT_FALSE(result.message.empty());
+
+  problem.b = Eigen::VectorXd::Zero(3);
+  LinearConstraint bad;
+  bad.terms = {{5, 1.0}};
+  problem.constraints = {bad};
+  result = solveMixedInteger(problem);
+  EXPECT_FALSE(result.success);
+  EXPECT_NE(result.message.find("variable 5"), std::string::npos);
+
+  problem.constraints.clear();
+  problem.integerVariables = {-1};
+  result = solveMixedInteger(problem);
+  EXPECT_FALSE(result.success);
+}
+
+// 2D grid Laplacian (45 x 45) with soft data anchors, every 10th node an integer, and
+// seam-like rows x_a - x_b - t = 0 with integer translations t.
+MixedIntegerProblem gridProblem(int side, int integerStride) {
+  const int nodes = side * side;
+  const int seams = side / 2;
+  const int n = nodes + seams;
+  std::vector<Eigen::Triplet<double>> triplets;
+  auto edge = [&](int a, int b, double w) {
+    triplets.emplace_back(a, a, w);
+    triplets.emplace_back(b, b, w);
+    triplets.emplace_back(a, b, -w);
+    triplets.emplace_back(b, a, -w);
+  };
+  MixedIntegerProblem problem;
+  problem.b = Eigen::VectorXd::Zero(n);
+  for (int r = 0; r < side; ++r)
+    for (int c = 0; c < side; ++c) {
+      const int v = r * side + c;
+      if (c + 1 < side) edge(v, v + 1, 1.0);
+      if (r + 1 < side) edge(v, v + side, 1.0);
+      const double anchorWeight = 0.05;
+      const double target = 12.0 * std::sin(0.13 * r) * std::cos(0.07 * c) + 0.37 * r;
+      triplets.emplace_back(v, v, anchorWeight);
+      problem.b[v] = anchorWeight * target;
+    }
+  for (int s = 0; s < seams; ++s) {
+    const int t = nodes + s;
+    triplets.emplace_back(t, t, 1e-6);  // translations carry (almost) no energy
+    LinearConstraint seam;
+    const int a = (2 * s) * side;             // left column
+    const int b = (2 * s) * side + side - 1;  // right column
+    seam.terms = {{a, 1.0}, {b, -1.0}, {t, -1.0}};
+    problem.constraints.push_back(seam);
+    problem.integerVariables.push_back(t);
+  }
+  for (int v = 3; v < nodes; v += integerStride) problem.integerVariables.push_back(v);
+  problem.A.resize(n, n);
+  problem.A.setFromTriplets(triplets.begin(), triplets.end());
+  return problem;
+}
+
+TEST(MixedIntegerSolver, MediumGridAllStrategies) {
+  const MixedIntegerProblem problem = gridProblem(45, 10);
+  ASSERT_EQ(problem.b.size(), 45 * 45 + 22);
+  ASSERT_GE(problem.integerVariables.size(), 200u);
+
+  // The three strategies with CoMISo's defaults, then multiple rounding with the
+  // thesis' parametrization set (no Gauss-Seidel, CG <= 20).
+  std::vector<MixedIntegerOptions> configurations(4);
+  configurations[0].rounding = RoundingStrategy::GreedySingle;
+  configurations[1].rounding = RoundingStrategy::GreedyMultiple;
+  configurations[2].rounding = RoundingStrategy::Direct;
+  configurations[3].rounding = RoundingStrategy::GreedyMultiple;
+  configurations[3].maxGaussSeidelUpdates = 0;
+  configurations[3].maxCgIterations = 20;
+  std::vector<MixedIntegerResult> results;
+  for (const MixedIntegerOptions& options : configurations) {
+    const MixedIntegerResult result = solveMixedInteger(problem, options);
+    ASSERT_TRUE(result.success) << result.message;
+    for (int i : problem.integerVariables) EXPECT_TRUE(isExactInteger(result.x[i])) << i << " " << result.x[i];
+    EXPECT_LE(result.maxConstraintResidual, 1e-10);
+    EXPECT_GE(result.energy, result.relaxedEnergy);
+    EXPECT_EQ(result.localSolves + result.cgSolves + (result.fullSolves - 2), result.roundingSteps - 1);
+    results.push_back(result);
+  }
+  const MixedIntegerResult& single = results[0];
+  const MixedIntegerResult& multiple = results[1];
+  const MixedIntegerResult& direct = results[2];
+  EXPECT_EQ(single.roundingSteps, int(problem.integerVariables.size()) - 0);
+  EXPECT_LT(multiple.roundingSteps, single.roundingSteps);
+  EXPECT_EQ(direct.roundingSteps, 1);
+  EXPECT_EQ(direct.fullSolves, 2);
+  EXPECT_LE(single.energy, direct.energy + 1e-9);
+  EXPECT_LE(multiple.energy, direct.energy + 1e-9);
+  EXPECT_LT(results[3].roundingSteps, single.roundingSteps);
+  EXPECT_EQ(results[3].localSolves, 0);
+  for (size_t k = 0; k < results.size(); ++k)
+    std::printf("[ configuration %zu ] steps %d local %d cg %d (iterations %d) full %d GS updates %lld "
+                "energy %.6f relaxed %.6f seconds %.4f\n",
+                k, results[k].roundingSteps, results[k].localSolves, results[k].cgSolves,
+                results[k].cgIterations, results[k].fullSolves, results[k].gaussSeidelUpdates,
+                results[k].energy, results[k].relaxedEnergy, results[k].seconds);
+}
+
+TEST(MixedIntegerSolver, UpdateStagesCanBeSwitchedOff) {
+  const MixedIntegerProblem problem = gridProblem(20, 7);
+  MixedIntegerOptions options;
+  options.rounding = RoundingStrategy::GreedySingle;
+  options.maxGaussSeidelUpdates = 0;
+  options.maxCgIterations = 0;
+  const MixedIntegerResult fullOnly = solveMixedInteger(problem, options);
+  ASSERT_TRUE(fullOnly.success) << fullOnly.message;
+  EXPECT_EQ(fullOnly.localSolves, 0);
+  EXPECT_EQ(fullOnly.cgSolves, 0);
+  EXPECT_EQ(fullOnly.fullSolves, fullOnly.roundingSteps + 1);
+
+  options.maxCgIterations = 200;  // CG only, both preconditioners
+  for (bool cholesky : {true, false}) {
+    options.cgCholeskyPreconditioner = cholesky;
+    const MixedIntegerResult cgOnly = solveMixedInteger(problem, options);
+    ASSERT_TRUE(cgOnly.success) << cgOnly.message;
+    EXPECT_EQ(cgOnly.localSolves, 0);
+    EXPECT_GT(cgOnly.cgSolves, 0);
+    for (int i : problem.integerVariables) EXPECT_TRUE(isExactInteger(cgOnly.x[i]));
+  }
+
+  options = MixedIntegerOptions{};
+  options.finalFullSolve = false;
+  const MixedIntegerResult noFinal = solveMixedInteger(problem, options);
+  ASSERT_TRUE(noFinal.success) << noFinal.message;
+  for (int i : problem.integerVariables) EXPECT_TRUE(isExactInteger(noFinal.x[i]));
+  EXPECT_LE(noFinal.maxConstraintResidual, 1e-10);
+}
+
+TEST(MixedIntegerSolver, DeterministicRunToRun) {
+  const MixedIntegerProblem problem = gridProblem(30, 6);
+  for (RoundingStrategy strategy : kAllStrategies) {
+    MixedIntegerOptions options;
+    options.rounding = strategy;
+    const MixedIntegerResult first = solveMixedInteger(problem, options);
+    const MixedIntegerResult second = solveMixedInteger(problem, options);
+    ASSERT_TRUE(first.success && second.success);
+    ASSERT_EQ(first.x.size(), second.x.size());
+    EXPECT_EQ(std::memcmp(first.x.data(), second.x.data(), sizeof(double) * size_t(first.x.size())), 0);
+    EXPECT_EQ(std::memcmp(&first.energy, &second.energy, sizeof(double)), 0);
+    EXPECT_EQ(first.roundingSteps, second.roundingSteps);
+    EXPECT_EQ(first.localSolves, second.localSolves);
+    EXPECT_EQ(first.cgSolves, second.cgSolves);
+    EXPECT_EQ(first.fullSolves, second.fullSolves);
+    EXPECT_EQ(first.gaussSeidelUpdates, second.gaussSeidelUpdates);
+  }
+}
+
+}  // namespace
+}  // namespace quadcage
