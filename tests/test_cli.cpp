@@ -147,3 +147,27 @@ TEST(Cli, ExistingOutputSurvivesAFailedRun) {
   EXPECT_EQ(runCli("subdiv " + shellQuote(bad) + " -o " + shellQuote(output)), 1);
   EXPECT_EQ(readFile(output), "precious");
 }
+
+TEST(Cli, ParamWritesMapAndReportsQuality) {
+  std::string dir = scratchDir("CliParam");
+  std::string out = dir + "/kitten_map.obj";
+  std::string text;
+  ASSERT_EQ(runCommand(shellQuote(cliPath()) + " param " + shellQuote(samplePath("kitten.obj")) +
+                           " --faces 800 --json -o " + shellQuote(out) + " 2>/dev/null",
+                       &text),
+            0)
+      << text;
+  nlohmann::json j = nlohmann::json::parse(text);
+  for (const char* key : {"flipped", "seamless_residual", "integer_residual", "seconds"}) EXPECT_TRUE(j.contains(key));
+  EXPECT_EQ(j["flipped"], 0);
+  EXPECT_LE(j["seamless_residual"].get<double>(), 1e-9);
+  EXPECT_NEAR(j["map_area"].get<double>(), 800.0, 120.0);
+  std::string obj = readFile(out);
+  EXPECT_NE(obj.find("\nvt "), std::string::npos);
+  EXPECT_NE(obj.find("/"), std::string::npos);
+  // A .ply map is a usage error; nothing is written.
+  EXPECT_EQ(runCli("param " + shellQuote(samplePath("kitten.obj")) + " -o " + shellQuote(dir + "/m.ply")), 2);
+  EXPECT_FALSE(fileExists(dir + "/m.ply"));
+  EXPECT_EQ(runCli("param " + shellQuote(dir + "/missing.obj") + " -o " + shellQuote(dir + "/m.obj")), 1);
+  EXPECT_FALSE(fileExists(dir + "/m.obj"));
+}

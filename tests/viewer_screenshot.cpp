@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdlib>
@@ -169,6 +170,107 @@ TEST_F(ViewerScreenshot, WireframeOfAQuadMeshDrawsPolygonEdgesNotDiagonals) {
     EXPECT_LE(maxDifference(x, yDown, 2), 8) << "a diagonal is drawn at t=" << t;
     EXPECT_LE(maxDifference(x, yUp, 2), 8) << "a diagonal is drawn at t=" << t;
   }
+}
+
+// Pixels whose colour is within `tolerance` (per channel) of rgb.
+size_t countColour(const Png& png, const std::array<uint8_t, 3>& rgb, int tolerance) {
+  size_t n = 0;
+  for (int y = 0; y < png.height; ++y)
+    for (int x = 0; x < png.width; ++x) {
+      const auto p = png.at(x, y);
+      bool near = true;
+      for (int k = 0; k < 3; ++k) near = near && std::abs(p[k] - rgb[k]) <= tolerance;
+      n += near ? 1 : 0;
+    }
+  return n;
+}
+
+size_t countDifferent(const Png& a, const Png& b, int threshold) {
+  size_t n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const auto p = a.at(x, y), q = b.at(x, y);
+      int worst = 0;
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(p[k] - q[k]));
+      n += worst > threshold ? 1 : 0;
+    }
+  return n;
+}
+
+TEST_F(ViewerScreenshot, FieldOverlayShowsCrossesCutAndSingularitiesOnSpot) {
+  // Spot is a sphere (genus 0): its field's indices sum to 2, so it has at least eight
+  // valence-3 singularities, some of them facing the iso camera.
+  const std::string plain = dir_ + "/plain.png";
+  const std::string field = dir_ + "/field.png";
+  std::string log;
+  const std::string common = quoted(samplePath("spot.obj")) + " --size 320x240";
+  ASSERT_EQ(runViewer(common + " --screenshot " + quoted(plain), &log), 0) << log;
+  ASSERT_EQ(runViewer(common + " --field --screenshot " + quoted(field), &log), 0) << log;
+  EXPECT_NE(log.find("singularities"), std::string::npos) << log;
+  expectMeshScreenshot(field, 320, 240);
+  const Png a = readPng(plain);
+  const Png b = readPng(field);
+  ASSERT_EQ(a.width, 320);
+  ASSERT_EQ(b.width, 320);
+  ASSERT_EQ(a.height, b.height);
+
+  // The overlay changes a good part of the mesh: crosses, cut lines, discs.
+  const double meshPixels = meshFraction(a) * a.width * a.height;
+  const size_t changed = countDifferent(a, b, 40);
+  EXPECT_GT(static_cast<double>(changed), 0.03 * meshPixels) << changed << " of " << meshPixels << " mesh pixels";
+  // ... and nothing outside it but the odd disc on the silhouette.
+  EXPECT_TRUE(isBackground(b.at(0, 0)));
+
+  // Valence-3 discs are drawn in their documented colour, which the plain clay
+  // rendering never produces.
+  const auto& blue = quadcage::viewer::style::kSingularity3RGB8;
+  EXPECT_EQ(countColour(a, blue, 24), 0u);
+  EXPECT_GE(countColour(b, blue, 24), 6u) << "no valence-3 singularity visible";
+  // The cut graph's singularity-cut colour is there too (genus 0: no disk cuts).
+  const auto cut = quadcage::viewer::style::kCutSingularity;
+  const std::array<uint8_t, 3> cutRGB8 = {static_cast<uint8_t>(cut[0] * 255.0f + 0.5f),
+                                          static_cast<uint8_t>(cut[1] * 255.0f + 0.5f),
+                                          static_cast<uint8_t>(cut[2] * 255.0f + 0.5f)};
+  EXPECT_GE(countColour(b, cutRGB8, 24), 20u) << "no cut line visible";
+}
+
+TEST_F(ViewerScreenshot, ComplexFieldWithoutConstraintsAlsoRenders) {
+  const std::string out = dir_ + "/out.png";
+  std::string log;
+  const int rc = runViewer(quoted(samplePath("torus.obj")) + " --field complex --no-features --no-curvature" +
+                               " --size 320x240 --screenshot " + quoted(out),
+                           &log);
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_NE(log.find("complex"), std::string::npos) << log;
+  const Png png = readPng(out);  // the torus' hole is in the middle: no expectMeshScreenshot
+  ASSERT_EQ(png.width, 320);
+  ASSERT_EQ(png.height, 240);
+  EXPECT_GT(meshFraction(png), 0.05);
+  // Genus 1: the cut graph has disk cuts (two loops), drawn in their own colour.
+  const auto disk = quadcage::viewer::style::kCutDisk;
+  const std::array<uint8_t, 3> diskRGB8 = {static_cast<uint8_t>(disk[0] * 255.0f + 0.5f),
+                                           static_cast<uint8_t>(disk[1] * 255.0f + 0.5f),
+                                           static_cast<uint8_t>(disk[2] * 255.0f + 0.5f)};
+  EXPECT_GE(countColour(png, diskRGB8, 24), 20u) << "no disk cut visible";
+}
+
+TEST_F(ViewerScreenshot, FieldOfAPolygonMeshExitsOne) {
+  const std::string cube = writeQuadCube(dir_);
+  const std::string out = dir_ + "/out.png";
+  std::string log;
+  EXPECT_EQ(runViewer(quoted(cube) + " --field --size 320x240 --screenshot " + quoted(out), &log), 1) << log;
+  EXPECT_NE(log.find("triangle"), std::string::npos) << log;
+  EXPECT_FALSE(fileExists(out));
+}
+
+TEST_F(ViewerScreenshot, FieldUsageErrorsExitTwo) {
+  const std::string out = dir_ + "/out.png";
+  const std::string spot = quoted(samplePath("spot.obj"));
+  std::string log;
+  EXPECT_EQ(runViewer(spot + " --field bogus --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(spot + " --no-features --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(spot + " --field --subdiv 1 --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_FALSE(fileExists(out));
 }
 
 TEST_F(ViewerScreenshot, MissingFileExitsOneAndWritesNoPng) {

@@ -14,5 +14,6 @@ using RunFunction = std::function<int()>;
 void addInfoCommand(CLI::App& app, RunFunction& run);
 void addSubdivCommand(CLI::App& app, RunFunction& run);
 void addFieldCommand(CLI::App& app, RunFunction& run);
+void addParamCommand(CLI::App& app, RunFunction& run);
 
 }  // namespace quadcage::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   addInfoCommand(app, run);
   addSubdivCommand(app, run);
   addFieldCommand(app, run);
+  addParamCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

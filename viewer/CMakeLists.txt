@@ -10,6 +10,9 @@ add_executable(quadcage-viewer
   RenderData.cpp
   LoadedMesh.cpp
   SubdivisionPreview.cpp
+  FieldData.cpp
+  FieldPreview.cpp
+  FieldRenderer.cpp
   Offscreen.cpp
   Scene.cpp
   Screenshot.cpp)

@@ -62,6 +62,15 @@ void Camera::setPreset(ViewPreset preset) {
   }
 }
 
+void Camera::setOrbit(float yawDegrees, float pitchDegrees) {
+  yaw_ = radians(yawDegrees);
+  pitch_ = std::clamp(radians(pitchDegrees), -kMaxPitch, kMaxPitch);
+}
+
+void Camera::magnify(float factor) {
+  if (factor > 0.0f) distance_ = std::clamp(distance_ / factor, 1e-4f * radius_, 100.0f * radius_);
+}
+
 void Camera::orbit(float dxPixels, float dyPixels) {
   const float perPixel = 0.01f;
   yaw_ -= dxPixels * perPixel;

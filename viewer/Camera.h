@@ -21,6 +21,13 @@ class Camera {
   // viewport with this aspect ratio (width / height), with a small margin.
   void fit(const Eigen::Vector3f& boxMin, const Eigen::Vector3f& boxMax, float aspect);
   void setPreset(ViewPreset preset);
+  // Direction from the target to the eye: yaw about +Y (0 = camera on +Z, 90 = on +X),
+  // pitch above the horizon (90 = from +Y), in degrees.
+  void setOrbit(float yawDegrees, float pitchDegrees);
+  void setTarget(const Eigen::Vector3f& target) { target_ = target; }
+  // Moves the eye toward the target: factor 2 halves the distance.
+  void magnify(float factor);
+  const Eigen::Vector3f& target() const { return target_; }
 
   // Mouse deltas in pixels; viewportHeight scales pan so the surface follows the cursor.
   void orbit(float dxPixels, float dyPixels);

@@ -15,6 +15,11 @@ enum class Shading { Flat, Smooth };
 struct DrawOptions {
   Shading shading = Shading::Smooth;
   bool wireframe = false;
+  // Cross-field overlay (FieldRenderer), drawn when the scene has one.
+  bool crosses = true;
+  bool singularities = true;
+  bool cut = true;
+  bool featureEdges = false;
 };
 
 class MeshRenderer {

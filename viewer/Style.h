@@ -19,4 +19,36 @@ inline constexpr std::array<float, 3> kWireColour = {0.08f, 0.08f, 0.10f};
 inline constexpr float kWireAlpha = 0.7f;  // lines are blended over the surface
 inline constexpr float kAmbient = 0.3f;    // fraction of kMeshColour with no light at all
 
+// Cross-field overlay (FieldRenderer). Crosses are unlit lines; their colour tells
+// whether the face's direction is free or fixed by a constraint (and by which source).
+inline constexpr std::array<float, 3> kCrossFree = {0.13f, 0.17f, 0.24f};
+inline constexpr std::array<float, 3> kCrossBoundary = {0.10f, 0.45f, 0.10f};
+inline constexpr std::array<float, 3> kCrossFeature = {0.75f, 0.05f, 0.55f};
+inline constexpr std::array<float, 3> kCrossCurvature = {0.00f, 0.50f, 0.55f};
+inline constexpr std::array<float, 3> kCrossUser = {0.45f, 0.20f, 0.80f};
+// Cut graph: thick screen-space lines.
+inline constexpr std::array<float, 3> kCutDisk = {1.00f, 0.84f, 0.20f};
+inline constexpr std::array<float, 3> kCutSingularity = {0.30f, 1.00f, 0.45f};
+// Singularities: unlit discs (interior) or squares (boundary) with an outline, their
+// centre exactly this colour. Chosen by 4 * index (i4): valence 4 - i4 for interior
+// vertices. Tests look for these exact RGB8 values.
+inline constexpr std::array<uint8_t, 3> kSingularity3RGB8 = {25, 90, 255};    // i4 = +1, valence 3
+inline constexpr std::array<uint8_t, 3> kSingularity5RGB8 = {255, 30, 25};    // i4 = -1, valence 5
+inline constexpr std::array<uint8_t, 3> kSingularity2RGB8 = {0, 220, 240};    // i4 = +2, valence 2
+inline constexpr std::array<uint8_t, 3> kSingularity6RGB8 = {255, 150, 0};    // i4 = -2, valence 6
+inline constexpr std::array<uint8_t, 3> kSingularityOtherRGB8 = {255, 255, 255};  // |i4| >= 3
+
+inline constexpr std::array<uint8_t, 3> singularityRGB8(int index4) {
+  switch (index4) {
+    case 1: return kSingularity3RGB8;
+    case -1: return kSingularity5RGB8;
+    case 2: return kSingularity2RGB8;
+    case -2: return kSingularity6RGB8;
+    default: return kSingularityOtherRGB8;
+  }
+}
+inline constexpr std::array<float, 3> toFloat(const std::array<uint8_t, 3>& c) {
+  return {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f};
+}
+
 }  // namespace quadcage::viewer::style

@@ -9,7 +9,11 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <algorithm>
+#include <array>
+#include <cfloat>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -17,9 +21,11 @@
 #include <optional>
 #include <string>
 
+#include "FieldPreview.h"
 #include "LoadedMesh.h"
 #include "Scene.h"
 #include "Screenshot.h"
+#include "Style.h"
 #include "SubdivisionPreview.h"
 #include "Window.h"
 
@@ -30,6 +36,41 @@ namespace {
 std::string baseName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
 SubdivisionSettings settingsFrom(const ViewerOptions& options) { return {options.subdivLevel, options.limit}; }
+
+// The camera of the command line: preset (or --orbit) direction, fitted to the box,
+// then --target and --zoom.
+void setupCamera(Camera& camera, const ViewerOptions& options, const RenderData& box, float aspect) {
+  camera.setPreset(options.view);
+  if (options.orbitDegrees) camera.setOrbit(options.orbitDegrees->x(), options.orbitDegrees->y());
+  camera.fit(box.boxMin, box.boxMax, aspect);
+  if (options.target) camera.setTarget(*options.target);
+  camera.magnify(options.zoom);
+}
+
+std::string indexText(int index4) {
+  if (index4 % 4 == 0) return (index4 > 0 ? "+" : "") + std::to_string(index4 / 4);
+  return (index4 > 0 ? "+" : "-") + std::to_string(std::abs(index4)) + "/4";
+}
+
+// "valence 3 (index +1/4)" for interior singularities, "boundary, index -1/4" otherwise.
+std::string singularityLabel(const SingularityCount& c) {
+  if (c.boundary) return "boundary, index " + indexText(c.index4);
+  return "valence " + std::to_string(valenceOfIndex4(c.index4)) + " (index " + indexText(c.index4) + ")";
+}
+
+// One line for the terminal after a --field screenshot.
+std::string fieldSummary(const std::string& path, const FieldOutput& f) {
+  char text[256];
+  std::snprintf(text, sizeof text, "%s: field (%s) on %zu faces: energy %.6g, %d singularities, index sum %.4g",
+                baseName(path).c_str(), toString(f.settings.solver), f.faces, f.energy, f.singularities, f.indexSum);
+  std::string line = text;
+  for (const SingularityCount& c : f.counts) line += "; " + singularityLabel(c) + ": " + std::to_string(c.count);
+  std::snprintf(text, sizeof text,
+                "; constraints: boundary %d, feature %d, curvature %d; cut: %d disk + %d singularity edges; %.2f s",
+                f.constraintBoundary, f.constraintFeature, f.constraintCurvature, f.diskCutEdges,
+                f.singularityCutEdges, f.totalSeconds);
+  return line + text;
+}
 
 // ---------------------------------------------------------------------------------
 // Screenshot mode
@@ -45,6 +86,21 @@ int runScreenshot(const ViewerOptions& options) {
     return kExitBadInput;
   }
   const RenderData cageData = mesh->renderData();
+  std::optional<FieldOutput> field;
+  if (options.field) {
+    if (!mesh->tri) {
+      std::cerr << "cannot compute a cross field of " << options.meshPath
+                << ": it has polygons; fields are computed on triangle meshes only\n";
+      return kExitBadInput;
+    }
+    try {
+      field = computeFieldView(*mesh->tri, options.fieldSettings);
+    } catch (const std::exception& e) {
+      std::cerr << "cannot compute the cross field of " << options.meshPath << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    std::cout << fieldSummary(options.meshPath, *field) << "\n";
+  }
   std::optional<SubdivisionOutput> subdivided;
   const SubdivisionSettings settings = settingsFrom(options);
   if (!settings.isIdentity()) {
@@ -66,14 +122,18 @@ int runScreenshot(const ViewerOptions& options) {
     Window window(windowOptions);
     MeshRenderer renderer;
     renderer.upload(subdivided ? subdivided->render : cageData);
+    std::optional<FieldRenderer> fieldRenderer;
+    if (field) {
+      fieldRenderer.emplace();
+      fieldRenderer->upload(field->draw);
+    }
     Camera camera;
-    camera.setPreset(options.view);
-    camera.fit(cageData.boxMin, cageData.boxMax,
-               static_cast<float>(options.width) / static_cast<float>(options.height));
+    setupCamera(camera, options, cageData, static_cast<float>(options.width) / static_cast<float>(options.height));
     DrawOptions draw;
     draw.shading = options.shading;
     draw.wireframe = options.wireframe;
-    image = renderImage(renderer, camera, draw, options.width, options.height);
+    image = renderImage(renderer, fieldRenderer ? &*fieldRenderer : nullptr, camera, draw, options.width,
+                        options.height);
   } catch (const WindowError& e) {
     std::cerr << "quadcage-viewer: " << e.what() << "\n";
     return kExitNoWindow;
@@ -194,6 +254,8 @@ class App {
   App(const ViewerOptions& options, std::optional<LoadedMesh> initial)
       : options_(options), window_(windowOptions(options)), imgui_(window_.handle()) {
     renderer_ = std::make_unique<MeshRenderer>();
+    fieldRenderer_ = std::make_unique<FieldRenderer>();
+    fieldUi_ = options.fieldSettings;
     draw_.shading = options.shading;
     draw_.wireframe = options.wireframe;
     camera_.setPreset(options.view);
@@ -205,16 +267,23 @@ class App {
     if (initial) {
       pathInput_ = initial->path;
       setMesh(std::move(*initial));
+      int width = 0, height = 0;
+      window_.framebufferSize(&width, &height);
+      setupCamera(camera_, options, cageRender_,
+                  width > 0 && height > 0 ? static_cast<float>(width) / static_cast<float>(height) : 1.0f);
       subdivUi_ = settingsFrom(options);
       requestSubdivision();
+      if (options.field) requestField();
     }
   }
 
   int run() {
     int eagerFrames = 3;
+    int idleFrames = 0;
     const bool snapshotRun = !options_.uiScreenshotPath.empty();
     for (int frame = 0; !window_.shouldClose(); ++frame) {
       if (preview_ && preview_->poll()) refreshUpload();
+      if (field_ && field_->poll()) uploadField();
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -224,11 +293,14 @@ class App {
       int width = 0, height = 0;
       window_.framebufferSize(&width, &height);
       if (width > 0 && height > 0) {
-        drawScene(*renderer_, camera_, draw_, width, height);
+        drawScene(*renderer_, fieldShown(), camera_, draw_, width, height);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         // The window as the user sees it, once ImGui has laid out its panel and any
-        // subdivision asked for on the command line has arrived.
-        if (snapshotRun && frame >= 4 && !(preview_ && preview_->busy())) return writeWindowSnapshot(width, height);
+        // subdivision or field asked for on the command line has arrived.
+        // The panel fits new content a frame or two late: a few idle frames first.
+        const bool busy = (preview_ && preview_->busy()) || (field_ && field_->busy());
+        idleFrames = busy ? 0 : idleFrames + 1;
+        if (snapshotRun && frame >= 4 && idleFrames >= 3) return writeWindowSnapshot(width, height);
         window_.swap();
       }
       if (!pendingOpen_.empty()) {
@@ -242,7 +314,8 @@ class App {
         glfwPollEvents();
         --eagerFrames;
       } else {
-        glfwWaitEventsTimeout(preview_ && preview_->busy() ? 0.05 : 1.0);
+        const bool working = (preview_ && preview_->busy()) || (field_ && field_->busy());
+        glfwWaitEventsTimeout(working ? 0.05 : 1.0);
         eagerFrames = 2;
       }
     }
@@ -292,6 +365,8 @@ class App {
 
   void setMesh(LoadedMesh mesh) {
     preview_.reset();  // waits for a job on the old cage
+    field_.reset();    // and for a field job on the old mesh
+    fieldRenderer_->clear();
     mesh_ = std::make_unique<LoadedMesh>(std::move(mesh));
     cageRender_ = mesh_->renderData();
     maxValence_ = mesh_->maxFaceValence();
@@ -302,6 +377,7 @@ class App {
     else
       faceCorners_ = 3 * mesh_->tri->n_faces();
     preview_ = std::make_unique<SubdivisionPreview>(mesh_->cage());
+    if (mesh_->tri) field_ = std::make_unique<FieldPreview>(std::make_shared<const TriMesh>(*mesh_->tri));
     renderer_->upload(cageRender_);
     uploaded_ = SubdivisionSettings{};
     shownFaces_ = cageFaces_;
@@ -342,6 +418,23 @@ class App {
     }
   }
 
+  void requestField() {
+    if (field_) field_->request(fieldUi_);
+  }
+
+  void uploadField() {
+    if (field_ && field_->result())
+      fieldRenderer_->upload(field_->result()->draw);
+    else
+      fieldRenderer_->clear();
+  }
+
+  // The overlay belongs to the triangle mesh: drawn only while the cage itself is shown.
+  const FieldRenderer* fieldShown() const {
+    if (!mesh_ || !uploaded_.isIdentity() || !subdivUi_.isIdentity() || fieldRenderer_->empty()) return nullptr;
+    return fieldRenderer_.get();
+  }
+
   void handleInput() {
     ImGuiIO& io = ImGui::GetIO();
     int windowWidth = 0, windowHeight = 0;
@@ -371,13 +464,17 @@ class App {
 
   void drawPanel() {
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(360, 0), ImGuiCond_FirstUseEver);
+    // Fits its content as sections open and results arrive, up to the window's height
+    // (then it scrolls).
+    const float maxHeight = std::max(100.0f, ImGui::GetIO().DisplaySize.y - 20.0f);
+    ImGui::SetNextWindowSizeConstraints(ImVec2(360, 0), ImVec2(480, maxHeight));
     ImGui::SetNextWindowBgAlpha(0.85f);
-    ImGui::Begin("quadcage");
+    ImGui::Begin("quadcage", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     panelFile();
     panelDisplay();
     panelReport();
     panelSubdivision();
+    panelField();
     panelScreenshot();
     panelHelp();
     ImGui::End();
@@ -475,6 +572,110 @@ class App {
     }
   }
 
+  static void swatch(const char* id, const std::array<float, 3>& c) {
+    ImGui::ColorButton(id, ImVec4(c[0], c[1], c[2], 1.0f),
+                       ImGuiColorEditFlags_NoTooltip | ImGuiColorEditFlags_NoPicker | ImGuiColorEditFlags_NoDragDrop,
+                       ImVec2(ImGui::GetTextLineHeight(), ImGui::GetTextLineHeight()));
+    ImGui::SameLine();
+  }
+
+  void panelField() {
+    if (!mesh_) return;
+    ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);
+    if (!ImGui::CollapsingHeader("Cross field")) return;
+    if (!field_) {
+      ImGui::TextColored(kGrey, "polygon mesh: fields are computed on triangle meshes only");
+      return;
+    }
+    ImGui::PushID("field");
+    int solver = fieldUi_.solver == FieldSolverKind::Miq ? 0 : 1;
+    ImGui::RadioButton("MIQ", &solver, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("complex (smoothest)", &solver, 1);
+    fieldUi_.solver = solver == 0 ? FieldSolverKind::Miq : FieldSolverKind::Complex;
+    ImGui::Checkbox("align to boundary", &fieldUi_.boundary);
+    ImGui::Checkbox("align to features", &fieldUi_.features);
+    if (fieldUi_.features) {
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(-FLT_MIN);
+      ImGui::SliderFloat("##angle", &fieldUi_.featureAngleDegrees, 5.0f, 120.0f, "angle %.0f deg");
+    }
+    ImGui::Checkbox("curvature", &fieldUi_.curvature);
+    if (fieldUi_.curvature) {
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(-FLT_MIN);
+      ImGui::SliderFloat("##threshold", &fieldUi_.curvatureThreshold, 0.05f, 3.0f, "threshold %.2f");
+    }
+    if (ImGui::Button("Compute field")) requestField();
+    const std::optional<FieldOutput>& result = field_->result();
+    if (field_->busy()) {
+      ImGui::SameLine();
+      ImGui::TextColored(kYellow, "computing (%s)%s ...", toString(field_->running().solver),
+                         field_->queued() ? ", then again" : "");
+    }
+    if (!field_->error().empty()) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(kRed, "field failed: %s", field_->error().c_str());
+      ImGui::PopTextWrapPos();
+    }
+    if (result) {
+      const FieldSettings& shown = result->settings;
+      if (shown != fieldUi_) {
+        char text[160];
+        std::snprintf(text, sizeof text, "shown: %s, boundary %s, features %s, curvature %s", toString(shown.solver),
+                      shown.boundary ? "on" : "off",
+                      shown.features ? (std::to_string(static_cast<int>(shown.featureAngleDegrees)) + " deg").c_str()
+                                     : "off",
+                      shown.curvature ? formatDouble(shown.curvatureThreshold).c_str() : "off");
+        ImGui::TextColored(kGrey, "%s", text);
+      }
+      ImGui::Text("%.2f s (field %.2f s), energy %s", result->totalSeconds, result->fieldSeconds,
+                  formatDouble(result->energy).c_str());
+      ImGui::Text("%d singularities, index sum %s", result->singularities, formatDouble(result->indexSum).c_str());
+      ImGui::Text("constraints: boundary %d, feature %d, curvature %d", result->constraintBoundary,
+                  result->constraintFeature, result->constraintCurvature);
+      if (result->draw.crossFaces < result->faces)
+        ImGui::TextColored(kGrey, "crosses on %zu of %zu faces (evenly spread)", result->draw.crossFaces,
+                           result->faces);
+      if (!subdivUi_.isIdentity()) ImGui::TextColored(kYellow, "drawn on the triangle mesh: set subdivision level 0");
+
+      ImGui::Checkbox("crosses", &draw_.crosses);
+      ImGui::SameLine();
+      ImGui::Checkbox("singularities", &draw_.singularities);
+      ImGui::SameLine();
+      ImGui::Checkbox("cut", &draw_.cut);
+      ImGui::SameLine();
+      ImGui::Checkbox("sharp edges", &draw_.featureEdges);
+
+      if (ImGui::TreeNodeEx("legend", ImGuiTreeNodeFlags_DefaultOpen)) {
+        for (const SingularityCount& c : result->counts) {
+          const std::string id = "##s" + std::to_string(c.index4) + (c.boundary ? "b" : "i");
+          swatch(id.c_str(), style::toFloat(style::singularityRGB8(c.index4)));
+          ImGui::Text("%s%s: %d", c.boundary ? "[square] " : "", singularityLabel(c).c_str(), c.count);
+        }
+        if (result->counts.empty()) ImGui::TextColored(kGrey, "no singularities");
+        swatch("##disk", style::kCutDisk);
+        ImGui::Text("disk cut: %d edges", result->diskCutEdges);
+        swatch("##singcut", style::kCutSingularity);
+        ImGui::Text("singularity cut: %d edges", result->singularityCutEdges);
+        swatch("##free", style::kCrossFree);
+        ImGui::Text("free cross");
+        ImGui::SameLine();
+        swatch("##feature", style::kCrossFeature);
+        ImGui::Text("feature (%d sharp edges)", result->featureEdges);
+        swatch("##curvature", style::kCrossCurvature);
+        ImGui::Text("curvature");
+        ImGui::SameLine();
+        swatch("##boundary", style::kCrossBoundary);
+        ImGui::Text("boundary");
+        ImGui::TreePop();
+      }
+    } else if (!field_->busy() && field_->error().empty()) {
+      ImGui::TextColored(kGrey, "no field yet: press Compute field");
+    }
+    ImGui::PopID();
+  }
+
   void panelScreenshot() {
     if (!ImGui::CollapsingHeader("Screenshot")) return;
     ImGui::InputText("png", &screenshotPath_);
@@ -482,7 +683,7 @@ class App {
       try {
         int width = 0, height = 0;
         window_.framebufferSize(&width, &height);
-        writePng(screenshotPath_, renderImage(*renderer_, camera_, draw_, width, height));
+        writePng(screenshotPath_, renderImage(*renderer_, fieldShown(), camera_, draw_, width, height));
         screenshotStatus_ = "wrote " + screenshotPath_;
         screenshotFailed_ = false;
       } catch (const std::exception& e) {
@@ -511,6 +712,7 @@ class App {
   Window window_;
   ImGuiLayer imgui_;
   std::unique_ptr<MeshRenderer> renderer_;
+  std::unique_ptr<FieldRenderer> fieldRenderer_;
   Camera camera_;
   DrawOptions draw_;
 
@@ -523,6 +725,8 @@ class App {
   std::unique_ptr<SubdivisionPreview> preview_;
   SubdivisionSettings subdivUi_;
   SubdivisionSettings uploaded_;
+  std::unique_ptr<FieldPreview> field_;  // null for polygon meshes
+  FieldSettings fieldUi_;
 
   std::string pathInput_;
   std::string pendingOpen_;

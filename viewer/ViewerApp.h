@@ -1,10 +1,14 @@
 #pragma once
 // The viewer application: screenshot mode (one frame off-screen, written as a PNG) and
 // interactive mode (window, Dear ImGui panel, mouse navigation). Everything it shows
-// comes from core: loading and validation (mesh/MeshIO.h), subdivision (subdiv/).
+// comes from core: loading and validation (mesh/MeshIO.h), subdivision (subdiv/), the
+// cross field, its singularities and the cut graph (field/, cut/).
+#include <Eigen/Core>
+#include <optional>
 #include <string>
 
 #include "Camera.h"
+#include "FieldData.h"
 #include "MeshRenderer.h"
 
 namespace quadcage::viewer {
@@ -12,7 +16,7 @@ namespace quadcage::viewer {
 // Exit codes of quadcage-viewer.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitBadInput = 1,   // the mesh cannot be loaded or subdivided, the PNG cannot be written
+  kExitBadInput = 1,   // the mesh cannot be loaded, subdivided or get a field, the PNG cannot be written
   kExitUsage = 2,      // bad command line
   kExitNoWindow = 3,   // no display, no OpenGL 3.3 context, GL failure
 };
@@ -26,10 +30,16 @@ struct ViewerOptions {
   int height = 768;
   bool sizeGiven = false;
   ViewPreset view = ViewPreset::Iso;
+  // Camera adjustments after the fit (for close-ups): direction, look-at point, zoom.
+  std::optional<Eigen::Vector2f> orbitDegrees;  // yaw, pitch; replaces the preset's direction
+  std::optional<Eigen::Vector3f> target;
+  float zoom = 1.0f;
   Shading shading = Shading::Smooth;
   bool wireframe = false;
   int subdivLevel = 0;         // 0..4
   bool limit = false;
+  bool field = false;          // compute and show the cross field, singularities and cut graph
+  FieldSettings fieldSettings;
 };
 
 // Runs the viewer; returns one of the exit codes. Messages go to stderr.

@@ -1,14 +1,18 @@
 // quadcage-viewer [MESH] [--screenshot OUT.png] [--size WxH] [--view front|side|top|iso]
 //                 [--shading flat|smooth] [--wireframe] [--subdiv LEVEL] [--limit]
-//                 [--ui-screenshot OUT.png]
+//                 [--ui-screenshot OUT.png] [--field [miq|complex]] [--no-features]
+//                 [--feature-angle DEG] [--no-curvature] [--curvature-threshold T] [--no-boundary]
+//                 [--orbit YAW,PITCH] [--target X,Y,Z] [--zoom FACTOR]
 //
-// Exit codes: 0 ok, 1 bad input (mesh cannot be loaded or subdivided, PNG cannot be
-// written), 2 bad usage, 3 no window / OpenGL failure (run under `xvfb-run -a`).
+// Exit codes: 0 ok, 1 bad input (mesh cannot be loaded, subdivided or get a field, PNG
+// cannot be written), 2 bad usage, 3 no window / OpenGL failure (run under `xvfb-run -a`).
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <iostream>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "ViewerApp.h"
 
@@ -32,6 +36,12 @@ bool endsWithPng(const std::string& path) {
   return tail == ".png";
 }
 
+std::string shortNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 int usageError(const CLI::App& app, const std::string& message) {
   std::cerr << "quadcage-viewer: " << message << "\n" << "Run with --help for more information.\n";
   return kExitUsage;
@@ -44,8 +54,11 @@ int main(int argc, char** argv) {
   std::string size;
   std::string view = "iso";
   std::string shading = "smooth";
+  std::string fieldSolver;
+  std::vector<float> orbit, target;
+  bool noFeatures = false, noCurvature = false, noBoundary = false;
 
-  CLI::App app{"quadcage-viewer: look at a mesh, its validation report and its Catmull-Clark subdivision.\n"
+  CLI::App app{"quadcage-viewer: look at a mesh, its validation report, its Catmull-Clark subdivision and its cross field.\n"
                "Without --screenshot it opens a window (left drag orbit, right/middle drag pan, wheel zoom, F fit).\n"
                "Exit codes: 0 ok, 1 bad input, 2 bad usage, 3 no window/OpenGL (run under xvfb-run -a)."};
   app.add_option("mesh", options.meshPath, "mesh file (.obj .off .ply .stl)");
@@ -63,6 +76,40 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4))
       ->type_name("LEVEL");
   app.add_flag("--limit", options.limit, "project the subdivided mesh onto the limit surface");
+  app.add_option("--orbit", orbit, "camera direction instead of --view: yaw about +Y (0 = from +Z, 90 = from +X) "
+                                   "and pitch (90 = from +Y), in degrees")
+      ->delimiter(',')
+      ->expected(2)
+      ->type_name("YAW,PITCH");
+  app.add_option("--target", target, "look at this point (after the fit; default the box centre)")
+      ->delimiter(',')
+      ->expected(3)
+      ->type_name("X,Y,Z");
+  app.add_option("--zoom", options.zoom, "magnify the fitted view by this factor (default 1)")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->type_name("FACTOR");
+  CLI::Option* field =
+      app.add_option("--field", fieldSolver,
+                     "compute and show core's cross field (solver miq, the default, or complex), its singularities "
+                     "and cut graph; triangle meshes only")
+          ->expected(0, 1)
+          ->type_name("[miq|complex]")
+          ->check(CLI::IsMember({"miq", "complex"}));
+  app.add_flag("--no-features", noFeatures, "field: do not align to sharp features")->needs(field);
+  app.add_option("--feature-angle", options.fieldSettings.featureAngleDegrees,
+                 "field: dihedral angle of sharp feature edges in degrees (default: core's, " +
+                     shortNumber(options.fieldSettings.featureAngleDegrees) + ")")
+      ->check(CLI::Range(0.0, 180.0))
+      ->type_name("DEG")
+      ->needs(field);
+  app.add_flag("--no-curvature", noCurvature, "field: no principal-curvature constraints")->needs(field);
+  app.add_option("--curvature-threshold", options.fieldSettings.curvatureThreshold,
+                 "field: anisotropy a face needs for a curvature constraint (default: core's, " +
+                     shortNumber(options.fieldSettings.curvatureThreshold) + ")")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("T")
+      ->needs(field);
+  app.add_flag("--no-boundary", noBoundary, "field: do not align to mesh boundaries")->needs(field);
 
   try {
     app.parse(argc, argv);
@@ -82,6 +129,18 @@ int main(int argc, char** argv) {
   }
   options.view = *quadcage::viewer::parseViewPreset(view);
   options.shading = shading == "flat" ? quadcage::viewer::Shading::Flat : quadcage::viewer::Shading::Smooth;
+  if (orbit.size() == 2) options.orbitDegrees = Eigen::Vector2f(orbit[0], orbit[1]);
+  if (target.size() == 3) options.target = Eigen::Vector3f(target[0], target[1], target[2]);
+  if (field->count() > 0) {
+    options.field = true;
+    options.fieldSettings.solver =
+        fieldSolver == "complex" ? quadcage::FieldSolverKind::Complex : quadcage::FieldSolverKind::Miq;
+    options.fieldSettings.features = !noFeatures;
+    options.fieldSettings.curvature = !noCurvature;
+    options.fieldSettings.boundary = !noBoundary;
+    if (options.subdivLevel > 0 || options.limit)
+      return usageError(app, "--field is drawn on the triangle mesh: it excludes --subdiv and --limit");
+  }
   if (!options.screenshotPath.empty()) {
     if (options.meshPath.empty()) return usageError(app, "--screenshot needs a MESH file");
     if (!options.uiScreenshotPath.empty()) return usageError(app, "--screenshot and --ui-screenshot exclude each other");

@@ -1,0 +1,328 @@
+#include "param/MiqParametrization.h"
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "param/Combing.h"
+
+namespace quadcage {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Local corner positions of face f in its frame and the basis-function gradients.
+struct FaceElement {
+  std::array<int, 3> corner;              // halfedge whose to-corner is p0, p1, p2
+  std::array<Eigen::Vector2d, 3> x;       // local positions
+  std::array<Eigen::Vector2d, 3> grad;    // g_i = R(x_{i+2} - x_{i+1}) / 2A
+  double area = 0;
+  Eigen::Vector2d a, b;                   // u and v target directions (unit)
+};
+
+Eigen::Vector2d rot90(const Eigen::Vector2d& v) { return {-v[1], v[0]}; }
+
+// lengthCell: local coordinates are snapped to this grid (a power of two) so that a
+// rigidly moved mesh gives a bit-identical system and the same greedy rounding path.
+FaceElement makeElement(const TriMesh& mesh, const SurfaceGeometry& geometry, double theta, OpenMesh::SmartFaceHandle f,
+                        double lengthCell) {
+  FaceElement el;
+  auto h = f.halfedge();
+  el.corner = {h.prev().idx(), h.idx(), h.next().idx()};
+  const FaceFrame& fr = geometry.frames[f.idx()];
+  Vec3 p0 = mesh.point(h.from()), p1 = mesh.point(h.to()), p2 = mesh.point(h.next().to());
+  el.x[0] = {0, 0};
+  el.x[1] = {snapToGrid(dot(p1 - p0, fr.e1), lengthCell), snapToGrid(dot(p1 - p0, fr.e2), lengthCell)};
+  el.x[2] = {snapToGrid(dot(p2 - p0, fr.e1), lengthCell), snapToGrid(dot(p2 - p0, fr.e2), lengthCell)};
+  el.area = 0.5 * (el.x[1][0] * el.x[2][1] - el.x[1][1] * el.x[2][0]);
+  if (!(el.area > 0) || fr.area <= 0) el.area = 0;
+  for (int i = 0; i < 3; ++i)
+    el.grad[i] = el.area > 0 ? Eigen::Vector2d(rot90(el.x[(i + 2) % 3] - el.x[(i + 1) % 3]) / (2 * el.area))
+                             : Eigen::Vector2d(0, 0);
+  theta = snapAngle(theta);  // solver output: round-off must not steer the rounding
+  el.a = {std::cos(theta), std::sin(theta)};
+  el.b = rot90(el.a);
+  return el;
+}
+
+// R^k applied to (x, y): quarter turns counter-clockwise.
+Eigen::Matrix2d quarterTurns(int k) {
+  k = ((k % 4) + 4) % 4;
+  Eigen::Matrix2d r;
+  switch (k) {
+    case 0: r << 1, 0, 0, 1; break;
+    case 1: r << 0, -1, 1, 0; break;
+    case 2: r << -1, 0, 0, -1; break;
+    default: r << 0, 1, -1, 0; break;
+  }
+  return r;
+}
+
+struct Jacobian {
+  Eigen::Matrix2d J;
+  double det;
+};
+
+Jacobian faceJacobian(const FaceElement& el, const std::array<Eigen::Vector2d, 3>& uv) {
+  Eigen::Matrix2d X, U;
+  X.col(0) = el.x[1] - el.x[0];
+  X.col(1) = el.x[2] - el.x[0];
+  U.col(0) = uv[1] - uv[0];
+  U.col(1) = uv[2] - uv[0];
+  Jacobian j;
+  j.J = std::fabs(X.determinant()) > 0 ? Eigen::Matrix2d(U * X.inverse()) : Eigen::Matrix2d::Zero();
+  j.det = j.J.determinant();
+  return j;
+}
+
+}  // namespace
+
+MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& geometry, const CrossField& field,
+                                    const CutGraph& cut, const std::vector<int>& singularVertices,
+                                    const MiqOptions& options) {
+  MiqResult result;
+  auto t0 = Clock::now();
+  CombingResult combing = combField(mesh, field, cut);
+  if (combing.nonCutNonZeroMod4 > 0)
+    throw std::runtime_error("combing left " + std::to_string(combing.nonCutNonZeroMod4) +
+                             " uncut edges with a rotation: the cut misses a singularity");
+  result.combedField = combing.field;
+  const CrossField& combed = result.combedField;
+  CutMeshTopology topo = cutMeshTopology(mesh, cut);
+  result.instances = topo.instances;
+  result.seconds.combing = since(t0);
+
+  auto t1 = Clock::now();
+  double totalArea = 0;
+  for (const auto& fr : geometry.frames) totalArea += fr.area;
+  totalArea = snapToGrid(totalArea, std::ldexp(1.0, std::ilogb(std::max(totalArea, 1e-300)) - 30));
+  double h = options.edgeLength > 0 ? options.edgeLength
+                                    : std::sqrt(totalArea / std::max(1, options.targetFaces));
+  if (!(h > 0)) throw std::invalid_argument("parametrization: the target edge length must be positive");
+  result.edgeLength = h;
+  const double s = 1.0 / h;
+  result.map.scale = s;
+
+  std::vector<FaceElement> elements;
+  elements.reserve(mesh.n_faces());
+  const double lengthCell =
+      geometry.meanEdgeLength > 0 ? std::ldexp(1.0, std::ilogb(geometry.meanEdgeLength) - 30) : 0.0;
+  for (auto f : mesh.faces()) elements.push_back(makeElement(mesh, geometry, combed.theta[f.idx()], f, lengthCell));
+
+  const int uvVariables = 2 * topo.instances;
+  auto uVar = [&](int halfedge) { return 2 * topo.cornerInstance[halfedge]; };
+  int n = uvVariables;
+  std::vector<LinearConstraint> constraints;
+  std::vector<int> integers;
+  std::vector<char> isInteger(uvVariables, 0);
+  auto markInteger = [&](int var) {
+    if (var < uvVariables && isInteger[var]) return;
+    if (var < uvVariables) isInteger[var] = 1;
+    integers.push_back(var);
+  };
+
+  // Seams: uv_g(q) = R^{-p} uv_f(q) + t_e at both endpoints, one integer pair per cut edge.
+  for (auto e : mesh.edges()) {
+    if (!cut.isCut(e.idx())) continue;
+    auto h0 = e.h0(), h1 = e.h1();
+    const Eigen::Matrix2d R = quarterTurns(-combed.periodJump[e.idx()]);
+    const int tu = n, tv = n + 1;
+    n += 2;
+    markInteger(tu);
+    markInteger(tv);
+    // Endpoint a = from(h0): corner prev(h0) in f, corner h1 in g. Endpoint b = to(h0):
+    // corner h0 in f, corner prev(h1) in g.
+    const std::pair<int, int> sides[2] = {{h0.prev().idx(), h1.idx()}, {h0.idx(), h1.prev().idx()}};
+    for (auto [cf, cg] : sides) {
+      for (int c = 0; c < 2; ++c) {
+        LinearConstraint row;
+        row.terms.push_back({uVar(cg) + c, 1.0});
+        for (int d = 0; d < 2; ++d)
+          if (R(c, d) != 0) row.terms.push_back({uVar(cf) + d, -R(c, d)});
+        row.terms.push_back({c == 0 ? tu : tv, -1.0});
+        constraints.push_back(std::move(row));
+      }
+    }
+  }
+  // Boundary (and feature) edges on iso-lines: the coordinate across the edge is a
+  // constant integer, chosen by which axis of the combed frame the edge follows.
+  auto alignEdge = [&](OpenMesh::SmartHalfedgeHandle hh) {
+    const FaceElement& el = elements[hh.face().idx()];
+    const FaceFrame& fr = geometry.frames[hh.face().idx()];
+    Vec3 E = mesh.point(hh.to()) - mesh.point(hh.from());
+    Eigen::Vector2d d(dot(E, fr.e1), dot(E, fr.e2));
+    int across = std::fabs(d.dot(el.a)) >= std::fabs(d.dot(el.b)) ? 1 : 0;  // along u: v is constant
+    int from = uVar(hh.prev().idx()) + across, to = uVar(hh.idx()) + across;
+    if (from != to) constraints.push_back(LinearConstraint{{{from, 1.0}, {to, -1.0}}, 0.0});
+    markInteger(from);
+  };
+  for (auto hh : mesh.halfedges()) {
+    if (hh.is_boundary()) continue;
+    if (options.boundaryIsoLines && hh.opp().is_boundary()) alignEdge(hh);
+    else if (!options.featureEdges.empty() && options.featureEdges[hh.edge().idx()] && !hh.edge().is_boundary())
+      alignEdge(hh);
+  }
+  // Singular vertices on integer points (one instance each; the others follow).
+  std::vector<int> anyCorner(mesh.n_vertices(), -1);
+  for (auto hh : mesh.halfedges())
+    if (!hh.is_boundary() && anyCorner[hh.to().idx()] < 0) anyCorner[hh.to().idx()] = hh.idx();
+  for (int v : singularVertices) {
+    if (v < 0 || anyCorner[v] < 0) continue;
+    markInteger(uVar(anyCorner[v]));
+    markInteger(uVar(anyCorner[v]) + 1);
+  }
+  // Gauge: one instance per component at the origin, a singular one where possible.
+  {
+    std::vector<int> component(mesh.n_faces(), -1);
+    std::vector<char> componentHasGauge;
+    std::vector<char> singular(mesh.n_vertices(), 0);
+    for (int v : singularVertices)
+      if (v >= 0) singular[v] = 1;
+    int components = 0;
+    std::vector<int> stack;
+    for (auto seed : mesh.faces()) {
+      if (component[seed.idx()] >= 0) continue;
+      int gaugeCorner = seed.halfedge().idx();
+      component[seed.idx()] = components;
+      stack.assign(1, seed.idx());
+      bool foundSingular = false;
+      while (!stack.empty()) {
+        auto f = OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(stack.back())), mesh);
+        stack.pop_back();
+        for (auto hh : f.halfedges()) {
+          if (!foundSingular && singular[hh.to().idx()]) {
+            gaugeCorner = anyCorner[hh.to().idx()];
+            foundSingular = true;
+          }
+          auto g = hh.opp().face();
+          if (g.is_valid() && component[g.idx()] < 0) {
+            component[g.idx()] = components;
+            stack.push_back(g.idx());
+          }
+        }
+      }
+      ++components;
+      for (int c = 0; c < 2; ++c) constraints.push_back(LinearConstraint{{{uVar(gaugeCorner) + c, 1.0}}, 0.0});
+    }
+  }
+  result.integerVariables = static_cast<int>(integers.size());
+
+  std::vector<double> weight(mesh.n_faces(), 1.0);
+  auto assemble = [&](MixedIntegerProblem& problem) {
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(18 * mesh.n_faces() + n);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+    for (auto f : mesh.faces()) {
+      const FaceElement& el = elements[f.idx()];
+      if (el.area <= 0) continue;
+      const double wa = weight[f.idx()] * el.area;
+      for (int i = 0; i < 3; ++i) {
+        int vi = uVar(el.corner[i]);
+        for (int j = 0; j < 3; ++j) {
+          double k = 2 * wa * el.grad[i].dot(el.grad[j]);
+          int vj = uVar(el.corner[j]);
+          triplets.emplace_back(vi, vj, k);
+          triplets.emplace_back(vi + 1, vj + 1, k);
+        }
+        b[vi] += 2 * wa * s * el.grad[i].dot(el.a);
+        b[vi + 1] += 2 * wa * s * el.grad[i].dot(el.b);
+      }
+    }
+    problem.A.resize(n, n);
+    problem.A.setFromTriplets(triplets.begin(), triplets.end());
+    problem.b = b;
+    problem.constraints = constraints;
+    problem.integerVariables = integers;
+  };
+  auto extract = [&](const Eigen::VectorXd& x) {
+    result.map.cornerUv.assign(mesh.n_halfedges(), Uv{0.0, 0.0});
+    for (auto hh : mesh.halfedges())
+      if (!hh.is_boundary()) result.map.cornerUv[hh.idx()] = {x[uVar(hh.idx())], x[uVar(hh.idx()) + 1]};
+  };
+  auto faceUv = [&](const FaceElement& el) {
+    std::array<Eigen::Vector2d, 3> uv;
+    for (int i = 0; i < 3; ++i) uv[i] = {result.map.cornerUv[el.corner[i]][0], result.map.cornerUv[el.corner[i]][1]};
+    return uv;
+  };
+  auto countFlips = [&]() {
+    int flipped = 0;
+    for (auto f : mesh.faces())
+      if (elements[f.idx()].area > 0 && faceJacobian(elements[f.idx()], faceUv(elements[f.idx()])).det <= 0) ++flipped;
+    return flipped;
+  };
+  result.seconds.assembly = since(t1);
+
+  auto t2 = Clock::now();
+  MixedIntegerProblem problem;
+  assemble(problem);
+  result.solver = solveMixedInteger(problem, options.mixedInteger);
+  if (!result.solver.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + result.solver.message);
+  extract(result.solver.x);
+  result.flipped = result.flippedBeforeStiffening = countFlips();
+  result.seconds.solve = since(t2);
+
+  // Stiffening (BZK09 section 5, libigl's normalisation): raise the weight of triangles
+  // whose Jacobian is far from the frame's, smoothed by a uniform dual Laplacian.
+  auto t3 = Clock::now();
+  IntegerGridMap bestMap = result.map;
+  MixedIntegerResult bestSolver = result.solver;
+  int bestFlips = result.flipped;
+  for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
+    std::vector<double> distortion(mesh.n_faces(), 0.0);
+    for (auto f : mesh.faces()) {
+      const FaceElement& el = elements[f.idx()];
+      if (el.area <= 0) {
+        distortion[f.idx()] = 10.0;
+        continue;
+      }
+      Jacobian j = faceJacobian(el, faceUv(el));
+      Eigen::JacobiSVD<Eigen::Matrix2d> svd(j.J);
+      double tau = j.det <= 0 ? -1.0 : 1.0;
+      Eigen::Vector2d sigma = svd.singularValues();
+      distortion[f.idx()] = std::fabs(tau * sigma[0] / s - 1) + std::fabs(tau * sigma[1] / s - 1);
+    }
+    for (auto f : mesh.faces()) {
+      double laplacian = 0;
+      for (auto g : f.faces()) laplacian += distortion[f.idx()] - distortion[g.idx()];
+      weight[f.idx()] += std::min(options.stiffeningRate * std::fabs(laplacian), options.stiffeningMax);
+    }
+    assemble(problem);
+    MixedIntegerResult solved = solveMixedInteger(problem, options.mixedInteger);
+    if (!solved.success) break;
+    extract(solved.x);
+    int flips = countFlips();
+    ++result.stiffeningRoundsUsed;
+    if (flips < bestFlips) {
+      bestFlips = flips;
+      bestMap = result.map;
+      bestSolver = solved;
+    }
+  }
+  result.map = bestMap;
+  result.solver = bestSolver;
+  result.flipped = bestFlips;
+  result.droppedConstraints = result.solver.droppedConstraints;
+  result.seconds.stiffening = since(t3);
+
+  // Energy at unit weights, in the units of the thesis' E = sum A (|h grad u - u_t|^2 ...) / h^2.
+  double energy = 0;
+  for (auto f : mesh.faces()) {
+    const FaceElement& el = elements[f.idx()];
+    if (el.area <= 0) continue;
+    auto uv = faceUv(el);
+    Eigen::Vector2d gu(0, 0), gv(0, 0);
+    for (int i = 0; i < 3; ++i) {
+      gu += uv[i][0] * el.grad[i];
+      gv += uv[i][1] * el.grad[i];
+    }
+    energy += el.area * ((gu - s * el.a).squaredNorm() + (gv - s * el.b).squaredNorm());
+  }
+  result.energy = energy;
+  return result;
+}
+
+}  // namespace quadcage

@@ -1,0 +1,37 @@
+#include "session/Pipeline.h"
+
+#include <chrono>
+
+namespace quadcage {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+FieldStage runFieldStage(const TriMesh& mesh, const FieldStageOptions& options) {
+  FieldStage stage;
+  auto t = Clock::now();
+  stage.geometry = computeSurfaceGeometry(mesh);
+  stage.secondsGeometry = since(t);
+  t = Clock::now();
+  stage.constraints = collectFieldConstraints(mesh, stage.geometry, options.constraints);
+  stage.secondsConstraints = since(t);
+  t = Clock::now();
+  stage.field = computeCrossField(mesh, stage.geometry, stage.constraints, options.field);
+  stage.secondsField = since(t);
+  t = Clock::now();
+  for (const auto& s : stage.field.indices.singularities) stage.singularVertices.push_back(s.vertex);
+  stage.cut = computeCutGraph(mesh, stage.geometry, stage.singularVertices);
+  stage.secondsCut = since(t);
+  return stage;
+}
+
+MiqResult runMiqStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features) {
+  if (features && options.featureEdges.empty()) options.featureEdges = stage.constraints.featureEdge;
+  if (!features) options.featureEdges.clear();
+  return computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut, stage.singularVertices,
+                                   options);
+}
+
+}  // namespace quadcage

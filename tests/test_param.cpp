@@ -1,0 +1,157 @@
+// MIQ integer-grid map: seamless to round-off, singularities and boundaries on the
+// grid, no flips after stiffening, the requested size, and known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "TestMeshes.h"
+#include "TestPaths.h"
+#include "mesh/MeshIO.h"
+#include "param/Combing.h"
+#include "quality/MapQuality.h"
+#include "session/Pipeline.h"
+
+using namespace quadcage;
+
+namespace {
+
+struct MapRun {
+  TriMesh mesh;
+  FieldStage stage;
+  MiqResult map;
+  MapQuality quality;
+  double mapArea = 0;
+};
+
+MapRun runMap(TriMesh mesh, MiqOptions options = {}) {
+  MapRun run;
+  run.mesh = std::move(mesh);
+  run.stage = runFieldStage(run.mesh, {});
+  run.map = runMiqStage(run.mesh, run.stage, options, false);
+  run.quality = measureMapQuality(run.mesh, run.map.map, run.stage.singularVertices);
+  for (auto f : run.mesh.faces()) run.mapArea += std::fabs(uvSignedArea(run.mesh, run.map.map, f));
+  return run;
+}
+
+struct SampleExpectation {
+  const char* file;
+  int maxFlipped;  // 0 except where stiffening is known not to reach zero (see the issue note)
+};
+
+class SampleMap : public ::testing::TestWithParam<SampleExpectation> {};
+
+TEST_P(SampleMap, SeamlessIntegralFlipFreeAndSized) {
+  const SampleExpectation& expected = GetParam();
+  MiqOptions options;
+  options.targetFaces = 2000;
+  MapRun run = runMap(loadTriMesh(quadcage::test::samplePath(expected.file)).mesh, options);
+  EXPECT_LE(run.quality.seamlessResidual, 1e-9);
+  EXPECT_LE(run.quality.integerResidual, 1e-9);
+  EXPECT_LE(run.quality.flipped + run.quality.degenerate, expected.maxFlipped)
+      << "flipped or degenerate faces after stiffening";
+  if (expected.maxFlipped > 0) {
+    std::cout << "[ known ] " << expected.file << ": " << run.quality.flipped << " flipped and "
+              << run.quality.degenerate << " degenerate faces remain (bound " << expected.maxFlipped << ")\n";
+  }
+  // The map's area in grid cells is the future quad count: within 15% of the request.
+  EXPECT_NEAR(run.mapArea, 2000.0, 0.15 * 2000.0);
+  // Combing moved every rotation onto the cut.
+  CombingResult combed = combField(run.mesh, run.stage.field.field, run.stage.cut);
+  EXPECT_EQ(combed.nonCutNonZeroMod4, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, SampleMap,
+                         ::testing::Values(SampleExpectation{"bob_small.obj", 0}, SampleExpectation{"torus.obj", 0},
+                                           SampleExpectation{"kitten.obj", 0}, SampleExpectation{"spot.obj", 0},
+                                           SampleExpectation{"fandisk.obj", 0},
+                                           // Stiffening leaves a few flips next to close singularity pairs
+                                           // (fertility: 2) and at camelhead's boundary kinks (18 + 1
+                                           // degenerate of 22704 faces on this machine):
+                                           SampleExpectation{"fertility.obj", 3},
+                                           SampleExpectation{"camelhead.obj", 30}),
+                         [](const auto& info) {
+                           std::string name = info.param.file;
+                           return name.substr(0, name.find('.'));
+                         });
+
+TEST(MiqMap, FlatSquareIsTheScaledIdentity) {
+  // A unit square, boundary-aligned field, edge length 1/4: u = 4x + c, v = 4y + c'
+  // up to a quarter turn, zero energy, every corner on the grid. Tolerances 1e-7:
+  // the solver's relative diagonal shift (1e-10, for the translation variables that
+  // carry no energy) perturbs the exact answer at that level.
+  MiqOptions options;
+  options.edgeLength = 0.25;
+  MapRun run = runMap(quadcage::test::makeGridPatch(8), options);
+  EXPECT_NEAR(run.map.energy, 0.0, 1e-12);
+  EXPECT_EQ(run.quality.flipped, 0);
+  EXPECT_NEAR(run.mapArea, 16.0, 1e-9);
+  EXPECT_NEAR(run.quality.conformal.max, 1.0, 1e-7);
+  EXPECT_NEAR(run.quality.area.max, 1.0, 1e-7);
+  // Grid vertices at multiples of 1/8 map to multiples of 1/2; the corners to integers.
+  for (auto h : run.mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = run.mesh.point(h.to());
+    const Uv& uv = run.map.map.cornerUv[h.idx()];
+    double x = p[0] * 4, y = p[1] * 4;
+    // The map is R^k (x, y) + t for one k and t: check via distances to the corner (0,0).
+    const Uv& origin = cornerUvOf(run.mesh, run.map.map, run.mesh.face_handle(0), run.mesh.vertex_handle(0));
+    double du = uv[0] - origin[0], dv = uv[1] - origin[1];
+    EXPECT_NEAR(du * du + dv * dv, x * x + y * y, 1e-7 * std::max(1.0, x * x + y * y));
+  }
+}
+
+TEST(MiqMap, RigidMotionChangesNothing) {
+  TriMesh mesh = loadTriMesh(quadcage::test::samplePath("kitten.obj")).mesh;
+  MapRun a = runMap(mesh);
+  quadcage::test::applyRigidMotion(mesh, Vec3(0.36, 0.48, 0.8), 1.1, Vec3(3, -2, 5));
+  MapRun b = runMap(mesh);
+  EXPECT_EQ(a.quality.flipped, b.quality.flipped);
+  EXPECT_NEAR(a.map.energy, b.map.energy, 1e-8 * a.map.energy);
+  EXPECT_NEAR(a.mapArea, b.mapArea, 1e-8 * a.mapArea);
+  EXPECT_LE(b.quality.seamlessResidual, 1e-9);
+  EXPECT_LE(b.quality.integerResidual, 1e-9);
+}
+
+TEST(MiqMap, OpenMeshBoundaryLoopsLieOnIsoLines) {
+  MapRun run = runMap(loadTriMesh(quadcage::test::samplePath("camelhead.obj")).mesh);
+  int boundaryEdges = 0;
+  for (auto h : run.mesh.halfedges()) {
+    if (h.is_boundary() || !h.opp().is_boundary()) continue;
+    ++boundaryEdges;
+    const Uv& a = run.map.map.cornerUv[h.prev().idx()];
+    const Uv& b = run.map.map.cornerUv[h.idx()];
+    // One coordinate is constant along the edge and integral.
+    bool uConstant = std::fabs(a[0] - b[0]) <= 1e-9 && std::fabs(a[0] - std::round(a[0])) <= 1e-9;
+    bool vConstant = std::fabs(a[1] - b[1]) <= 1e-9 && std::fabs(a[1] - std::round(a[1])) <= 1e-9;
+    EXPECT_TRUE(uConstant || vConstant) << "boundary halfedge " << h.idx();
+  }
+  EXPECT_EQ(boundaryEdges, 56);
+}
+
+TEST(MiqMap, TransitionsAreGridAutomorphismsOnEveryCutEdge) {
+  MapRun run = runMap(loadTriMesh(quadcage::test::samplePath("fertility.obj")).mesh);
+  int cutEdges = 0;
+  for (auto e : run.mesh.edges()) {
+    if (e.is_boundary()) continue;
+    EdgeTransition t = edgeTransition(run.mesh, run.map.map, e);
+    EXPECT_LE(t.residual, 1e-9);
+    if (!run.stage.cut.isCut(e.idx())) {
+      EXPECT_EQ(t.rotation, 0);
+      EXPECT_EQ(t.translation[0], 0);
+      EXPECT_EQ(t.translation[1], 0);
+    } else {
+      ++cutEdges;
+      // An edge collapsed to a point in uv (two singularities on one grid point) has no
+      // measurable rotation; it is counted as degenerate by the map quality instead.
+      const Uv& a = run.map.map.cornerUv[e.h0().prev().idx()];
+      const Uv& b = run.map.map.cornerUv[e.h0().idx()];
+      if (a == b) continue;
+      // The rotation is minus the combed period jump.
+      int p = run.map.combedField.periodJump[e.idx()];
+      EXPECT_EQ(t.rotation, ((-p % 4) + 4) % 4) << "edge " << e.idx();
+    }
+  }
+  EXPECT_GT(cutEdges, 0);
+}
+
+}  // namespace

@@ -1,0 +1,103 @@
+// quadcage param MESH: the MIQ integer-grid map, its quality and per-stage time.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "Commands.h"
+#include "mesh/MeshIO.h"
+#include "param/MapIO.h"
+#include "quality/MapQuality.h"
+#include "session/Pipeline.h"
+
+namespace quadcage::cli {
+
+namespace {
+struct ParamOptions {
+  std::string input, output;
+  int faces = 2000;
+  double edgeLength = 0;
+  bool features = false;
+  bool json = false;
+};
+
+int runParam(const ParamOptions& o) {
+  if (!o.output.empty() && std::filesystem::path(o.output).extension() != ".obj")
+    throw std::invalid_argument("-o: the map is written as OBJ (texture coordinates per corner): use .obj");
+  if (o.faces <= 0 && o.edgeLength <= 0) throw std::invalid_argument("--faces or --edge-length must be positive");
+  auto start = std::chrono::steady_clock::now();
+  TriMeshLoad load = loadTriMesh(o.input);
+  for (const auto& r : load.repairs) std::cerr << "note: " << o.input << ": " << r << "\n";
+  double secondsLoad = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  FieldStageOptions fieldOptions;
+  fieldOptions.constraints.alignToFeatures = true;
+  FieldStage stage = runFieldStage(load.mesh, fieldOptions);
+  MiqOptions miq;
+  miq.targetFaces = o.faces;
+  miq.edgeLength = o.edgeLength;
+  MiqResult map = runMiqStage(load.mesh, stage, miq, o.features);
+  MapQuality quality = measureMapQuality(load.mesh, map.map, stage.singularVertices);
+  double mapArea = 0;
+  for (auto f : load.mesh.faces()) mapArea += std::fabs(uvSignedArea(load.mesh, map.map, f));
+  if (!o.output.empty()) writeMapObj(load.mesh, map.map, o.output);
+  nlohmann::json j = {
+      {"file", o.input},
+      {"faces", load.mesh.n_faces()},
+      {"edge_length", map.edgeLength},
+      {"map_area", mapArea},
+      {"singularities", stage.singularVertices.size()},
+      {"flipped", quality.flipped},
+      {"flipped_before_stiffening", map.flippedBeforeStiffening},
+      {"degenerate", quality.degenerate},
+      {"stiffening_rounds", map.stiffeningRoundsUsed},
+      {"seamless_residual", quality.seamlessResidual},
+      {"integer_residual", quality.integerResidual},
+      {"energy", map.energy},
+      {"instances", map.instances},
+      {"integer_variables", map.integerVariables},
+      {"dropped_constraints", map.droppedConstraints},
+      {"distortion",
+       {{"conformal", {{"mean", quality.conformal.mean}, {"p95", quality.conformal.p95}, {"max", quality.conformal.max}}},
+        {"area", {{"mean", quality.area.mean}, {"p95", quality.area.p95}, {"max", quality.area.max}}}}},
+      {"seconds",
+       {{"load", secondsLoad},
+        {"geometry", stage.secondsGeometry},
+        {"constraints", stage.secondsConstraints},
+        {"field", stage.secondsField},
+        {"cut", stage.secondsCut},
+        {"combing", map.seconds.combing},
+        {"assembly", map.seconds.assembly},
+        {"solve", map.seconds.solve},
+        {"stiffening", map.seconds.stiffening}}}};
+  if (o.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << o.input << ": map with edge length " << map.edgeLength << " (" << mapArea << " grid cells)\n"
+              << "  flipped " << quality.flipped << " (before stiffening " << map.flippedBeforeStiffening << ", "
+              << map.stiffeningRoundsUsed << " rounds), degenerate " << quality.degenerate << "\n"
+              << "  seamless residual " << quality.seamlessResidual << ", integer residual " << quality.integerResidual
+              << "\n  distortion: conformal mean " << quality.conformal.mean << " p95 " << quality.conformal.p95
+              << ", area mean " << quality.area.mean << " p95 " << quality.area.p95 << "\n"
+              << "  seconds: " << j["seconds"].dump() << "\n";
+  }
+  return kOk;
+}
+}  // namespace
+
+void addParamCommand(CLI::App& app, RunFunction& run) {
+  auto o = std::make_shared<ParamOptions>();
+  CLI::App* cmd = app.add_subcommand("param", "MIQ integer-grid map (seamless, singularities on integers)");
+  cmd->add_option("mesh", o->input, "Triangle mesh")->required();
+  auto faces = cmd->add_option("--faces", o->faces, "Target number of quads (default 2000)")->check(CLI::PositiveNumber);
+  cmd->add_option("--edge-length", o->edgeLength, "Target quad edge length in mesh units")
+      ->check(CLI::PositiveNumber)
+      ->excludes(faces);
+  cmd->add_flag("--features", o->features, "Sharp feature edges on iso-lines too");
+  cmd->add_flag("--json", o->json, "Print one JSON object");
+  cmd->add_option("-o,--output", o->output, "Write the mesh with the map as per-corner texture coordinates (.obj)");
+  cmd->callback([o, &run] { run = [o] { return runParam(*o); }; });
+}
+
+}  // namespace quadcage::cli
