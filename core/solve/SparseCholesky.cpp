@@ -30,6 +30,10 @@ void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
 bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   impl_->factor.factorize(A);
   impl_->factored = impl_->factor.info() == Eigen::Success;
+#ifndef QUADCAGE_HAVE_CHOLMOD
+  // LDL^T succeeds on indefinite matrices too; positive definiteness is what callers need.
+  impl_->factored = impl_->factored && (impl_->factor.vectorD().array() > 0).all();
+#endif
   return impl_->factored;
 }
 
