@@ -26,11 +26,8 @@ std::vector<OpenMesh::SmartHalfedgeHandle> outgoingCcw(const TriMesh& mesh, Open
   auto start = v.halfedge();  // OpenMesh: for a boundary vertex this is the outgoing boundary halfedge
   if (!start.is_valid()) return result;
   if (start.is_boundary()) {
-    // The outgoing boundary halfedge has no face; walk CCW until the face holding
-    // the boundary edge (v, a) where v -> a has a face and its opposite has none.
-    // Going CCW from h: next = opposite(prev(h)). Start at the halfedge v->a whose
-    // opposite is a boundary halfedge: that is, CW-most. For the boundary halfedge
-    // b (no face) leaving v, prev(opposite(b))... simply search.
+    // Start at the outgoing halfedge v->a that has a face while a->v has none: the
+    // face holding the boundary edge (v, a). CCW from h is opposite(prev(h)).
     auto h = start;
     do {
       if (!h.is_boundary() && h.opp().is_boundary()) break;
@@ -44,7 +41,7 @@ std::vector<OpenMesh::SmartHalfedgeHandle> outgoingCcw(const TriMesh& mesh, Open
     h = h.prev().opp();  // CCW around v
     if (h.is_boundary()) break;
   } while (h != start);
-  (void)mesh;
+  (void)mesh;  // handles carry the mesh; kept in the signature for clarity at call sites
   return result;
 }
 
