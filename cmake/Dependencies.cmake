@@ -6,6 +6,8 @@ find_package(OpenMesh REQUIRED CONFIG)   # no version file: do not pass a versio
 find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# CGAL 5.5 is header-only (AABB trees for the quad-mesh distances); the config pulls in GMP/MPFR.
+find_package(CGAL REQUIRED CONFIG)
 
 # OpenSubdiv: its CMake config names static libraries Debian does not package.
 find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/version.h REQUIRED)

@@ -7,11 +7,21 @@ foreach(stage ${QUADCAGE_CORE_STAGES})
   list(APPEND QUADCAGE_CORE_SOURCES ${stage_sources})
 endforeach()
 
+# CGAL's target compiles whatever links it with -frounding-math (for its interval
+# filters; the plain-double AABB queries here do not need it), which would change the
+# numbers of every stage: only the files that include CGAL get it, as an object library.
+set(QUADCAGE_CGAL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/quality/QuadMeshQuality.cpp)
+list(REMOVE_ITEM QUADCAGE_CORE_SOURCES ${QUADCAGE_CGAL_SOURCES})
+add_library(quadcage_core_cgal OBJECT ${QUADCAGE_CGAL_SOURCES})
+target_include_directories(quadcage_core_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadcage_core_cgal PRIVATE OpenMeshCore Eigen3::Eigen OpenMP::OpenMP_CXX CGAL::CGAL)
+target_compile_definitions(quadcage_core_cgal PRIVATE _USE_MATH_DEFINES)
+
 add_library(quadcage_core STATIC ${QUADCAGE_CORE_SOURCES})
 target_include_directories(quadcage_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadcage_core
   PUBLIC OpenMeshCore Eigen3::Eigen quadcage_extract
-  PRIVATE quadcage_opensubdiv OpenMP::OpenMP_CXX)
+  PRIVATE quadcage_opensubdiv OpenMP::OpenMP_CXX quadcage_core_cgal)
 if(QUADCAGE_USE_CHOLMOD)
   target_link_libraries(quadcage_core PUBLIC quadcage_cholmod)
 endif()

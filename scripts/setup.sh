@@ -9,7 +9,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
 PACKAGES="cmake g++ make pkg-config libopenmesh-dev libosd-dev libeigen3-dev libglfw3-dev libimgui-dev \
 libopenimageio-dev libsuitesparse-dev libopenblas-dev libgl-dev libgl1-mesa-dri xvfb xauth mesa-utils \
-libcli11-dev nlohmann-json3-dev libtbb-dev libgtest-dev libbenchmark-dev"
+libcli11-dev nlohmann-json3-dev libtbb-dev libgtest-dev libbenchmark-dev libcgal-dev"
 
 missing=""
 for p in $PACKAGES; do

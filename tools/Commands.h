@@ -15,5 +15,6 @@ void addInfoCommand(CLI::App& app, RunFunction& run);
 void addSubdivCommand(CLI::App& app, RunFunction& run);
 void addFieldCommand(CLI::App& app, RunFunction& run);
 void addParamCommand(CLI::App& app, RunFunction& run);
+void addStatsCommand(CLI::App& app, RunFunction& run);
 
 }  // namespace quadcage::cli

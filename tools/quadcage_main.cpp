@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   addSubdivCommand(app, run);
   addFieldCommand(app, run);
   addParamCommand(app, run);
+  addStatsCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
