@@ -273,6 +273,74 @@ TEST_F(ViewerScreenshot, FieldUsageErrorsExitTwo) {
   EXPECT_FALSE(fileExists(out));
 }
 
+// Pixels near rgb whose 3x3 neighbourhood holds at least one more: a line or an area
+// of that colour, not a lone anti-aliasing blend on some other edge.
+size_t countColourRuns(const Png& png, const std::array<uint8_t, 3>& rgb, int tolerance) {
+  auto near = [&](int x, int y) {
+    const auto p = png.at(x, y);
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(p[k] - rgb[k]) > tolerance) return false;
+    return true;
+  };
+  size_t n = 0;
+  for (int y = 1; y + 1 < png.height; ++y)
+    for (int x = 1; x + 1 < png.width; ++x) {
+      if (!near(x, y)) continue;
+      int neighbours = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) neighbours += (dx || dy) && near(x + dx, y + dy) ? 1 : 0;
+      n += neighbours > 0 ? 1 : 0;
+    }
+  return n;
+}
+
+TEST_F(ViewerScreenshot, ParamDrawsTheIntegerGridWithoutFlipsOnTheTorus) {
+  const std::string lines = dir_ + "/lines.png";
+  const std::string checker = dir_ + "/checker.png";
+  std::string log;
+  const std::string common = quoted(samplePath("torus.obj")) + " --param 500 --size 480x360";
+  ASSERT_EQ(runViewer(common + " --screenshot " + quoted(lines), &log), 0) << log;
+  EXPECT_NE(log.find(" 0 flipped"), std::string::npos) << log;
+  EXPECT_NE(log.find("total"), std::string::npos) << log;
+  ASSERT_EQ(runViewer(common + " --param-style checker --screenshot " + quoted(checker), &log), 0) << log;
+  const Png a = readPng(lines);
+  const Png b = readPng(checker);
+  ASSERT_EQ(a.width, 480);
+  ASSERT_EQ(a.height, 360);
+  ASSERT_EQ(b.width, 480);
+  EXPECT_GT(meshFraction(a), 0.05);
+  EXPECT_TRUE(isBackground(a.at(0, 0)));
+
+  namespace style = quadcage::viewer::style;
+  // Grid lines: their centre is exactly the documented colour; about 500 cells on a
+  // torus in view give a thousand or more such pixels. The checkerboard alone has none.
+  const size_t linePixels = countColour(a, style::kParamLineRGB8, 6);
+  EXPECT_GT(linePixels, 600u) << "no integer grid lines visible";
+  EXPECT_LT(countColour(b, style::kParamLineRGB8, 6), linePixels / 50) << "checker mode should draw no lines";
+  // A flip-free map shows no flipped or degenerate colour (in neither style).
+  for (const Png* png : {&a, &b}) {
+    EXPECT_EQ(countColourRuns(*png, style::kParamFlippedRGB8, 24), 0u);
+    EXPECT_EQ(countColourRuns(*png, style::kParamDegenerateRGB8, 24), 0u);
+  }
+}
+
+TEST_F(ViewerScreenshot, ParamUsageErrorsExitTwoAndPolygonMeshesExitOne) {
+  const std::string out = dir_ + "/out.png";
+  const std::string torus = quoted(samplePath("torus.obj"));
+  std::string log;
+  EXPECT_EQ(runViewer(torus + " --param 0 --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --param many --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --param-style lines --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --param --param-style dots --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --param 300 --param-edge-length 0.1 --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --param --limit --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_FALSE(fileExists(out));
+  const std::string cube = writeQuadCube(dir_);
+  EXPECT_EQ(runViewer(quoted(cube) + " --param --size 320x240 --screenshot " + quoted(out), &log), 1) << log;
+  EXPECT_NE(log.find("triangle"), std::string::npos) << log;
+  EXPECT_FALSE(fileExists(out));
+}
+
 TEST_F(ViewerScreenshot, MissingFileExitsOneAndWritesNoPng) {
   const std::string out = dir_ + "/out.png";
   std::string log;

@@ -13,6 +13,9 @@ add_executable(quadcage-viewer
   FieldData.cpp
   FieldPreview.cpp
   FieldRenderer.cpp
+  ParamData.cpp
+  ParamPreview.cpp
+  ParamRenderer.cpp
   Offscreen.cpp
   Scene.cpp
   Screenshot.cpp)

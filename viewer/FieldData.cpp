@@ -11,6 +11,7 @@
 #include "cut/CutGraph.h"
 #include "field/FieldConstraints.h"
 #include "field/SurfaceGeometry.h"
+#include "session/Pipeline.h"
 
 namespace quadcage::viewer {
 
@@ -133,27 +134,32 @@ std::vector<int> chooseCrossFaces(const std::vector<Vec3>& centroids, const std:
   return chosen;
 }
 
+FieldStageOptions fieldStageOptions(const FieldSettings& settings) {
+  FieldStageOptions options;
+  options.constraints.alignToBoundary = settings.boundary;
+  options.constraints.alignToFeatures = settings.features;
+  options.constraints.featureAngleDegrees = settings.featureAngleDegrees;
+  options.constraints.useCurvature = settings.curvature;
+  options.constraints.curvatureThreshold = settings.curvatureThreshold;
+  options.field.solver = settings.solver;
+  return options;
+}
+
 FieldOutput computeFieldView(const TriMesh& mesh, const FieldSettings& settings, size_t crossBudget) {
+  return makeFieldView(mesh, settings, runFieldStage(mesh, fieldStageOptions(settings)), crossBudget);
+}
+
+FieldOutput makeFieldView(const TriMesh& mesh, const FieldSettings& settings, const FieldStage& stage,
+                          size_t crossBudget) {
   const auto start = std::chrono::steady_clock::now();
   FieldOutput out;
   out.settings = settings;
   out.faces = mesh.n_faces();
 
-  const SurfaceGeometry geometry = computeSurfaceGeometry(mesh);
-  FieldConstraintOptions constraintOptions;
-  constraintOptions.alignToBoundary = settings.boundary;
-  constraintOptions.alignToFeatures = settings.features;
-  constraintOptions.featureAngleDegrees = settings.featureAngleDegrees;
-  constraintOptions.useCurvature = settings.curvature;
-  constraintOptions.curvatureThreshold = settings.curvatureThreshold;
-  const FieldConstraints constraints = collectFieldConstraints(mesh, geometry, constraintOptions);
-  CrossFieldOptions fieldOptions;
-  fieldOptions.solver = settings.solver;
-  const CrossFieldResult field = computeCrossField(mesh, geometry, constraints, fieldOptions);
-  std::vector<int> singular;
-  singular.reserve(field.indices.singularities.size());
-  for (const Singularity& s : field.indices.singularities) singular.push_back(s.vertex);
-  const CutGraph cut = computeCutGraph(mesh, geometry, singular);
+  const SurfaceGeometry& geometry = stage.geometry;
+  const FieldConstraints& constraints = stage.constraints;
+  const CrossFieldResult& field = stage.field;
+  const CutGraph& cut = stage.cut;
 
   out.energy = field.energy;
   out.indexSum = field.indices.indexSum;
@@ -264,7 +270,8 @@ FieldOutput computeFieldView(const TriMesh& mesh, const FieldSettings& settings,
     if (ma != mb) return ma < mb;
     return a.index4 > b.index4;
   });
-  out.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.totalSeconds = stage.secondsGeometry + stage.secondsConstraints + stage.secondsField + stage.secondsCut +
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include "field/CrossFieldSolver.h"
 #include "field/FieldConstraints.h"
 #include "mesh/MeshTypes.h"
+#include "session/Pipeline.h"
 
 namespace quadcage::viewer {
 
@@ -79,7 +80,16 @@ struct FieldOutput {
   double totalSeconds = 0;  // geometry + constraints + field + cut graph + draw data
 };
 
-// Synchronous; throws what core throws. Level 0 of the crosses has at most crossBudget:
+// Core's pipeline options for these settings (the rest are core's defaults).
+FieldStageOptions fieldStageOptions(const FieldSettings& settings);
+
+// The draw data and summary of a field stage core has already computed (the MIQ map
+// view builds its overlay from the stage under the map). totalSeconds = the stage's
+// seconds + this.
+FieldOutput makeFieldView(const TriMesh& mesh, const FieldSettings& settings, const FieldStage& stage,
+                          size_t crossBudget = 20000);
+
+// Synchronous (runFieldStage, then makeFieldView); throws what core throws. Level 0 of the crosses has at most crossBudget:
 // all faces on small meshes, else one face per cell of a spatial hash over the
 // centroids (the face nearest the cell centre), the cell size grown until the budget
 // holds, so the subset is deterministic and evenly spread.

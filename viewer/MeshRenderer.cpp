@@ -132,7 +132,7 @@ void MeshRenderer::clear() {
 }
 
 void MeshRenderer::draw(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection,
-                        const DrawOptions& options) const {
+                        const DrawOptions& options, bool fill) const {
   if (empty()) return;
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
@@ -140,17 +140,19 @@ void MeshRenderer::draw(const Eigen::Matrix4f& view, const Eigen::Matrix4f& proj
   glDisable(GL_BLEND);
 
   // Push the fill back a little so the wireframe on top of it wins the depth test.
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1.0f, 1.0f);
-  surface_.use();
-  surface_.set("uView", view);
-  surface_.set("uProjection", projection);
-  surface_.set("uFlat", options.shading == Shading::Flat ? 1 : 0);
-  surface_.set("uColour", toVector(style::kMeshColour));
-  surface_.set("uAmbient", style::kAmbient);
-  glBindVertexArray(vao_);
-  glDrawElements(GL_TRIANGLES, triangleIndexCount_, GL_UNSIGNED_INT, nullptr);
-  glDisable(GL_POLYGON_OFFSET_FILL);
+  if (fill) {
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);
+    surface_.use();
+    surface_.set("uView", view);
+    surface_.set("uProjection", projection);
+    surface_.set("uFlat", options.shading == Shading::Flat ? 1 : 0);
+    surface_.set("uColour", toVector(style::kMeshColour));
+    surface_.set("uAmbient", style::kAmbient);
+    glBindVertexArray(vao_);
+    glDrawElements(GL_TRIANGLES, triangleIndexCount_, GL_UNSIGNED_INT, nullptr);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+  }
 
   if (options.wireframe && edgeIndexCount_ > 0) {
     lines_.use();

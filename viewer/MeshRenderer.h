@@ -12,6 +12,9 @@ namespace quadcage::viewer {
 
 enum class Shading { Flat, Smooth };
 
+// How the integer-grid map is drawn on the surface (ParamRenderer).
+enum class ParamStyle { Lines, Checker, Both };
+
 struct DrawOptions {
   Shading shading = Shading::Smooth;
   bool wireframe = false;
@@ -20,6 +23,9 @@ struct DrawOptions {
   bool singularities = true;
   bool cut = true;
   bool featureEdges = false;
+  // Integer-grid map (ParamRenderer), drawn instead of the plain fill when the scene has one.
+  bool paramMap = true;
+  ParamStyle paramStyle = ParamStyle::Lines;
 };
 
 class MeshRenderer {
@@ -34,7 +40,9 @@ class MeshRenderer {
   bool empty() const { return triangleIndexCount_ == 0; }
 
   // Draws into the currently bound framebuffer (viewport already set).
-  void draw(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, const DrawOptions& options) const;
+  // fill = false draws only the wireframe (when ParamRenderer has drawn the surface).
+  void draw(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, const DrawOptions& options,
+            bool fill = true) const;
 
  private:
   Shader surface_;

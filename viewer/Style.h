@@ -38,6 +38,18 @@ inline constexpr std::array<uint8_t, 3> kSingularity2RGB8 = {0, 220, 240};    //
 inline constexpr std::array<uint8_t, 3> kSingularity6RGB8 = {255, 150, 0};    // i4 = -2, valence 6
 inline constexpr std::array<uint8_t, 3> kSingularityOtherRGB8 = {255, 255, 255};  // |i4| >= 3
 
+// Integer-grid map (ParamRenderer). The surface is lit as usual, in the mesh colour
+// (lines mode) or a checkerboard of two light tones per unit cell; the grid lines at
+// integer u and v (the future quad edges) are unlit, anti-aliased, about 1.5 px wide at
+// 768 px image height, their centre exactly kParamLineRGB8. Flipped triangles (uv
+// signed area < 0) and degenerate ones (zero uv or 3D area) are unlit, flat, exactly
+// these colours, which lit clay never produces. Tests look for these RGB8 values.
+inline constexpr std::array<float, 3> kParamCheckerA = {0.93f, 0.83f, 0.68f};
+inline constexpr std::array<float, 3> kParamCheckerB = {0.70f, 0.79f, 0.88f};
+inline constexpr std::array<uint8_t, 3> kParamLineRGB8 = {18, 30, 90};
+inline constexpr std::array<uint8_t, 3> kParamFlippedRGB8 = {220, 0, 0};
+inline constexpr std::array<uint8_t, 3> kParamDegenerateRGB8 = {255, 0, 255};
+
 inline constexpr std::array<uint8_t, 3> singularityRGB8(int index4) {
   switch (index4) {
     case 1: return kSingularity3RGB8;

@@ -12,17 +12,22 @@
 #include <algorithm>
 #include <array>
 #include <cfloat>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "FieldPreview.h"
 #include "LoadedMesh.h"
+#include "ParamPreview.h"
+#include "ParamRenderer.h"
 #include "Scene.h"
 #include "Screenshot.h"
 #include "Style.h"
@@ -72,6 +77,17 @@ std::string fieldSummary(const std::string& path, const FieldOutput& f) {
   return line + text;
 }
 
+// One line for the terminal after a --param screenshot.
+std::string paramSummary(const std::string& path, const ParamOutput& p) {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "%s: map on %zu faces, edge length %.4g (%.0f grid cells), %d singularities: %d flipped (%d before "
+                "stiffening, %d rounds), %d degenerate, seamless residual %.3g, integer residual %.3g; ",
+                baseName(path).c_str(), p.faces, p.edgeLength, p.mapArea, p.field.singularities, p.flipped,
+                p.flippedBeforeStiffening, p.stiffeningRounds, p.degenerate, p.seamlessResidual, p.integerResidual);
+  return text + paramTimings(p);
+}
+
 // ---------------------------------------------------------------------------------
 // Screenshot mode
 // ---------------------------------------------------------------------------------
@@ -87,7 +103,23 @@ int runScreenshot(const ViewerOptions& options) {
   }
   const RenderData cageData = mesh->renderData();
   std::optional<FieldOutput> field;
-  if (options.field) {
+  std::optional<ParamOutput> param;
+  if (options.param) {
+    if (!mesh->tri) {
+      std::cerr << "cannot compute an integer-grid map of " << options.meshPath
+                << ": it has polygons; maps are computed on triangle meshes only\n";
+      return kExitBadInput;
+    }
+    try {
+      param = computeParamView(*mesh->tri, options.fieldSettings, options.paramSettings);
+    } catch (const std::exception& e) {
+      std::cerr << "cannot compute the integer-grid map of " << options.meshPath << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    if (options.field) field = param->field;  // the overlay of the field under the map
+    std::cout << paramSummary(options.meshPath, *param) << "\n";
+  }
+  if (options.field && !param) {
     if (!mesh->tri) {
       std::cerr << "cannot compute a cross field of " << options.meshPath
                 << ": it has polygons; fields are computed on triangle meshes only\n";
@@ -127,13 +159,19 @@ int runScreenshot(const ViewerOptions& options) {
       fieldRenderer.emplace();
       fieldRenderer->upload(field->draw);
     }
+    std::optional<ParamRenderer> paramRenderer;
+    if (param) {
+      paramRenderer.emplace();
+      paramRenderer->upload(param->draw);
+    }
     Camera camera;
     setupCamera(camera, options, cageData, static_cast<float>(options.width) / static_cast<float>(options.height));
     DrawOptions draw;
     draw.shading = options.shading;
     draw.wireframe = options.wireframe;
-    image = renderImage(renderer, fieldRenderer ? &*fieldRenderer : nullptr, camera, draw, options.width,
-                        options.height);
+    draw.paramStyle = options.paramStyle;
+    image = renderImage(renderer, fieldRenderer ? &*fieldRenderer : nullptr,
+                        paramRenderer ? &*paramRenderer : nullptr, camera, draw, options.width, options.height);
   } catch (const WindowError& e) {
     std::cerr << "quadcage-viewer: " << e.what() << "\n";
     return kExitNoWindow;
@@ -255,9 +293,11 @@ class App {
       : options_(options), window_(windowOptions(options)), imgui_(window_.handle()) {
     renderer_ = std::make_unique<MeshRenderer>();
     fieldRenderer_ = std::make_unique<FieldRenderer>();
+    paramRenderer_ = std::make_unique<ParamRenderer>();
     fieldUi_ = options.fieldSettings;
     draw_.shading = options.shading;
     draw_.wireframe = options.wireframe;
+    draw_.paramStyle = options.paramStyle;
     camera_.setPreset(options.view);
     glfwSetWindowUserPointer(window_.handle(), this);
     glfwSetDropCallback(window_.handle(), &App::onDrop);
@@ -273,7 +313,21 @@ class App {
                   width > 0 && height > 0 ? static_cast<float>(width) / static_cast<float>(height) : 1.0f);
       subdivUi_ = settingsFrom(options);
       requestSubdivision();
-      if (options.field) requestField();
+      if (options.paramSettings.edgeLength > 0) {
+        paramByEdge_ = true;
+        paramEdgeUi_ = static_cast<float>(options.paramSettings.edgeLength);
+      }
+      paramFacesUi_ = options.paramSettings.targetFaces;
+      paramFeaturesUi_ = options.paramSettings.features;
+      // With --param the map's own field stage gives the overlay: no second field job.
+      // Like a screenshot, --param without --field starts with the overlay switched
+      // off (the Cross field toggles bring it back).
+      if (options.param) {
+        requestParam();
+        if (!options.field) draw_.crosses = draw_.singularities = draw_.cut = false;
+      } else if (options.field) {
+        requestField();
+      }
     }
   }
 
@@ -283,7 +337,11 @@ class App {
     const bool snapshotRun = !options_.uiScreenshotPath.empty();
     for (int frame = 0; !window_.shouldClose(); ++frame) {
       if (preview_ && preview_->poll()) refreshUpload();
-      if (field_ && field_->poll()) uploadField();
+      if (field_ && field_->poll()) {
+        fieldFromMap_ = false;
+        uploadField();
+      }
+      if (param_ && param_->poll()) uploadParam();
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -293,12 +351,12 @@ class App {
       int width = 0, height = 0;
       window_.framebufferSize(&width, &height);
       if (width > 0 && height > 0) {
-        drawScene(*renderer_, fieldShown(), camera_, draw_, width, height);
+        drawScene(*renderer_, fieldShown(), paramShown(), camera_, draw_, width, height);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         // The window as the user sees it, once ImGui has laid out its panel and any
         // subdivision or field asked for on the command line has arrived.
         // The panel fits new content a frame or two late: a few idle frames first.
-        const bool busy = (preview_ && preview_->busy()) || (field_ && field_->busy());
+        const bool busy = working();
         idleFrames = busy ? 0 : idleFrames + 1;
         if (snapshotRun && frame >= 4 && idleFrames >= 3) return writeWindowSnapshot(width, height);
         window_.swap();
@@ -314,8 +372,7 @@ class App {
         glfwPollEvents();
         --eagerFrames;
       } else {
-        const bool working = (preview_ && preview_->busy()) || (field_ && field_->busy());
-        glfwWaitEventsTimeout(working ? 0.05 : 1.0);
+        glfwWaitEventsTimeout(working() ? 0.05 : 1.0);
         eagerFrames = 2;
       }
     }
@@ -366,7 +423,10 @@ class App {
   void setMesh(LoadedMesh mesh) {
     preview_.reset();  // waits for a job on the old cage
     field_.reset();    // and for a field job on the old mesh
+    param_.reset();    // and for a map job (core's solver cannot be interrupted)
     fieldRenderer_->clear();
+    paramRenderer_->clear();
+    fieldFromMap_ = false;
     mesh_ = std::make_unique<LoadedMesh>(std::move(mesh));
     cageRender_ = mesh_->renderData();
     maxValence_ = mesh_->maxFaceValence();
@@ -377,7 +437,20 @@ class App {
     else
       faceCorners_ = 3 * mesh_->tri->n_faces();
     preview_ = std::make_unique<SubdivisionPreview>(mesh_->cage());
-    if (mesh_->tri) field_ = std::make_unique<FieldPreview>(std::make_shared<const TriMesh>(*mesh_->tri));
+    if (mesh_->tri) {
+      auto tri = std::make_shared<const TriMesh>(*mesh_->tri);
+      field_ = std::make_unique<FieldPreview>(tri);
+      param_ = std::make_unique<ParamPreview>(tri);
+      // The edge length field starts at the scale of the default face count.
+      double area = 0;
+      for (auto f : tri->faces()) {
+        const auto h = f.halfedge();
+        area += 0.5 * cross(tri->point(h.to()) - tri->point(h.from()), tri->point(h.next().to()) - tri->point(h.from()))
+                          .norm();
+      }
+      const double h = std::sqrt(area / static_cast<double>(ParamSettings{}.targetFaces));
+      paramEdgeUi_ = h > 0 && std::isfinite(h) ? static_cast<float>(h) : 1.0f;
+    }
     renderer_->upload(cageRender_);
     uploaded_ = SubdivisionSettings{};
     shownFaces_ = cageFaces_;
@@ -422,11 +495,51 @@ class App {
     if (field_) field_->request(fieldUi_);
   }
 
+  // The field overlay and the panel's numbers: the last field that arrived, from
+  // "Compute field" or under the last map (so the crosses match the grid drawn).
+  const FieldOutput* shownFieldOutput() const {
+    if (fieldFromMap_) return param_ && param_->result() ? &param_->result()->field : nullptr;
+    return field_ && field_->result() ? &*field_->result() : nullptr;
+  }
+
   void uploadField() {
-    if (field_ && field_->result())
-      fieldRenderer_->upload(field_->result()->draw);
+    if (const FieldOutput* f = shownFieldOutput())
+      fieldRenderer_->upload(f->draw);
     else
       fieldRenderer_->clear();
+  }
+
+  ParamSettings paramSettingsUi() const {
+    ParamSettings p;
+    p.targetFaces = std::max(1, paramFacesUi_);
+    p.edgeLength = paramByEdge_ ? static_cast<double>(paramEdgeUi_) : 0.0;
+    p.features = paramFeaturesUi_;
+    return p;
+  }
+
+  void requestParam() {
+    if (param_) param_->request({fieldUi_, paramSettingsUi()});
+  }
+
+  // A new map (or error): its draw data, and its field becomes the overlay.
+  void uploadParam() {
+    if (param_ && param_->result()) {
+      paramRenderer_->upload(param_->result()->draw);
+      fieldFromMap_ = true;
+    } else {
+      paramRenderer_->clear();
+      if (fieldFromMap_) fieldFromMap_ = false;
+    }
+    uploadField();
+  }
+
+  const ParamRenderer* paramShown() const {
+    if (!mesh_ || !uploaded_.isIdentity() || !subdivUi_.isIdentity() || paramRenderer_->empty()) return nullptr;
+    return paramRenderer_.get();
+  }
+
+  bool working() const {
+    return (preview_ && preview_->busy()) || (field_ && field_->busy()) || (param_ && param_->busy());
   }
 
   // The overlay belongs to the triangle mesh: drawn only while the cage itself is shown.
@@ -475,6 +588,7 @@ class App {
     panelReport();
     panelSubdivision();
     panelField();
+    panelParam();
     panelScreenshot();
     panelHelp();
     ImGui::End();
@@ -607,7 +721,7 @@ class App {
       ImGui::SliderFloat("##threshold", &fieldUi_.curvatureThreshold, 0.05f, 3.0f, "threshold %.2f");
     }
     if (ImGui::Button("Compute field")) requestField();
-    const std::optional<FieldOutput>& result = field_->result();
+    const FieldOutput* result = shownFieldOutput();
     if (field_->busy()) {
       ImGui::SameLine();
       ImGui::TextColored(kYellow, "computing (%s)%s ...", toString(field_->running().solver),
@@ -619,6 +733,7 @@ class App {
       ImGui::PopTextWrapPos();
     }
     if (result) {
+      if (fieldFromMap_) ImGui::TextColored(kGrey, "shown: the field under the map (Parametrization)");
       const FieldSettings& shown = result->settings;
       if (shown != fieldUi_) {
         char text[160];
@@ -676,6 +791,105 @@ class App {
     ImGui::PopID();
   }
 
+  void panelParam() {
+    if (!mesh_) return;
+    ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);
+    if (!ImGui::CollapsingHeader("Parametrization")) return;
+    if (!param_) {
+      ImGui::TextColored(kGrey, "polygon mesh: maps are computed on triangle meshes only");
+      return;
+    }
+    ImGui::PushID("param");
+    int scale = paramByEdge_ ? 1 : 0;
+    ImGui::RadioButton("target faces", &scale, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("edge length", &scale, 1);
+    paramByEdge_ = scale == 1;
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(-FLT_MIN);
+    if (paramByEdge_) {
+      ImGui::InputFloat("##edge", &paramEdgeUi_, 0.0f, 0.0f, "%.4g");
+      if (!(paramEdgeUi_ > 0.0f) || !std::isfinite(paramEdgeUi_)) paramEdgeUi_ = 1e-3f;
+    } else {
+      ImGui::InputInt("##faces", &paramFacesUi_, 100, 1000);
+      paramFacesUi_ = std::clamp(paramFacesUi_, 1, 10000000);
+    }
+    ImGui::Checkbox("sharp features on iso-lines", &paramFeaturesUi_);
+    if (paramFeaturesUi_ && !fieldUi_.features) {
+      ImGui::SameLine();
+      ImGui::TextColored(kGrey, "(needs align to features)");
+    }
+    if (ImGui::Button("Compute map")) requestParam();
+    ImGui::SameLine();
+    ImGui::TextColored(kGrey, "field + MIQ with the Cross field settings");
+    if (param_->busy()) {
+      const ParamRequest& r = param_->running();
+      if (r.param.edgeLength > 0)
+        ImGui::TextColored(kYellow, "computing (edge length %s)%s ...", formatDouble(r.param.edgeLength).c_str(),
+                           param_->queued() ? ", then again" : "");
+      else
+        ImGui::TextColored(kYellow, "computing (%d faces)%s ...", r.param.targetFaces,
+                           param_->queued() ? ", then again" : "");
+    }
+    if (!param_->error().empty()) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(kRed, "map failed: %s", param_->error().c_str());
+      ImGui::PopTextWrapPos();
+    }
+    const std::optional<ParamOutput>& result = param_->result();
+    if (!result) {
+      if (!param_->busy() && param_->error().empty()) ImGui::TextColored(kGrey, "no map yet: press Compute map");
+      ImGui::PopID();
+      return;
+    }
+    const ParamOutput& p = *result;
+    if (p.settings != paramSettingsUi() || p.fieldSettings != fieldUi_)
+      ImGui::TextColored(kGrey, "shown: %s, field %s%s", p.settings.edgeLength > 0
+                                                              ? ("edge length " + formatDouble(p.settings.edgeLength)).c_str()
+                                                              : (std::to_string(p.settings.targetFaces) + " faces").c_str(),
+                         toString(p.fieldSettings.solver), p.settings.features ? ", features on iso-lines" : "");
+    ImGui::Text("edge length %.4g, %.0f grid cells, %d singularities", p.edgeLength, p.mapArea, p.field.singularities);
+    ImGui::TextColored(p.flipped > 0 ? kRed : kGreen, "%d flipped", p.flipped);
+    ImGui::SameLine();
+    ImGui::Text("(before stiffening %d, %d rounds)", p.flippedBeforeStiffening, p.stiffeningRounds);
+    ImGui::Text("seamless residual %s, integer residual %s", formatDouble(p.seamlessResidual).c_str(),
+                formatDouble(p.integerResidual).c_str());
+    if (ImGui::BeginTable("seconds", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+      const std::pair<const char*, double> stages[] = {
+          {"geometry", p.secondsGeometry},   {"constraints", p.secondsConstraints}, {"field", p.secondsField},
+          {"cut", p.secondsCut},             {"combing", p.secondsCombing},         {"assembly", p.secondsAssembly},
+          {"solve", p.secondsSolve},         {"stiffening", p.secondsStiffening},   {"quality", p.secondsQuality},
+          {"total", p.secondsTotal}};
+      for (size_t i = 0; i < std::size(stages); ++i) {
+        if (i % 2 == 0) ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(static_cast<int>(2 * (i % 2)));
+        ImGui::TextUnformatted(stages[i].first);
+        ImGui::TableSetColumnIndex(static_cast<int>(2 * (i % 2) + 1));
+        ImGui::Text("%.2f s", stages[i].second);
+      }
+      ImGui::EndTable();
+    }
+    if (!subdivUi_.isIdentity()) ImGui::TextColored(kYellow, "drawn on the triangle mesh: set subdivision level 0");
+    ImGui::Checkbox("show map", &draw_.paramMap);
+    ImGui::SameLine();
+    int mode = draw_.paramStyle == ParamStyle::Lines ? 0 : draw_.paramStyle == ParamStyle::Checker ? 1 : 2;
+    ImGui::RadioButton("lines", &mode, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("checker", &mode, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("both", &mode, 2);
+    draw_.paramStyle = mode == 0 ? ParamStyle::Lines : mode == 1 ? ParamStyle::Checker : ParamStyle::Both;
+    // Legend: the drawn triangles' own classification (core's rule, see ParamData.h).
+    swatch("##flipped", style::toFloat(style::kParamFlippedRGB8));
+    ImGui::Text("%d flipped,", p.draw.flipped);
+    ImGui::SameLine();
+    swatch("##degenerate", style::toFloat(style::kParamDegenerateRGB8));
+    ImGui::Text("%d degenerate", p.draw.degenerate);
+    swatch("##line", style::toFloat(style::kParamLineRGB8));
+    ImGui::Text("integer grid lines (the future quad edges)");
+    ImGui::PopID();
+  }
+
   void panelScreenshot() {
     if (!ImGui::CollapsingHeader("Screenshot")) return;
     ImGui::InputText("png", &screenshotPath_);
@@ -683,7 +897,8 @@ class App {
       try {
         int width = 0, height = 0;
         window_.framebufferSize(&width, &height);
-        writePng(screenshotPath_, renderImage(*renderer_, fieldShown(), camera_, draw_, width, height));
+        writePng(screenshotPath_,
+                 renderImage(*renderer_, fieldShown(), paramShown(), camera_, draw_, width, height));
         screenshotStatus_ = "wrote " + screenshotPath_;
         screenshotFailed_ = false;
       } catch (const std::exception& e) {
@@ -727,6 +942,13 @@ class App {
   SubdivisionSettings uploaded_;
   std::unique_ptr<FieldPreview> field_;  // null for polygon meshes
   FieldSettings fieldUi_;
+  std::unique_ptr<ParamRenderer> paramRenderer_;
+  std::unique_ptr<ParamPreview> param_;  // null for polygon meshes
+  int paramFacesUi_ = ParamSettings{}.targetFaces;
+  float paramEdgeUi_ = 1.0f;
+  bool paramByEdge_ = false;
+  bool paramFeaturesUi_ = ParamSettings{}.features;
+  bool fieldFromMap_ = false;  // the overlay shows the field under the map
 
   std::string pathInput_;
   std::string pendingOpen_;

@@ -2,7 +2,8 @@
 // The viewer application: screenshot mode (one frame off-screen, written as a PNG) and
 // interactive mode (window, Dear ImGui panel, mouse navigation). Everything it shows
 // comes from core: loading and validation (mesh/MeshIO.h), subdivision (subdiv/), the
-// cross field, its singularities and the cut graph (field/, cut/).
+// cross field, its singularities and the cut graph (field/, cut/), the MIQ integer-grid
+// map and its quality (session/Pipeline.h, quality/).
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -10,13 +11,14 @@
 #include "Camera.h"
 #include "FieldData.h"
 #include "MeshRenderer.h"
+#include "ParamData.h"
 
 namespace quadcage::viewer {
 
 // Exit codes of quadcage-viewer.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitBadInput = 1,   // the mesh cannot be loaded, subdivided or get a field, the PNG cannot be written
+  kExitBadInput = 1,   // the mesh cannot be loaded, subdivided or get a field or map, the PNG cannot be written
   kExitUsage = 2,      // bad command line
   kExitNoWindow = 3,   // no display, no OpenGL 3.3 context, GL failure
 };
@@ -39,7 +41,10 @@ struct ViewerOptions {
   int subdivLevel = 0;         // 0..4
   bool limit = false;
   bool field = false;          // compute and show the cross field, singularities and cut graph
-  FieldSettings fieldSettings;
+  FieldSettings fieldSettings;    // also the field under the map
+  bool param = false;             // compute and show the MIQ integer-grid map
+  ParamSettings paramSettings;
+  ParamStyle paramStyle = ParamStyle::Lines;
 };
 
 // Runs the viewer; returns one of the exit codes. Messages go to stderr.

@@ -3,8 +3,10 @@
 //                 [--ui-screenshot OUT.png] [--field [miq|complex]] [--no-features]
 //                 [--feature-angle DEG] [--no-curvature] [--curvature-threshold T] [--no-boundary]
 //                 [--orbit YAW,PITCH] [--target X,Y,Z] [--zoom FACTOR]
+//                 [--param [N]] [--param-edge-length L] [--param-features]
+//                 [--param-style lines|checker|both]
 //
-// Exit codes: 0 ok, 1 bad input (mesh cannot be loaded, subdivided or get a field, PNG
+// Exit codes: 0 ok, 1 bad input (mesh cannot be loaded, subdivided or get a field or map, PNG
 // cannot be written), 2 bad usage, 3 no window / OpenGL failure (run under `xvfb-run -a`).
 #include <CLI/CLI.hpp>
 
@@ -57,8 +59,11 @@ int main(int argc, char** argv) {
   std::string fieldSolver;
   std::vector<float> orbit, target;
   bool noFeatures = false, noCurvature = false, noBoundary = false;
+  std::string paramFaces, paramStyle = "lines";
+  double paramEdgeLength = 0;
 
-  CLI::App app{"quadcage-viewer: look at a mesh, its validation report, its Catmull-Clark subdivision and its cross field.\n"
+  CLI::App app{"quadcage-viewer: look at a mesh, its validation report, its Catmull-Clark subdivision, its cross field and "
+               "its integer-grid map.\n"
                "Without --screenshot it opens a window (left drag orbit, right/middle drag pan, wheel zoom, F fit).\n"
                "Exit codes: 0 ok, 1 bad input, 2 bad usage, 3 no window/OpenGL (run under xvfb-run -a)."};
   app.add_option("mesh", options.meshPath, "mesh file (.obj .off .ply .stl)");
@@ -95,21 +100,39 @@ int main(int argc, char** argv) {
           ->expected(0, 1)
           ->type_name("[miq|complex]")
           ->check(CLI::IsMember({"miq", "complex"}));
-  app.add_flag("--no-features", noFeatures, "field: do not align to sharp features")->needs(field);
-  app.add_option("--feature-angle", options.fieldSettings.featureAngleDegrees,
-                 "field: dihedral angle of sharp feature edges in degrees (default: core's, " +
-                     shortNumber(options.fieldSettings.featureAngleDegrees) + ")")
-      ->check(CLI::Range(0.0, 180.0))
-      ->type_name("DEG")
-      ->needs(field);
-  app.add_flag("--no-curvature", noCurvature, "field: no principal-curvature constraints")->needs(field);
-  app.add_option("--curvature-threshold", options.fieldSettings.curvatureThreshold,
-                 "field: anisotropy a face needs for a curvature constraint (default: core's, " +
-                     shortNumber(options.fieldSettings.curvatureThreshold) + ")")
-      ->check(CLI::NonNegativeNumber)
-      ->type_name("T")
-      ->needs(field);
-  app.add_flag("--no-boundary", noBoundary, "field: do not align to mesh boundaries")->needs(field);
+  // The field switches need --field or --param (checked after parsing).
+  std::vector<CLI::Option*> fieldSwitches;
+  fieldSwitches.push_back(app.add_flag("--no-features", noFeatures, "field: do not align to sharp features"));
+  fieldSwitches.push_back(app.add_option("--feature-angle", options.fieldSettings.featureAngleDegrees,
+                                         "field: dihedral angle of sharp feature edges in degrees (default: core's, " +
+                                             shortNumber(options.fieldSettings.featureAngleDegrees) + ")")
+                              ->check(CLI::Range(0.0, 180.0))
+                              ->type_name("DEG"));
+  fieldSwitches.push_back(app.add_flag("--no-curvature", noCurvature, "field: no principal-curvature constraints"));
+  fieldSwitches.push_back(
+      app.add_option("--curvature-threshold", options.fieldSettings.curvatureThreshold,
+                     "field: anisotropy a face needs for a curvature constraint (default: core's, " +
+                         shortNumber(options.fieldSettings.curvatureThreshold) + ")")
+          ->check(CLI::NonNegativeNumber)
+          ->type_name("T"));
+  fieldSwitches.push_back(app.add_flag("--no-boundary", noBoundary, "field: do not align to mesh boundaries"));
+  CLI::Option* param =
+      app.add_option("--param", paramFaces,
+                     "compute and show core's MIQ integer-grid map at about N quads (default 2000) on the field "
+                     "(the field switches apply); triangle meshes only")
+          ->expected(0, 1)
+          ->type_name("[N]");
+  CLI::Option* paramEdge = app.add_option("--param-edge-length", paramEdgeLength,
+                                          "map: target quad edge length in mesh units instead of N")
+                               ->check(CLI::PositiveNumber)
+                               ->type_name("L")
+                               ->needs(param);
+  app.add_flag("--param-features", options.paramSettings.features, "map: sharp feature edges on iso-lines too")
+      ->needs(param);
+  app.add_option("--param-style", paramStyle, "map: integer grid lines (default), checkerboard or both")
+      ->check(CLI::IsMember({"lines", "checker", "both"}))
+      ->type_name("lines|checker|both")
+      ->needs(param);
 
   try {
     app.parse(argc, argv);
@@ -131,15 +154,34 @@ int main(int argc, char** argv) {
   options.shading = shading == "flat" ? quadcage::viewer::Shading::Flat : quadcage::viewer::Shading::Smooth;
   if (orbit.size() == 2) options.orbitDegrees = Eigen::Vector2f(orbit[0], orbit[1]);
   if (target.size() == 3) options.target = Eigen::Vector3f(target[0], target[1], target[2]);
-  if (field->count() > 0) {
-    options.field = true;
+  if (field->count() > 0 || param->count() > 0) {
+    options.field = field->count() > 0;
     options.fieldSettings.solver =
         fieldSolver == "complex" ? quadcage::FieldSolverKind::Complex : quadcage::FieldSolverKind::Miq;
     options.fieldSettings.features = !noFeatures;
     options.fieldSettings.curvature = !noCurvature;
     options.fieldSettings.boundary = !noBoundary;
     if (options.subdivLevel > 0 || options.limit)
-      return usageError(app, "--field is drawn on the triangle mesh: it excludes --subdiv and --limit");
+      return usageError(app, std::string(options.field ? "--field" : "--param") +
+                                 " is drawn on the triangle mesh: it excludes --subdiv and --limit");
+  } else {
+    for (const CLI::Option* s : fieldSwitches)
+      if (s->count() > 0) return usageError(app, s->get_name() + " needs --field or --param");
+  }
+  if (param->count() > 0) {
+    options.param = true;
+    if (!paramFaces.empty()) {
+      static const std::regex number(R"(^\s*\d{1,9}\s*$)");
+      if (!std::regex_match(paramFaces, number) || std::stoi(paramFaces) <= 0)
+        return usageError(app, "--param takes a positive number of target faces, got '" + paramFaces +
+                                   "' (put --param after MESH)");
+      if (paramEdge->count() > 0) return usageError(app, "--param N and --param-edge-length exclude each other");
+      options.paramSettings.targetFaces = std::stoi(paramFaces);
+    }
+    if (paramEdge->count() > 0) options.paramSettings.edgeLength = paramEdgeLength;
+    options.paramStyle = paramStyle == "checker" ? quadcage::viewer::ParamStyle::Checker
+                         : paramStyle == "both"  ? quadcage::viewer::ParamStyle::Both
+                                                 : quadcage::viewer::ParamStyle::Lines;
   }
   if (!options.screenshotPath.empty()) {
     if (options.meshPath.empty()) return usageError(app, "--screenshot needs a MESH file");
