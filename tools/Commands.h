@@ -16,5 +16,6 @@ void addSubdivCommand(CLI::App& app, RunFunction& run);
 void addFieldCommand(CLI::App& app, RunFunction& run);
 void addParamCommand(CLI::App& app, RunFunction& run);
 void addStatsCommand(CLI::App& app, RunFunction& run);
+void addRemeshCommand(CLI::App& app, RunFunction& run);
 
 }  // namespace quadcage::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   addFieldCommand(app, run);
   addParamCommand(app, run);
   addStatsCommand(app, run);
+  addRemeshCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -27,11 +27,22 @@ FieldStage runFieldStage(const TriMesh& mesh, const FieldStageOptions& options) 
   return stage;
 }
 
-MiqResult runMiqStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features) {
+MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features,
+                     const FoldoverRepairOptions& repair) {
   if (features && options.featureEdges.empty()) options.featureEdges = stage.constraints.featureEdge;
   if (!features) options.featureEdges.clear();
-  return computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut, stage.singularVertices,
-                                   options);
+  MapStage result;
+  result.miq = computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut, stage.singularVertices,
+                                         options);
+  if (result.miq.flipped > 0) {
+    result.repair = repairFoldovers(mesh, result.miq.map, stage.singularVertices, repair);
+    result.miq.flipped = result.repair.flippedAfter;
+  }
+  return result;
+}
+
+MiqResult runMiqStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features) {
+  return runMapStage(mesh, stage, std::move(options), features).miq;
 }
 
 }  // namespace quadcage

@@ -8,6 +8,7 @@
 #include "field/FieldConstraints.h"
 #include "field/SurfaceGeometry.h"
 #include "mesh/MeshTypes.h"
+#include "param/FoldoverRepair.h"
 #include "param/MiqParametrization.h"
 
 namespace quadcage {
@@ -29,7 +30,14 @@ struct FieldStage {
 FieldStage runFieldStage(const TriMesh& mesh, const FieldStageOptions& options);
 
 // MIQ map on top of a field stage; with options.featureEdges empty and `features`
-// set, the stage's detected feature edges are used.
+// set, the stage's detected feature edges are used. Triangles the stiffening left
+// flipped are then untangled locally (the map's `flipped` counts what remains).
+struct MapStage {
+  MiqResult miq;
+  FoldoverRepairResult repair;
+};
+MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features,
+                     const FoldoverRepairOptions& repair = {});
 MiqResult runMiqStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features);
 
 }  // namespace quadcage

@@ -1,0 +1,32 @@
+#pragma once
+// Local untangling of an integer-grid map: around flipped triangles, free vertices are
+// moved to the uniform average of their neighbours (Gauss-Seidel towards the local
+// Tutte embedding, which is fold-free when the region's rim is convex), region grown
+// while flips remain. A vertex moves as one point in its own chart and every corner
+// follows through the seam transitions, so the map stays seamless bit for bit;
+// singular vertices, grid corners and boundary iso-lines keep their integer values.
+#include <vector>
+
+#include "mesh/MeshTypes.h"
+#include "param/IntegerGridMap.h"
+
+namespace quadcage {
+
+struct FoldoverRepairOptions {
+  int growthRounds = 5;   // region = flipped triangles grown by 2, 3, ... rings
+  int sweeps = 200;       // Gauss-Seidel sweeps per round
+};
+
+struct FoldoverRepairResult {
+  int flippedBefore = 0, flippedAfter = 0;  // uv signed area <= 0 (faces with 3D area)
+  int rounds = 0;
+  int movedVertices = 0;
+  double seconds = 0;
+};
+
+// `fixedVertices`: vertices that must not move (singularities), besides the ones this
+// function pins itself (integer points on boundaries, vertices next to degenerate edges).
+FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, const std::vector<int>& fixedVertices,
+                                     const FoldoverRepairOptions& options = {});
+
+}  // namespace quadcage

@@ -1,0 +1,19 @@
+#pragma once
+// The extraction stage: an integer-grid map on a TriMesh -> an OpenMesh quad mesh, with
+// the extractor's report (extract/ stays free of project types; this is the adapter).
+#include "QuadExtraction.h"
+#include "mesh/MeshTypes.h"
+#include "param/IntegerGridMap.h"
+
+namespace quadcage {
+
+struct QuadExtractionStage {
+  PolyMesh quads;
+  extract::QuadExtractionResult report;  // positions/faces moved into `quads`
+};
+
+extract::ExtractionInput makeExtractionInput(const TriMesh& mesh, const IntegerGridMap& map);
+QuadExtractionStage runQuadExtraction(const TriMesh& mesh, const IntegerGridMap& map,
+                                      const extract::ExtractionOptions& options = {});
+
+}  // namespace quadcage

@@ -1,0 +1,54 @@
+#pragma once
+// The integer points of the map, each found exactly once (in a triangle, on an edge or
+// on a vertex, with one owning chart each), and their outgoing unit iso-segments
+// ("local edges", QEx's LEIs) in counter-clockwise order around the point.
+#include <array>
+#include <vector>
+
+#include "ExtractionMesh.h"
+
+namespace quadcage::extract {
+
+// A wedge of the surface around a grid point inside one triangle, in that triangle's
+// chart: directions from s0 counter-clockwise to s1 (s1 included only at a boundary).
+struct Sector {
+  int face = -1;
+  Transition fromOwner;   // owner chart -> this face's chart
+  FixedPoint apex;        // the grid point in this face's chart
+  FixedPoint s0, s1;      // edge directions (zero for a point inside the face: full turn)
+  bool full = false;
+  bool closedEnd = false;
+  bool contains(const FixedPoint& d) const;
+};
+
+struct LocalEdge {
+  int sector = 0;
+  FixedPoint direction;   // unit grid step in the sector's chart
+};
+
+struct GridVertex {
+  GridVertexKind kind = GridVertexKind::Face;
+  int element = -1;       // triangle, owning halfedge, or mesh vertex
+  FixedPoint uv;          // in the owner chart (sectors[0]'s)
+  std::array<double, 3> position{0, 0, 0};
+  std::vector<Sector> sectors;  // counter-clockwise around the point
+  bool open = false;      // sectors do not close up (the point is on the mesh boundary)
+  std::vector<LocalEdge> edges;
+};
+
+struct GridVertexSet {
+  std::vector<GridVertex> vertices;
+  std::vector<std::vector<int>> inFace;   // per triangle: its interior grid points
+  std::vector<std::vector<int>> onEdge;   // per owning halfedge
+  std::vector<int> atVertex;              // per mesh vertex, -1 if not a grid point
+};
+
+GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput& input,
+                               const ExtractionOptions& options, ExtractionStats& stats,
+                               std::vector<int>& defectTriangles);
+
+// The local edge of `vertex` that leaves into `face` (one of its sectors' faces) with
+// `direction` in that face's chart; -1 if there is none.
+int findLocalEdge(const GridVertex& vertex, int face, const FixedPoint& direction);
+
+}  // namespace quadcage::extract

@@ -1,0 +1,123 @@
+#include "IsoLineTracer.h"
+
+namespace quadcage::extract {
+
+namespace {
+
+TraceResult fail(TraceFailure why, int face) {
+  TraceResult r;
+  r.failure = why;
+  r.failedFace = face;
+  return r;
+}
+
+// The grid vertex at point b of face f (b in f's closed triangle) and its local edge
+// whose direction, in f's chart, is `back`.
+TraceResult arrive(const ExtractionMesh& mesh, const GridVertexSet& grid, int f, const FixedPoint& b,
+                   const FixedPoint& back) {
+  const FixedPoint c[3] = {mesh.corner[3 * f], mesh.corner[3 * f + 1], mesh.corner[3 * f + 2]};
+  int target = -1;
+  for (int k = 0; k < 3 && target < 0; ++k)
+    if (c[k] == b) target = grid.atVertex[mesh.from[3 * f + k]];
+  if (target < 0) {
+    for (int k = 0; k < 3 && target < 0; ++k) {
+      if (orient(c[k], c[(k + 1) % 3], b) != 0) continue;
+      const int h = 3 * f + k, owner = mesh.edgeOwner(h);
+      const FixedPoint inOwner = h == owner ? b : mesh.across[h].apply(b);
+      for (int id : grid.onEdge[owner])
+        if (grid.vertices[id].uv == inOwner) target = id;
+    }
+  }
+  if (target < 0)
+    for (int id : grid.inFace[f])
+      if (grid.vertices[id].uv == b) target = id;
+  if (target < 0) return fail(TraceFailure::NoTarget, f);
+  TraceResult r;
+  r.targetVertex = target;
+  r.targetEdge = findLocalEdge(grid.vertices[target], f, back);
+  if (r.targetEdge < 0) return fail(TraceFailure::NoTarget, f);
+  return r;
+}
+
+}  // namespace
+
+TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid, int vertex, int localEdge,
+                           int maxSteps) {
+  const GridVertex& start = grid.vertices[vertex];
+  const LocalEdge& edge = start.edges[localEdge];
+  const Sector& sector = start.sectors[edge.sector];
+  int f = sector.face;
+  FixedPoint a = sector.apex, b = a + edge.direction;
+  // The mesh vertex the trace is leaving (never its exit).
+  int behind = start.kind == GridVertexKind::Vertex ? start.element : -1;
+  for (int step = 0; step < maxSteps; ++step) {
+    if (mesh.orientation[f] < 0) return fail(TraceFailure::Fold, f);
+    if (mesh.orientation[f] == 0) return fail(TraceFailure::Degenerate, f);
+    const FixedPoint c[3] = {mesh.corner[3 * f], mesh.corner[3 * f + 1], mesh.corner[3 * f + 2]};
+    if (orient(c[0], c[1], b) >= 0 && orient(c[1], c[2], b) >= 0 && orient(c[2], c[0], b) >= 0)
+      return arrive(mesh, grid, f, b, a - b);
+    const FixedPoint d = b - a;
+    int side[3];
+    for (int k = 0; k < 3; ++k) side[k] = orient(a, b, c[k]);
+    // Leaving through the inside of edge k: its start right of the path, its end left.
+    int exit = -1;
+    for (int k = 0; k < 3; ++k)
+      if (side[k] < 0 && side[(k + 1) % 3] > 0) exit = k;
+    if (exit >= 0) {
+      const int h = 3 * f + exit, o = mesh.opposite[h];
+      if (o < 0) return fail(TraceFailure::Boundary, f);
+      const Transition& T = mesh.across[h];
+      a = T.apply(a);
+      b = T.apply(b);
+      f = faceOf(o);
+      behind = -1;
+      continue;
+    }
+    // Through a mesh vertex ahead on the path (the nearest one).
+    int through = -1;
+    __int128 nearest = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.from[3 * f + k];
+      if (side[k] != 0 || v == behind) continue;
+      __int128 ahead = dot(c[k] - a, d);
+      if (ahead > 0 && (through < 0 || ahead < nearest)) {
+        through = k;
+        nearest = ahead;
+      }
+    }
+    if (through < 0) return fail(TraceFailure::Degenerate, f);
+    const int w = mesh.from[3 * f + through];
+    const auto& fan = mesh.fan[w];
+    const auto& fanT = mesh.fanTransition[w];
+    const int m = mesh.halfedgeFanIndex[3 * f + through];
+    const Transition toReference = fanT[m].inverse();
+    int next = -1;
+    Transition T;
+    for (int j = 0; j < static_cast<int>(fan.size()) && next < 0; ++j) {
+      if (j == m) continue;
+      const int hj = fan[j];
+      const Transition candidate = fanT[j].after(toReference);
+      Sector wedge;
+      wedge.apex = mesh.corner[hj];
+      wedge.s0 = mesh.corner[nextOf(hj)] - wedge.apex;
+      wedge.s1 = mesh.corner[prevOf(hj)] - wedge.apex;
+      wedge.closedEnd = mesh.fanOpen[w] && j + 1 == static_cast<int>(fan.size());
+      if (wedge.contains(candidate.applyToDirection(d))) {
+        next = j;
+        T = candidate;
+      }
+    }
+    // The current wedge holds the way back (its angle is below pi), so the way on is
+    // in another one; none at all means it leaves the surface or a wedge is degenerate.
+    if (next < 0) {
+      return fail(mesh.fanOpen[w] ? TraceFailure::Boundary : TraceFailure::Degenerate, f);
+    }
+    a = T.apply(a);
+    b = T.apply(b);
+    f = faceOf(fan[next]);
+    behind = w;
+  }
+  return fail(TraceFailure::StepLimit, f);
+}
+
+}  // namespace quadcage::extract

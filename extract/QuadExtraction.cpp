@@ -1,0 +1,218 @@
+#include "QuadExtraction.h"
+
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+#include "ExtractionMesh.h"
+#include "GridVertices.h"
+#include "IsoLineTracer.h"
+
+namespace quadcage::extract {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Link {
+  int vertex = -1, edge = -1;
+};
+
+void countFailure(ExtractionStats& stats, TraceFailure why) {
+  ++stats.failedTraces;
+  switch (why) {
+    case TraceFailure::Boundary: ++stats.failedAtBoundary; break;
+    case TraceFailure::Fold: ++stats.failedAtFold; break;
+    case TraceFailure::Degenerate: ++stats.failedAtDegeneracy; break;
+    case TraceFailure::NoTarget: ++stats.failedNoTarget; break;
+    case TraceFailure::StepLimit: ++stats.failedStepLimit; break;
+    case TraceFailure::None: break;
+  }
+}
+
+// Mesh (the output builder) that refuses faces which would break manifoldness.
+struct OutputTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+};
+using OutputMesh = OpenMesh::PolyMesh_ArrayKernelT<OutputTraits>;
+
+bool onInputBoundary(const ExtractionMesh& mesh, const GridVertex& gv) {
+  if (gv.kind == GridVertexKind::Edge) return mesh.opposite[gv.element] < 0;
+  if (gv.kind == GridVertexKind::Vertex) return mesh.fanOpen[gv.element] != 0;
+  return false;
+}
+
+}  // namespace
+
+QuadExtractionResult extractQuads(const ExtractionInput& input, const ExtractionOptions& options) {
+  QuadExtractionResult result;
+  ExtractionStats& stats = result.stats;
+  auto t0 = Clock::now();
+  const ExtractionMesh mesh = buildExtractionMesh(input, options, stats, result.warnings);
+  stats.secondsPrepare = since(t0);
+
+  auto t1 = Clock::now();
+  std::vector<int> defects;
+  const GridVertexSet grid = findGridVertices(mesh, input, options, stats, defects);
+  stats.secondsGridVertices = since(t1);
+
+  // Trace every local edge; a connection counts only if it is symmetric.
+  auto t2 = Clock::now();
+  const int n = static_cast<int>(grid.vertices.size());
+  std::vector<std::vector<Link>> link(n);
+  for (int q = 0; q < n; ++q) {
+    link[q].resize(grid.vertices[q].edges.size());
+    for (int i = 0; i < static_cast<int>(link[q].size()); ++i) {
+      TraceResult r = traceLocalEdge(mesh, grid, q, i, options.maxTraceSteps);
+      if (r.failure != TraceFailure::None) {
+        countFailure(stats, r.failure);
+        if (r.failedFace >= 0) defects.push_back(r.failedFace);
+        continue;
+      }
+      link[q][i] = {r.targetVertex, r.targetEdge};
+    }
+  }
+  auto ownerFace = [&](int q) { return grid.vertices[q].sectors.empty() ? -1 : grid.vertices[q].sectors[0].face; };
+  for (int q = 0; q < n; ++q)
+    for (int i = 0; i < static_cast<int>(link[q].size()); ++i) {
+      Link l = link[q][i];
+      if (l.vertex < 0) continue;
+      const Link back = link[l.vertex][l.edge];
+      if (back.vertex != q || back.edge != i) {
+        ++stats.asymmetricTraces;
+        defects.push_back(ownerFace(q));
+        link[q][i] = {};
+      } else if (q < l.vertex || (q == l.vertex && i < l.edge)) {
+        ++stats.tracedEdges;
+      }
+    }
+  // An asymmetric pair loses both ends.
+  for (int q = 0; q < n; ++q)
+    for (auto& l : link[q])
+      if (l.vertex >= 0 && link[l.vertex][l.edge].vertex < 0) l = {};
+  stats.secondsTrace = since(t2);
+
+  // Faces: arriving at a vertex through its local edge k, leave through k - 1, which keeps
+  // the face on the left; a boundary vertex's edges do not wrap around its gap.
+  auto t3 = Clock::now();
+  std::vector<std::vector<char>> used(n);
+  for (int q = 0; q < n; ++q) used[q].assign(link[q].size(), 0);
+  std::vector<std::vector<int>> cycles;
+  for (int q = 0; q < n; ++q)
+    for (int i = 0; i < static_cast<int>(link[q].size()); ++i) {
+      if (used[q][i] || link[q][i].vertex < 0) continue;
+      std::vector<int> cycle;
+      int cv = q, ce = i;
+      bool closed = false;
+      for (int steps = 0; steps <= options.maxFaceSize; ++steps) {
+        if (used[cv][ce] || link[cv][ce].vertex < 0) break;
+        used[cv][ce] = 1;
+        cycle.push_back(cv);
+        const Link l = link[cv][ce];
+        const int degree = static_cast<int>(link[l.vertex].size());
+        if (l.edge == 0 && grid.vertices[l.vertex].open) break;
+        cv = l.vertex;
+        ce = (l.edge + degree - 1) % degree;
+        if (cv == q && ce == i) {
+          closed = true;
+          break;
+        }
+      }
+      if (!closed) {
+        // A walk along the outside of a boundary is no face and no defect.
+        bool boundaryWalk = true;
+        for (int v : cycle) boundaryWalk = boundaryWalk && grid.vertices[v].open;
+        if (!boundaryWalk) {
+          ++stats.abortedFaces;
+          for (int v : cycle) defects.push_back(ownerFace(v));
+        }
+        continue;
+      }
+      cycles.push_back(std::move(cycle));
+    }
+
+  OutputMesh out;
+  std::vector<OutputMesh::VertexHandle> handle(n);
+  for (auto& cycle : cycles) {
+    std::set<int> distinct(cycle.begin(), cycle.end());
+    if (cycle.size() < 3 || distinct.size() != cycle.size()) {
+      ++stats.rejectedFaces;
+      for (int v : cycle) defects.push_back(ownerFace(v));
+      continue;
+    }
+    std::vector<OutputMesh::VertexHandle> corners;
+    for (int v : cycle) {
+      if (!handle[v].is_valid()) {
+        const auto& p = grid.vertices[v].position;
+        handle[v] = out.add_vertex(OutputMesh::Point(p[0], p[1], p[2]));
+      }
+      corners.push_back(handle[v]);
+    }
+    // OpenMesh's add_face refuses (and reports on its error stream) any face that would
+    // make an edge or vertex non-manifold; check first to keep the log clean.
+    bool addable = true;
+    for (size_t k = 0; k < corners.size() && addable; ++k) {
+      auto a = corners[k], b = corners[(k + 1) % corners.size()];
+      auto he = out.find_halfedge(a, b);
+      if (he.is_valid() && !out.is_boundary(he)) addable = false;
+      if (!out.is_boundary(a) && out.valence(a) > 0) addable = false;
+    }
+    if (!addable || !out.add_face(corners).is_valid()) {
+      ++stats.rejectedFaces;
+      for (int v : cycle) defects.push_back(ownerFace(v));
+      continue;
+    }
+    ++stats.faces;
+    if (cycle.size() != 4) ++stats.nonQuads;
+  }
+
+  // Output arrays; grid points in no face are dropped.
+  std::vector<int> outputIndex(n, -1);
+  for (int q = 0; q < n; ++q) {
+    if (!handle[q].is_valid()) {
+      ++stats.isolatedGridVertices;
+      continue;
+    }
+    if (out.valence(handle[q]) == 0) continue;
+    outputIndex[q] = static_cast<int>(result.positions.size());
+    const GridVertex& gv = grid.vertices[q];
+    result.positions.push_back(gv.position);
+    result.vertexKind.push_back(gv.kind);
+    result.vertexElement.push_back(gv.element);
+    result.vertexDirections.push_back(static_cast<int>(gv.edges.size()));
+    result.vertexOnInputBoundary.push_back(onInputBoundary(mesh, gv) ? 1 : 0);
+  }
+  std::vector<int> gridOf(out.n_vertices(), -1);
+  for (int q = 0; q < n; ++q)
+    if (handle[q].is_valid()) gridOf[handle[q].idx()] = q;
+  for (auto f : out.faces()) {
+    std::vector<int> face;
+    for (auto v : out.fv_range(f)) face.push_back(outputIndex[gridOf[v.idx()]]);
+    result.faces.push_back(std::move(face));
+  }
+  // Boundary loops of the output that follow no input boundary are holes.
+  std::vector<char> seen(out.n_halfedges(), 0);
+  for (auto h : out.halfedges()) {
+    if (!out.is_boundary(h) || seen[h.idx()]) continue;
+    bool followsInput = false;
+    auto g = h;
+    do {
+      seen[g.idx()] = 1;
+      const int q = gridOf[out.to_vertex_handle(g).idx()];
+      if (q >= 0 && onInputBoundary(mesh, grid.vertices[q])) followsInput = true;
+      g = out.next_halfedge_handle(g);
+    } while (g != h);
+    if (!followsInput) ++stats.unwantedHoles;
+  }
+  stats.secondsFaces = since(t3);
+
+  std::sort(defects.begin(), defects.end());
+  defects.erase(std::unique(defects.begin(), defects.end()), defects.end());
+  if (!defects.empty() && defects.front() < 0) defects.erase(defects.begin());
+  result.defectTriangles = std::move(defects);
+  return result;
+}
+
+}  // namespace quadcage::extract

@@ -1,0 +1,71 @@
+#pragma once
+// Quad extraction from an integer-grid map, in the spirit of QEx (Ebke et al. 2013):
+// the integer points of the map are the quad vertices, the unit iso-line segments
+// traced through the triangles are the quad edges, and the cycles of that graph are
+// the faces. Self-contained: plain arrays in, plain arrays out.
+#include <array>
+#include <string>
+#include <vector>
+
+namespace quadcage::extract {
+
+struct ExtractionInput {
+  std::vector<std::array<double, 3>> positions;
+  std::vector<std::array<int, 3>> triangles;                 // counter-clockwise, 2-manifold
+  std::vector<std::array<std::array<double, 2>, 3>> cornerUv; // per triangle corner, grid units
+};
+
+struct ExtractionOptions {
+  double seamTolerance = 1e-6;  // grid units: largest misfit of an edge's grid automorphism
+  double snapTolerance = 1e-7;  // grid units: vertex coordinates this close to an integer are snapped
+  int maxTraceSteps = 100000;   // triangles one unit iso-segment may cross
+  int maxFaceSize = 64;         // longer cycles are not faces
+  long long maxGridPointsPerTriangle = 1 << 20;
+};
+
+enum class GridVertexKind { Face, Edge, Vertex };
+
+enum class TraceFailure { None, Boundary, Fold, Degenerate, NoTarget, StepLimit };
+
+struct ExtractionStats {
+  int triangles = 0, flippedTriangles = 0, degenerateTriangles = 0;
+  int nonSeamlessEdges = 0;       // no grid automorphism within seamTolerance
+  int singularVertices = 0;       // holonomy with a rotation: snapped to its fixed point
+  int inconsistentHolonomies = 0; // holonomy a pure non-zero translation (not a grid map)
+  int gridVerticesInFaces = 0, gridVerticesOnEdges = 0, gridVerticesOnVertices = 0;
+  int localEdges = 0;             // outgoing unit iso-segments over all grid vertices
+  int tracedEdges = 0;            // symmetric connections (each counted once)
+  int failedTraces = 0;
+  int failedAtBoundary = 0, failedAtFold = 0, failedAtDegeneracy = 0, failedNoTarget = 0, failedStepLimit = 0;
+  int asymmetricTraces = 0;       // A reaches B but B does not reach A back
+  int faces = 0, nonQuads = 0;
+  int abortedFaces = 0;           // open walks (missing edges, boundary gaps, too long)
+  int rejectedFaces = 0;          // closed walks that would break manifoldness
+  int unwantedHoles = 0;          // output boundary loops that follow no input boundary
+  int isolatedGridVertices = 0;   // dropped: in no face
+  double secondsPrepare = 0, secondsGridVertices = 0, secondsTrace = 0, secondsFaces = 0;
+};
+
+struct QuadExtractionResult {
+  std::vector<std::array<double, 3>> positions;
+  std::vector<std::vector<int>> faces;       // counter-clockwise like the input
+  std::vector<GridVertexKind> vertexKind;    // where each output vertex lies on the input
+  std::vector<int> vertexElement;            // triangle, halfedge (3 t + corner) or vertex index
+  std::vector<int> vertexDirections;         // iso-line directions at the point (4 = regular)
+  std::vector<char> vertexOnInputBoundary;
+  std::vector<int> defectTriangles;          // where traces failed or faces could not be built
+  ExtractionStats stats;
+  std::vector<std::string> warnings;
+  bool clean() const {
+    return stats.failedTraces == 0 && stats.asymmetricTraces == 0 && stats.abortedFaces == 0 &&
+           stats.rejectedFaces == 0 && stats.nonQuads == 0 && stats.unwantedHoles == 0 &&
+           stats.nonSeamlessEdges == 0 && stats.inconsistentHolonomies == 0;
+  }
+};
+
+// Throws std::invalid_argument for malformed input (sizes, indices, non-manifold edges,
+// non-finite uv); a map that is merely bad (folds, misfits) is extracted where possible
+// and the rest reported.
+QuadExtractionResult extractQuads(const ExtractionInput& input, const ExtractionOptions& options = {});
+
+}  // namespace quadcage::extract

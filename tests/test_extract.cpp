@@ -1,0 +1,273 @@
+// Quad extraction: exact small cases, grid automorphisms, folds, bad input, and the
+// whole pipeline on the samples (pure quads, manifold, topology and singularities kept).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+#include "QuadExtraction.h"
+#include "TestMeshes.h"
+#include "TestPaths.h"
+#include "mesh/MeshIO.h"
+#include "quality/MapQuality.h"
+#include "quality/QuadMeshQuality.h"
+#include "session/Pipeline.h"
+#include "session/QuadExtractionStage.h"
+
+using namespace quadcage;
+using extract::ExtractionInput;
+using extract::extractQuads;
+
+namespace {
+
+// Grid patch with the map uv = scale * R(angle) (x, y) + offset.
+ExtractionInput affineMap(const TriMesh& mesh, double scale, double angle, std::array<double, 2> offset) {
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  const double c = std::cos(angle), s = std::sin(angle);
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    map.cornerUv[h.idx()] = {scale * (c * p[0] - s * p[1]) + offset[0], scale * (s * p[0] + c * p[1]) + offset[1]};
+  }
+  return makeExtractionInput(mesh, map);
+}
+
+// R^k uv + t applied to each triangle's chart independently: the same map, other charts.
+void scrambleCharts(ExtractionInput& input, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_int_distribution<int> turn(0, 3), shift(-5, 5);
+  for (auto& tri : input.cornerUv) {
+    int k = turn(random);
+    double tu = shift(random), tv = shift(random);
+    for (auto& uv : tri) {
+      std::array<double, 2> r = uv;
+      for (int i = 0; i < k; ++i) r = {-r[1], r[0]};
+      uv = {r[0] + tu, r[1] + tv};
+    }
+  }
+}
+
+std::set<std::array<long, 3>> roundedPositions(const extract::QuadExtractionResult& r, double cell) {
+  std::set<std::array<long, 3>> out;
+  for (const auto& p : r.positions)
+    out.insert({std::lround(p[0] / cell), std::lround(p[1] / cell), std::lround(p[2] / cell)});
+  return out;
+}
+
+}  // namespace
+
+TEST(QuadExtraction, FlatGridGivesExactlyTheUnitCells) {
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  auto r = extractQuads(affineMap(mesh, 4.0, 0.0, {0, 0}));
+  EXPECT_TRUE(r.clean());
+  ASSERT_EQ(r.faces.size(), 16u);
+  EXPECT_EQ(r.positions.size(), 25u);
+  for (const auto& f : r.faces) EXPECT_EQ(f.size(), 4u);
+  for (const auto& p : r.positions) {
+    EXPECT_NEAR(p[0] * 4, std::round(p[0] * 4), 1e-12);
+    EXPECT_NEAR(p[1] * 4, std::round(p[1] * 4), 1e-12);
+  }
+  EXPECT_EQ(r.stats.unwantedHoles, 0);
+  // Counter-clockwise like the input: every quad's normal is +z.
+  for (const auto& f : r.faces) {
+    const auto &a = r.positions[f[0]], &b = r.positions[f[1]], &c = r.positions[f[2]];
+    EXPECT_GT((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]), 0);
+  }
+}
+
+TEST(QuadExtraction, GridAutomorphismsPerTriangleChangeNothing) {
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  auto reference = extractQuads(affineMap(mesh, 4.0, 0.0, {0, 0}));
+  for (unsigned seed : {1u, 2u, 3u}) {
+    ExtractionInput input = affineMap(mesh, 4.0, 0.0, {0, 0});
+    scrambleCharts(input, seed);
+    auto r = extractQuads(input);
+    EXPECT_TRUE(r.clean()) << "seed " << seed;
+    EXPECT_EQ(r.faces.size(), 16u);
+    EXPECT_EQ(roundedPositions(r, 1e-9), roundedPositions(reference, 1e-9));
+  }
+}
+
+TEST(QuadExtraction, GridPointsInsideTrianglesAndOnEdges) {
+  // Rotated by 30 degrees and shifted: grid points fall inside triangles and on edges;
+  // the boundary is not an iso-line, so quads stop short of it (and that is reported).
+  TriMesh mesh = quadcage::test::makeGridPatch(16);
+  auto r = extractQuads(affineMap(mesh, 6.0, M_PI / 6, {0.3, 0.1}));
+  EXPECT_GT(r.stats.gridVerticesInFaces, 0);
+  EXPECT_GT(r.faces.size(), 12u);
+  for (const auto& f : r.faces) EXPECT_EQ(f.size(), 4u);
+  EXPECT_GT(r.stats.failedAtBoundary, 0);
+  EXPECT_GT(r.stats.abortedFaces, 0);  // the cut-off cells along the boundary
+  EXPECT_EQ(r.stats.asymmetricTraces, 0);
+  EXPECT_EQ(r.stats.rejectedFaces, 0);
+  // Every quad is a unit square of the map: side 1/6 in 3D.
+  for (const auto& f : r.faces)
+    for (size_t k = 0; k < 4; ++k) {
+      const auto &a = r.positions[f[k]], &b = r.positions[f[(k + 1) % 4]];
+      EXPECT_NEAR(std::hypot(a[0] - b[0], a[1] - b[1]), 1.0 / 6, 1e-9);
+    }
+}
+
+TEST(QuadExtraction, FoldIsReportedAndOutputStaysManifold) {
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  OpenMesh::VertexHandle moved;
+  for (auto v : mesh.vertices())
+    if (std::fabs(mesh.point(v)[0] - 0.5) < 1e-9 && std::fabs(mesh.point(v)[1] - 0.5) < 1e-9) moved = v;
+  ASSERT_TRUE(moved.is_valid());
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    map.cornerUv[h.idx()] = {4 * p[0], 4 * p[1]};
+    if (h.to() == moved) map.cornerUv[h.idx()] = {2.9, 2.2};  // beyond its neighbours: folds
+  }
+  MapQuality quality = measureMapQuality(mesh, map, {});
+  ASSERT_GT(quality.flipped, 0);
+  QuadExtractionStage stage = runQuadExtraction(mesh, map);
+  EXPECT_FALSE(stage.report.clean());
+  EXPECT_GT(stage.report.stats.flippedTriangles, 0);
+  EXPECT_FALSE(stage.report.defectTriangles.empty());
+  MeshTopology topology = measureTopology(stage.quads);
+  EXPECT_TRUE(topology.manifold);
+  EXPECT_GT(stage.quads.n_faces(), 6u);  // the quads away from the fold are there
+  for (auto f : stage.quads.faces()) EXPECT_EQ(stage.quads.valence(f), 4u);
+}
+
+TEST(QuadExtraction, RepairUntanglesALocalFoldAndKeepsTheGrid) {
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    map.cornerUv[h.idx()] = {4 * p[0], 4 * p[1]};
+    if (std::fabs(p[0] - 0.375) < 1e-9 && std::fabs(p[1] - 0.375) < 1e-9) map.cornerUv[h.idx()] = {2.3, 2.2};
+  }
+  ASSERT_GT(measureMapQuality(mesh, map, {}).flipped, 0);
+  FoldoverRepairResult repair = repairFoldovers(mesh, map, {});
+  EXPECT_GT(repair.flippedBefore, 0);
+  EXPECT_EQ(repair.flippedAfter, 0);
+  MapQuality after = measureMapQuality(mesh, map, {});
+  EXPECT_EQ(after.flipped, 0);
+  EXPECT_LE(after.seamlessResidual, 1e-12);
+  // Grid points (multiples of 1/4 in 3D) are pinned: the extraction is the unit cells.
+  QuadExtractionStage stage = runQuadExtraction(mesh, map);
+  EXPECT_TRUE(stage.report.clean());
+  EXPECT_EQ(stage.quads.n_faces(), 16u);
+}
+
+TEST(QuadExtraction, MalformedInputIsRejected) {
+  TriMesh mesh = quadcage::test::makeGridPatch(2);
+  ExtractionInput good = affineMap(mesh, 2.0, 0.0, {0, 0});
+  ExtractionInput badIndex = good;
+  badIndex.triangles[0][1] = 1000;
+  EXPECT_THROW(extractQuads(badIndex), std::invalid_argument);
+  ExtractionInput nonFinite = good;
+  nonFinite.cornerUv[1][2][0] = std::nan("");
+  EXPECT_THROW(extractQuads(nonFinite), std::invalid_argument);
+  ExtractionInput sizes = good;
+  sizes.cornerUv.pop_back();
+  EXPECT_THROW(extractQuads(sizes), std::invalid_argument);
+  ExtractionInput twice = good;
+  twice.triangles.push_back(twice.triangles[0]);
+  twice.cornerUv.push_back(twice.cornerUv[0]);
+  EXPECT_THROW(extractQuads(twice), std::invalid_argument);
+  EXPECT_NO_THROW(extractQuads(good));
+}
+
+namespace {
+
+struct RemeshRun {
+  TriMesh mesh;
+  FieldStage field;
+  MapStage map;
+  QuadExtractionStage quads;
+  QuadMeshQuality quality;
+};
+
+RemeshRun remesh(const std::string& file, int faces) {
+  RemeshRun run;
+  run.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
+  FieldStageOptions fieldOptions;
+  fieldOptions.constraints.alignToFeatures = true;
+  run.field = runFieldStage(run.mesh, fieldOptions);
+  MiqOptions miq;
+  miq.targetFaces = faces;
+  run.map = runMapStage(run.mesh, run.field, miq, false);
+  run.quads = runQuadExtraction(run.mesh, run.map.miq.map);
+  run.quality = measureQuadMeshQuality(run.quads.quads, &run.mesh, {});
+  return run;
+}
+
+// Pure quads, manifold, same genus and boundary loops, face count near the request, and
+// every irregular vertex exactly at a field singularity with valence 4 - 4I.
+void expectCleanCage(const RemeshRun& run, int faces, const std::string& what) {
+  const auto& q = run.quality;
+  EXPECT_TRUE(run.quads.report.clean()) << what;
+  EXPECT_EQ(q.nonQuads, 0) << what;
+  EXPECT_TRUE(q.topology.manifold) << what;
+  EXPECT_EQ(q.topology.genus, q.referenceTopology.genus) << what;
+  EXPECT_EQ(q.topology.boundaryLoops, q.referenceTopology.boundaryLoops) << what;
+  EXPECT_NEAR(q.topology.faces, faces, 0.15 * faces) << what;
+  EXPECT_EQ(q.nearDegenerateQuads, 0) << what;
+  std::map<int, int> singularIndex;
+  for (const auto& s : run.field.field.indices.singularities)
+    if (!s.boundary) singularIndex[s.vertex] = s.index4;
+  int irregularAtSingularities = 0;
+  const auto& report = run.quads.report;
+  for (auto v : run.quads.quads.vertices()) {
+    if (run.quads.quads.is_boundary(v)) continue;
+    const int valence = static_cast<int>(run.quads.quads.valence(v));
+    const bool atVertex = report.vertexKind[v.idx()] == extract::GridVertexKind::Vertex;
+    auto it = atVertex ? singularIndex.find(report.vertexElement[v.idx()]) : singularIndex.end();
+    if (it != singularIndex.end()) {
+      EXPECT_EQ(valence, 4 - it->second) << what << ": singular vertex " << it->first;
+      ++irregularAtSingularities;
+    } else {
+      EXPECT_EQ(valence, 4) << what << ": irregular vertex away from the singularities";
+    }
+  }
+  EXPECT_EQ(irregularAtSingularities, static_cast<int>(singularIndex.size())) << what;
+}
+
+}  // namespace
+
+TEST(Remesh, FlipFreeSamplesGiveCleanCagesAt500And3000Quads) {
+  for (const char* file : {"bob_small.obj", "torus.obj", "kitten.obj", "fandisk.obj"})
+    for (int faces : {500, 3000}) {
+      RemeshRun run = remesh(file, faces);
+      ASSERT_EQ(run.map.miq.flipped, 0) << file;
+      expectCleanCage(run, faces, std::string(file) + " @" + std::to_string(faces));
+      if (faces == 3000) EXPECT_LT(run.quality.hausdorff, 0.01) << file;
+    }
+}
+
+TEST(Remesh, SpotAndFertilityAt3000Quads) {
+  for (const char* file : {"spot.obj", "fertility.obj"}) {
+    RemeshRun run = remesh(file, 3000);
+    ASSERT_EQ(run.map.miq.flipped, 0) << file;
+    expectCleanCage(run, 3000, file);
+    EXPECT_LT(run.quality.hausdorff, 0.01) << file;
+  }
+}
+
+TEST(Remesh, FoldedMapsGiveManifoldQuadsAndReportTheRest) {
+  // Known limitation: at 500 quads spot's 50 singularities are closer than the grid
+  // spacing allows and the map keeps folds; the extractor must still give a manifold
+  // pure-quad mesh and name the triangles where quads are missing.
+  RemeshRun run = remesh("spot.obj", 500);
+  const auto& report = run.quads.report;
+  EXPECT_TRUE(run.quality.topology.manifold);
+  EXPECT_EQ(run.quality.nonQuads, 0);
+  EXPECT_EQ(report.clean(), report.defectTriangles.empty());
+  if (run.map.miq.flipped > 0) {
+    EXPECT_FALSE(report.defectTriangles.empty());
+    std::printf("[ known ] spot @500: %d flipped triangles, %d defect triangles, %d holes\n", run.map.miq.flipped,
+                static_cast<int>(report.defectTriangles.size()), report.stats.unwantedHoles);
+  }
+}
