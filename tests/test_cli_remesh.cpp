@@ -1,0 +1,50 @@
+// quadcage remesh end to end through the CLI: outputs, report, exit codes, and that a
+// failed run leaves no file behind and never touches an existing one.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "TestPaths.h"
+#include "mesh/MeshIO.h"
+
+using namespace quadcage::test;
+
+namespace {
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+int remesh(const std::string& args, std::string* output = nullptr) {
+  return runCommand(quote(cliPath()) + " remesh " + args + " 2>&1", output);
+}
+}  // namespace
+
+TEST(CliRemesh, WritesAPureQuadCageAndItsReport) {
+  std::string dir = scratchDir("CliRemesh");
+  std::string cage = dir + "/torus_cage.obj", report = dir + "/report.json", text;
+  ASSERT_EQ(remesh(quote(samplePath("torus.obj")) + " -o " + quote(cage) + " --faces 600 --report " + quote(report), &text), 0)
+      << text;
+  EXPECT_NE(text.find("extract"), std::string::npos) << "per-stage progress on stderr";
+  nlohmann::json j = nlohmann::json::parse(readFile(report));
+  EXPECT_EQ(j["quality"]["non_quads"], 0);
+  EXPECT_EQ(j["quality"]["genus"], 1);
+  EXPECT_EQ(j["quality"]["genus_reference"], 1);
+  EXPECT_NEAR(j["quality"]["faces"].get<double>(), 600, 90);
+  for (const char* stage : {"load", "field", "cut", "map", "extract", "quality"}) EXPECT_TRUE(j["seconds"].contains(stage));
+  quadcage::PolyMeshLoad load = quadcage::loadPolyMesh(cage);
+  EXPECT_EQ(static_cast<int>(load.mesh.n_faces()), j["quality"]["faces"].get<int>());
+  for (auto f : load.mesh.faces()) EXPECT_EQ(load.mesh.valence(f), 4u);
+}
+
+TEST(CliRemesh, BadInputFailsCleanlyAndKeepsExistingFiles) {
+  std::string dir = scratchDir("CliRemeshBad");
+  std::string bad = dir + "/bad.obj", out = dir + "/out.obj", text;
+  writeFile(bad, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 3 9\n");
+  EXPECT_EQ(remesh(quote(bad) + " -o " + quote(out), &text), 1);
+  EXPECT_NE(text.find(bad), std::string::npos) << text;
+  EXPECT_FALSE(fileExists(out));
+  writeFile(out, "precious");
+  EXPECT_EQ(remesh(quote(dir + "/missing.obj") + " -o " + quote(out), &text), 1);
+  EXPECT_EQ(readFile(out), "precious");
+  EXPECT_EQ(remesh(quote(samplePath("torus.obj")) + " -o " + quote(dir + "/cage.xyz"), &text), 2) << text;
+  EXPECT_NE(text.find("cage.xyz"), std::string::npos) << text;
+  EXPECT_EQ(remesh(quote(samplePath("torus.obj")), &text), 2) << "missing -o is a usage error";
+  EXPECT_EQ(remesh(quote(samplePath("torus.obj")) + " -o " + quote(out) + " --faces 0", &text), 2);
+}
