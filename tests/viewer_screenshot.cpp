@@ -341,6 +341,81 @@ TEST_F(ViewerScreenshot, ParamUsageErrorsExitTwoAndPolygonMeshesExitOne) {
   EXPECT_FALSE(fileExists(out));
 }
 
+TEST_F(ViewerScreenshot, RemeshDrawsTheCageAloneAndOverTheTorus) {
+  namespace style = quadcage::viewer::style;
+  const std::string plain = dir_ + "/plain.png";
+  const std::string alone = dir_ + "/alone.png";
+  const std::string over = dir_ + "/over.png";
+  const std::string limit = dir_ + "/limit.png";
+  const std::string torus = quoted(samplePath("torus.obj")) + " --size 480x360";
+  std::string log;
+  ASSERT_EQ(runViewer(torus + " --screenshot " + quoted(plain), &log), 0) << log;
+  ASSERT_EQ(runViewer(torus + " --remesh 500 --cage alone --screenshot " + quoted(alone), &log), 0) << log;
+  // One summary line; a torus needs no singularity: all quads, none irregular.
+  EXPECT_NE(log.find("remesh: "), std::string::npos) << log;
+  EXPECT_NE(log.find(" faces, 0 non-quads, 0 irregular"), std::string::npos) << log;
+  EXPECT_NE(log.find("extraction clean"), std::string::npos) << log;
+  ASSERT_EQ(runViewer(torus + " --remesh 500 --screenshot " + quoted(over), &log), 0) << log;  // over: the default
+  ASSERT_EQ(runViewer(torus + " --remesh 500 --cage alone --subdiv 2 --limit --screenshot " + quoted(limit), &log), 0)
+      << log;
+  const Png a = readPng(plain), b = readPng(alone), c = readPng(over), d = readPng(limit);
+  for (const Png* png : {&a, &b, &c, &d}) {
+    ASSERT_EQ(png->width, 480);
+    ASSERT_EQ(png->height, 360);
+    EXPECT_GT(meshFraction(*png), 0.05);
+    EXPECT_TRUE(isBackground(png->at(0, 0)));
+  }
+  // Cage edges: lines whose centre is exactly the documented colour. About 500 quads,
+  // half of them facing the camera, each edge several pixels long: thousands of pixels.
+  // The plain mesh has none; the limit surface alone shows no control edges either.
+  EXPECT_EQ(countColourRuns(a, style::kCageEdgeRGB8, 6), 0u);
+  const size_t aloneEdges = countColourRuns(b, style::kCageEdgeRGB8, 6);
+  EXPECT_GT(aloneEdges, 1000u) << "no cage edges visible (cage alone)";
+  EXPECT_GT(countColourRuns(c, style::kCageEdgeRGB8, 6), 1000u) << "no cage edges visible (cage over)";
+  EXPECT_LT(countColourRuns(d, style::kCageEdgeRGB8, 6), aloneEdges / 50) << "limit surface alone: no cage edges";
+  // A clean extraction has no defect triangles, and a torus no irregular vertex.
+  for (const Png* png : {&b, &c, &d}) {
+    EXPECT_EQ(countColourRuns(*png, style::kCageDefectRGB8, 24), 0u);
+    EXPECT_EQ(countColourRuns(*png, style::kSingularity3RGB8, 24), 0u);
+    EXPECT_EQ(countColourRuns(*png, style::kSingularity5RGB8, 24), 0u);
+  }
+  // The cage alone is shaded flat: it differs from the smooth input somewhere.
+  EXPECT_GT(countDifferent(a, b, 40), 1000u);
+}
+
+TEST_F(ViewerScreenshot, RemeshOfSpotShowsIrregularVerticesInTheirValenceColours) {
+  // Spot is a sphere: its cage needs irregular vertices (valence 3 and 5 where the
+  // field has its singularities), some of them facing the iso camera.
+  namespace style = quadcage::viewer::style;
+  const std::string out = dir_ + "/out.png";
+  std::string log;
+  ASSERT_EQ(runViewer(quoted(samplePath("spot.obj")) + " --remesh 800 --cage alone --size 480x360 --screenshot " +
+                          quoted(out),
+                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("valence 3: "), std::string::npos) << log;
+  expectMeshScreenshot(out, 480, 360);
+  EXPECT_GE(countColour(readPng(out), style::kSingularity3RGB8, 24), 6u) << "no valence-3 vertex visible";
+}
+
+TEST_F(ViewerScreenshot, RemeshUsageErrorsExitTwoAndPolygonMeshesExitOne) {
+  const std::string out = dir_ + "/out.png";
+  const std::string torus = quoted(samplePath("torus.obj"));
+  std::string log;
+  EXPECT_EQ(runViewer(torus + " --remesh 0 --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --remesh lots --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --cage alone --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --remesh --cage beside --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --remesh 300 --param-edge-length 0.1 --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --param-features --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_FALSE(fileExists(out));
+  const std::string cube = writeQuadCube(dir_);
+  EXPECT_EQ(runViewer(quoted(cube) + " --remesh --size 320x240 --screenshot " + quoted(out), &log), 1) << log;
+  EXPECT_NE(log.find("triangle"), std::string::npos) << log;
+  EXPECT_FALSE(fileExists(out));
+}
+
 TEST_F(ViewerScreenshot, MissingFileExitsOneAndWritesNoPng) {
   const std::string out = dir_ + "/out.png";
   std::string log;

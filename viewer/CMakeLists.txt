@@ -16,6 +16,10 @@ add_executable(quadcage-viewer
   ParamData.cpp
   ParamPreview.cpp
   ParamRenderer.cpp
+  OverlayGL.cpp
+  CageData.cpp
+  RemeshPreview.cpp
+  CageRenderer.cpp
   Offscreen.cpp
   Scene.cpp
   Screenshot.cpp)

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "OverlayData.h"
 #include "field/CrossFieldSolver.h"
 #include "field/FieldConstraints.h"
 #include "mesh/MeshTypes.h"
@@ -31,9 +32,8 @@ struct FieldSettings {
 };
 
 // What FieldRenderer uploads. Segments are kSegmentFloats floats each (a.xyz, b.xyz,
-// rgb, width factor), points 7 floats each (xyz, rgb, shape: 0 disc = interior,
-// 1 square = boundary).
-inline constexpr size_t kSegmentFloats = 10;
+// rgb, width factor), points kPointFloats floats each (xyz, rgb, shape: 0 disc =
+// interior, 1 square = boundary); see OverlayData.h.
 
 // The crosses come in levels of detail: level 0 has a cross on every face (at most
 // the budget), each further level one per hash cell of sqrt(2) times the side. The renderer
@@ -55,7 +55,7 @@ struct FieldDrawData {
   size_t crossSegments() const { return crosses.size() / kSegmentFloats; }
   size_t cutSegments() const { return cut.size() / kSegmentFloats; }
   size_t featureSegments() const { return featureEdges.size() / kSegmentFloats; }
-  size_t singularityCount() const { return singularities.size() / 7; }
+  size_t singularityCount() const { return singularities.size() / kPointFloats; }
 };
 
 struct SingularityCount {

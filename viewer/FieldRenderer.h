@@ -1,8 +1,8 @@
 #pragma once
 // GPU side of the cross-field overlay (FieldData.h): crosses and feature edges as thin
-// and the cut graph as thick screen-space lines (each segment a quad expanded in the
-// vertex shader: GL core has no wide lines), singularities as round (interior) or
-// square (boundary) point sprites. Everything is lifted a little toward the eye so it
+// and the cut graph as thick screen-space lines (OverlayGL.h: each segment a quad
+// expanded in the vertex shader, GL core has no wide lines), singularities as round
+// (interior) or square (boundary) point sprites. Everything is lifted a little toward the eye so it
 // wins the depth test against the surface it lies on.
 #include <Eigen/Core>
 #include <vector>
@@ -10,6 +10,7 @@
 #include "FieldData.h"
 #include "GL.h"
 #include "MeshRenderer.h"
+#include "OverlayGL.h"
 #include "Shader.h"
 
 namespace quadcage::viewer {
@@ -34,20 +35,11 @@ class FieldRenderer {
   const CrossLevel* crossLevel(float pixelsPerWorld, float minSpacingPixels) const;
 
  private:
-  struct LineBatch {
-    GLuint vao = 0, vertices = 0, indices = 0;
-    GLsizei indexCount = 0;
-  };
-  void uploadLines(LineBatch& batch, const std::vector<float>& segments);
-  void drawLines(const LineBatch& batch, float widthPixels, float lift, size_t firstSegment = 0,
-                 size_t segments = static_cast<size_t>(-1)) const;
-
   Shader thick_;
   Shader points_;
   LineBatch crosses_, cut_, features_;
   std::vector<CrossLevel> crossLevels_;
-  GLuint pointVao_ = 0, pointBuffer_ = 0;
-  GLsizei pointCount_ = 0;
+  PointBatch singularities_;
   float meanEdge_ = 0;
   bool hasData_ = false;
 };

@@ -15,6 +15,10 @@ enum class Shading { Flat, Smooth };
 // How the integer-grid map is drawn on the surface (ParamRenderer).
 enum class ParamStyle { Lines, Checker, Both };
 
+// How the quad cage of the Remesh action is drawn (CageRenderer), when the scene has one:
+// not at all (the input triangle mesh alone), its edges over the surface, or by itself.
+enum class CageMode { Hidden, Over, Alone };
+
 struct DrawOptions {
   Shading shading = Shading::Smooth;
   bool wireframe = false;
@@ -26,6 +30,10 @@ struct DrawOptions {
   // Integer-grid map (ParamRenderer), drawn instead of the plain fill when the scene has one.
   bool paramMap = true;
   ParamStyle paramStyle = ParamStyle::Lines;
+  // Quad cage (CageRenderer), drawn when the scene has one.
+  CageMode cage = CageMode::Over;
+  bool cageIrregular = true;  // irregular vertices as points coloured by valence
+  bool cageDefects = true;    // input triangles near extraction defects in orange
 };
 
 class MeshRenderer {

@@ -1,8 +1,9 @@
 #pragma once
 // One frame of the 3D view: background, mesh (plain, or with the integer-grid map on
 // it), optional wireframe, optional cross-field overlay (crosses, cut graph,
-// singularities), seen by the camera.
+// singularities), optional quad cage (over the surface or alone), seen by the camera.
 #include "Camera.h"
+#include "CageRenderer.h"
 #include "FieldRenderer.h"
 #include "MeshRenderer.h"
 #include "ParamRenderer.h"
@@ -10,15 +11,17 @@
 
 namespace quadcage::viewer {
 
-// Into the currently bound framebuffer, over a width x height viewport. field and param
-// may be null (no overlay, no map); empty ones draw nothing. The map replaces the
-// mesh's fill while options.paramMap is set (it is the same triangle mesh).
+// Into the currently bound framebuffer, over a width x height viewport. field, param
+// and cage may be null (no overlay, no map, no cage); empty ones draw nothing. The map
+// replaces the mesh's fill while options.paramMap is set (it is the same triangle
+// mesh). A cage drawn alone, or over its own subdivision, replaces the mesh and its
+// overlays (CageRenderer::replacesInput).
 void drawScene(const MeshRenderer& renderer, const FieldRenderer* field, const ParamRenderer* param,
-               const Camera& camera, const DrawOptions& options, int width, int height);
+               const CageRenderer* cage, const Camera& camera, const DrawOptions& options, int width, int height);
 
 // Off-screen at exactly width x height (any window size, hidden or not), read back.
 // Throws std::runtime_error on GL failure.
 Image renderImage(const MeshRenderer& renderer, const FieldRenderer* field, const ParamRenderer* param,
-                  const Camera& camera, const DrawOptions& options, int width, int height);
+                  const CageRenderer* cage, const Camera& camera, const DrawOptions& options, int width, int height);
 
 }  // namespace quadcage::viewer

@@ -50,6 +50,15 @@ inline constexpr std::array<uint8_t, 3> kParamLineRGB8 = {18, 30, 90};
 inline constexpr std::array<uint8_t, 3> kParamFlippedRGB8 = {220, 0, 0};
 inline constexpr std::array<uint8_t, 3> kParamDegenerateRGB8 = {255, 0, 255};
 
+// Quad cage (CageRenderer): edges are unlit screen-space lines, their centre exactly
+// kCageEdgeRGB8 (a dark teal that neither lit clay, the background nor the other
+// overlays produce); irregular vertices are discs (interior) or squares (boundary) in
+// the singularity colours of their valence (singularityRGB8 of 4 - valence inside,
+// 3 - valence on the boundary); input triangles near extraction defects are unlit,
+// flat, exactly kCageDefectRGB8 (an orange redder than valence 6's).
+inline constexpr std::array<uint8_t, 3> kCageEdgeRGB8 = {10, 75, 80};
+inline constexpr std::array<uint8_t, 3> kCageDefectRGB8 = {255, 105, 20};
+
 inline constexpr std::array<uint8_t, 3> singularityRGB8(int index4) {
   switch (index4) {
     case 1: return kSingularity3RGB8;

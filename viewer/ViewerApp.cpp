@@ -24,15 +24,18 @@
 #include <string>
 #include <utility>
 
+#include "CageRenderer.h"
 #include "FieldPreview.h"
 #include "LoadedMesh.h"
 #include "ParamPreview.h"
 #include "ParamRenderer.h"
+#include "RemeshPreview.h"
 #include "Scene.h"
 #include "Screenshot.h"
 #include "Style.h"
 #include "SubdivisionPreview.h"
 #include "Window.h"
+#include "mesh/MeshIO.h"
 
 namespace quadcage::viewer {
 
@@ -133,13 +136,30 @@ int runScreenshot(const ViewerOptions& options) {
     }
     std::cout << fieldSummary(options.meshPath, *field) << "\n";
   }
+  std::optional<RemeshOutput> remesh;
+  if (options.remesh) {
+    if (!mesh->tri) {
+      std::cerr << "cannot remesh " << options.meshPath
+                << ": it has polygons; quad cages are computed from triangle meshes only\n";
+      return kExitBadInput;
+    }
+    try {
+      remesh = computeRemeshView(*mesh->tri, options.fieldSettings, options.remeshSettings);
+    } catch (const std::exception& e) {
+      std::cerr << "cannot remesh " << options.meshPath << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    std::cout << baseName(options.meshPath) << ": " << remeshSummary(*remesh) << "\n";
+  }
+  // --subdiv / --limit refine the cage when there is one, else the loaded mesh.
   std::optional<SubdivisionOutput> subdivided;
   const SubdivisionSettings settings = settingsFrom(options);
   if (!settings.isIdentity()) {
     try {
-      subdivided = computeSubdivision(*mesh->cage(), settings);
+      subdivided = computeSubdivision(remesh ? *remesh->cage : *mesh->cage(), settings);
     } catch (const std::exception& e) {
-      std::cerr << "cannot subdivide " << options.meshPath << ": " << e.what() << "\n";
+      std::cerr << "cannot subdivide " << (remesh ? "the cage of " : "") << options.meshPath << ": " << e.what()
+                << "\n";
       return kExitBadInput;
     }
   }
@@ -153,7 +173,7 @@ int runScreenshot(const ViewerOptions& options) {
     windowOptions.samples = 0;
     Window window(windowOptions);
     MeshRenderer renderer;
-    renderer.upload(subdivided ? subdivided->render : cageData);
+    renderer.upload(subdivided && !remesh ? subdivided->render : cageData);
     std::optional<FieldRenderer> fieldRenderer;
     if (field) {
       fieldRenderer.emplace();
@@ -164,14 +184,21 @@ int runScreenshot(const ViewerOptions& options) {
       paramRenderer.emplace();
       paramRenderer->upload(param->draw);
     }
+    std::optional<CageRenderer> cageRenderer;
+    if (remesh) {
+      cageRenderer.emplace();
+      cageRenderer->upload(remesh->draw, remesh->defects);
+      if (subdivided) cageRenderer->uploadSubdivision(subdivided->render);
+    }
     Camera camera;
     setupCamera(camera, options, cageData, static_cast<float>(options.width) / static_cast<float>(options.height));
     DrawOptions draw;
     draw.shading = options.shading;
     draw.wireframe = options.wireframe;
     draw.paramStyle = options.paramStyle;
-    image = renderImage(renderer, fieldRenderer ? &*fieldRenderer : nullptr,
-                        paramRenderer ? &*paramRenderer : nullptr, camera, draw, options.width, options.height);
+    draw.cage = options.cageMode;
+    image = renderImage(renderer, fieldRenderer ? &*fieldRenderer : nullptr, paramRenderer ? &*paramRenderer : nullptr,
+                        cageRenderer ? &*cageRenderer : nullptr, camera, draw, options.width, options.height);
   } catch (const WindowError& e) {
     std::cerr << "quadcage-viewer: " << e.what() << "\n";
     return kExitNoWindow;
@@ -294,10 +321,12 @@ class App {
     renderer_ = std::make_unique<MeshRenderer>();
     fieldRenderer_ = std::make_unique<FieldRenderer>();
     paramRenderer_ = std::make_unique<ParamRenderer>();
+    cageRenderer_ = std::make_unique<CageRenderer>();
     fieldUi_ = options.fieldSettings;
     draw_.shading = options.shading;
     draw_.wireframe = options.wireframe;
     draw_.paramStyle = options.paramStyle;
+    draw_.cage = options.cageMode;
     camera_.setPreset(options.view);
     glfwSetWindowUserPointer(window_.handle(), this);
     glfwSetDropCallback(window_.handle(), &App::onDrop);
@@ -311,14 +340,24 @@ class App {
       window_.framebufferSize(&width, &height);
       setupCamera(camera_, options, cageRender_,
                   width > 0 && height > 0 ? static_cast<float>(width) / static_cast<float>(height) : 1.0f);
-      subdivUi_ = settingsFrom(options);
-      requestSubdivision();
-      if (options.paramSettings.edgeLength > 0) {
-        paramByEdge_ = true;
-        paramEdgeUi_ = static_cast<float>(options.paramSettings.edgeLength);
+      // With --remesh, --subdiv / --limit refine the cage (once it has arrived).
+      if (options.remesh) {
+        cageSubdivUi_ = settingsFrom(options);
+        subdivideCage_ = !cageSubdivUi_.isIdentity();
+      } else {
+        subdivUi_ = settingsFrom(options);
       }
-      paramFacesUi_ = options.paramSettings.targetFaces;
-      paramFeaturesUi_ = options.paramSettings.features;
+      requestSubdivision();
+      // The Parametrization inputs (the Remesh section uses them too) start at --param's
+      // scale, or --remesh's without --param.
+      const ParamSettings& scale = options.param || !options.remesh ? options.paramSettings : options.remeshSettings;
+      if (scale.edgeLength > 0) {
+        paramByEdge_ = true;
+        paramEdgeUi_ = static_cast<float>(scale.edgeLength);
+      }
+      paramFacesUi_ = scale.targetFaces;
+      paramFeaturesUi_ = scale.features;
+      if (options.remesh && remesh_) remesh_->request({fieldUi_, options.remeshSettings});
       // With --param the map's own field stage gives the overlay: no second field job.
       // Like a screenshot, --param without --field starts with the overlay switched
       // off (the Cross field toggles bring it back).
@@ -342,6 +381,8 @@ class App {
         uploadField();
       }
       if (param_ && param_->poll()) uploadParam();
+      if (remesh_ && remesh_->poll()) uploadRemesh();
+      if (cagePreview_ && cagePreview_->poll()) refreshCageUpload();
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -351,7 +392,7 @@ class App {
       int width = 0, height = 0;
       window_.framebufferSize(&width, &height);
       if (width > 0 && height > 0) {
-        drawScene(*renderer_, fieldShown(), paramShown(), camera_, draw_, width, height);
+        drawScene(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         // The window as the user sees it, once ImGui has laid out its panel and any
         // subdivision or field asked for on the command line has arrived.
@@ -424,8 +465,13 @@ class App {
     preview_.reset();  // waits for a job on the old cage
     field_.reset();    // and for a field job on the old mesh
     param_.reset();    // and for a map job (core's solver cannot be interrupted)
+    remesh_.reset();   // and for a remesh job
+    cagePreview_.reset();
     fieldRenderer_->clear();
     paramRenderer_->clear();
+    cageRenderer_->clear();
+    cageUploaded_ = SubdivisionSettings{};
+    cageSaveStatus_.clear();
     fieldFromMap_ = false;
     mesh_ = std::make_unique<LoadedMesh>(std::move(mesh));
     cageRender_ = mesh_->renderData();
@@ -441,6 +487,7 @@ class App {
       auto tri = std::make_shared<const TriMesh>(*mesh_->tri);
       field_ = std::make_unique<FieldPreview>(tri);
       param_ = std::make_unique<ParamPreview>(tri);
+      remesh_ = std::make_unique<RemeshPreview>(tri);
       // The edge length field starts at the scale of the default face count.
       double area = 0;
       for (auto f : tri->faces()) {
@@ -454,6 +501,7 @@ class App {
     renderer_->upload(cageRender_);
     uploaded_ = SubdivisionSettings{};
     shownFaces_ = cageFaces_;
+    cagePath_ = std::filesystem::path(mesh_->path).stem().string() + "-cage.obj";
     fit();
     window_.setTitle("quadcage-viewer - " + baseName(mesh_->path));
   }
@@ -539,7 +587,73 @@ class App {
   }
 
   bool working() const {
-    return (preview_ && preview_->busy()) || (field_ && field_->busy()) || (param_ && param_->busy());
+    return (preview_ && preview_->busy()) || (field_ && field_->busy()) || (param_ && param_->busy()) ||
+           (remesh_ && remesh_->busy()) || (cagePreview_ && cagePreview_->busy());
+  }
+
+  void requestRemesh() {
+    if (remesh_) remesh_->request({fieldUi_, paramSettingsUi()});
+  }
+
+  // A new cage (or error): its draw data, and a subdivision preview of its own.
+  void uploadRemesh() {
+    cagePreview_.reset();  // waits for a job on the previous cage
+    cageUploaded_ = SubdivisionSettings{};
+    cageSaveStatus_.clear();
+    if (remesh_ && remesh_->result()) {
+      const RemeshOutput& r = *remesh_->result();
+      cageRenderer_->upload(r.draw, r.defects);
+      cagePreview_ = std::make_unique<SubdivisionPreview>(r.cage);
+      requestCageSubdivision();
+    } else {
+      cageRenderer_->clear();
+    }
+  }
+
+  SubdivisionSettings cageSubdivisionWanted() const { return subdivideCage_ ? cageSubdivUi_ : SubdivisionSettings{}; }
+
+  void requestCageSubdivision() {
+    if (!cagePreview_) return;
+    cagePreview_->request(cageSubdivisionWanted());
+    refreshCageUpload();
+  }
+
+  // Shows the cage itself, or its subdivision once core has computed it.
+  void refreshCageUpload() {
+    if (!cagePreview_) return;
+    const SubdivisionSettings wanted = cageSubdivisionWanted();
+    if (wanted.isIdentity()) {
+      if (cageRenderer_->subdivided()) cageRenderer_->clearSubdivision();
+      cageUploaded_ = wanted;
+      return;
+    }
+    const auto& result = cagePreview_->result();
+    if (result && result->settings == wanted && cageUploaded_ != wanted) {
+      cageRenderer_->uploadSubdivision(result->render);
+      cageUploaded_ = wanted;
+    }
+  }
+
+  const CageRenderer* cageShown() const {
+    if (!mesh_ || cageRenderer_->empty()) return nullptr;
+    return cageRenderer_.get();
+  }
+
+  void saveCage() {
+    const std::optional<RemeshOutput>* result = remesh_ ? &remesh_->result() : nullptr;
+    if (!result || !*result || !(*result)->cage) {
+      cageSaveStatus_ = "no cage to save: press Remesh";
+      cageSaveFailed_ = true;
+      return;
+    }
+    try {
+      writeMesh(*(*result)->cage, cagePath_);  // atomic: a failure never leaves a partial file
+      cageSaveStatus_ = "wrote " + cagePath_ + " (" + std::to_string((*result)->cage->n_faces()) + " faces)";
+      cageSaveFailed_ = false;
+    } catch (const std::exception& e) {
+      cageSaveStatus_ = e.what();
+      cageSaveFailed_ = true;
+    }
   }
 
   // The overlay belongs to the triangle mesh: drawn only while the cage itself is shown.
@@ -589,6 +703,7 @@ class App {
     panelSubdivision();
     panelField();
     panelParam();
+    panelRemesh();
     panelScreenshot();
     panelHelp();
     ImGui::End();
@@ -890,6 +1005,157 @@ class App {
     ImGui::PopID();
   }
 
+  void panelRemesh() {
+    if (!mesh_) return;
+    ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);
+    if (!ImGui::CollapsingHeader("Remesh")) return;
+    if (!remesh_) {
+      ImGui::TextColored(kGrey, "polygon mesh: quad cages are computed from triangle meshes only");
+      return;
+    }
+    ImGui::PushID("remesh");
+    if (ImGui::Button("Remesh")) requestRemesh();
+    ImGui::SameLine();
+    const ParamSettings ui = paramSettingsUi();
+    ImGui::TextColored(kGrey, "at %s: field + map + quads",
+                       ui.edgeLength > 0 ? ("edge length " + formatDouble(ui.edgeLength)).c_str()
+                                         : (std::to_string(ui.targetFaces) + " faces").c_str());
+    ImGui::TextColored(kGrey, "(settings of the Cross field and Parametrization sections)");
+    if (remesh_->busy()) {
+      const RemeshRequest& r = remesh_->running();
+      ImGui::TextColored(kYellow, "computing (%s)%s ...",
+                         r.param.edgeLength > 0 ? ("edge length " + formatDouble(r.param.edgeLength)).c_str()
+                                                : (std::to_string(r.param.targetFaces) + " faces").c_str(),
+                         remesh_->queued() ? ", then again" : "");
+    }
+    if (!remesh_->error().empty()) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(kRed, "remesh failed: %s", remesh_->error().c_str());
+      ImGui::PopTextWrapPos();
+    }
+    const std::optional<RemeshOutput>& result = remesh_->result();
+    if (!result) {
+      if (!remesh_->busy() && remesh_->error().empty()) ImGui::TextColored(kGrey, "no cage yet: press Remesh");
+      ImGui::PopID();
+      return;
+    }
+    const RemeshOutput& r = *result;
+    const QuadMeshQuality& q = r.quality;
+    if (r.settings != ui || r.fieldSettings != fieldUi_)
+      ImGui::TextColored(kGrey, "shown: %s, field %s%s",
+                         r.settings.edgeLength > 0 ? ("edge length " + formatDouble(r.settings.edgeLength)).c_str()
+                                                   : (std::to_string(r.settings.targetFaces) + " faces").c_str(),
+                         toString(r.fieldSettings.solver), r.settings.features ? ", features on iso-lines" : "");
+    ImGui::Text("%d faces, %d vertices,", q.topology.faces, q.topology.vertices);
+    ImGui::SameLine();
+    ImGui::TextColored(q.nonQuads > 0 ? kRed : kGreen, "%d non-quads", q.nonQuads);
+    std::string valences;
+    for (const auto& [valence, count] : q.valenceHistogramInterior)
+      if (valence != 4)
+        valences += (valences.empty() ? "" : ", ") + std::to_string(count) + " of valence " + std::to_string(valence);
+    ImGui::Text("%d irregular vertices%s%s%s", q.irregularVertices, valences.empty() ? "" : " (", valences.c_str(),
+                valences.empty() ? "" : ")");
+    if (q.topology.boundaryLoops > 0 || q.irregularBoundaryVertices > 0)
+      ImGui::Text("%d boundary loops, %d irregular boundary vertices", q.topology.boundaryLoops,
+                  q.irregularBoundaryVertices);
+    ImGui::Text("Hausdorff %.3g %% of the diagonal (RMS %.3g %%)", 100.0 * q.hausdorff, 100.0 * q.rms);
+    ImGui::Text("angles off 90 deg: mean %.1f, p95 %.1f, max %.1f", q.angleDeviationMean, q.angleDeviationP95,
+                q.angleDeviationMax);
+    ImGui::Text("scaled Jacobian min %.2f, mean %.2f", q.scaledJacobianMin, q.scaledJacobianMean);
+    ImGui::TextColored(q.topology.genus == q.referenceTopology.genus ? kGrey : kRed, "genus %d (input %d),",
+                       q.topology.genus, q.referenceTopology.genus);
+    ImGui::SameLine();
+    ImGui::TextColored(kGrey, "edge length %.4g, %d singularities", r.edgeLength, r.singularities);
+    if (r.clean) {
+      ImGui::TextColored(kGreen, "extraction clean");
+    } else {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(kYellow, "extraction not clean: %s (map: %d flipped)",
+                         extractionDefects(r.extraction, r.defectTriangles).c_str(), r.mapFlipped);
+      ImGui::PopTextWrapPos();
+      if (!r.warnings.empty() && ImGui::TreeNode("warnings", "extractor warnings (%d)",
+                                                 static_cast<int>(r.warnings.size()))) {
+        for (const std::string& w : r.warnings) ImGui::BulletText("%s", w.c_str());
+        ImGui::TreePop();
+      }
+    }
+    if (ImGui::BeginTable("seconds", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+      const std::pair<const char*, double> stages[] = {{"field", r.secondsField},
+                                                       {"cut", r.secondsCut},
+                                                       {"map", r.secondsMap},
+                                                       {"extraction", r.secondsExtraction},
+                                                       {"quality", r.secondsQuality},
+                                                       {"total", r.secondsTotal}};
+      for (size_t i = 0; i < std::size(stages); ++i) {
+        if (i % 2 == 0) ImGui::TableNextRow();
+        ImGui::TableSetColumnIndex(static_cast<int>(2 * (i % 2)));
+        ImGui::TextUnformatted(stages[i].first);
+        ImGui::TableSetColumnIndex(static_cast<int>(2 * (i % 2) + 1));
+        ImGui::Text("%.2f s", stages[i].second);
+      }
+      ImGui::EndTable();
+    }
+
+    int mode = draw_.cage == CageMode::Over ? 0 : draw_.cage == CageMode::Alone ? 1 : 2;
+    ImGui::RadioButton("cage over surface", &mode, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("cage alone", &mode, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("hidden", &mode, 2);
+    draw_.cage = mode == 0 ? CageMode::Over : mode == 1 ? CageMode::Alone : CageMode::Hidden;
+    ImGui::Checkbox("irregular vertices", &draw_.cageIrregular);
+    ImGui::SameLine();
+    ImGui::Checkbox("defect triangles", &draw_.cageDefects);
+
+    bool changed = ImGui::Checkbox("subdivide cage", &subdivideCage_);
+    if (subdivideCage_) {
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(120.0f);
+      changed |= ImGui::SliderInt("##cagelevel", &cageSubdivUi_.level, 0, 4, "level %d");
+      ImGui::SameLine();
+      changed |= ImGui::Checkbox("limit", &cageSubdivUi_.limit);
+    }
+    if (changed) requestCageSubdivision();
+    if (subdivideCage_ && cagePreview_) {
+      if (cagePreview_->busy()) {
+        ImGui::TextColored(kYellow, "subdividing the cage (level %d%s) ...", cagePreview_->wanted().level,
+                           cagePreview_->wanted().limit ? ", limit" : "");
+      } else if (!cagePreview_->error().empty()) {
+        ImGui::PushTextWrapPos(0.0f);
+        ImGui::TextColored(kRed, "cage subdivision failed: %s", cagePreview_->error().c_str());
+        ImGui::PopTextWrapPos();
+      } else if (const auto& sub = cagePreview_->result(); sub && !cageSubdivUi_.isIdentity()) {
+        ImGui::Text("subdivided cage: %d faces, %.0f ms", static_cast<int>(sub->faces), sub->milliseconds);
+      }
+      if (draw_.cage == CageMode::Hidden) ImGui::TextColored(kGrey, "(shown with cage over surface or alone)");
+    }
+
+    if (ImGui::TreeNodeEx("legend##cage", ImGuiTreeNodeFlags_DefaultOpen)) {
+      swatch("##edge", style::toFloat(style::kCageEdgeRGB8));
+      ImGui::Text("cage edges");
+      ImGui::SameLine();
+      swatch("##defect", style::toFloat(style::kCageDefectRGB8));
+      ImGui::Text("%zu defect triangles", r.defectTriangles);
+      for (const CageValenceCount& c : r.draw.irregularCounts) {
+        const std::string id = "##v" + std::to_string(c.valence) + (c.boundary ? "b" : "i");
+        swatch(id.c_str(), style::toFloat(style::singularityRGB8(c.boundary ? 3 - c.valence : 4 - c.valence)));
+        ImGui::Text("%svalence %d: %d", c.boundary ? "[square] boundary, " : "", c.valence, c.count);
+      }
+      ImGui::TreePop();
+    }
+
+    bool save = ImGui::InputText("##cagepath", &cagePath_, ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    save |= ImGui::Button("Save cage...");
+    if (save) saveCage();
+    if (!cageSaveStatus_.empty()) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(cageSaveFailed_ ? kRed : kGreen, "%s", cageSaveStatus_.c_str());
+      ImGui::PopTextWrapPos();
+    }
+    ImGui::PopID();
+  }
+
   void panelScreenshot() {
     if (!ImGui::CollapsingHeader("Screenshot")) return;
     ImGui::InputText("png", &screenshotPath_);
@@ -898,7 +1164,7 @@ class App {
         int width = 0, height = 0;
         window_.framebufferSize(&width, &height);
         writePng(screenshotPath_,
-                 renderImage(*renderer_, fieldShown(), paramShown(), camera_, draw_, width, height));
+                 renderImage(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height));
         screenshotStatus_ = "wrote " + screenshotPath_;
         screenshotFailed_ = false;
       } catch (const std::exception& e) {
@@ -944,6 +1210,15 @@ class App {
   FieldSettings fieldUi_;
   std::unique_ptr<ParamRenderer> paramRenderer_;
   std::unique_ptr<ParamPreview> param_;  // null for polygon meshes
+  std::unique_ptr<CageRenderer> cageRenderer_;
+  std::unique_ptr<RemeshPreview> remesh_;          // null for polygon meshes
+  std::unique_ptr<SubdivisionPreview> cagePreview_;  // of the last cage, null before one arrives
+  bool subdivideCage_ = false;
+  SubdivisionSettings cageSubdivUi_;
+  SubdivisionSettings cageUploaded_;
+  std::string cagePath_ = "cage.obj";
+  std::string cageSaveStatus_;
+  bool cageSaveFailed_ = false;
   int paramFacesUi_ = ParamSettings{}.targetFaces;
   float paramEdgeUi_ = 1.0f;
   bool paramByEdge_ = false;

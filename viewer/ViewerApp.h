@@ -3,7 +3,8 @@
 // interactive mode (window, Dear ImGui panel, mouse navigation). Everything it shows
 // comes from core: loading and validation (mesh/MeshIO.h), subdivision (subdiv/), the
 // cross field, its singularities and the cut graph (field/, cut/), the MIQ integer-grid
-// map and its quality (session/Pipeline.h, quality/).
+// map and its quality (session/Pipeline.h, quality/), the quad cage and its quality
+// (session/QuadExtractionStage.h, quality/QuadMeshQuality.h).
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -18,7 +19,7 @@ namespace quadcage::viewer {
 // Exit codes of quadcage-viewer.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitBadInput = 1,   // the mesh cannot be loaded, subdivided or get a field or map, the PNG cannot be written
+  kExitBadInput = 1,   // the mesh cannot be loaded, subdivided or get a field, map or cage, the PNG cannot be written
   kExitUsage = 2,      // bad command line
   kExitNoWindow = 3,   // no display, no OpenGL 3.3 context, GL failure
 };
@@ -45,6 +46,11 @@ struct ViewerOptions {
   bool param = false;             // compute and show the MIQ integer-grid map
   ParamSettings paramSettings;
   ParamStyle paramStyle = ParamStyle::Lines;
+  // Compute the quad cage (field + map + extraction + quality) and draw it; with it
+  // subdivLevel / limit refine the cage, not the input.
+  bool remesh = false;
+  ParamSettings remeshSettings;
+  CageMode cageMode = CageMode::Over;
 };
 
 // Runs the viewer; returns one of the exit codes. Messages go to stderr.

@@ -4,10 +4,10 @@
 //                 [--feature-angle DEG] [--no-curvature] [--curvature-threshold T] [--no-boundary]
 //                 [--orbit YAW,PITCH] [--target X,Y,Z] [--zoom FACTOR]
 //                 [--param [N]] [--param-edge-length L] [--param-features]
-//                 [--param-style lines|checker|both]
+//                 [--param-style lines|checker|both] [--remesh [N]] [--cage over|alone]
 //
-// Exit codes: 0 ok, 1 bad input (mesh cannot be loaded, subdivided or get a field or map, PNG
-// cannot be written), 2 bad usage, 3 no window / OpenGL failure (run under `xvfb-run -a`).
+// Exit codes: 0 ok, 1 bad input (mesh cannot be loaded, subdivided or get a field, map or
+// cage, PNG cannot be written), 2 bad usage, 3 no window / OpenGL failure (run under `xvfb-run -a`).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -61,9 +61,10 @@ int main(int argc, char** argv) {
   bool noFeatures = false, noCurvature = false, noBoundary = false;
   std::string paramFaces, paramStyle = "lines";
   double paramEdgeLength = 0;
+  std::string remeshFaces, cageMode = "over";
 
   CLI::App app{"quadcage-viewer: look at a mesh, its validation report, its Catmull-Clark subdivision, its cross field and "
-               "its integer-grid map.\n"
+               "its integer-grid map and its quad cage.\n"
                "Without --screenshot it opens a window (left drag orbit, right/middle drag pan, wheel zoom, F fit).\n"
                "Exit codes: 0 ok, 1 bad input, 2 bad usage, 3 no window/OpenGL (run under xvfb-run -a)."};
   app.add_option("mesh", options.meshPath, "mesh file (.obj .off .ply .stl)");
@@ -122,17 +123,29 @@ int main(int argc, char** argv) {
                      "(the field switches apply); triangle meshes only")
           ->expected(0, 1)
           ->type_name("[N]");
+  // --param-edge-length and --param-features need --param or --remesh (checked after parsing).
   CLI::Option* paramEdge = app.add_option("--param-edge-length", paramEdgeLength,
-                                          "map: target quad edge length in mesh units instead of N")
+                                          "map (and cage): target quad edge length in mesh units instead of N")
                                ->check(CLI::PositiveNumber)
-                               ->type_name("L")
-                               ->needs(param);
-  app.add_flag("--param-features", options.paramSettings.features, "map: sharp feature edges on iso-lines too")
-      ->needs(param);
+                               ->type_name("L");
+  bool paramFeatures = false;
+  CLI::Option* paramFeaturesOption =
+      app.add_flag("--param-features", paramFeatures, "map (and cage): sharp feature edges on iso-lines too");
   app.add_option("--param-style", paramStyle, "map: integer grid lines (default), checkerboard or both")
       ->check(CLI::IsMember({"lines", "checker", "both"}))
       ->type_name("lines|checker|both")
       ->needs(param);
+  CLI::Option* remesh =
+      app.add_option("--remesh", remeshFaces,
+                     "compute and show core's quad cage at about N quads (default 2000): field, map, extraction and "
+                     "quality (the field and map switches apply); with it --subdiv / --limit refine the cage; "
+                     "triangle meshes only")
+          ->expected(0, 1)
+          ->type_name("[N]");
+  app.add_option("--cage", cageMode, "cage: edges over the surface (default) or the cage alone, shaded flat")
+      ->check(CLI::IsMember({"over", "alone"}))
+      ->type_name("over|alone")
+      ->needs(remesh);
 
   try {
     app.parse(argc, argv);
@@ -154,34 +167,53 @@ int main(int argc, char** argv) {
   options.shading = shading == "flat" ? quadcage::viewer::Shading::Flat : quadcage::viewer::Shading::Smooth;
   if (orbit.size() == 2) options.orbitDegrees = Eigen::Vector2f(orbit[0], orbit[1]);
   if (target.size() == 3) options.target = Eigen::Vector3f(target[0], target[1], target[2]);
-  if (field->count() > 0 || param->count() > 0) {
+  const bool wantRemesh = remesh->count() > 0;
+  if (field->count() > 0 || param->count() > 0 || wantRemesh) {
     options.field = field->count() > 0;
     options.fieldSettings.solver =
         fieldSolver == "complex" ? quadcage::FieldSolverKind::Complex : quadcage::FieldSolverKind::Miq;
     options.fieldSettings.features = !noFeatures;
     options.fieldSettings.curvature = !noCurvature;
     options.fieldSettings.boundary = !noBoundary;
-    if (options.subdivLevel > 0 || options.limit)
+    // With --remesh the subdivision refines the cage; the overlays stay on the input.
+    if ((options.subdivLevel > 0 || options.limit) && !wantRemesh)
       return usageError(app, std::string(options.field ? "--field" : "--param") +
                                  " is drawn on the triangle mesh: it excludes --subdiv and --limit");
   } else {
     for (const CLI::Option* s : fieldSwitches)
-      if (s->count() > 0) return usageError(app, s->get_name() + " needs --field or --param");
+      if (s->count() > 0) return usageError(app, s->get_name() + " needs --field, --param or --remesh");
   }
+  for (const CLI::Option* s : {paramEdge, paramFeaturesOption})
+    if (s->count() > 0 && param->count() == 0 && !wantRemesh)
+      return usageError(app, s->get_name() + " needs --param or --remesh");
+  static const std::regex positiveCount(R"(^\s*\d{1,9}\s*$)");
   if (param->count() > 0) {
     options.param = true;
     if (!paramFaces.empty()) {
-      static const std::regex number(R"(^\s*\d{1,9}\s*$)");
-      if (!std::regex_match(paramFaces, number) || std::stoi(paramFaces) <= 0)
+      if (!std::regex_match(paramFaces, positiveCount) || std::stoi(paramFaces) <= 0)
         return usageError(app, "--param takes a positive number of target faces, got '" + paramFaces +
                                    "' (put --param after MESH)");
       if (paramEdge->count() > 0) return usageError(app, "--param N and --param-edge-length exclude each other");
       options.paramSettings.targetFaces = std::stoi(paramFaces);
     }
     if (paramEdge->count() > 0) options.paramSettings.edgeLength = paramEdgeLength;
+    options.paramSettings.features = paramFeatures;
     options.paramStyle = paramStyle == "checker" ? quadcage::viewer::ParamStyle::Checker
                          : paramStyle == "both"  ? quadcage::viewer::ParamStyle::Both
                                                  : quadcage::viewer::ParamStyle::Lines;
+  }
+  if (wantRemesh) {
+    options.remesh = true;
+    if (!remeshFaces.empty()) {
+      if (!std::regex_match(remeshFaces, positiveCount) || std::stoi(remeshFaces) <= 0)
+        return usageError(app, "--remesh takes a positive number of target quads, got '" + remeshFaces +
+                                   "' (put --remesh after MESH)");
+      if (paramEdge->count() > 0) return usageError(app, "--remesh N and --param-edge-length exclude each other");
+      options.remeshSettings.targetFaces = std::stoi(remeshFaces);
+    }
+    if (paramEdge->count() > 0) options.remeshSettings.edgeLength = paramEdgeLength;
+    options.remeshSettings.features = paramFeatures;
+    options.cageMode = cageMode == "alone" ? quadcage::viewer::CageMode::Alone : quadcage::viewer::CageMode::Over;
   }
   if (!options.screenshotPath.empty()) {
     if (options.meshPath.empty()) return usageError(app, "--screenshot needs a MESH file");
