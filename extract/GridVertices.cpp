@@ -47,6 +47,7 @@ Sector cornerSector(const ExtractionMesh& mesh, int h, const Transition& fromOwn
   s.s0 = mesh.corner[nextOf(h)] - s.apex;
   s.s1 = mesh.corner[prevOf(h)] - s.apex;
   s.closedEnd = closedEnd;
+  s.rotationToNext = mesh.across[prevOf(h)].rotation;
   return s;
 }
 
@@ -72,7 +73,7 @@ int findLocalEdge(const GridVertex& vertex, int face, const FixedPoint& directio
       // On the closing edge of this wedge: the step belongs to the next one.
       if (!sameDirection(d, sector.s1) || (vertex.open && s + 1 == n)) continue;
       target = (s + 1) % n;
-      d = rotate(d, vertex.sectors[target].fromOwner.rotation - sector.fromOwner.rotation);
+      d = rotate(d, sector.rotationToNext);
     }
     for (int i = 0; i < static_cast<int>(vertex.edges.size()); ++i)
       if (vertex.edges[i].sector == target && vertex.edges[i].direction == d) return i;
@@ -170,6 +171,7 @@ GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput
       s.s1 = a - p;
       const int o = mesh.opposite[h];
       s.closedEnd = o < 0;
+      s.rotationToNext = mesh.across[h].rotation;
       gv.sectors.push_back(s);
       if (o >= 0) {
         Sector t2;
@@ -178,6 +180,7 @@ GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput
         t2.apex = t2.fromOwner.apply(p);
         t2.s0 = mesh.corner[nextOf(o)] - t2.apex;  // towards a
         t2.s1 = mesh.corner[o] - t2.apex;          // towards b
+        t2.rotationToNext = mesh.across[o].rotation;
         gv.sectors.push_back(t2);
       } else {
         gv.open = true;

@@ -18,6 +18,10 @@ struct Sector {
   FixedPoint s0, s1;      // edge directions (zero for a point inside the face: full turn)
   bool full = false;
   bool closedEnd = false;
+  // Quarter turns from this chart to the next sector's, across the edge they share (at a
+  // singular vertex the last-to-first step carries the holonomy, so it is stored, not
+  // derived from fromOwner).
+  int rotationToNext = 0;
   bool contains(const FixedPoint& d) const;
 };
 

@@ -8,6 +8,7 @@
 #include "ExtractionMesh.h"
 #include "GridVertices.h"
 #include "IsoLineTracer.h"
+#include "VertexSplitting.h"
 
 namespace quadcage::extract {
 
@@ -191,6 +192,14 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
     std::vector<int> face;
     for (auto v : out.fv_range(f)) face.push_back(outputIndex[gridOf[v.idx()]]);
     result.faces.push_back(std::move(face));
+  }
+  for (int from : splitNonManifoldVertices(result.faces, static_cast<int>(result.positions.size()))) {
+    ++stats.splitVertices;
+    result.positions.push_back(result.positions[from]);
+    result.vertexKind.push_back(result.vertexKind[from]);
+    result.vertexElement.push_back(result.vertexElement[from]);
+    result.vertexDirections.push_back(result.vertexDirections[from]);
+    result.vertexOnInputBoundary.push_back(result.vertexOnInputBoundary[from]);
   }
   // Boundary loops of the output that follow no input boundary are holes.
   std::vector<char> seen(out.n_halfedges(), 0);

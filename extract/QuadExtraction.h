@@ -43,6 +43,7 @@ struct ExtractionStats {
   int rejectedFaces = 0;          // closed walks that would break manifoldness
   int unwantedHoles = 0;          // output boundary loops that follow no input boundary
   int isolatedGridVertices = 0;   // dropped: in no face
+  int splitVertices = 0;          // non-manifold output vertices split into one per fan
   double secondsPrepare = 0, secondsGridVertices = 0, secondsTrace = 0, secondsFaces = 0;
 };
 
@@ -58,7 +59,7 @@ struct QuadExtractionResult {
   std::vector<std::string> warnings;
   bool clean() const {
     return stats.failedTraces == 0 && stats.asymmetricTraces == 0 && stats.abortedFaces == 0 &&
-           stats.rejectedFaces == 0 && stats.nonQuads == 0 && stats.unwantedHoles == 0 &&
+           stats.rejectedFaces == 0 && stats.nonQuads == 0 && stats.splitVertices == 0 && stats.unwantedHoles == 0 &&
            stats.nonSeamlessEdges == 0 && stats.inconsistentHolonomies == 0;
   }
 };

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "QuadExtraction.h"
+#include "VertexSplitting.h"
 #include "TestMeshes.h"
 #include "TestPaths.h"
 #include "mesh/MeshIO.h"
@@ -270,4 +271,53 @@ TEST(Remesh, FoldedMapsGiveManifoldQuadsAndReportTheRest) {
     std::printf("[ known ] spot @500: %d flipped triangles, %d defect triangles, %d holes\n", run.map.miq.flipped,
                 static_cast<int>(report.defectTriangles.size()), report.stats.unwantedHoles);
   }
+}
+
+TEST(QuadExtraction, CubeCornersAreValenceThreeThroughEverySector) {
+  // Surface of [-1,1]^3 with one axis-aligned chart per side: transitions are quarter
+  // turns, the 8 corners singular (holonomy a quarter turn). Grid lines reach each corner
+  // along the cube's edges, including the edge that closes its fan (the holonomy step).
+  const int n = 3;
+  TriMesh mesh = quadcage::test::makeCubeSurface(n, false);
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  for (auto f : mesh.faces()) {
+    Vec3 normal = mesh.calc_face_normal(f);
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::fabs(normal[k]) > std::fabs(normal[axis])) axis = k;
+    Vec3 N(0, 0, 0);
+    N[axis] = normal[axis] > 0 ? 1 : -1;
+    Vec3 t1(0, 0, 0);
+    t1[(axis + 1) % 3] = 1;
+    Vec3 t2 = N % t1;  // t1 x t2 = N: counter-clockwise seen from outside
+    for (auto h : f.halfedges()) {
+      const Vec3& p = mesh.point(h.to());
+      map.cornerUv[h.idx()] = {n * dot(p, t1), n * dot(p, t2)};
+    }
+  }
+  QuadExtractionStage stage = runQuadExtraction(mesh, map);
+  EXPECT_TRUE(stage.report.clean());
+  EXPECT_EQ(stage.report.stats.singularVertices, 8);
+  EXPECT_EQ(stage.quads.n_faces(), static_cast<size_t>(6 * (2 * n) * (2 * n)));
+  int valence3 = 0;
+  for (auto v : stage.quads.vertices()) {
+    if (stage.quads.valence(v) == 3) ++valence3;
+    else EXPECT_EQ(stage.quads.valence(v), 4u);
+  }
+  EXPECT_EQ(valence3, 8);
+  EXPECT_TRUE(measureTopology(stage.quads).manifold);
+  EXPECT_EQ(measureTopology(stage.quads).genus, 0);
+}
+
+TEST(QuadExtraction, BowTieVerticesAreSplitIntoOnePerFan) {
+  // Two quads touching at vertex 0 only, and a strip of two quads sharing an edge.
+  std::vector<std::vector<int>> faces = {{0, 1, 2, 3}, {0, 4, 5, 6}, {7, 8, 9, 10}, {8, 11, 12, 9}};
+  std::vector<int> copies = extract::splitNonManifoldVertices(faces, 13);
+  ASSERT_EQ(copies.size(), 1u);
+  EXPECT_EQ(copies[0], 0);
+  EXPECT_NE(faces[0][0], faces[1][0]);
+  EXPECT_TRUE(faces[0][0] == 13 || faces[1][0] == 13);
+  EXPECT_EQ(faces[2], (std::vector<int>{7, 8, 9, 10}));
+  EXPECT_EQ(faces[3], (std::vector<int>{8, 11, 12, 9}));
 }

@@ -42,6 +42,7 @@ nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTr
           {"aborted_faces", s.abortedFaces},
           {"rejected_faces", s.rejectedFaces},
           {"unwanted_holes", s.unwantedHoles},
+          {"split_vertices", s.splitVertices},
           {"flipped_triangles", s.flippedTriangles},
           {"degenerate_triangles", s.degenerateTriangles},
           {"non_seamless_edges", s.nonSeamlessEdges},
