@@ -27,12 +27,13 @@ void addLocalEdges(GridVertex& gv, Fixed unit) {
     std::vector<FixedPoint> inside;
     for (const auto& d : steps)
       if (sector.contains(d)) inside.push_back(d);
+    if (sector.full && sector.sign < 0) std::swap(inside[1], inside[3]);  // clockwise in the chart
     if (!sector.full)
       std::sort(inside.begin(), inside.end(), [&](const FixedPoint& a, const FixedPoint& b) {
         if (a == b) return false;
         if (sameDirection(a, sector.s0)) return true;
         if (sameDirection(b, sector.s0)) return false;
-        return crossSign(a, b) > 0;
+        return sector.sign * crossSign(a, b) > 0;
       });
     for (const auto& d : inside) gv.edges.push_back({s, d});
   }
@@ -42,6 +43,7 @@ void addLocalEdges(GridVertex& gv, Fixed unit) {
 Sector cornerSector(const ExtractionMesh& mesh, int h, const Transition& fromOwner, bool closedEnd) {
   Sector s;
   s.face = faceOf(h);
+  s.sign = mesh.orientation[s.face] < 0 ? -1 : 1;
   s.fromOwner = fromOwner;
   s.apex = mesh.corner[h];
   s.s0 = mesh.corner[nextOf(h)] - s.apex;
@@ -54,11 +56,13 @@ Sector cornerSector(const ExtractionMesh& mesh, int h, const Transition& fromOwn
 
 bool Sector::contains(const FixedPoint& d) const {
   if (full) return true;
-  // Only wedges of a positively oriented triangle (angle in (0, pi]) hold directions.
-  if (crossSign(s0, s1) < 0 || (crossSign(s0, s1) == 0 && dot(s0, s1) >= 0)) return false;
+  // Only wedges with an angle in (0, pi], measured in the sector's orientation, hold
+  // directions (a wedge of an inverted triangle runs clockwise in the chart).
+  const int turn = sign * crossSign(s0, s1);
+  if (turn < 0 || (turn == 0 && dot(s0, s1) >= 0)) return false;
   if (sameDirection(d, s0)) return true;
   if (sameDirection(d, s1)) return closedEnd;
-  return crossSign(s0, d) > 0 && crossSign(d, s1) > 0;
+  return sign * crossSign(s0, d) > 0 && sign * crossSign(d, s1) > 0;
 }
 
 int findLocalEdge(const GridVertex& vertex, int face, const FixedPoint& direction) {
@@ -90,9 +94,10 @@ GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput
   set.atVertex.assign(mesh.vertexCount, -1);
   auto position = [&](int v) { return input.positions[v]; };
 
-  // Strictly inside positively oriented triangles.
+  // Strictly inside triangles of either orientation (inverted ones: the fold-overs).
   for (int f = 0; f < mesh.faceCount; ++f) {
-    if (mesh.orientation[f] <= 0) continue;
+    const int sign = mesh.orientation[f];
+    if (sign == 0) continue;
     const FixedPoint c[3] = {mesh.corner[3 * f], mesh.corner[3 * f + 1], mesh.corner[3 * f + 2]};
     Fixed lo[2], hi[2];
     for (int a = 0; a < 2; ++a) {
@@ -111,7 +116,9 @@ GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput
     for (Fixed i = lo[0]; i <= hi[0]; ++i)
       for (Fixed j = lo[1]; j <= hi[1]; ++j) {
         FixedPoint p{i * unit, j * unit};
-        if (orient(c[0], c[1], p) <= 0 || orient(c[1], c[2], p) <= 0 || orient(c[2], c[0], p) <= 0) continue;
+        if (sign * orient(c[0], c[1], p) <= 0 || sign * orient(c[1], c[2], p) <= 0 ||
+            sign * orient(c[2], c[0], p) <= 0)
+          continue;
         GridVertex gv;
         gv.kind = GridVertexKind::Face;
         gv.element = f;
@@ -127,6 +134,7 @@ GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput
                            w2 * position(mesh.from[3 * f + 2])[x];
         Sector s;
         s.face = f;
+        s.sign = sign;
         s.apex = p;
         s.full = true;
         gv.sectors.push_back(s);
@@ -165,6 +173,7 @@ GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput
       // Wedge in the owner face: from the edge's end (b) counter-clockwise to its start (a).
       Sector s;
       s.face = faceOf(h);
+      s.sign = mesh.orientation[s.face] < 0 ? -1 : 1;
       s.apex = p;
       s.s0 = b - p;
       s.s1 = a - p;
@@ -174,6 +183,7 @@ GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput
       if (o >= 0) {
         Sector t2;
         t2.face = faceOf(o);
+        t2.sign = mesh.orientation[t2.face] < 0 ? -1 : 1;
         t2.fromOwner = mesh.across[h];
         t2.apex = t2.fromOwner.apply(p);
         t2.s0 = mesh.corner[nextOf(o)] - t2.apex;  // towards a

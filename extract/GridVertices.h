@@ -10,9 +10,11 @@
 namespace quadcage::extract {
 
 // A wedge of the surface around a grid point inside one triangle, in that triangle's
-// chart: directions from s0 counter-clockwise to s1 (s1 included only at a boundary).
+// chart: directions from s0 counter-clockwise on the surface to s1 (s1 included only at a
+// boundary). In an inverted triangle (sign -1) that is clockwise in the chart.
 struct Sector {
   int face = -1;
+  int sign = 1;           // orientation of the face's uv triangle (+1, or -1 if inverted)
   Transition fromOwner;   // owner chart -> this face's chart
   FixedPoint apex;        // the grid point in this face's chart
   FixedPoint s0, s1;      // edge directions (zero for a point inside the face: full turn)
@@ -31,9 +33,9 @@ struct GridVertex {
   int element = -1;       // triangle, owning halfedge, or mesh vertex
   FixedPoint uv;          // in the owner chart (sectors[0]'s)
   std::array<double, 3> position{0, 0, 0};
-  std::vector<Sector> sectors;  // counter-clockwise around the point
+  std::vector<Sector> sectors;  // counter-clockwise around the point (on the surface)
   bool open = false;      // sectors do not close up (the point is on the mesh boundary)
-  std::vector<LocalEdge> edges;
+  std::vector<LocalEdge> edges;  // counter-clockwise on the surface
 };
 
 struct GridVertexSet {

@@ -47,19 +47,28 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
   const LocalEdge& edge = start.edges[localEdge];
   const Sector& sector = start.sectors[edge.sector];
   int f = sector.face;
+  // The segment runs from a to b in f's chart. Its surface path goes back and forth
+  // through fold-overs: on entering a triangle of the other orientation the path goes on
+  // towards the other end, so a and b swap and the state flips (ALGORITHMS.md 5.4).
   FixedPoint a = sector.apex, b = a + edge.direction;
+  int state = mesh.orientation[f];
   // The mesh vertex the trace is leaving (never its exit).
   int behind = start.kind == GridVertexKind::Vertex ? start.element : -1;
   for (int step = 0; step < maxSteps; ++step) {
-    if (mesh.orientation[f] < 0) return fail(TraceFailure::Fold, f);
-    if (mesh.orientation[f] == 0) return fail(TraceFailure::Degenerate, f);
+    const int sign = mesh.orientation[f];
+    if (sign == 0) return fail(TraceFailure::Degenerate, f);
+    if (sign != state) {
+      std::swap(a, b);
+      state = sign;
+    }
     const FixedPoint c[3] = {mesh.corner[3 * f], mesh.corner[3 * f + 1], mesh.corner[3 * f + 2]};
-    if (orient(c[0], c[1], b) >= 0 && orient(c[1], c[2], b) >= 0 && orient(c[2], c[0], b) >= 0)
+    if (sign * orient(c[0], c[1], b) >= 0 && sign * orient(c[1], c[2], b) >= 0 && sign * orient(c[2], c[0], b) >= 0)
       return arrive(mesh, grid, f, b, a - b);
     const FixedPoint d = b - a;
     int side[3];
-    for (int k = 0; k < 3; ++k) side[k] = orient(a, b, c[k]);
-    // Leaving through the inside of edge k: its start right of the path, its end left.
+    for (int k = 0; k < 3; ++k) side[k] = sign * orient(a, b, c[k]);
+    // Leaving through the inside of edge k: its start right of the path, its end left
+    // (mirrored in an inverted triangle).
     int exit = -1;
     for (int k = 0; k < 3; ++k)
       if (side[k] < 0 && side[(k + 1) % 3] > 0) exit = k;
@@ -90,25 +99,54 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
     const auto& fan = mesh.fan[w];
     const auto& fanT = mesh.fanTransition[w];
     const int m = mesh.halfedgeFanIndex[3 * f + through];
+    const int count = static_cast<int>(fan.size());
     const Transition toReference = fanT[m].inverse();
+    // The way on is the first wedge counter-clockwise after the current one that holds
+    // the direction d (same orientation) or the way back -d (the other orientation: the
+    // path turns back there). Without folds exactly one wedge other than the current one
+    // holds d.
     int next = -1;
     Transition T;
-    for (int j = 0; j < static_cast<int>(fan.size()) && next < 0; ++j) {
-      if (j == m) continue;
+    for (int i = 1; i < count && next < 0; ++i) {
+      const int j = mesh.fanOpen[w] ? i + m < count ? m + i : -1 : (m + i) % count;
+      if (j < 0) break;
       const int hj = fan[j];
+      const int sj = mesh.orientation[faceOf(hj)];
+      if (sj == 0) continue;
       const Transition candidate = fanT[j].after(toReference);
       Sector wedge;
+      wedge.sign = sj;
       wedge.apex = mesh.corner[hj];
       wedge.s0 = mesh.corner[nextOf(hj)] - wedge.apex;
       wedge.s1 = mesh.corner[prevOf(hj)] - wedge.apex;
-      wedge.closedEnd = mesh.fanOpen[w] && j + 1 == static_cast<int>(fan.size());
-      if (wedge.contains(candidate.applyToDirection(d))) {
+      wedge.closedEnd = mesh.fanOpen[w] && j + 1 == count;
+      const FixedPoint dj = candidate.applyToDirection(sj == state ? d : FixedPoint{-d.u, -d.v});
+      if (wedge.contains(dj)) {
         next = j;
         T = candidate;
       }
     }
-    // The current wedge holds the way back (its angle is below pi), so the way on is
-    // in another one; none at all means it leaves the surface or a wedge is degenerate.
+    if (next < 0 && mesh.fanOpen[w]) {
+      // An open fan: also look clockwise (before the current wedge).
+      for (int j = m - 1; j >= 0 && next < 0; --j) {
+        const int hj = fan[j];
+        const int sj = mesh.orientation[faceOf(hj)];
+        if (sj == 0) continue;
+        const Transition candidate = fanT[j].after(toReference);
+        Sector wedge;
+        wedge.sign = sj;
+        wedge.apex = mesh.corner[hj];
+        wedge.s0 = mesh.corner[nextOf(hj)] - wedge.apex;
+        wedge.s1 = mesh.corner[prevOf(hj)] - wedge.apex;
+        wedge.closedEnd = false;
+        const FixedPoint dj = candidate.applyToDirection(sj == state ? d : FixedPoint{-d.u, -d.v});
+        if (wedge.contains(dj)) {
+          next = j;
+          T = candidate;
+        }
+      }
+    }
+    // None at all means it leaves the surface or a wedge is degenerate.
     if (next < 0) {
       return fail(mesh.fanOpen[w] ? TraceFailure::Boundary : TraceFailure::Degenerate, f);
     }

@@ -3,6 +3,10 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <set>
 
 #include "ExtractionMesh.h"
@@ -42,6 +46,64 @@ bool onInputBoundary(const ExtractionMesh& mesh, const GridVertex& gv) {
   if (gv.kind == GridVertexKind::Edge) return mesh.opposite[gv.element] < 0;
   if (gv.kind == GridVertexKind::Vertex) return mesh.fanOpen[gv.element] != 0;
   return false;
+}
+
+// Faces may meet at a boundary vertex without sharing an edge there (around a hole the
+// extraction left): give each such fan its own copy of the vertex, so the output is a
+// 2-manifold whatever remains open.
+void splitNonManifoldVertices(QuadExtractionResult& result) {
+  std::map<std::pair<int, int>, std::pair<int, int>> edgeCorner;  // directed edge -> (face, corner at its end)
+  std::vector<int> first(result.faces.size() + 1, 0);
+  for (size_t f = 0; f < result.faces.size(); ++f) first[f + 1] = first[f] + static_cast<int>(result.faces[f].size());
+  std::vector<int> parent(first.back());
+  for (int c = 0; c < first.back(); ++c) parent[c] = c;
+  auto root = [&](int c) {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  };
+  for (size_t f = 0; f < result.faces.size(); ++f) {
+    const auto& face = result.faces[f];
+    const int m = static_cast<int>(face.size());
+    for (int k = 0; k < m; ++k) edgeCorner[{face[(k + m - 1) % m], face[k]}] = {static_cast<int>(f), k};
+  }
+  // The corner at v of the face after edge (v, w) and the corner at v of the face before
+  // edge (w, v) are neighbours in v's fan.
+  for (size_t f = 0; f < result.faces.size(); ++f) {
+    const auto& face = result.faces[f];
+    const int m = static_cast<int>(face.size());
+    for (int k = 0; k < m; ++k) {
+      auto it = edgeCorner.find({face[(k + 1) % m], face[k]});
+      if (it == edgeCorner.end()) continue;
+      const int a = root(first[f] + k), b = root(first[it->second.first] + it->second.second);
+      if (a != b) parent[a] = b;
+    }
+  }
+  std::map<int, int> fanCopy;  // root corner -> output vertex
+  std::vector<char> taken(result.positions.size(), 0);
+  for (size_t f = 0; f < result.faces.size(); ++f)
+    for (size_t k = 0; k < result.faces[f].size(); ++k) {
+      int& v = result.faces[f][k];
+      const int r = root(first[f] + static_cast<int>(k));
+      auto it = fanCopy.find(r);
+      if (it != fanCopy.end()) {
+        v = it->second;
+        continue;
+      }
+      if (!taken[v]) {
+        taken[v] = 1;
+        fanCopy[r] = v;
+        continue;
+      }
+      const int copy = static_cast<int>(result.positions.size());
+      result.positions.push_back(result.positions[v]);
+      result.vertexKind.push_back(result.vertexKind[v]);
+      result.vertexElement.push_back(result.vertexElement[v]);
+      result.vertexDirections.push_back(result.vertexDirections[v]);
+      result.vertexOnInputBoundary.push_back(result.vertexOnInputBoundary[v]);
+      ++result.stats.splitVertices;
+      fanCopy[r] = copy;
+      v = copy;
+    }
 }
 
 }  // namespace
@@ -93,6 +155,22 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
     for (auto& l : link[q])
       if (l.vertex >= 0 && link[l.vertex][l.edge].vertex < 0) l = {};
   stats.secondsTrace = since(t2);
+  if (std::getenv("QUADCAGE_EXTRACT_DEBUG")) {
+    const double u = static_cast<double>(mesh.unit);
+    for (int q = 0; q < n; ++q) {
+      const auto& gv = grid.vertices[q];
+      std::fprintf(stderr, "gv %d kind %d el %d uv (%g %g) sectors", q, static_cast<int>(gv.kind), gv.element,
+                   gv.uv.u / u, gv.uv.v / u);
+      for (const auto& s : gv.sectors)
+        std::fprintf(stderr, " [f%d %+d %.1f]", s.face, s.sign,
+                     s.full ? 360.0 : 180 / M_PI * std::atan2(static_cast<double>(s.s0.u) * s.s1.v - static_cast<double>(s.s0.v) * s.s1.u,
+                                                  static_cast<double>(s.s0.u) * s.s1.u + static_cast<double>(s.s0.v) * s.s1.v));
+      std::fprintf(stderr, "\n");
+      for (int i = 0; i < static_cast<int>(gv.edges.size()); ++i)
+        std::fprintf(stderr, "   le %d sec %d dir (%g %g) -> %d.%d\n", i, gv.edges[i].sector,
+                     gv.edges[i].direction.u / u, gv.edges[i].direction.v / u, link[q][i].vertex, link[q][i].edge);
+    }
+  }
 
   // Faces: arriving at a vertex through its local edge k, leave through k - 1, which keeps
   // the face on the left; a boundary vertex's edges do not wrap around its gap.
@@ -133,6 +211,18 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
       cycles.push_back(std::move(cycle));
     }
 
+  if (std::getenv("QUADCAGE_EXTRACT_DEBUG"))
+    for (const auto& cycle : cycles)
+      if (cycle.size() != 4 || std::set<int>(cycle.begin(), cycle.end()).size() != 4) {
+        std::fprintf(stderr, "cycle of %d:", static_cast<int>(cycle.size()));
+        for (int v : cycle) {
+          int neg = 0;
+          for (const auto& s : grid.vertices[v].sectors) neg += s.sign < 0;
+          std::fprintf(stderr, " %d(k%d,%dneg,%ddir)", v, static_cast<int>(grid.vertices[v].kind), neg,
+                       static_cast<int>(grid.vertices[v].edges.size()));
+        }
+        std::fprintf(stderr, "\n");
+      }
   OutputMesh out;
   std::vector<OutputMesh::VertexHandle> handle(n);
   for (auto& cycle : cycles) {
@@ -206,6 +296,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
     } while (g != h);
     if (!followsInput) ++stats.unwantedHoles;
   }
+  splitNonManifoldVertices(result);
   stats.secondsFaces = since(t3);
 
   std::sort(defects.begin(), defects.end());

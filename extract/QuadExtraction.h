@@ -43,6 +43,7 @@ struct ExtractionStats {
   int rejectedFaces = 0;          // closed walks that would break manifoldness
   int unwantedHoles = 0;          // output boundary loops that follow no input boundary
   int isolatedGridVertices = 0;   // dropped: in no face
+  int splitVertices = 0;          // copies made where faces met at a vertex in several fans
   double secondsPrepare = 0, secondsGridVertices = 0, secondsTrace = 0, secondsFaces = 0;
 };
 

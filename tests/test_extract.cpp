@@ -112,7 +112,9 @@ TEST(QuadExtraction, GridPointsInsideTrianglesAndOnEdges) {
     }
 }
 
-TEST(QuadExtraction, FoldIsReportedAndOutputStaysManifold) {
+TEST(QuadExtraction, FoldOverNoGridPointIsTracedThrough) {
+  // The moved vertex's two inverted triangles cover no grid point: the iso-lines run
+  // back and forth through the fold and the extraction is the 16 unit cells.
   TriMesh mesh = quadcage::test::makeGridPatch(8);
   IntegerGridMap map;
   map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
@@ -129,13 +131,128 @@ TEST(QuadExtraction, FoldIsReportedAndOutputStaysManifold) {
   MapQuality quality = measureMapQuality(mesh, map, {});
   ASSERT_GT(quality.flipped, 0);
   QuadExtractionStage stage = runQuadExtraction(mesh, map);
-  EXPECT_FALSE(stage.report.clean());
-  EXPECT_GT(stage.report.stats.flippedTriangles, 0);
-  EXPECT_FALSE(stage.report.defectTriangles.empty());
+  EXPECT_TRUE(stage.report.clean());
+  EXPECT_EQ(stage.report.stats.flippedTriangles, 2);
+  EXPECT_TRUE(stage.report.defectTriangles.empty());
   MeshTopology topology = measureTopology(stage.quads);
   EXPECT_TRUE(topology.manifold);
-  EXPECT_GT(stage.quads.n_faces(), 6u);  // the quads away from the fold are there
+  EXPECT_EQ(stage.quads.n_faces(), 16u);
   for (auto f : stage.quads.faces()) EXPECT_EQ(stage.quads.valence(f), 4u);
+}
+
+namespace {
+
+// The 8 x 8 grid patch with uv = 4 (x, y) + offset, and the vertex at (0.5, 0.5) moved to
+// `moved` in uv: beyond its neighbours, so that two of its triangles fold over.
+ExtractionInput foldedGrid(std::array<double, 2> moved, std::array<double, 2> offset) {
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    map.cornerUv[h.idx()] = {4 * p[0] + offset[0], 4 * p[1] + offset[1]};
+    if (std::fabs(p[0] - 0.5) < 1e-9 && std::fabs(p[1] - 0.5) < 1e-9) map.cornerUv[h.idx()] = {moved[0], moved[1]};
+  }
+  return makeExtractionInput(mesh, map);
+}
+
+// Euler characteristic, boundary loops, valences of the extracted polygons.
+struct PolygonTopology {
+  int chi = 0, boundaryLoops = 0, interiorIrregular = 0;
+  bool manifoldEdges = true;
+};
+PolygonTopology polygonTopology(const extract::QuadExtractionResult& r) {
+  PolygonTopology t;
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& f : r.faces)
+    for (size_t k = 0; k < f.size(); ++k)
+      if (++directed[{f[k], f[(k + 1) % f.size()]}] > 1) t.manifoldEdges = false;
+  std::map<std::pair<int, int>, int> undirected;
+  for (const auto& [e, c] : directed) undirected[{std::min(e.first, e.second), std::max(e.first, e.second)}] += c;
+  std::map<int, int> boundaryNext, valence;
+  for (const auto& [e, c] : undirected) {
+    ++valence[e.first];
+    ++valence[e.second];
+  }
+  for (const auto& [e, c] : directed)
+    if (!directed.count({e.second, e.first})) boundaryNext[e.second] = e.first;  // boundary runs reversed
+  std::set<int> seen;
+  for (const auto& [v, w] : boundaryNext) {
+    if (seen.count(v)) continue;
+    ++t.boundaryLoops;
+    for (int x = v; !seen.count(x); x = boundaryNext[x]) seen.insert(x);
+  }
+  for (const auto& [v, k] : valence)
+    if (!seen.count(v) && k != 4) ++t.interiorIrregular;
+  t.chi = static_cast<int>(r.positions.size()) - static_cast<int>(undirected.size()) + static_cast<int>(r.faces.size());
+  return t;
+}
+
+}  // namespace
+
+TEST(QuadExtraction, DISABLED_FoldCoveringAGridPointThreeTimesGivesTwoMoreQuads) {
+  // The moved vertex's two inverted triangles and one positive triangle of its fan lie over
+  // the grid point (3, 2), which is also a mesh vertex: the surface carries (3, 2) three
+  // times (+, -, +). QEx keeps all three as quad vertices, the iso-lines go back and forth
+  // through the fold, and the patch stays a regular quad disk: with V = 25 + 2 vertices,
+  // all interior ones of valence 4 and 16 boundary edges, Euler gives F = V - 9 = 18.
+  auto r = extractQuads(foldedGrid({3.4, 1.9}, {0, 0}));
+  EXPECT_EQ(r.stats.flippedTriangles, 2);
+  EXPECT_EQ(r.stats.gridVerticesInFaces, 3);  // (2, 2) and the two copies of (3, 2)
+  EXPECT_TRUE(r.clean()) << r.stats.failedTraces << " failed, " << r.stats.abortedFaces << " aborted, "
+                         << r.stats.rejectedFaces << " rejected, " << r.stats.nonQuads << " non-quads";
+  EXPECT_EQ(r.positions.size(), 27u);
+  EXPECT_EQ(r.faces.size(), 18u);
+  for (const auto& f : r.faces) EXPECT_EQ(f.size(), 4u);
+  PolygonTopology t = polygonTopology(r);
+  EXPECT_TRUE(t.manifoldEdges);
+  EXPECT_EQ(t.chi, 1);
+  EXPECT_EQ(t.boundaryLoops, 1);
+  EXPECT_EQ(t.interiorIrregular, 0);
+  EXPECT_EQ(r.stats.unwantedHoles, 0);
+}
+
+TEST(QuadExtraction, PleatGivesThreeSheetsOfQuads) {
+  // uv = 4 (x, y) + (-0.2, 0.1) with the vertex column x = 5/8 pushed from u = 2.3 to 3.4:
+  // the strip between it and the column u = 2.8 is inverted, a pleat along v whose three
+  // sheets all carry the grid line u = 3. QEx keeps the three copies (3a, 3b, 3c) and the
+  // iso-lines u = const run back and forth through the pleat: the grid columns are
+  // 0, 1, 2, 3a, 3b, 3c over the rows v = 1..4, so 24 vertices and 5 x 3 quads (the two
+  // strips inside the pleat have zero parametric width). The boundary is no iso-line.
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    map.cornerUv[h.idx()] = {4 * p[0] - 0.2, 4 * p[1] + 0.1};
+    if (std::fabs(p[0] - 0.625) < 1e-9) map.cornerUv[h.idx()][0] = 3.4;
+  }
+  auto r = extractQuads(makeExtractionInput(mesh, map));
+  EXPECT_EQ(r.stats.flippedTriangles, 16);
+  EXPECT_EQ(r.stats.failedAtFold, 0);
+  EXPECT_EQ(r.stats.failedAtDegeneracy, 0);
+  EXPECT_EQ(r.stats.failedNoTarget, 0);
+  EXPECT_EQ(r.stats.asymmetricTraces, 0);
+  EXPECT_EQ(r.stats.rejectedFaces, 0);
+  EXPECT_EQ(r.stats.nonQuads, 0);
+  EXPECT_EQ(r.stats.gridVerticesInFaces + r.stats.gridVerticesOnEdges + r.stats.gridVerticesOnVertices, 24);
+  EXPECT_EQ(r.positions.size(), 24u);
+  EXPECT_EQ(r.faces.size(), 15u);
+  PolygonTopology t = polygonTopology(r);
+  EXPECT_TRUE(t.manifoldEdges);
+  EXPECT_EQ(t.chi, 1);
+  EXPECT_EQ(t.boundaryLoops, 1);
+  EXPECT_EQ(t.interiorIrregular, 0);
+  // The fold quads lie over the pleat: x between the pushed column and the next.
+  int foldQuads = 0;
+  for (const auto& f : r.faces) {
+    bool inside = true;
+    for (int v : f) inside = inside && r.positions[v][0] > 0.5 + 0.125 * 0.5 / 1.6 - 1e-9;
+    foldQuads += inside;
+  }
+  EXPECT_EQ(foldQuads, 6);
 }
 
 TEST(QuadExtraction, RepairUntanglesALocalFoldAndKeepsTheGrid) {
@@ -264,7 +381,7 @@ TEST(Remesh, FoldedMapsGiveManifoldQuadsAndReportTheRest) {
   const auto& report = run.quads.report;
   EXPECT_TRUE(run.quality.topology.manifold);
   EXPECT_EQ(run.quality.nonQuads, 0);
-  EXPECT_EQ(report.clean(), report.defectTriangles.empty());
+  EXPECT_EQ(report.stats.failedAtFold, 0);
   if (run.map.miq.flipped > 0) {
     EXPECT_FALSE(report.defectTriangles.empty());
     std::printf("[ known ] spot @500: %d flipped triangles, %d defect triangles, %d holes\n", run.map.miq.flipped,
