@@ -3,9 +3,6 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <set>
 
@@ -155,26 +152,64 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
     for (auto& l : link[q])
       if (l.vertex >= 0 && link[l.vertex][l.edge].vertex < 0) l = {};
   stats.secondsTrace = since(t2);
-  if (std::getenv("QUADCAGE_EXTRACT_DEBUG")) {
-    const double u = static_cast<double>(mesh.unit);
-    for (int q = 0; q < n; ++q) {
-      const auto& gv = grid.vertices[q];
-      std::fprintf(stderr, "gv %d kind %d el %d uv (%g %g) sectors", q, static_cast<int>(gv.kind), gv.element,
-                   gv.uv.u / u, gv.uv.v / u);
-      for (const auto& s : gv.sectors)
-        std::fprintf(stderr, " [f%d %+d %.1f]", s.face, s.sign,
-                     s.full ? 360.0 : 180 / M_PI * std::atan2(static_cast<double>(s.s0.u) * s.s1.v - static_cast<double>(s.s0.v) * s.s1.u,
-                                                  static_cast<double>(s.s0.u) * s.s1.u + static_cast<double>(s.s0.v) * s.s1.v));
-      std::fprintf(stderr, "\n");
-      for (int i = 0; i < static_cast<int>(gv.edges.size()); ++i)
-        std::fprintf(stderr, "   le %d sec %d dir (%g %g) -> %d.%d\n", i, gv.edges[i].sector,
-                     gv.edges[i].direction.u / u, gv.edges[i].direction.v / u, link[q][i].vertex, link[q][i].edge);
+  // Faces: arriving at a vertex through its local edge k, leave through k - 1, which keeps
+  // the face on the left; a boundary vertex's edges do not wrap around its gap. Removed
+  // local edges are skipped.
+  auto t3 = Clock::now();
+  std::vector<std::vector<char>> dead(n);
+  for (int q = 0; q < n; ++q) dead[q].assign(link[q].size(), 0);
+  auto previousAlive = [&](int v, int k) {
+    const int degree = static_cast<int>(link[v].size());
+    for (int step = 0; step < degree; ++step) {
+      if (k == 0) {
+        if (grid.vertices[v].open) return -1;
+        k = degree;
+      }
+      --k;
+      if (!dead[v][k]) return k;
+    }
+    return -1;
+  };
+  // A fold-over can leave two grid points with the same uv joined by several go-and-return
+  // iso-segments: the faces between them are 2-gons of zero parametric area. Drop one edge
+  // of every 2-gon; a point left with two edges then lies inside an iso-line and is
+  // dissolved into it. Without folds no 2-gons exist and nothing changes.
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<int> touched;
+    for (int q = 0; q < n; ++q)
+      for (int i = 0; i < static_cast<int>(link[q].size()); ++i) {
+        const Link l = link[q][i];
+        if (dead[q][i] || l.vertex < 0 || l.vertex == q) continue;
+        const int k = previousAlive(l.vertex, l.edge);
+        if (k < 0 || link[l.vertex][k].vertex != q || previousAlive(q, link[l.vertex][k].edge) != i) continue;
+        dead[q][i] = dead[l.vertex][l.edge] = 1;
+        link[q][i] = link[l.vertex][l.edge] = {};
+        touched.push_back(q);
+        touched.push_back(l.vertex);
+        ++stats.removedDigons;
+        changed = true;
+      }
+    for (int v : touched) {
+      if (grid.vertices[v].open) continue;
+      std::vector<int> alive;
+      bool unconnected = false;
+      for (int i = 0; i < static_cast<int>(link[v].size()); ++i)
+        if (!dead[v][i]) {
+          alive.push_back(i);
+          unconnected = unconnected || link[v][i].vertex < 0;
+        }
+      if (alive.size() != 2 || unconnected) continue;
+      const Link a = link[v][alive[0]], c = link[v][alive[1]];
+      if (a.vertex == v || c.vertex == v || a.vertex == c.vertex) continue;
+      link[a.vertex][a.edge] = c;
+      link[c.vertex][c.edge] = a;
+      dead[v][alive[0]] = dead[v][alive[1]] = 1;
+      link[v][alive[0]] = link[v][alive[1]] = {};
+      ++stats.dissolvedVertices;
+      changed = true;
     }
   }
-
-  // Faces: arriving at a vertex through its local edge k, leave through k - 1, which keeps
-  // the face on the left; a boundary vertex's edges do not wrap around its gap.
-  auto t3 = Clock::now();
   std::vector<std::vector<char>> used(n);
   for (int q = 0; q < n; ++q) used[q].assign(link[q].size(), 0);
   std::vector<std::vector<int>> cycles;
@@ -189,10 +224,10 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
         used[cv][ce] = 1;
         cycle.push_back(cv);
         const Link l = link[cv][ce];
-        const int degree = static_cast<int>(link[l.vertex].size());
-        if (l.edge == 0 && grid.vertices[l.vertex].open) break;
+        const int next = previousAlive(l.vertex, l.edge);
+        if (next < 0) break;
         cv = l.vertex;
-        ce = (l.edge + degree - 1) % degree;
+        ce = next;
         if (cv == q && ce == i) {
           closed = true;
           break;
@@ -211,18 +246,6 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
       cycles.push_back(std::move(cycle));
     }
 
-  if (std::getenv("QUADCAGE_EXTRACT_DEBUG"))
-    for (const auto& cycle : cycles)
-      if (cycle.size() != 4 || std::set<int>(cycle.begin(), cycle.end()).size() != 4) {
-        std::fprintf(stderr, "cycle of %d:", static_cast<int>(cycle.size()));
-        for (int v : cycle) {
-          int neg = 0;
-          for (const auto& s : grid.vertices[v].sectors) neg += s.sign < 0;
-          std::fprintf(stderr, " %d(k%d,%dneg,%ddir)", v, static_cast<int>(grid.vertices[v].kind), neg,
-                       static_cast<int>(grid.vertices[v].edges.size()));
-        }
-        std::fprintf(stderr, "\n");
-      }
   OutputMesh out;
   std::vector<OutputMesh::VertexHandle> handle(n);
   for (auto& cycle : cycles) {

@@ -43,6 +43,8 @@ struct ExtractionStats {
   int rejectedFaces = 0;          // closed walks that would break manifoldness
   int unwantedHoles = 0;          // output boundary loops that follow no input boundary
   int isolatedGridVertices = 0;   // dropped: in no face
+  int removedDigons = 0;          // 2-gons between duplicate grid points (fold-overs): one edge dropped
+  int dissolvedVertices = 0;      // grid points left with two edges by that, merged into their iso-line
   int splitVertices = 0;          // copies made where faces met at a vertex in several fans
   double secondsPrepare = 0, secondsGridVertices = 0, secondsTrace = 0, secondsFaces = 0;
 };

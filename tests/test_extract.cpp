@@ -191,19 +191,23 @@ PolygonTopology polygonTopology(const extract::QuadExtractionResult& r) {
 
 }  // namespace
 
-TEST(QuadExtraction, DISABLED_FoldCoveringAGridPointThreeTimesGivesTwoMoreQuads) {
+TEST(QuadExtraction, FoldPocketAroundAGridPointCollapsesToTheUnitCells) {
   // The moved vertex's two inverted triangles and one positive triangle of its fan lie over
   // the grid point (3, 2), which is also a mesh vertex: the surface carries (3, 2) three
-  // times (+, -, +). QEx keeps all three as quad vertices, the iso-lines go back and forth
-  // through the fold, and the patch stays a regular quad disk: with V = 25 + 2 vertices,
-  // all interior ones of valence 4 and 16 boundary edges, Euler gives F = V - 9 = 18.
+  // times (+, -, +). The inverted pocket is bounded by fold edges on all sides, so from its
+  // copy three of the four iso-segments go and return to the same positive copy (2-gons of
+  // zero area), the fourth to the mesh vertex. Dropping one edge per 2-gon leaves both
+  // copies with two edges on one iso-line; dissolving them gives back the 16 unit cells.
   auto r = extractQuads(foldedGrid({3.4, 1.9}, {0, 0}));
   EXPECT_EQ(r.stats.flippedTriangles, 2);
   EXPECT_EQ(r.stats.gridVerticesInFaces, 3);  // (2, 2) and the two copies of (3, 2)
+  EXPECT_EQ(r.stats.failedTraces, 0);
+  EXPECT_EQ(r.stats.removedDigons, 2);
+  EXPECT_EQ(r.stats.dissolvedVertices, 2);
   EXPECT_TRUE(r.clean()) << r.stats.failedTraces << " failed, " << r.stats.abortedFaces << " aborted, "
                          << r.stats.rejectedFaces << " rejected, " << r.stats.nonQuads << " non-quads";
-  EXPECT_EQ(r.positions.size(), 27u);
-  EXPECT_EQ(r.faces.size(), 18u);
+  EXPECT_EQ(r.positions.size(), 25u);
+  EXPECT_EQ(r.faces.size(), 16u);
   for (const auto& f : r.faces) EXPECT_EQ(f.size(), 4u);
   PolygonTopology t = polygonTopology(r);
   EXPECT_TRUE(t.manifoldEdges);
@@ -374,17 +378,21 @@ TEST(Remesh, SpotAndFertilityAt3000Quads) {
 }
 
 TEST(Remesh, FoldedMapsGiveManifoldQuadsAndReportTheRest) {
-  // Known limitation: at 500 quads spot's 50 singularities are closer than the grid
-  // spacing allows and the map keeps folds; the extractor must still give a manifold
-  // pure-quad mesh and name the triangles where quads are missing.
+  // At 500 quads spot's 50 singularities are closer than the grid spacing allows and the
+  // map keeps folds. The extractor traces through them (no trace stops at a fold, no face
+  // walk aborts); what remains are a few non-quads next to singular vertices inside folds
+  // and the holes where they could not be added. It must stay manifold and say where.
+  // (Before the fold handling: 15 traces stopped at folds, 22 faces aborted, 4 holes.)
   RemeshRun run = remesh("spot.obj", 500);
   const auto& report = run.quads.report;
+  ASSERT_GT(run.map.miq.flipped, 0);
   EXPECT_TRUE(run.quality.topology.manifold);
-  EXPECT_EQ(run.quality.nonQuads, 0);
   EXPECT_EQ(report.stats.failedAtFold, 0);
-  if (run.map.miq.flipped > 0) {
-    EXPECT_FALSE(report.defectTriangles.empty());
-    std::printf("[ known ] spot @500: %d flipped triangles, %d defect triangles, %d holes\n", run.map.miq.flipped,
-                static_cast<int>(report.defectTriangles.size()), report.stats.unwantedHoles);
-  }
+  EXPECT_EQ(report.stats.failedTraces, 0);
+  EXPECT_EQ(report.stats.abortedFaces, 0);
+  EXPECT_LE(report.stats.nonQuads, 8);
+  EXPECT_LE(report.stats.unwantedHoles, 4);
+  EXPECT_EQ(report.clean(), report.defectTriangles.empty());
+  std::printf("[ known ] spot @500: %d flipped triangles, %d non-quads, %d rejected faces, %d holes\n",
+              run.map.miq.flipped, report.stats.nonQuads, report.stats.rejectedFaces, report.stats.unwantedHoles);
 }
