@@ -9,6 +9,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "io/AtomicFile.h"
 #include "mesh/MeshError.h"
@@ -64,6 +65,51 @@ class SoupImporter : public OpenMesh::IO::ImporterT<PolyMesh> {
   PolyMesh& scratch_;
   PolygonSoup& soup_;
 };
+
+// OpenMesh's OFF reader does not notice an ASCII file that ends before the vertex and
+// face counts of its header and hands back uninitialised face indices. Counts the
+// data lines (one per vertex, one per face) and refuses a file with fewer. Binary and
+// n-dimensional (nOFF) files are left to the reader; counts on the keyword line, which
+// the reader does not understand either, are refused.
+void checkAsciiOffComplete(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MeshError(MeshErrorKind::Unreadable, path, "cannot open file");
+  std::string line;
+  auto nextDataLine = [&](std::string& out) {
+    while (std::getline(in, line)) {
+      const size_t hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      out = line;
+      return true;
+    }
+    return false;
+  };
+  std::string header;
+  if (!nextDataLine(header)) return;
+  std::istringstream headerTokens(header);
+  std::string keyword;
+  headerTokens >> keyword;
+  if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0) return;
+  if (keyword.find('n') != std::string::npos || header.find("BINARY") != std::string::npos) return;
+  std::string extra;
+  if (headerTokens >> extra)  // the reader would take the next line for the counts
+    throw MeshError(MeshErrorKind::Unreadable, path,
+                    "OFF header with the counts on the keyword line (put them on the next line)");
+  long long vertices = -1, faces = -1;
+  std::string counts;
+  std::istringstream countTokens(nextDataLine(counts) ? counts : std::string());
+  if (!(countTokens >> vertices >> faces))
+    throw MeshError(MeshErrorKind::Unreadable, path, "OFF file without vertex and face counts");
+  if (vertices < 0 || faces < 0) throw MeshError(MeshErrorKind::Unreadable, path, "negative counts in OFF header");
+  long long lines = 0;
+  std::string data;
+  while (lines < vertices + faces && nextDataLine(data)) ++lines;
+  if (lines < vertices + faces)
+    throw MeshError(MeshErrorKind::Unreadable, path,
+                    "truncated OFF file: the header announces " + std::to_string(vertices) + " vertices and " +
+                        std::to_string(faces) + " faces, the file has " + std::to_string(lines) + " data lines");
+}
 
 void silenceOpenMesh() {
   static bool done = false;
@@ -167,6 +213,7 @@ PolygonSoup readPolygonSoup(const std::string& path) {
     if (!probe) throw MeshError(MeshErrorKind::Unreadable, path, "cannot open file");
     if (probe.peek() == std::ifstream::traits_type::eof()) throw MeshError(MeshErrorKind::Empty, path, "file is empty");
   }
+  if (lowerExtension(path) == ".off") checkAsciiOffComplete(path);
   PolygonSoup soup;
   soup.sourcePath = path;
   PolyMesh scratch;
@@ -192,6 +239,11 @@ PolygonSoup readPolygonSoup(const std::string& path) {
 TriMeshLoad buildTriMesh(const PolygonSoup& soup, const LoadOptions& options) {
   SoupAnalysis analysis = analyzeSoup(soup, options.validation);
   throwIfErrors(analysis.report);
+  if (analysis.untriangulableFace >= 0)
+    throw MeshError(MeshErrorKind::NotTriangulable, soup.sourcePath,
+                    "polygon cannot be split into triangles without a duplicate triangle or non-manifold edge "
+                    "(every diagonal is an edge of the mesh or needed by a neighbouring polygon)",
+                    "face", analysis.untriangulableFace);
   TriMeshLoad load;
   addVertices(load.mesh, soup, analysis);
   for (const auto& t : analysis.triangles) {

@@ -25,7 +25,8 @@ struct TriMeshLoad {
 
 // Read + validate + repair (drop unreferenced vertices, triangulate polygons, make the
 // orientation consistent). Throws MeshError naming the file and the first problem
-// that cannot be repaired.
+// that cannot be repaired; NotTriangulable (naming the face) for a valid polygon mesh
+// with a polygon that every split would give a duplicate triangle or non-manifold edge.
 TriMeshLoad loadTriMesh(const std::string& path, const LoadOptions& options = {});
 TriMeshLoad buildTriMesh(const PolygonSoup& soup, const LoadOptions& options = {});
 

@@ -51,6 +51,7 @@ struct ValidationReport {
   int64_t fileVertices = 0;
   int64_t fileFaces = 0;
   // Topology after the safe repairs (unreferenced vertices dropped, polygons triangulated).
+  // The checks themselves run on the polygons' own edges, not on the triangulation.
   int64_t vertices = 0;
   int64_t edges = 0;
   int64_t faces = 0;  // triangles
