@@ -312,7 +312,7 @@ struct RemeshRun {
   QuadMeshQuality quality;
 };
 
-RemeshRun remesh(const std::string& file, int faces) {
+RemeshRun remesh(const std::string& file, int faces, bool features = false) {
   RemeshRun run;
   run.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
   FieldStageOptions fieldOptions;
@@ -320,7 +320,7 @@ RemeshRun remesh(const std::string& file, int faces) {
   run.field = runFieldStage(run.mesh, fieldOptions);
   MiqOptions miq;
   miq.targetFaces = faces;
-  run.map = runMapStage(run.mesh, run.field, miq, false);
+  run.map = runMapStage(run.mesh, run.field, miq, features);
   run.quads = runQuadExtraction(run.mesh, run.map.miq.map);
   run.quality = measureQuadMeshQuality(run.quads.quads, &run.mesh, {});
   return run;
@@ -445,4 +445,33 @@ TEST(QuadExtraction, BowTieVerticesAreSplitIntoOnePerFan) {
   EXPECT_TRUE(faces[0][0] == 13 || faces[1][0] == 13);
   EXPECT_EQ(faces[2], (std::vector<int>{7, 8, 9, 10}));
   EXPECT_EQ(faces[3], (std::vector<int>{8, 11, 12, 9}));
+}
+
+TEST(Remesh, FandiskFeatureEdgesBecomeEdgeLoops) {
+  RemeshRun run = remesh("fandisk.obj", 3000, true);
+  const auto& featureEdge = run.field.constraints.featureEdge;
+  int features = 0;
+  for (auto e : run.mesh.edges()) {
+    if (!featureEdge[e.idx()]) continue;
+    ++features;
+    // In either adjacent face, one coordinate is the same integer at both endpoints.
+    for (auto h : {e.h0(), e.h1()}) {
+      if (h.is_boundary()) continue;
+      const Uv& a = run.map.miq.map.cornerUv[h.prev().idx()];
+      const Uv& b = run.map.miq.map.cornerUv[h.idx()];
+      const bool onU = a[0] == b[0] && a[0] == std::round(a[0]);
+      const bool onV = a[1] == b[1] && a[1] == std::round(a[1]);
+      EXPECT_TRUE(onU || onV) << "feature edge " << e.idx() << " is not on an iso-line";
+    }
+  }
+  EXPECT_GT(features, 100);
+  EXPECT_TRUE(run.quality.topology.manifold);
+  EXPECT_EQ(run.quality.topology.genus, 0);
+  EXPECT_NEAR(run.quality.topology.faces, 3000, 450);
+  // Known limitation: the iso-line constraints pin the vertices at feature corners, and
+  // the map keeps a few folds there (untangling may only slide vertices along the lines).
+  EXPECT_LE(run.map.miq.flipped, 15);
+  EXPECT_LE(run.quality.nonQuads, 8);
+  std::printf("[ known ] fandisk --features @3000: %d flipped, %d non-quads, %d holes\n", run.map.miq.flipped,
+              run.quality.nonQuads, run.quads.report.stats.unwantedHoles);
 }

@@ -1,5 +1,6 @@
 #include "param/FoldoverRepair.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -153,7 +154,7 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
     struct Free {
       OpenMesh::SmartVertexHandle v;
       VertexFan fan;
-      int keep = -1;  // coordinate (in the reference chart) that must not change
+      std::array<bool, 2> keep{false, false};  // coordinates (reference chart) that must not change
     };
     std::vector<Free> free;
     for (auto v : mesh.vertices()) {
@@ -161,19 +162,36 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
       bool inside = true;
       for (auto f : v.faces()) inside = inside && inRegion[f.idx()];
       if (!inside) continue;
-      Free fv{v, makeFan(mesh, map, v), -1};
+      Free fv{v, makeFan(mesh, map, v), {false, false}};
       if (!fv.fan.usable || fv.fan.out.empty()) continue;
-      const Uv& self = map.cornerUv[fv.fan.out[0].prev().idx()];
-      if (fv.fan.open) {
-        // First boundary edge v -> a lies in the reference chart.
-        const Uv& a = map.cornerUv[fv.fan.out[0].idx()];
-        const bool keepU = self[0] == a[0] && isInteger(self[0]);
-        const bool keepV = self[1] == a[1] && isInteger(self[1]);
-        if (keepU == keepV) continue;  // a corner (both) or no iso-line (neither): pinned
-        fv.keep = keepU ? 0 : 1;
-      } else if (isInteger(self[0]) && isInteger(self[1])) {
-        continue;  // an interior grid point stays where the solver put it
+      // Boundary and aligned (feature) edges at v keep their iso-line: the shared integer
+      // coordinate, expressed in v's reference chart, stays. An aligned edge that is on
+      // no iso-line, or two families meeting at v, pin it.
+      bool pin = false;
+      std::array<bool, 2> keep{false, false};
+      for (size_t k = 0; k < fv.fan.out.size() && !pin; ++k) {
+        const int rotation = fv.fan.fromReference[k].rotation;
+        const Uv& self = map.cornerUv[fv.fan.out[k].prev().idx()];
+        for (auto edgeHalf : {fv.fan.out[k], fv.fan.out[k].prev()}) {
+          auto e = edgeHalf.edge();
+          const bool aligned = e.is_boundary() || (!options.alignedEdges.empty() && options.alignedEdges[e.idx()]);
+          if (!aligned) continue;
+          const Uv& other = edgeHalf == fv.fan.out[k] ? map.cornerUv[fv.fan.out[k].idx()]
+                                                      : map.cornerUv[fv.fan.out[k].next().idx()];
+          bool onIsoLine = false;
+          for (int c = 0; c < 2; ++c)
+            if (self[c] == other[c] && isInteger(self[c])) {
+              keep[rotation % 2 == 0 ? c : 1 - c] = true;
+              onIsoLine = true;
+            }
+          if (!onIsoLine) pin = true;
+        }
       }
+      const Uv& self = map.cornerUv[fv.fan.out[0].prev().idx()];
+      if (pin || (keep[0] && keep[1])) continue;
+      // An interior grid point stays where the solver put it.
+      if (!keep[0] && !keep[1] && isInteger(self[0]) && isInteger(self[1])) continue;
+      fv.keep = keep;
       free.push_back(std::move(fv));
     }
     for (int sweep = 0; sweep < options.sweeps; ++sweep) {
@@ -197,7 +215,8 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
         }
         Uv p{sum[0] / count, sum[1] / count};
         const Uv self = map.cornerUv[fan.out[0].prev().idx()];
-        if (fv.keep >= 0) p[fv.keep] = self[fv.keep];
+        for (int c = 0; c < 2; ++c)
+          if (fv.keep[c]) p[c] = self[c];
         for (size_t k = 0; k < fan.out.size(); ++k) map.cornerUv[fan.out[k].prev().idx()] = fan.fromReference[k].apply(p);
         moved[fv.v.idx()] = 1;
       }

@@ -15,6 +15,8 @@ namespace quadcage {
 struct FoldoverRepairOptions {
   int growthRounds = 5;   // region = flipped triangles grown by 2, 3, ... rings
   int sweeps = 200;       // Gauss-Seidel sweeps per round
+  // Per edge: must stay on its iso-line (sharp features); boundary edges always do.
+  std::vector<char> alignedEdges;
 };
 
 struct FoldoverRepairResult {
@@ -25,7 +27,8 @@ struct FoldoverRepairResult {
 };
 
 // `fixedVertices`: vertices that must not move (singularities), besides the ones this
-// function pins itself (integer points on boundaries, vertices next to degenerate edges).
+// function pins itself (grid points, corners of iso-line chains, vertices next to
+// degenerate edges); vertices on boundary or aligned edges slide along their iso-line.
 FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, const std::vector<int>& fixedVertices,
                                      const FoldoverRepairOptions& options = {});
 

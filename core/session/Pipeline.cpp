@@ -35,7 +35,10 @@ MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions op
   result.miq = computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut, stage.singularVertices,
                                          options);
   if (result.miq.flipped > 0) {
-    result.repair = repairFoldovers(mesh, result.miq.map, stage.singularVertices, repair);
+    // Singularities stay; vertices on feature iso-lines slide along them.
+    FoldoverRepairOptions repairOptions = repair;
+    if (repairOptions.alignedEdges.empty()) repairOptions.alignedEdges = options.featureEdges;
+    result.repair = repairFoldovers(mesh, result.miq.map, stage.singularVertices, repairOptions);
     result.miq.flipped = result.repair.flippedAfter;
   }
   return result;
