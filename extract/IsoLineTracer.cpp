@@ -107,45 +107,30 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
     // holds d.
     int next = -1;
     Transition T;
-    for (int i = 1; i < count && next < 0; ++i) {
-      const int j = mesh.fanOpen[w] ? i + m < count ? m + i : -1 : (m + i) % count;
-      if (j < 0) break;
+    auto tryWedge = [&](int j, bool closedEnd) {
       const int hj = fan[j];
       const int sj = mesh.orientation[faceOf(hj)];
-      if (sj == 0) continue;
+      if (sj == 0) return false;
       const Transition candidate = fanT[j].after(toReference);
       Sector wedge;
       wedge.sign = sj;
       wedge.apex = mesh.corner[hj];
       wedge.s0 = mesh.corner[nextOf(hj)] - wedge.apex;
       wedge.s1 = mesh.corner[prevOf(hj)] - wedge.apex;
-      wedge.closedEnd = mesh.fanOpen[w] && j + 1 == count;
-      const FixedPoint dj = candidate.applyToDirection(sj == state ? d : FixedPoint{-d.u, -d.v});
-      if (wedge.contains(dj)) {
-        next = j;
-        T = candidate;
-      }
+      wedge.closedEnd = closedEnd;
+      if (!wedge.contains(candidate.applyToDirection(sj == state ? d : FixedPoint{-d.u, -d.v}))) return false;
+      next = j;
+      T = candidate;
+      return true;
+    };
+    for (int i = 1; i < count && next < 0; ++i) {
+      const int j = mesh.fanOpen[w] ? (i + m < count ? m + i : -1) : (m + i) % count;
+      if (j < 0) break;
+      tryWedge(j, mesh.fanOpen[w] && j + 1 == count);
     }
-    if (next < 0 && mesh.fanOpen[w]) {
-      // An open fan: also look clockwise (before the current wedge).
-      for (int j = m - 1; j >= 0 && next < 0; --j) {
-        const int hj = fan[j];
-        const int sj = mesh.orientation[faceOf(hj)];
-        if (sj == 0) continue;
-        const Transition candidate = fanT[j].after(toReference);
-        Sector wedge;
-        wedge.sign = sj;
-        wedge.apex = mesh.corner[hj];
-        wedge.s0 = mesh.corner[nextOf(hj)] - wedge.apex;
-        wedge.s1 = mesh.corner[prevOf(hj)] - wedge.apex;
-        wedge.closedEnd = false;
-        const FixedPoint dj = candidate.applyToDirection(sj == state ? d : FixedPoint{-d.u, -d.v});
-        if (wedge.contains(dj)) {
-          next = j;
-          T = candidate;
-        }
-      }
-    }
+    // An open fan: also look clockwise (before the current wedge).
+    if (mesh.fanOpen[w])
+      for (int j = m - 1; j >= 0 && next < 0; --j) tryWedge(j, false);
     // None at all means it leaves the surface or a wedge is degenerate.
     if (next < 0) {
       return fail(mesh.fanOpen[w] ? TraceFailure::Boundary : TraceFailure::Degenerate, f);
