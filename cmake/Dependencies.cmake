@@ -33,10 +33,11 @@ if(QUADCAGE_BUILD_VIEWER)
   find_package(OpenGL REQUIRED)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 endif()
-if(QUADCAGE_BUILD_VIEWER)
-  # OpenImageIO's own CMake config is broken on Debian 12 (names /usr/include/opencv4).
-  pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-endif()
+# OpenImageIO: the viewer's screenshots and core/bake's maps. Its own CMake config is
+# broken on Debian 12 (names /usr/include/opencv4). Core does not link it: loading its
+# ~260 shared libraries costs about a second per process, so the bake loads it with
+# dlopen through a small module (core/bake/oiio, see core/bake/ImageFiles.h).
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 if(QUADCAGE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -17,5 +17,6 @@ void addFieldCommand(CLI::App& app, RunFunction& run);
 void addParamCommand(CLI::App& app, RunFunction& run);
 void addStatsCommand(CLI::App& app, RunFunction& run);
 void addRemeshCommand(CLI::App& app, RunFunction& run);
+void addBakeCommand(CLI::App& app, RunFunction& run);
 
 }  // namespace quadcage::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   addParamCommand(app, run);
   addStatsCommand(app, run);
   addRemeshCommand(app, run);
+  addBakeCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
