@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <stdexcept>
 
@@ -141,32 +142,56 @@ nlohmann::json writeBakeFolder(const std::string& folder, const PolyMesh& cage, 
     writeCageObj((staging / "cage.obj").string(), cage, a, "cage.mtl", "quadcage_bake");
     files.push_back("cage.obj");
 
-    // One EXR per group, channels in bake order.
+    // Every image is an independent task: encoded in parallel (zlib dominates), the
+    // files are the same with any number of threads.
+    imageModulePath();  // load the OpenImageIO module once, up front
+    std::vector<std::function<void()>> tasks;
     std::vector<std::string> groups;
     for (const auto& c : result.channels)
       if (std::find(groups.begin(), groups.end(), c.group) == groups.end()) groups.push_back(c.group);
     for (const std::string& group : groups) {
-      FloatImage image;
-      image.width = a.width;
-      image.height = a.height;
-      std::vector<const BakedChannel*> members;
-      for (const auto& c : result.channels)
-        if (c.group == group) {
-          members.push_back(&c);
-          image.channels.push_back(c.name);
-        }
-      image.pixels.resize(static_cast<size_t>(a.width) * static_cast<size_t>(a.height) * members.size());
-      for (size_t i = 0, n = members.front()->values.size(); i < n; ++i)
-        for (size_t k = 0; k < members.size(); ++k) image.pixels[i * members.size() + k] = members[k]->values[i];
-      writeExr((staging / (group + ".exr")).string(), image);
       files.push_back(group + ".exr");
+      tasks.push_back([&result, &a, &staging, group] {
+        FloatImage image;
+        image.width = a.width;
+        image.height = a.height;
+        std::vector<const BakedChannel*> members;
+        for (const auto& c : result.channels)
+          if (c.group == group) {
+            members.push_back(&c);
+            image.channels.push_back(c.name);
+          }
+        image.pixels.resize(static_cast<size_t>(a.width) * static_cast<size_t>(a.height) * members.size());
+        for (size_t i = 0, n = members.front()->values.size(); i < n; ++i)
+          for (size_t k = 0; k < members.size(); ++k) image.pixels[i * members.size() + k] = members[k]->values[i];
+        writeExr((staging / (group + ".exr")).string(), image);
+      });
     }
-
     nlohmann::json maps = nlohmann::json::array();
-    for (const auto& c : result.channels) {
-      ChannelLegend l = channelLegend(result, c);
-      writePngRgb8((staging / pngName(c)).string(), a.width, a.height, colorMapped(result, c, l));
+    std::vector<ChannelLegend> legends(result.channels.size());
+    for (size_t k = 0; k < result.channels.size(); ++k) {
+      const BakedChannel& c = result.channels[k];
       files.push_back(pngName(c));
+      tasks.push_back([&result, &a, &staging, &c, &legend = legends[k]] {
+        legend = channelLegend(result, c);
+        writePngRgb8((staging / pngName(c)).string(), a.width, a.height, colorMapped(result, c, legend));
+      });
+    }
+    std::vector<std::string> errors(tasks.size());
+    const int n = static_cast<int>(tasks.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, result.threads))
+    for (int k = 0; k < n; ++k) {
+      try {
+        tasks[static_cast<size_t>(k)]();
+      } catch (const std::exception& e) {
+        errors[static_cast<size_t>(k)] = e.what();
+      }
+    }
+    for (const auto& e : errors)
+      if (!e.empty()) throw std::runtime_error(e);
+    for (size_t k = 0; k < result.channels.size(); ++k) {
+      const BakedChannel& c = result.channels[k];
+      const ChannelLegend& l = legends[k];
       maps.push_back({{"name", c.name},
                       {"exr", c.group + ".exr"},
                       {"channel", c.name},
