@@ -298,7 +298,9 @@ TEST(Bake, GuttersAreFilledAndNothingElse) {
         EXPECT_EQ(conformal->values[r.texel(x, y)], 2.0f) << x << "," << y;  // dilated: the tile's value
       }
   for (size_t i = 0; i < inCell.size(); ++i) {
-    if (!inCell[i]) ASSERT_EQ(r.coverage[i], 0) << i;
+    if (!inCell[i]) {
+      ASSERT_EQ(r.coverage[i], 0) << i;
+    }
   }
 }
 
@@ -360,7 +362,9 @@ TEST(Bake, TileParameterIsTheLimitPatchParameterAndBakingIsDeterministic) {
     for (int k = 0; k < 4; ++k) {
       Vec3 q = limit.evaluate(f.idx(), st[k][0], st[k][1]).position;
       for (int other = 0; other < 4; ++other) {
-        if (other != k) EXPECT_LT((q - p[k]).norm(), (q - p[other]).norm()) << "face " << f.idx() << " corner " << k;
+        if (other != k) {
+          EXPECT_LT((q - p[k]).norm(), (q - p[other]).norm()) << "face " << f.idx() << " corner " << k;
+        }
       }
     }
   }
@@ -382,6 +386,48 @@ TEST(Bake, TileParameterIsTheLimitPatchParameterAndBakingIsDeterministic) {
   });
   EXPECT_GT(maxAbs, 0);
   EXPECT_LT(maxAbs, 0.02);
+}
+
+// Against the cage's own limit surface (sampled by subdivision, projected to the limit
+// and triangulated) the deviation is the sampling error: small, and smaller on a finer
+// sampling.
+TEST(Bake, DeviationAgainstTheCagesOwnLimitSurfaceShrinksWithItsSampling) {
+  TriMesh torus = makeTorus(2.0, 0.7, 36, 16);
+  FieldStage field = runFieldStage(torus, {});
+  MiqOptions miq;
+  miq.targetFaces = 150;
+  MapStage mapStage = runMapStage(torus, field, miq, false);
+  PolyMesh cage = extractCage(torus, mapStage.miq.map);
+  ASSERT_GT(cage.n_faces(), 80u);
+  double previous = 1e9;
+  for (int levels : {2, 4}) {
+    SubdivisionOptions so;
+    so.levels = levels;
+    so.projectToLimit = true;
+    PolyMesh limitQuads = subdivide(cage, so).mesh;
+    TriMesh limitMesh;
+    for (auto v : limitQuads.vertices()) limitMesh.add_vertex(limitQuads.point(v));
+    for (auto f : limitQuads.faces()) {
+      std::vector<OpenMesh::VertexHandle> c;
+      for (auto v : f.vertices()) c.push_back(v);
+      limitMesh.add_face(c[0], c[1], c[2]);
+      limitMesh.add_face(c[0], c[2], c[3]);
+    }
+    IntegerGridMap none;  // the deviation does not look at the map
+    none.cornerUv.assign(limitMesh.n_halfedges(), Uv{0, 0});
+    BakeOptions options;
+    options.maps = kBakeDeviation;
+    options.atlas = {0, 8, 1};
+    BakeResult r = bakeMaps(limitMesh, none, cage, options);
+    const BakedChannel* d = r.channel("deviation");
+    double maxAbs = 0;
+    forEachTileTexel(r.atlas, [&](int, int x, int y, double, double) {
+      maxAbs = std::max(maxAbs, std::fabs(static_cast<double>(d->values[r.texel(x, y)])));
+    });
+    EXPECT_LT(maxAbs, levels == 2 ? 5e-3 : 5e-4) << levels << " levels";
+    EXPECT_LT(maxAbs, previous / 4) << "quadratic convergence of the sampling";
+    previous = maxAbs;
+  }
 }
 
 TEST(CliBake, TorusWritesEveryMapAndExitsZero) {
