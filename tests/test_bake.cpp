@@ -453,7 +453,8 @@ TEST(CliBake, TorusWritesEveryMapAndExitsZero) {
   for (const auto& e : fs::directory_iterator(fs::path(dir).parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "staging left: " << e.path();
 
-  // Only the maps asked for; an existing folder keeps its other files.
+  // Only the maps asked for; an existing folder keeps its other files but loses the
+  // previous bake's maps.
   writeFile(dir + "/notes.txt", "mine");
   ASSERT_EQ(bakeCli(quote(samplePath("torus.obj")) + " --faces 300 --texel-density 4 --maps flip -q -o " + quote(dir), &text), 0)
       << text;
@@ -462,6 +463,9 @@ TEST(CliBake, TorusWritesEveryMapAndExitsZero) {
   ASSERT_EQ(j["maps"].size(), 1u);
   EXPECT_EQ(j["maps"][0]["name"], "flip");
   EXPECT_EQ(j["atlas"]["tile"], 4);
+  EXPECT_TRUE(fileExists(dir + "/flip.exr"));
+  EXPECT_FALSE(fileExists(dir + "/deviation.exr")) << "maps of the previous bake do not fit the new atlas";
+  EXPECT_FALSE(fileExists(dir + "/distortion_conformal.png"));
 }
 
 TEST(CliBake, BadInputExitsOneAndLeavesNoFolder) {

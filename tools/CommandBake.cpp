@@ -9,6 +9,7 @@
 
 #include "Commands.h"
 #include "bake/BakeOutput.h"
+#include "bake/ImageFiles.h"
 #include "bake/MapBaker.h"
 #include "mesh/MeshIO.h"
 #include "quality/MapQuality.h"
@@ -44,8 +45,9 @@ int runBake(const BakeCliOptions& o) {
   auto t = Clock::now();
   TriMeshLoad load = loadTriMesh(o.input);
   for (const auto& r : load.repairs) std::cerr << "note: " << o.input << ": " << r << "\n";
+  imageModulePath();  // OpenImageIO loads (or fails) before the work, not after it
   const double secondsLoad = since(t);
-  progress("load", secondsLoad);
+  progress("load (mesh, OpenImageIO)", secondsLoad);
 
   FieldStageOptions fieldOptions;
   fieldOptions.constraints.alignToFeatures = true;

@@ -38,7 +38,10 @@ double quantile(std::vector<float>& values, double q) {
   return values[k];
 }
 
-std::string pngName(const BakedChannel& c) { return c.group == c.name ? c.name + ".png" : c.group + "_" + c.name + ".png"; }
+std::string pngName(const std::string& channel, const std::string& group) {
+  return group == channel ? channel + ".png" : group + "_" + channel + ".png";
+}
+std::string pngName(const BakedChannel& c) { return pngName(c.name, c.group); }
 
 }  // namespace
 
@@ -234,6 +237,13 @@ nlohmann::json writeBakeFolder(const std::string& folder, const PolyMesh& cage, 
     } else {
       for (const auto& f : files) fs::rename(staging / f, target / f);
       fs::remove(staging);
+      // A previous bake's maps that this one did not write would not fit the new atlas.
+      for (const char* group : {"distortion", "flip", "deviation"})
+        if (std::find(groups.begin(), groups.end(), group) == groups.end()) {
+          fs::remove(target / (std::string(group) + ".exr"), ec);
+          for (const char* channel : {"dirichlet", "conformal", "area", "flip", "deviation"})
+            fs::remove(target / pngName(channel, group), ec);
+        }
     }
   } catch (const fs::filesystem_error& e) {
     std::error_code ignored;

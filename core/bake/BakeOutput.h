@@ -5,7 +5,8 @@
 // maps.json with the atlas, every map's file, channel, colour map, value range and
 // statistics. All or nothing: the files are written into a hidden staging folder next
 // to the target, which is then renamed to it (or, when the target folder exists, its
-// files are renamed into it one by one); on failure the staging folder is removed.
+// files are renamed into it one by one, and map files of a previous bake that this one
+// did not write are removed); on failure the staging folder is removed.
 #include <nlohmann/json.hpp>
 #include <string>
 
