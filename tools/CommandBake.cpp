@@ -130,7 +130,7 @@ void addBakeCommand(CLI::App& app, RunFunction& run) {
   auto density = cmd->add_option("--texel-density", o->texelDensity, "Texels per quad edge (tile size)")
                      ->check(CLI::Range(1, 4096));
   cmd->add_option("--size", o->size, "Atlas width = height in texels (default 2048)")
-      ->check(CLI::Range(8, 16384))
+      ->check(CLI::Range(8, 8192))
       ->excludes(density);
   cmd->add_option("--gutter", o->gutter, "Texels of gutter around each tile (default 2)")->check(CLI::Range(0, 64));
   cmd->add_option("--threads", o->threads, "Threads for baking (default: all cores)")->check(CLI::NonNegativeNumber);

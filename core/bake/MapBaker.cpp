@@ -198,8 +198,19 @@ BakeResult bakeMaps(const TriMesh& input, const IntegerGridMap& map, const PolyM
       std::array<Vec3, 4> p;
       int k = 0;
       for (auto v : fh.vertices()) p[k++] = cage.point(v);
+      // A face OpenSubdiv gives no limit patch keeps NaN deviations (counted), rather
+      // than failing the whole bake.
       std::vector<LimitSample> samples;
-      if (deviation) samples = limit->evaluate(face, st);
+      bool hasLimit = deviation;
+      if (deviation) {
+        try {
+          samples = limit->evaluate(face, st);
+        } catch (const std::exception&) {
+          hasLimit = false;
+#pragma omp atomic
+          ++r.facesWithoutLimit;
+        }
+      }
       const int x0 = a.tileX(face), y0 = a.tileY(face);
       ClosestPoint hint, rowHint;
       for (int row = 0; row < T; ++row) {
@@ -221,7 +232,9 @@ BakeResult bakeMaps(const TriMesh& input, const IntegerGridMap& map, const PolyM
             }
             if (flip) r.channels[cFlip].values[texel] = d.flipped ? 1.0f : 0.0f;
           }
-          if (deviation) {
+          if (deviation && !hasLimit) {
+            r.channels[cDeviation].values[texel] = std::numeric_limits<float>::quiet_NaN();
+          } else if (deviation) {
             const Vec3& onLimit = samples[j].position;
             const ClosestPoint e = projector.closest(onLimit, c);
             r.channels[cDeviation].values[texel] = static_cast<float>(signedDistance(input, *normals, onLimit, e) / diagonal);

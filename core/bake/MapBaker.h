@@ -56,6 +56,7 @@ struct BakeResult {
   std::vector<uint8_t> coverage;
   int bakedFaces = 0;
   int skippedFaces = 0;  // faces that are not quads: no bilinear patch, tile left empty
+  int facesWithoutLimit = 0;  // quads OpenSubdiv had no limit patch for: deviation NaN
   long bakedTexels = 0, flipTexels = 0;
   double bboxDiagonal = 0;
   int threads = 0;

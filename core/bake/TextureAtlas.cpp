@@ -9,7 +9,7 @@
 namespace quadcage {
 
 namespace {
-constexpr int kMaxAtlas = 16384;
+constexpr int kMaxAtlas = 8192;  // 8192^2 x 5 float maps: 1.3 GB
 constexpr int kDefaultSize = 2048;
 
 int ceilDiv(int a, int b) { return (a + b - 1) / b; }

@@ -37,7 +37,7 @@ struct TextureAtlas {
 };
 
 // Exactly one of options.size and options.texelDensity may be set (neither: size 2048).
-// Throws std::invalid_argument when the tiles cannot fit (or would exceed 16384 texels).
+// Throws std::invalid_argument when the tiles cannot fit (or would exceed 8192 texels).
 TextureAtlas layoutAtlas(int faces, const AtlasOptions& options);
 
 // OBJ of the cage with one vt per face corner from the atlas (the face's tile corners;
