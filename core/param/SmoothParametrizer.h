@@ -1,0 +1,185 @@
+#pragma once
+// Smooth direct parametrization (seed 000, ALGORITHMS.md 6): the mesh is cut along the
+// complement of a dual spanning tree and laid out isometrically (seed 3.1); then
+// projected Newton minimises
+//   w_sd  sum_t A_t (|J|^2 + |J^-1|^2)                      (barrier: no triangle flips)
+// + sum over cut edges  w_angle P_angle + w_length P_length + w_translation P_translation
+// + w_singularity sum over singular instances |defect| P_integer
+// + w_direction sum over combed faces A_t (1 - cos 4 theta(J d_t))
+// in grid units (the mesh is scaled by 1/h first, so one uv unit is one quad).
+//
+// Steppable: step() does one Newton iteration of the current stage, run() goes through
+// the whole schedule. Weights can be changed between steps (setWeights); the rotation
+// k of each seam (for the translation term) and the singularity weights are frozen at
+// the start of a stage (refreeze() re-evaluates them), so within a stage the energy is
+// one smooth function and decreases monotonically.
+//
+// Not here yet (issue 6): the exact integer-grid finish (rounding rotations,
+// translations, singular positions and the constrained solve), boundary alignment,
+// `quadcage remesh --method smooth`, the viewer panel.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cut/CutGraph.h"
+#include "mesh/MeshTypes.h"
+#include "param/IntegerGridMap.h"
+#include "param/SmoothEnergies.h"
+
+namespace quadcage {
+
+struct SmoothWeights {
+  double dirichlet = 1.0;
+  double angle = 0.0;
+  double length = 0.0;
+  double translation = 0.0;
+  double singularity = 0.0;
+  double direction = 0.0;
+};
+
+struct SmoothStage {
+  std::string name;
+  SmoothWeights weights;
+  int maxIterations = 200;
+};
+
+// Which vertices the singularity term acts on and with what weight (defect = 2 pi -
+// sum of the uv corner angles around an interior vertex, frozen per stage).
+enum class SingularityWeighting {
+  Defect,           // the seed: |defect| for every interior vertex
+  QuantizedDefect,  // |round(defect / (pi/2))| * pi/2: only vertices whose uv defect is
+                    // nearest a non-zero quarter turn (the default)
+};
+
+struct SmoothOptions {
+  // Grid resolution: target quad edge length h in mesh units, or (when <= 0) from
+  // targetFaces: h = sqrt(area / targetFaces).
+  double edgeLength = 0.0;
+  int targetFaces = 2000;
+  // Empty: defaultSmoothSchedule().
+  std::vector<SmoothStage> stages;
+  SingularityWeighting singularityWeighting = SingularityWeighting::QuantizedDefect;
+  // Direction term (the comb): per face a target tangent direction given as an angle in
+  // the face frame of ALGORITHMS 1.1; NaN (or an empty vector) = no target.
+  std::vector<double> directionAngle;
+  // Convergence of a stage: Newton decrement -g.d/2 <= decrementTolerance * E, or a
+  // relative decrease below relativeDecrease, or |g|_inf <= gradientTolerance.
+  double decrementTolerance = 1e-9;
+  double relativeDecrease = 1e-10;
+  double gradientTolerance = 1e-9;
+  // Line search: start at min(1, maxStepFraction * flip-free bound), Armijo c1, halvings.
+  double maxStepFraction = 0.8;
+  double armijo = 1e-4;
+  int maxHalvings = 40;
+  // Tikhonov shift of the Newton system: regularization * mean diagonal (rigid motions
+  // are a null space); multiplied by 10 on every failed factorization.
+  double regularization = 1e-9;
+  bool parallel = true;
+  int seedFace = -1;  // root of the dual spanning tree; -1: face nearest the centroid
+};
+
+// Plain map -> seamless weights raised in steps -> singularity on (seed fig. 1).
+std::vector<SmoothStage> defaultSmoothSchedule();
+
+struct SmoothTerms {
+  double dirichlet = 0, angle = 0, length = 0, translation = 0, singularity = 0, direction = 0;
+  double total() const { return dirichlet + angle + length + translation + singularity + direction; }
+};
+
+struct SmoothIteration {
+  int stage = 0, iteration = 0;       // iteration within the stage (1-based)
+  double energy = 0;                  // after the step (weighted total)
+  SmoothTerms terms;                  // weighted, after the step
+  double gradientNorm = 0;            // |g|_inf before the step
+  double decrement = 0;               // -g.d / 2 before the step
+  double stepBound = 0;               // flip-free bound t_max
+  double alpha = 0;                   // accepted step (0: none found)
+  int halvings = 0;
+  double minDet = 0;                  // min over triangles of det J after the step
+  int flipped = 0;                    // triangles with det J <= 0 after the step (must be 0)
+  double regularization = 0;          // shift used
+  double secondsAssembly = 0, secondsFactorization = 0, secondsSolve = 0, secondsLineSearch = 0;
+  bool converged = false;             // this step ended the stage
+};
+
+struct SmoothStageSummary {
+  std::string name;
+  int iterations = 0;
+  double startEnergy = 0, endEnergy = 0;
+  SmoothTerms startTerms, endTerms;    // weighted
+  SmoothTerms endRaw;                  // unweighted sums at the end
+  bool converged = false;
+};
+
+// How far the map is from seamless and integral (before any exact finish).
+struct SmoothResiduals {
+  double maxAngleDegrees = 0;      // |theta_i - theta_j - k 90deg| over cut edges
+  double maxLengthRatio = 0;       // | |e_j| / |e_i| - 1 |
+  double maxTranslation = 0;       // distance of t_a, t_b (after R^k) to Z^2, max norm
+  double maxSingularity = 0;       // distance of singular instances to Z^2, max norm
+  int singularVertices = 0;        // vertices whose uv defect is nearest a non-zero quarter turn
+  int indexSum4 = 0;               // sum of round(defect / (pi/2)) over those (= 4 chi for closed)
+};
+
+struct SmoothResult {
+  IntegerGridMap map;              // corner uv in grid units
+  double edgeLength = 0;           // h
+  int instances = 0, cutEdges = 0;
+  std::vector<SmoothStageSummary> stages;
+  std::vector<SmoothIteration> history;
+  SmoothResiduals residuals;
+  std::vector<int> singularVertices;
+  int totalIterations = 0;
+  int maxFlipped = 0;              // over all accepted iterates (must be 0)
+  double minDet = 0;               // over all accepted iterates
+  double seconds = 0;
+};
+
+class SmoothParametrizer {
+ public:
+  // Seed 3.1: cut along the complement of a BFS dual spanning tree, isometric layout.
+  SmoothParametrizer(const TriMesh& mesh, const SmoothOptions& options = {});
+  // Given cut (any; the cut mesh need not be a disk) and initial corner uv in grid units
+  // (per halfedge, the corner at to(h) in face(h); corners of one instance must agree),
+  // flip-free. For tests and for warm starts.
+  SmoothParametrizer(const TriMesh& mesh, const CutGraph& cut, const std::vector<Uv>& cornerUv,
+                     const SmoothOptions& options = {});
+  ~SmoothParametrizer();
+  SmoothParametrizer(SmoothParametrizer&&) noexcept;
+  SmoothParametrizer& operator=(SmoothParametrizer&&) noexcept;
+
+  // One Newton iteration of the current stage; moves to the next stage when it
+  // converges. Returns false when the schedule is finished (nothing was done).
+  bool step();
+  // step() until the schedule is finished; returns result().
+  SmoothResult run();
+  bool finished() const;
+
+  int stage() const;                       // current stage index
+  const SmoothWeights& weights() const;    // of the current stage
+  void setWeights(const SmoothWeights& w); // takes effect at the next iteration
+  void setStage(int stage);                // jump (restarts its iteration count, refreezes)
+  void refreeze();                         // re-evaluate seam rotations and singularity weights
+  void setDirections(const std::vector<double>& directionAngle);  // comb targets, per face
+
+  double energy() const;                   // current weighted total
+  SmoothTerms terms() const;               // weighted
+  SmoothTerms rawTerms() const;            // unweighted sums
+  SmoothResiduals residuals() const;
+  IntegerGridMap map() const;
+  SmoothResult result() const;
+  const std::vector<SmoothIteration>& history() const;  // every step() so far
+  std::vector<double> variables() const;  // (u, v) per instance
+  const CutGraph& cut() const;
+  const CutMeshTopology& topology() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The seed's cut: every interior edge the BFS dual spanning tree does not cross
+// (kind Disk), no pruning.
+CutGraph dualTreeComplementCut(const TriMesh& mesh, int seedFace = -1);
+
+}  // namespace quadcage

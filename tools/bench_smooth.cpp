@@ -1,0 +1,120 @@
+// Smooth direct parametrization (seed 000): time per Newton iteration and where it goes
+// (assembly, factorization, solve, line search), iterations and energy per stage.
+//
+//   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot
+//   bench_smooth --report [--faces N] a.obj ...    the whole default schedule, per stage and per phase
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh/MeshIO.h"
+#include "param/SmoothParametrizer.h"
+
+namespace {
+
+using namespace quadcage;
+
+std::string samplePath(const std::string& name) {
+  return (std::filesystem::path(__FILE__).parent_path().parent_path() / "samples" / name).string();
+}
+
+void printTerms(const char* label, const SmoothTerms& t) {
+  std::printf("    %-6s total %.6g  sd %.6g  angle %.4g  length %.4g  transl %.4g  sing %.4g  dir %.4g\n", label,
+              t.total(), t.dirichlet, t.angle, t.length, t.translation, t.singularity, t.direction);
+}
+
+int report(const std::vector<std::string>& files, int faces) {
+  for (const std::string& file : files) {
+    TriMesh mesh = loadTriMesh(file).mesh;
+    SmoothOptions options;
+    options.targetFaces = faces;
+    SmoothParametrizer p(mesh, options);
+    SmoothResiduals before = p.residuals();
+    SmoothResult r = p.run();
+    std::printf("%s: V %zu F %zu, target %d quads, h %.4g, instances %d (%d variables), cut edges %d\n", file.c_str(),
+                mesh.n_vertices(), mesh.n_faces(), faces, r.edgeLength, r.instances, 2 * r.instances, r.cutEdges);
+    double sa = 0, sf = 0, ss = 0, sl = 0;
+    int steps = 0;
+    for (const auto& it : r.history) {
+      sa += it.secondsAssembly;
+      sf += it.secondsFactorization;
+      ss += it.secondsSolve;
+      sl += it.secondsLineSearch;
+      ++steps;
+    }
+    for (size_t s = 0; s < r.stages.size(); ++s) {
+      const auto& st = r.stages[s];
+      std::printf("  stage %zu %-14s %3d iterations%s\n", s, st.name.c_str(), st.iterations,
+                  st.converged ? "" : " (iteration limit)");
+      printTerms("start", st.startTerms);
+      printTerms("end", st.endTerms);
+      printTerms("raw", st.endRaw);
+    }
+    const double total = sa + sf + ss + sl;
+    std::printf("  %d Newton iterations, %.3f s (%.2f ms per iteration): assembly %.0f%%, factorization %.0f%%, "
+                "solve %.0f%%, line search %.0f%%\n",
+                steps, r.seconds, 1e3 * r.seconds / std::max(1, steps), 100 * sa / total, 100 * sf / total,
+                100 * ss / total, 100 * sl / total);
+    std::printf("  max flipped over all iterates %d, min det J %.3g\n", r.maxFlipped, r.minDet);
+    std::printf("  residuals before: angle %.3g deg, length %.3g, translation %.3g, singular %.3g (%d singular, sum 4I %d)\n",
+                before.maxAngleDegrees, before.maxLengthRatio, before.maxTranslation, before.maxSingularity,
+                before.singularVertices, before.indexSum4);
+    std::printf("  residuals after:  angle %.3g deg, length %.3g, translation %.3g, singular %.3g (%d singular, sum 4I %d)\n",
+                r.residuals.maxAngleDegrees, r.residuals.maxLengthRatio, r.residuals.maxTranslation,
+                r.residuals.maxSingularity, r.residuals.singularVertices, r.residuals.indexSum4);
+  }
+  return 0;
+}
+
+// One Newton step of the seamless stage (weights angle = length = 10) from the tree layout.
+void newtonStep(benchmark::State& state, const char* file) {
+  TriMesh mesh = loadTriMesh(samplePath(file)).mesh;
+  SmoothOptions options;
+  options.targetFaces = 2000;
+  options.stages = {SmoothStage{"seamless", SmoothWeights{1, 10, 10, 1, 0, 0}, 1 << 30}};
+  SmoothParametrizer p(mesh, options);
+  p.step();  // pattern analysis, first factorization
+  double assembly = 0, factorization = 0, solve = 0, lineSearch = 0;
+  int steps = 0;
+  for (auto _ : state) {
+    if (p.finished()) p.setStage(0);
+    p.step();
+    const SmoothIteration& it = p.history().back();
+    assembly += it.secondsAssembly;
+    factorization += it.secondsFactorization;
+    solve += it.secondsSolve;
+    lineSearch += it.secondsLineSearch;
+    ++steps;
+  }
+  state.counters["faces"] = static_cast<double>(mesh.n_faces());
+  state.counters["ms_assembly"] = 1e3 * assembly / steps;
+  state.counters["ms_factor"] = 1e3 * factorization / steps;
+  state.counters["ms_solve"] = 1e3 * solve / steps;
+  state.counters["ms_linesearch"] = 1e3 * lineSearch / steps;
+}
+
+BENCHMARK_CAPTURE(newtonStep, kitten, "kitten.obj")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, spot, "spot.obj")->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--report") == 0) {
+    int faces = 2000;
+    std::vector<std::string> files;
+    for (int i = 2; i < argc; ++i) {
+      if (std::strcmp(argv[i], "--faces") == 0 && i + 1 < argc) faces = std::atoi(argv[++i]);
+      else files.push_back(argv[i]);
+    }
+    if (files.empty()) files = {samplePath("kitten.obj"), samplePath("spot.obj")};
+    return report(files, faces);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
