@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -426,6 +427,7 @@ TEST(SmoothParametrizer, DiskNewtonReachesTheIsometryMonotonicallyWithoutFlips) 
   none.edgeKind.assign(mesh.n_edges(), CutKind::None);
   SmoothOptions options;
   options.edgeLength = h;
+  options.decrementTolerance = 1e-14;
   options.stages = {SmoothStage{"dirichlet", SmoothWeights{1, 0, 0, 0, 0, 0}, 100}};
   SmoothParametrizer p(mesh, none, cornerUv, options);
   const double area = totalGridArea(mesh, h);
@@ -449,7 +451,56 @@ TEST(SmoothParametrizer, DiskNewtonReachesTheIsometryMonotonicallyWithoutFlips) 
     Eigen::Matrix2d J = U * X.inverse();
     worst = std::max(worst, (J.transpose() * J - Eigen::Matrix2d::Identity()).norm());
   }
-  EXPECT_LE(worst, 1e-4);
+  EXPECT_LE(worst, 1e-6);
+  for (const auto& it : r.history)
+    std::cout << "  it " << it.iteration << " E " << it.energy << " dec " << it.decrement << " g " << it.gradientNorm
+              << " alpha " << it.alpha << " tmax " << it.stepBound << " mu " << it.regularization << "\n";
   std::cout << "[ smooth ] disk: E/4A " << start / (4 * area) << " -> " << r.stages[0].endEnergy / (4 * area) << " in "
             << r.stages[0].iterations << " Newton iterations\n";
+}
+
+namespace {
+
+double seamRaw(const SmoothTerms& t) { return t.angle + t.length + t.translation; }
+
+void printStages(const char* name, const SmoothResult& r) {
+  std::cout << "[ smooth ] " << name << ": " << r.totalIterations << " iterations, " << r.residuals.singularVertices
+            << " singular vertices, residuals angle " << r.residuals.maxAngleDegrees << " deg, length "
+            << r.residuals.maxLengthRatio << ", translation " << r.residuals.maxTranslation << ", singular "
+            << r.residuals.maxSingularity << "\n";
+  for (const auto& s : r.stages)
+    std::cout << "    " << s.name << ": " << s.iterations << " it, E " << s.startEnergy << " -> " << s.endEnergy
+              << ", raw sd " << s.endRaw.dirichlet << " angle " << s.endRaw.angle << " length " << s.endRaw.length
+              << " translation " << s.endRaw.translation << " singularity " << s.endRaw.singularity << "\n";
+}
+
+}  // namespace
+
+TEST(SmoothParametrizer, SphereScheduleMakesTheSeamsSeamlessWithoutFlips) {
+  // The cube projected to the unit sphere, 8 x 8 squares per side (768 triangles): the
+  // curvature is spread evenly, the tree layout's seams are far from seamless.
+  TriMesh mesh = quadcage::test::makeCubeSurface(8, true);
+  SmoothOptions options;
+  options.targetFaces = 150;
+  SmoothParametrizer p(mesh, options);
+  SmoothTerms start = p.rawTerms();
+  SmoothResult r = p.run();
+  printStages("sphere", r);
+  expectMonotoneAndFlipFree(r);
+  EXPECT_EQ(r.maxFlipped, 0);
+  const SmoothTerms end = r.stages.back().endRaw;
+  EXPECT_LE(seamRaw(end), 1e-3 * seamRaw(start));
+  EXPECT_EQ(r.residuals.indexSum4, 8);
+}
+
+TEST(SmoothParametrizer, DISABLED_WriteSphereObj) {
+  TriMesh mesh = quadcage::test::makeCubeSurface(8, true);
+  FILE* out = std::fopen("/tmp/sphere8.obj", "w");
+  for (auto v : mesh.vertices()) std::fprintf(out, "v %.17g %.17g %.17g\n", mesh.point(v)[0], mesh.point(v)[1], mesh.point(v)[2]);
+  for (auto f : mesh.faces()) {
+    std::fprintf(out, "f");
+    for (auto v : f.vertices()) std::fprintf(out, " %d", v.idx() + 1);
+    std::fprintf(out, "\n");
+  }
+  std::fclose(out);
 }

@@ -5,6 +5,7 @@
 //   bench_smooth --report [--faces N] a.obj ...    the whole default schedule, per stage and per phase
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include "mesh/MeshIO.h"
 #include "param/SmoothParametrizer.h"
+#include "session/Pipeline.h"
 
 namespace {
 
@@ -27,14 +29,44 @@ void printTerms(const char* label, const SmoothTerms& t) {
               t.total(), t.dirichlet, t.angle, t.length, t.translation, t.singularity, t.direction);
 }
 
+const char* csvPath = nullptr;
+double rampStart = 0;  // > 0: seamless weights from rampStart up by x sqrt(10) to 100 before the default stages
+double fieldWeight = 0;
+std::vector<SmoothStage> customStages;  // --stage name,iterations,sd,angle,length,translation,singularity,direction  // > 0: the smooth cross field of the field stage as direction targets on every face
+
 int report(const std::vector<std::string>& files, int faces) {
   for (const std::string& file : files) {
     TriMesh mesh = loadTriMesh(file).mesh;
     SmoothOptions options;
     options.targetFaces = faces;
+    if (fieldWeight > 0) {
+      FieldStage field = runFieldStage(mesh, {});
+      options.directionAngle = field.field.field.theta;
+      options.stages = defaultSmoothSchedule();
+      for (auto& st : options.stages) st.weights.direction = fieldWeight;
+      std::printf("  guided by the cross field (%zu singularities), direction weight %g\n", field.singularVertices.size(),
+                  fieldWeight);
+    }
+    if (!customStages.empty()) options.stages = customStages;
+    if (rampStart > 0) {
+      std::vector<SmoothStage> stages = defaultSmoothSchedule();
+      std::vector<SmoothStage> ramp{stages[0]};
+      for (double w = rampStart; w < 100; w *= std::sqrt(10.0))
+        ramp.push_back(SmoothStage{"ramp " + std::to_string(w), SmoothWeights{1, w, w, 0, 0, 0}, 200});
+      ramp.insert(ramp.end(), stages.begin() + 3, stages.end());
+      options.stages = ramp;
+    }
     SmoothParametrizer p(mesh, options);
     SmoothResiduals before = p.residuals();
-    SmoothResult r = p.run();
+    int lastStage = -1;
+    while (p.step())
+      if (p.stage() != lastStage) {
+        lastStage = p.stage();
+        SmoothResiduals rs = p.residuals();
+        std::printf("  entering stage %d: %d singular vertices, angle residual %.3g deg\n", lastStage,
+                    rs.singularVertices, rs.maxAngleDegrees);
+      }
+    SmoothResult r = p.result();
     std::printf("%s: V %zu F %zu, target %d quads, h %.4g, instances %d (%d variables), cut edges %d\n", file.c_str(),
                 mesh.n_vertices(), mesh.n_faces(), faces, r.edgeLength, r.instances, 2 * r.instances, r.cutEdges);
     double sa = 0, sf = 0, ss = 0, sl = 0;
@@ -59,6 +91,18 @@ int report(const std::vector<std::string>& files, int faces) {
                 "solve %.0f%%, line search %.0f%%\n",
                 steps, r.seconds, 1e3 * r.seconds / std::max(1, steps), 100 * sa / total, 100 * sf / total,
                 100 * ss / total, 100 * sl / total);
+    if (csvPath) {
+      FILE* out = std::fopen(csvPath, "w");
+      std::fprintf(out, "stage,iteration,energy,sd,angle,length,translation,singularity,direction,gradient,decrement,"
+                        "bound,alpha,halvings,mindet,flipped,mu,assembly,factorization,solve,linesearch\n");
+      for (const auto& it : r.history)
+        std::fprintf(out, "%d,%d,%.12g,%.12g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%d,%.3g,%.6f,%.6f,%.6f,%.6f\n",
+                     it.stage, it.iteration, it.energy, it.terms.dirichlet, it.terms.angle, it.terms.length,
+                     it.terms.translation, it.terms.singularity, it.terms.direction, it.gradientNorm, it.decrement,
+                     it.stepBound, it.alpha, it.halvings, it.minDet, it.flipped, it.regularization, it.secondsAssembly,
+                     it.secondsFactorization, it.secondsSolve, it.secondsLineSearch);
+      std::fclose(out);
+    }
     std::printf("  max flipped over all iterates %d, min det J %.3g\n", r.maxFlipped, r.minDet);
     std::printf("  residuals before: angle %.3g deg, length %.3g, translation %.3g, singular %.3g (%d singular, sum 4I %d)\n",
                 before.maxAngleDegrees, before.maxLengthRatio, before.maxTranslation, before.maxSingularity,
@@ -108,6 +152,21 @@ int main(int argc, char** argv) {
     std::vector<std::string> files;
     for (int i = 2; i < argc; ++i) {
       if (std::strcmp(argv[i], "--faces") == 0 && i + 1 < argc) faces = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csvPath = argv[++i];
+      else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {
+        SmoothStage st;
+        char name[64];
+        SmoothWeights& w = st.weights;
+        if (std::sscanf(argv[++i], "%63[^,],%d,%lf,%lf,%lf,%lf,%lf,%lf", name, &st.maxIterations, &w.dirichlet, &w.angle,
+                        &w.length, &w.translation, &w.singularity, &w.direction) != 8)
+          return 2;
+        st.name = name;
+        customStages.push_back(st);
+      } else if (std::strcmp(argv[i], "--default-stages") == 0) {
+        customStages = defaultSmoothSchedule();
+      }
+      else if (std::strcmp(argv[i], "--ramp") == 0 && i + 1 < argc) rampStart = std::atof(argv[++i]);
+      else if (std::strcmp(argv[i], "--field") == 0 && i + 1 < argc) fieldWeight = std::atof(argv[++i]);
       else files.push_back(argv[i]);
     }
     if (files.empty()) files = {samplePath("kitten.obj"), samplePath("spot.obj")};

@@ -37,6 +37,7 @@ struct SeamData {
   std::array<int, 4> instance;   // a_i, b_i (face(h0)), a_j, b_j (face(h1)); a = from(h0)
   std::array<int, 64> slot;
   int rotation = 0;              // frozen k: e_j ~ R^k e_i
+  double lengthScale = 1;        // factor of the length term (1 / l^4 when normalized)
 };
 
 struct SingularInstance {
@@ -66,11 +67,26 @@ std::vector<SmoothStage> defaultSmoothSchedule() {
     stages.push_back(s);
   };
   add("plain", SmoothWeights{1, 0, 0, 0, 0, 0}, 100);
-  add("seamless 1", SmoothWeights{1, 1, 1, 0, 0, 0}, 200);
-  add("seamless 10", SmoothWeights{1, 10, 10, 0, 0, 0}, 200);
-  add("seamless 100", SmoothWeights{1, 100, 100, 1, 0, 0}, 200);
-  add("translation", SmoothWeights{1, 100, 100, 10, 0, 0}, 200);
-  add("singularity", SmoothWeights{1, 100, 100, 10, 10, 0}, 200);
+  // Seamless weights raised slowly from small values: while the seam terms are weak,
+  // SD couples neighbouring seams, so the quarter turns are chosen collectively (a
+  // jump straight to weight 1 rounds every cut edge to its nearest quarter turn on its
+  // own and leaves ~3x more singular vertices: kitten 106 instead of 34, bob 54 / 21).
+  const char* names[] = {"seamless 0.01", "seamless 0.03", "seamless 0.1", "seamless 0.3", "seamless 1",
+                         "seamless 3",    "seamless 10",   "seamless 30"};
+  double w = 0.01;
+  for (const char* name : names) {
+    add(name, SmoothWeights{1, w, w, 0, 0, 0}, 200);
+    w *= std::sqrt(10.0);
+  }
+  add("seamless 100", SmoothWeights{1, 100, 100, 0, 0, 0}, 200);
+  // Singular points onto the grid before the translations are pulled to integers: each
+  // instance can still reach its own nearest grid point, and a seam whose endpoint
+  // instances are integer has an integer translation already. In the other order the
+  // translations lock first and a cone can be stuck at a half-integer point, the
+  // maximum of its penalty (sphere: 5 of 8 cones).
+  add("singularity", SmoothWeights{1, 100, 100, 0, 1, 0}, 200);
+  add("translation", SmoothWeights{1, 100, 100, 10, 1, 0}, 200);
+  add("tighten", SmoothWeights{1, 1000, 1000, 100, 10, 0}, 200);
   return stages;
 }
 
@@ -232,6 +248,8 @@ struct SmoothParametrizer::Impl {
       // a = from(h0) = to(h1); b = to(h0) = to(prev(h1)).
       sd.instance = {topo.cornerInstance[h0.prev().idx()], topo.cornerInstance[h0.idx()],
                      topo.cornerInstance[h1.idx()], topo.cornerInstance[h1.prev().idx()]};
+      const double l = s * (mesh.point(h0.to()) - mesh.point(h0.from())).norm();
+      sd.lengthScale = options.normalizeLength && l > 0 ? 1.0 / (l * l * l * l) : 1.0;
       seams.push_back(sd);
     }
     boundaryVertex.assign(mesh.n_vertices(), 0);
@@ -452,7 +470,7 @@ struct SmoothParametrizer::Impl {
       const SeamData& sdat = seams[k];
       Vector8d xs = seamVars(sdat, v);
       if (useA) ang += smooth::anglePenalty(xs, HessianMode::None).value;
-      if (useL) len += smooth::lengthPenalty(xs, HessianMode::None).value;
+      if (useL) len += sdat.lengthScale * smooth::lengthPenalty(xs, HessianMode::None).value;
       if (useT) tra += smooth::translationPenalty(xs, sdat.rotation, HessianMode::None).value;
     }
     for (const SingularInstance& si : singular)
@@ -524,8 +542,8 @@ struct SmoothParametrizer::Impl {
       }
       if (w.length != 0) {
         auto e = smooth::lengthPenalty(xs, HessianMode::Projected);
-        sg[k] += w.length * e.gradient;
-        sh[k] += w.length * e.hessian;
+        sg[k] += w.length * seams[k].lengthScale * e.gradient;
+        sh[k] += w.length * seams[k].lengthScale * e.hessian;
       }
       if (w.translation != 0) {
         auto e = smooth::translationPenalty(xs, seams[k].rotation, HessianMode::Projected);
@@ -587,9 +605,32 @@ struct SmoothParametrizer::Impl {
 
   bool finished() const { return stageIndex >= static_cast<int>(options.stages.size()); }
 
+  // A global translation c keeps SD, angle and length; it keeps the translation term
+  // when c - R^k c is integer for every seam, which c = (1/2, 1/2) satisfies for every
+  // k (and (1/2, 0), (0, 1/2) for k even). Seamless maps often arrive with all singular
+  // points on half-integers, a maximum of the singularity term where its gradient
+  // vanishes: try the four half shifts and keep the lowest energy.
+  void halfShiftGauge(const SmoothWeights& w) {
+    if (w.singularity == 0 || singular.empty()) return;
+    double best = energyOf(x, w);
+    Eigen::Vector2d bestShift(0, 0);
+    for (Eigen::Vector2d c : {Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.5, 0), Eigen::Vector2d(0, 0.5)}) {
+      Eigen::VectorXd shifted = x;
+      for (int i = 0; i < topo.instances; ++i) shifted.segment<2>(2 * i) += c;
+      double e = energyOf(shifted, w);
+      if (e < best) {
+        best = e;
+        bestShift = c;
+      }
+    }
+    if (bestShift.squaredNorm() > 0)
+      for (int i = 0; i < topo.instances; ++i) x.segment<2>(2 * i) += bestShift;
+  }
+
   void startStage() {
     current = options.stages[stageIndex].weights;
     freeze();
+    halfShiftGauge(current);
     SmoothStageSummary summary;
     summary.name = options.stages[stageIndex].name;
     SmoothTerms raw;

@@ -59,6 +59,10 @@ struct SmoothOptions {
   // Empty: defaultSmoothSchedule().
   std::vector<SmoothStage> stages;
   SingularityWeighting singularityWeighting = SingularityWeighting::QuantizedDefect;
+  // Length term per cut edge divided by l^4 (l = the surface edge's length in grid
+  // units), i.e. ((|e_i|^2 - |e_j|^2) / l^2)^2: scale free, comparable with the angle
+  // term. false: the seed's raw (|e_i|^2 - |e_j|^2)^2.
+  bool normalizeLength = true;
   // Direction term (the comb): per face a target tangent direction given as an angle in
   // the face frame of ALGORITHMS 1.1; NaN (or an empty vector) = no target.
   std::vector<double> directionAngle;
@@ -78,7 +82,8 @@ struct SmoothOptions {
   int seedFace = -1;  // root of the dual spanning tree; -1: face nearest the centroid
 };
 
-// Plain map -> seamless weights raised in steps -> singularity on (seed fig. 1).
+// Plain map -> seamless weights raised from 0.01 to 100 by sqrt(10) per stage -> translation ->
+// singularity on -> all raised x10 (seed fig. 1; weights in grid units, SD ~ 4 per unit area).
 std::vector<SmoothStage> defaultSmoothSchedule();
 
 struct SmoothTerms {
