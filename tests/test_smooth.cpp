@@ -386,6 +386,8 @@ void expectMonotoneAndFlipFree(const SmoothResult& result) {
     EXPECT_GT(it.minDet, 0.0) << "stage " << it.stage << " iteration " << it.iteration;
     double before = it.iteration == 1 ? result.stages[it.stage].startEnergy : result.history[i - 1].energy;
     EXPECT_LE(it.energy, before * (1 + 1e-12)) << "stage " << it.stage << " iteration " << it.iteration;
+    // Newton directions of the projected Hessian are descent directions.
+    EXPECT_GE(it.decrement, 0.0) << "stage " << it.stage << " iteration " << it.iteration;
   }
 }
 
@@ -407,7 +409,9 @@ TEST(SmoothParametrizer, TreeLayoutIsIsometricAndFlipFree) {
   for (auto f : mesh.faces()) EXPECT_GT(uvSignedArea(mesh, r.map, f), 0.0);
 }
 
-TEST(SmoothParametrizer, DiskNewtonReachesTheIsometryMonotonicallyWithoutFlips) {
+class SmoothDisk : public ::testing::TestWithParam<SmoothOptions::LinearSolver> {};
+
+TEST_P(SmoothDisk, NewtonReachesTheIsometryMonotonicallyWithoutFlips) {
   // A flat 10 x 10 patch with a jittered interior; the initial map is the regular grid,
   // so the minimum of SD alone is the identity (E = 4 * area), up to a rigid motion.
   const int n = 10;
@@ -428,6 +432,7 @@ TEST(SmoothParametrizer, DiskNewtonReachesTheIsometryMonotonicallyWithoutFlips) 
   SmoothOptions options;
   options.edgeLength = h;
   options.decrementTolerance = 1e-14;
+  options.linearSolver = GetParam();
   options.stages = {SmoothStage{"dirichlet", SmoothWeights{1, 0, 0, 0, 0, 0}, 100}};
   SmoothParametrizer p(mesh, none, cornerUv, options);
   const double area = totalGridArea(mesh, h);
@@ -452,12 +457,15 @@ TEST(SmoothParametrizer, DiskNewtonReachesTheIsometryMonotonicallyWithoutFlips) 
     worst = std::max(worst, (J.transpose() * J - Eigen::Matrix2d::Identity()).norm());
   }
   EXPECT_LE(worst, 1e-6);
-  for (const auto& it : r.history)
-    std::cout << "  it " << it.iteration << " E " << it.energy << " dec " << it.decrement << " g " << it.gradientNorm
-              << " alpha " << it.alpha << " tmax " << it.stepBound << " mu " << it.regularization << "\n";
   std::cout << "[ smooth ] disk: E/4A " << start / (4 * area) << " -> " << r.stages[0].endEnergy / (4 * area) << " in "
             << r.stages[0].iterations << " Newton iterations\n";
 }
+
+INSTANTIATE_TEST_SUITE_P(SmoothSolvers, SmoothDisk,
+                         ::testing::Values(SmoothOptions::LinearSolver::Cholmod, SmoothOptions::LinearSolver::EigenSimplicial),
+                         [](const auto& info) {
+                           return std::string(info.param == SmoothOptions::LinearSolver::Cholmod ? "Cholmod" : "EigenSimplicial");
+                         });
 
 namespace {
 
@@ -491,6 +499,53 @@ TEST(SmoothParametrizer, SphereScheduleMakesTheSeamsSeamlessWithoutFlips) {
   const SmoothTerms end = r.stages.back().endRaw;
   EXPECT_LE(seamRaw(end), 1e-3 * seamRaw(start));
   EXPECT_EQ(r.residuals.indexSum4, 8);
+}
+
+TEST(SmoothParametrizer, GenusOneSampleScheduleMakesTheSeamsSeamlessWithoutFlips) {
+  TriMesh mesh = loadTriMesh(quadcage::test::samplePath("bob_small.obj")).mesh;
+  SmoothOptions options;
+  options.targetFaces = 300;
+  SmoothParametrizer p(mesh, options);
+  SmoothTerms start = p.rawTerms();
+  SmoothResult r = p.run();
+  printStages("bob_small", r);
+  expectMonotoneAndFlipFree(r);
+  EXPECT_EQ(r.maxFlipped, 0);
+  EXPECT_LE(seamRaw(r.stages.back().endRaw), 1e-3 * seamRaw(start));
+  EXPECT_LE(r.residuals.maxAngleDegrees, 1.0);
+  EXPECT_LE(r.residuals.maxTranslation, 0.05);
+  EXPECT_EQ(r.residuals.indexSum4, 0);  // 4 chi
+}
+
+TEST(SmoothParametrizer, SteppingWeightsAndStages) {
+  TriMesh mesh = quadcage::test::makeCubeSurface(4, true);
+  SmoothOptions options;
+  options.targetFaces = 60;
+  options.stages = {SmoothStage{"a", SmoothWeights{1, 0.1, 0.1, 0, 0, 0}, 3}, SmoothStage{"b", SmoothWeights{1, 1, 1, 0, 0, 0}, 5}};
+  SmoothParametrizer p(mesh, options);
+  EXPECT_EQ(p.stage(), 0);
+  EXPECT_DOUBLE_EQ(p.weights().angle, 0.1);
+  ASSERT_TRUE(p.step());
+  EXPECT_EQ(p.history().size(), 1u);
+  // A weight change takes effect at the next iteration, without a restart.
+  SmoothWeights w = p.weights();
+  w.angle = 0.5;
+  p.setWeights(w);
+  EXPECT_DOUBLE_EQ(p.weights().angle, 0.5);
+  const double before = p.energy();
+  EXPECT_NEAR(before, p.terms().total(), 1e-12 * before);
+  ASSERT_TRUE(p.step());
+  EXPECT_LE(p.history().back().energy, before);
+  while (p.stage() == 0) ASSERT_TRUE(p.step());
+  EXPECT_EQ(p.stage(), 1);
+  EXPECT_LE(p.history().size(), 3u);  // the iteration limit of stage a
+  p.setStage(0);                       // back, restarts the stage
+  EXPECT_EQ(p.stage(), 0);
+  SmoothResult r = p.run();
+  EXPECT_TRUE(p.finished());
+  EXPECT_FALSE(p.step());
+  EXPECT_EQ(r.stages.size(), 3u);  // a, then a again and b (b had not started when we jumped back)
+  EXPECT_EQ(r.maxFlipped, 0);
 }
 
 TEST(SmoothParametrizer, DISABLED_WriteSphereObj) {

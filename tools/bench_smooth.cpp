@@ -1,8 +1,10 @@
 // Smooth direct parametrization (seed 000): time per Newton iteration and where it goes
 // (assembly, factorization, solve, line search), iterations and energy per stage.
 //
-//   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot
-//   bench_smooth --report [--faces N] a.obj ...    the whole default schedule, per stage and per phase
+//   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot, fandisk
+//                                                  with CHOLMOD and with Eigen's SimplicialLLT
+//   bench_smooth --report [--faces N] [--eigen] [--csv file] [--stage name,it,sd,angle,length,transl,sing,dir]...
+//                [--ramp w0] [--field w] a.obj ...   a whole schedule, per stage and per phase
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -32,6 +34,7 @@ void printTerms(const char* label, const SmoothTerms& t) {
 const char* csvPath = nullptr;
 double rampStart = 0;  // > 0: seamless weights from rampStart up by x sqrt(10) to 100 before the default stages
 double fieldWeight = 0;
+bool eigenSolver = false;
 std::vector<SmoothStage> customStages;  // --stage name,iterations,sd,angle,length,translation,singularity,direction  // > 0: the smooth cross field of the field stage as direction targets on every face
 
 int report(const std::vector<std::string>& files, int faces) {
@@ -39,6 +42,7 @@ int report(const std::vector<std::string>& files, int faces) {
     TriMesh mesh = loadTriMesh(file).mesh;
     SmoothOptions options;
     options.targetFaces = faces;
+    if (eigenSolver) options.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
     if (fieldWeight > 0) {
       FieldStage field = runFieldStage(mesh, {});
       options.directionAngle = field.field.field.theta;
@@ -115,9 +119,10 @@ int report(const std::vector<std::string>& files, int faces) {
 }
 
 // One Newton step of the seamless stage (weights angle = length = 10) from the tree layout.
-void newtonStep(benchmark::State& state, const char* file) {
+void newtonStep(benchmark::State& state, const char* file, SmoothOptions::LinearSolver solver) {
   TriMesh mesh = loadTriMesh(samplePath(file)).mesh;
   SmoothOptions options;
+  options.linearSolver = solver;
   options.targetFaces = 2000;
   options.stages = {SmoothStage{"seamless", SmoothWeights{1, 10, 10, 1, 0, 0}, 1 << 30}};
   SmoothParametrizer p(mesh, options);
@@ -141,8 +146,13 @@ void newtonStep(benchmark::State& state, const char* file) {
   state.counters["ms_linesearch"] = 1e3 * lineSearch / steps;
 }
 
-BENCHMARK_CAPTURE(newtonStep, kitten, "kitten.obj")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(newtonStep, spot, "spot.obj")->Unit(benchmark::kMillisecond);
+using Solver = SmoothOptions::LinearSolver;
+BENCHMARK_CAPTURE(newtonStep, kitten_cholmod, "kitten.obj", Solver::Cholmod)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, kitten_eigen, "kitten.obj", Solver::EigenSimplicial)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, spot_cholmod, "spot.obj", Solver::Cholmod)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, spot_eigen, "spot.obj", Solver::EigenSimplicial)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, fandisk_cholmod, "fandisk.obj", Solver::Cholmod)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, fandisk_eigen, "fandisk.obj", Solver::EigenSimplicial)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
@@ -152,6 +162,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> files;
     for (int i = 2; i < argc; ++i) {
       if (std::strcmp(argv[i], "--faces") == 0 && i + 1 < argc) faces = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--eigen") == 0) eigenSolver = true;
       else if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csvPath = argv[++i];
       else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {
         SmoothStage st;

@@ -8,6 +8,8 @@
 #include <queue>
 #include <stdexcept>
 
+#include <Eigen/SparseCholesky>
+
 #include "solve/SparseCholesky.h"
 
 namespace quadcage {
@@ -79,14 +81,25 @@ std::vector<SmoothStage> defaultSmoothSchedule() {
     w *= std::sqrt(10.0);
   }
   add("seamless 100", SmoothWeights{1, 100, 100, 0, 0, 0}, 200);
-  // Singular points onto the grid before the translations are pulled to integers: each
-  // instance can still reach its own nearest grid point, and a seam whose endpoint
-  // instances are integer has an integer translation already. In the other order the
-  // translations lock first and a cone can be stuck at a half-integer point, the
-  // maximum of its penalty (sphere: 5 of 8 cones).
-  add("singularity", SmoothWeights{1, 100, 100, 0, 1, 0}, 200);
-  add("translation", SmoothWeights{1, 100, 100, 10, 1, 0}, 200);
-  add("tighten", SmoothWeights{1, 1000, 1000, 100, 10, 0}, 200);
+  // Then the translations, ramped the same way (a jump to 10 trades seam angle for
+  // translation: torus angle residual 0.3 -> 7 degrees; ramped it ends at 0.01).
+  const char* translationNames[] = {"translation 0.1", "translation 0.3", "translation 1", "translation 3",
+                                    "translation 10"};
+  w = 0.1;
+  for (const char* name : translationNames) {
+    add(name, SmoothWeights{1, 100, 100, w, 0, 0}, 200);
+    w *= std::sqrt(10.0);
+  }
+  // Singular points towards the grid (the half-shift gauge runs first). Only up to 1:
+  // with more cones than the surface needs, heavier weights fight the seams (kitten at
+  // 3 and 10: seam angle 0.7 -> 11 degrees); exact placement is the finishing step's.
+  const char* singularityNames[] = {"singularity 0.1", "singularity 0.3", "singularity 1"};
+  w = 0.1;
+  for (const char* name : singularityNames) {
+    add(name, SmoothWeights{1, 100, 100, 10, w, 0}, 200);
+    w *= std::sqrt(10.0);
+  }
+  add("tighten", SmoothWeights{1, 1000, 1000, 100, 1, 0}, 200);
   return stages;
 }
 
@@ -179,6 +192,7 @@ struct SmoothParametrizer::Impl {
   Eigen::SparseMatrix<double> H;
   std::vector<int> diagonalSlot;
   SparseCholesky cholesky;
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> simplicial;
   bool analyzed = false;
 
   // Stepping state.
@@ -449,7 +463,7 @@ struct SmoothParametrizer::Impl {
     bool bad = false;
     const int nf = static_cast<int>(faces.size());
     const bool useDir = w.direction != 0;
-#pragma omp parallel for reduction(+ : sd, dir) reduction(|| : bad) schedule(static) if (options.parallel)
+#pragma omp parallel for reduction(+ : sd, dir) reduction(|| : bad) schedule(static) if (nf >= options.parallelMinElements)
     for (int f = 0; f < nf; ++f) {
       const FaceData& fd = faces[f];
       if (!(fd.rest.area > 0)) continue;
@@ -465,7 +479,7 @@ struct SmoothParametrizer::Impl {
     if (bad) return kInf;
     const int ns = static_cast<int>(seams.size());
     const bool useA = w.angle != 0 || raw, useL = w.length != 0 || raw, useT = w.translation != 0 || raw;
-#pragma omp parallel for reduction(+ : ang, len, tra) schedule(static) if (options.parallel)
+#pragma omp parallel for reduction(+ : ang, len, tra) schedule(static) if (ns >= options.parallelMinElements)
     for (int k = 0; k < ns; ++k) {
       const SeamData& sdat = seams[k];
       Vector8d xs = seamVars(sdat, v);
@@ -510,7 +524,7 @@ struct SmoothParametrizer::Impl {
     std::vector<Vector8d> sg(ns);
     std::vector<Matrix8d> sh(ns);
     const bool useDir = w.direction != 0;
-#pragma omp parallel for schedule(static) if (options.parallel)
+#pragma omp parallel for schedule(static) if (nf >= options.parallelMinElements)
     for (int f = 0; f < nf; ++f) {
       const FaceData& fd = faces[f];
       fg[f].setZero();
@@ -529,7 +543,7 @@ struct SmoothParametrizer::Impl {
       }
     }
     const bool any = w.angle != 0 || w.length != 0 || w.translation != 0;
-#pragma omp parallel for schedule(static) if (options.parallel)
+#pragma omp parallel for schedule(static) if (ns >= options.parallelMinElements)
     for (int k = 0; k < ns; ++k) {
       sg[k].setZero();
       sh[k].setZero();
@@ -582,7 +596,7 @@ struct SmoothParametrizer::Impl {
   double maxStep(const Eigen::VectorXd& d) const {
     double t = kInf;
     const int nf = static_cast<int>(faces.size());
-#pragma omp parallel for reduction(min : t) schedule(static) if (options.parallel)
+#pragma omp parallel for reduction(min : t) schedule(static) if (nf >= options.parallelMinElements)
     for (int f = 0; f < nf; ++f) {
       const FaceData& fd = faces[f];
       if (!(fd.rest.area > 0)) continue;
@@ -677,8 +691,10 @@ struct SmoothParametrizer::Impl {
       converged = true;
     } else {
       auto t1 = Clock::now();
+      const bool useCholmod = options.linearSolver == SmoothOptions::LinearSolver::Cholmod;
       if (!analyzed) {
-        cholesky.analyze(H);
+        if (useCholmod) cholesky.analyze(H);
+        else simplicial.analyzePattern(H);
         analyzed = true;
       }
       double meanDiag = 0;
@@ -691,13 +707,18 @@ struct SmoothParametrizer::Impl {
       for (int i = 0; i < n; ++i) diag[i] = H.valuePtr()[diagonalSlot[i]];
       for (int attempt = 0; attempt < 12 && !ok; ++attempt) {
         for (int i = 0; i < n; ++i) H.valuePtr()[diagonalSlot[i]] = diag[i] + mu;
-        ok = cholesky.factorize(H);
+        if (useCholmod) {
+          ok = cholesky.factorize(H);
+        } else {
+          simplicial.factorize(H);
+          ok = simplicial.info() == Eigen::Success;
+        }
         if (!ok) mu = std::max(mu * 10, 1e-12);
       }
       it.regularization = mu;
       it.secondsFactorization = since(t1);
       auto t2 = Clock::now();
-      if (ok) d = cholesky.solve(Eigen::VectorXd(-g));
+      if (ok) d = useCholmod ? cholesky.solve(Eigen::VectorXd(-g)) : Eigen::VectorXd(simplicial.solve(Eigen::VectorXd(-g)));
       if (!ok || !d.allFinite() || g.dot(d) >= 0) d = -g / meanDiag;  // gradient fallback
       it.secondsSolve = since(t2);
       it.decrement = -0.5 * g.dot(d);

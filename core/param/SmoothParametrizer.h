@@ -78,7 +78,13 @@ struct SmoothOptions {
   // Tikhonov shift of the Newton system: regularization * mean diagonal (rigid motions
   // are a null space); multiplied by 10 on every failed factorization.
   double regularization = 1e-9;
-  bool parallel = true;
+  // OpenMP over elements once a loop has at least this many (below it the fork/join,
+  // and on a loaded machine descheduled threads, cost more than the work; 768
+  // triangles with 4 threads on a busy 2-core machine: 61 s instead of 5 s).
+  int parallelMinElements = 20000;
+  // Sparse Cholesky: CHOLMOD supernodal through SparseCholesky (the project default), or
+  // Eigen's SimplicialLLT (AMD), faster on these 2D-mesh systems of a few 10k unknowns.
+  enum class LinearSolver { Cholmod, EigenSimplicial } linearSolver = LinearSolver::Cholmod;
   int seedFace = -1;  // root of the dual spanning tree; -1: face nearest the centroid
 };
 
