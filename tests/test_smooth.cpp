@@ -351,8 +351,9 @@ TEST(SmoothStep, FlipFreeBoundMatchesBruteForceSampling) {
       EXPECT_GT(t, T - T / N) << "trial " << trial;
     }
     // Strictly positive before the bound.
-    for (double f : {0.0, 0.25, 0.5, 0.9, 0.999})
-      if (std::isfinite(t)) EXPECT_GT((X + f * t * D).determinant(), 0.0) << "trial " << trial;
+    if (std::isfinite(t)) {
+      for (double f : {0.0, 0.25, 0.5, 0.9, 0.999}) EXPECT_GT((X + f * t * D).determinant(), 0.0) << "trial " << trial;
+    }
   }
   EXPECT_GT(finite, 50);  // both cases were exercised
   // No root: a pure scaling up.
@@ -384,7 +385,7 @@ void expectMonotoneAndFlipFree(const SmoothResult& result) {
     const SmoothIteration& it = result.history[i];
     EXPECT_EQ(it.flipped, 0) << "stage " << it.stage << " iteration " << it.iteration;
     EXPECT_GT(it.minDet, 0.0) << "stage " << it.stage << " iteration " << it.iteration;
-    double before = it.iteration == 1 ? result.stages[it.stage].startEnergy : result.history[i - 1].energy;
+    double before = it.iteration == 1 ? result.stages[it.summary].startEnergy : result.history[i - 1].energy;
     EXPECT_LE(it.energy, before * (1 + 1e-12)) << "stage " << it.stage << " iteration " << it.iteration;
     // Newton directions of the projected Hessian are descent directions.
     EXPECT_GE(it.decrement, 0.0) << "stage " << it.stage << " iteration " << it.iteration;

@@ -677,6 +677,7 @@ struct SmoothParametrizer::Impl {
     SmoothIteration it;
     it.stage = stageIndex;
     it.iteration = iterationInStage + 1;
+    it.summary = static_cast<int>(summaries.size()) - 1;
 
     const double E = energyOf(x, w);
     auto t0 = Clock::now();

@@ -14,6 +14,16 @@
 // the start of a stage (refreeze() re-evaluates them), so within a stage the energy is
 // one smooth function and decreases monotonically.
 //
+// What the continuous optimisation reaches (bench_smooth --report, 1000 quads): seams
+// seamless to a fraction of a degree and a few hundredths of a cell in translation on
+// torus, sphere, bob, kitten, spot; but singular vertices are whatever the seams
+// produced (torus 0, sphere 8, kitten 34, spot 52, where MIQ's field has about 20 on
+// kitten), and after the translations lock, a cone sits either on a grid point or on
+// a cell centre (the fixed point of x -> R x + t with t integer), which the periodic
+// singularity term cannot change continuously: cones stay off the grid unless the
+// singularity stages run before the translation stages (then the translations of
+// meshes with surplus cones stay off instead).
+//
 // Not here yet (issue 6): the exact integer-grid finish (rounding rotations,
 // translations, singular positions and the constrained solve), boundary alignment,
 // `quadcage remesh --method smooth`, the viewer panel.
@@ -99,6 +109,7 @@ struct SmoothTerms {
 
 struct SmoothIteration {
   int stage = 0, iteration = 0;       // iteration within the stage (1-based)
+  int summary = 0;                    // index into SmoothResult::stages (differs from stage after setStage)
   double energy = 0;                  // after the step (weighted total)
   SmoothTerms terms;                  // weighted, after the step
   double gradientNorm = 0;            // |g|_inf before the step
