@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -547,16 +546,4 @@ TEST(SmoothParametrizer, SteppingWeightsAndStages) {
   EXPECT_FALSE(p.step());
   EXPECT_EQ(r.stages.size(), 3u);  // a, then a again and b (b had not started when we jumped back)
   EXPECT_EQ(r.maxFlipped, 0);
-}
-
-TEST(SmoothParametrizer, DISABLED_WriteSphereObj) {
-  TriMesh mesh = quadcage::test::makeCubeSurface(8, true);
-  FILE* out = std::fopen("/tmp/sphere8.obj", "w");
-  for (auto v : mesh.vertices()) std::fprintf(out, "v %.17g %.17g %.17g\n", mesh.point(v)[0], mesh.point(v)[1], mesh.point(v)[2]);
-  for (auto f : mesh.faces()) {
-    std::fprintf(out, "f");
-    for (auto v : f.vertices()) std::fprintf(out, " %d", v.idx() + 1);
-    std::fprintf(out, "\n");
-  }
-  std::fclose(out);
 }
