@@ -1,0 +1,190 @@
+// Smooth direct parametrization (seed 000): time per Newton iteration and where it goes
+// (assembly, factorization, solve, line search), iterations and energy per stage.
+//
+//   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot, fandisk
+//                                                  with CHOLMOD and with Eigen's SimplicialLLT
+//   bench_smooth --report [--faces N] [--eigen] [--csv file] [--stage name,it,sd,angle,length,transl,sing,dir]...
+//                [--ramp w0] [--field w] a.obj ...   a whole schedule, per stage and per phase
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh/MeshIO.h"
+#include "param/SmoothParametrizer.h"
+#include "session/Pipeline.h"
+
+namespace {
+
+using namespace quadcage;
+
+std::string samplePath(const std::string& name) {
+  return (std::filesystem::path(__FILE__).parent_path().parent_path() / "samples" / name).string();
+}
+
+void printTerms(const char* label, const SmoothTerms& t) {
+  std::printf("    %-6s total %.6g  sd %.6g  angle %.4g  length %.4g  transl %.4g  sing %.4g  dir %.4g\n", label,
+              t.total(), t.dirichlet, t.angle, t.length, t.translation, t.singularity, t.direction);
+}
+
+const char* csvPath = nullptr;
+double rampStart = 0;  // > 0: seamless weights from rampStart up by x sqrt(10) to 100 before the default stages
+double fieldWeight = 0;
+bool eigenSolver = false;
+std::vector<SmoothStage> customStages;  // --stage name,iterations,sd,angle,length,translation,singularity,direction  // > 0: the smooth cross field of the field stage as direction targets on every face
+
+int report(const std::vector<std::string>& files, int faces) {
+  for (const std::string& file : files) {
+    TriMesh mesh = loadTriMesh(file).mesh;
+    SmoothOptions options;
+    options.targetFaces = faces;
+    if (eigenSolver) options.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
+    if (fieldWeight > 0) {
+      FieldStage field = runFieldStage(mesh, {});
+      options.directionAngle = field.field.field.theta;
+      options.stages = defaultSmoothSchedule();
+      for (auto& st : options.stages) st.weights.direction = fieldWeight;
+      std::printf("  guided by the cross field (%zu singularities), direction weight %g\n", field.singularVertices.size(),
+                  fieldWeight);
+    }
+    if (!customStages.empty()) options.stages = customStages;
+    if (rampStart > 0) {
+      std::vector<SmoothStage> stages = defaultSmoothSchedule();
+      std::vector<SmoothStage> ramp{stages[0]};
+      for (double w = rampStart; w < 100; w *= std::sqrt(10.0))
+        ramp.push_back(SmoothStage{"ramp " + std::to_string(w), SmoothWeights{1, w, w, 0, 0, 0}, 200});
+      ramp.insert(ramp.end(), stages.begin() + 3, stages.end());
+      options.stages = ramp;
+    }
+    SmoothParametrizer p(mesh, options);
+    SmoothResiduals before = p.residuals();
+    int lastStage = -1;
+    while (p.step())
+      if (p.stage() != lastStage) {
+        lastStage = p.stage();
+        SmoothResiduals rs = p.residuals();
+        std::printf("  entering stage %d: %d singular vertices, angle residual %.3g deg\n", lastStage,
+                    rs.singularVertices, rs.maxAngleDegrees);
+      }
+    SmoothResult r = p.result();
+    std::printf("%s: V %zu F %zu, target %d quads, h %.4g, instances %d (%d variables), cut edges %d\n", file.c_str(),
+                mesh.n_vertices(), mesh.n_faces(), faces, r.edgeLength, r.instances, 2 * r.instances, r.cutEdges);
+    double sa = 0, sf = 0, ss = 0, sl = 0;
+    int steps = 0;
+    for (const auto& it : r.history) {
+      sa += it.secondsAssembly;
+      sf += it.secondsFactorization;
+      ss += it.secondsSolve;
+      sl += it.secondsLineSearch;
+      ++steps;
+    }
+    for (size_t s = 0; s < r.stages.size(); ++s) {
+      const auto& st = r.stages[s];
+      std::printf("  stage %zu %-14s %3d iterations%s\n", s, st.name.c_str(), st.iterations,
+                  st.converged ? "" : " (iteration limit)");
+      printTerms("start", st.startTerms);
+      printTerms("end", st.endTerms);
+      printTerms("raw", st.endRaw);
+    }
+    const double total = sa + sf + ss + sl;
+    std::printf("  %d Newton iterations, %.3f s (%.2f ms per iteration): assembly %.0f%%, factorization %.0f%%, "
+                "solve %.0f%%, line search %.0f%%\n",
+                steps, r.seconds, 1e3 * r.seconds / std::max(1, steps), 100 * sa / total, 100 * sf / total,
+                100 * ss / total, 100 * sl / total);
+    if (csvPath) {
+      FILE* out = std::fopen(csvPath, "w");
+      std::fprintf(out, "stage,iteration,energy,sd,angle,length,translation,singularity,direction,gradient,decrement,"
+                        "bound,alpha,halvings,mindet,flipped,mu,assembly,factorization,solve,linesearch\n");
+      for (const auto& it : r.history)
+        std::fprintf(out, "%d,%d,%.12g,%.12g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%d,%.3g,%.6f,%.6f,%.6f,%.6f\n",
+                     it.stage, it.iteration, it.energy, it.terms.dirichlet, it.terms.angle, it.terms.length,
+                     it.terms.translation, it.terms.singularity, it.terms.direction, it.gradientNorm, it.decrement,
+                     it.stepBound, it.alpha, it.halvings, it.minDet, it.flipped, it.regularization, it.secondsAssembly,
+                     it.secondsFactorization, it.secondsSolve, it.secondsLineSearch);
+      std::fclose(out);
+    }
+    std::printf("  max flipped over all iterates %d, min det J %.3g\n", r.maxFlipped, r.minDet);
+    std::printf("  residuals before: angle %.3g deg, length %.3g, translation %.3g, singular %.3g (%d singular, sum 4I %d)\n",
+                before.maxAngleDegrees, before.maxLengthRatio, before.maxTranslation, before.maxSingularity,
+                before.singularVertices, before.indexSum4);
+    std::printf("  residuals after:  angle %.3g deg, length %.3g, translation %.3g, singular %.3g (%d singular, sum 4I %d)\n",
+                r.residuals.maxAngleDegrees, r.residuals.maxLengthRatio, r.residuals.maxTranslation,
+                r.residuals.maxSingularity, r.residuals.singularVertices, r.residuals.indexSum4);
+  }
+  return 0;
+}
+
+// One Newton step of the seamless stage (weights angle = length = 10) from the tree layout.
+void newtonStep(benchmark::State& state, const char* file, SmoothOptions::LinearSolver solver) {
+  TriMesh mesh = loadTriMesh(samplePath(file)).mesh;
+  SmoothOptions options;
+  options.linearSolver = solver;
+  options.targetFaces = 2000;
+  options.stages = {SmoothStage{"seamless", SmoothWeights{1, 10, 10, 1, 0, 0}, 1 << 30}};
+  SmoothParametrizer p(mesh, options);
+  p.step();  // pattern analysis, first factorization
+  double assembly = 0, factorization = 0, solve = 0, lineSearch = 0;
+  int steps = 0;
+  for (auto _ : state) {
+    if (p.finished()) p.setStage(0);
+    p.step();
+    const SmoothIteration& it = p.history().back();
+    assembly += it.secondsAssembly;
+    factorization += it.secondsFactorization;
+    solve += it.secondsSolve;
+    lineSearch += it.secondsLineSearch;
+    ++steps;
+  }
+  state.counters["faces"] = static_cast<double>(mesh.n_faces());
+  state.counters["ms_assembly"] = 1e3 * assembly / steps;
+  state.counters["ms_factor"] = 1e3 * factorization / steps;
+  state.counters["ms_solve"] = 1e3 * solve / steps;
+  state.counters["ms_linesearch"] = 1e3 * lineSearch / steps;
+}
+
+using Solver = SmoothOptions::LinearSolver;
+BENCHMARK_CAPTURE(newtonStep, kitten_cholmod, "kitten.obj", Solver::Cholmod)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, kitten_eigen, "kitten.obj", Solver::EigenSimplicial)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, spot_cholmod, "spot.obj", Solver::Cholmod)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, spot_eigen, "spot.obj", Solver::EigenSimplicial)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, fandisk_cholmod, "fandisk.obj", Solver::Cholmod)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(newtonStep, fandisk_eigen, "fandisk.obj", Solver::EigenSimplicial)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--report") == 0) {
+    int faces = 2000;
+    std::vector<std::string> files;
+    for (int i = 2; i < argc; ++i) {
+      if (std::strcmp(argv[i], "--faces") == 0 && i + 1 < argc) faces = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--eigen") == 0) eigenSolver = true;
+      else if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csvPath = argv[++i];
+      else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {
+        SmoothStage st;
+        char name[64];
+        SmoothWeights& w = st.weights;
+        if (std::sscanf(argv[++i], "%63[^,],%d,%lf,%lf,%lf,%lf,%lf,%lf", name, &st.maxIterations, &w.dirichlet, &w.angle,
+                        &w.length, &w.translation, &w.singularity, &w.direction) != 8)
+          return 2;
+        st.name = name;
+        customStages.push_back(st);
+      } else if (std::strcmp(argv[i], "--default-stages") == 0) {
+        customStages = defaultSmoothSchedule();
+      }
+      else if (std::strcmp(argv[i], "--ramp") == 0 && i + 1 < argc) rampStart = std::atof(argv[++i]);
+      else if (std::strcmp(argv[i], "--field") == 0 && i + 1 < argc) fieldWeight = std::atof(argv[++i]);
+      else files.push_back(argv[i]);
+    }
+    if (files.empty()) files = {samplePath("kitten.obj"), samplePath("spot.obj")};
+    return report(files, faces);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
