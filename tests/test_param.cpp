@@ -101,15 +101,46 @@ TEST(MiqMap, FlatSquareIsTheScaledIdentity) {
 }
 
 TEST(MiqMap, RigidMotionChangesNothing) {
-  TriMesh mesh = loadTriMesh(quadcage::test::samplePath("kitten.obj")).mesh;
-  MapRun a = runMap(mesh);
-  quadcage::test::applyRigidMotion(mesh, Vec3(0.36, 0.48, 0.8), 1.1, Vec3(3, -2, 5));
-  MapRun b = runMap(mesh);
-  EXPECT_EQ(a.quality.flipped, b.quality.flipped);
-  EXPECT_NEAR(a.map.energy, b.map.energy, 1e-8 * a.map.energy);
-  EXPECT_NEAR(a.mapArea, b.mapArea, 1e-8 * a.mapArea);
-  EXPECT_LE(b.quality.seamlessResidual, 1e-9);
-  EXPECT_LE(b.quality.integerResidual, 1e-9);
+  // kitten: stiffening of the relaxed map only; spot: of the integer map too.
+  for (const char* file : {"kitten.obj", "spot.obj"}) {
+    SCOPED_TRACE(file);
+    TriMesh mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
+    MapRun a = runMap(mesh);
+    quadcage::test::applyRigidMotion(mesh, Vec3(0.36, 0.48, 0.8), 1.1, Vec3(3, -2, 5));
+    MapRun b = runMap(mesh);
+    // The first integer map: the same system up to round-off, the same rounding.
+    EXPECT_EQ(a.map.flippedRelaxed, b.map.flippedRelaxed);
+    EXPECT_EQ(a.map.relaxedStiffeningRoundsUsed, b.map.relaxedStiffeningRoundsUsed);
+    EXPECT_EQ(a.map.flippedBeforeStiffening, b.map.flippedBeforeStiffening);
+    EXPECT_NEAR(a.map.energyBeforeStiffening, b.map.energyBeforeStiffening, 1e-8 * a.map.energyBeforeStiffening);
+    // Stiffening: fold tests with a tolerance and snapped weights keep the rounds equal.
+    EXPECT_EQ(a.map.stiffeningFlips, b.map.stiffeningFlips);
+    EXPECT_EQ(a.quality.flipped, b.quality.flipped);
+    EXPECT_EQ(a.quality.degenerate, b.quality.degenerate);
+    EXPECT_NEAR(a.map.energy, b.map.energy, 1e-8 * a.map.energy);
+    EXPECT_NEAR(a.mapArea, b.mapArea, 1e-8 * a.mapArea);
+    EXPECT_LE(b.quality.seamlessResidual, 1e-9);
+    EXPECT_LE(b.quality.integerResidual, 1e-9);
+  }
+}
+
+TEST(MiqMap, StiffeningWithKeptIntegersOnlyMovesTheContinuousPart) {
+  // spot folds after rounding at unit weights; keeping the integers, the rounds are
+  // linear solves and the seam translations stay what the first solve chose.
+  MiqOptions options;
+  options.relaxedStiffeningRounds = 0;
+  options.stiffeningSolve = StiffeningSolve::KeepIntegers;
+  MapRun run = runMap(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, options);
+  ASSERT_GT(run.map.flippedBeforeStiffening, 0);
+  ASSERT_GT(run.map.stiffeningRoundsUsed, 0);
+  EXPECT_EQ(run.map.stiffeningReroundings, 0);
+  EXPECT_EQ(run.map.solver.roundingSteps, 0);
+  EXPECT_LT(run.map.flipped, run.map.flippedBeforeStiffening);
+  const Eigen::Index translations = 2 * run.map.seamSegments;
+  ASSERT_EQ(run.map.solver.x.size(), run.map.firstSolver.x.size());
+  EXPECT_EQ(run.map.solver.x.tail(translations), run.map.firstSolver.x.tail(translations));
+  EXPECT_LE(run.quality.seamlessResidual, 1e-9);
+  EXPECT_LE(run.quality.integerResidual, 1e-9);
 }
 
 TEST(MiqMap, OpenMeshBoundaryLoopsLieOnIsoLines) {

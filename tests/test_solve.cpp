@@ -1,6 +1,7 @@
 // Mixed-integer quadratic solver: constraint elimination, relaxed solve, greedy rounding.
 #include "solve/ConstraintElimination.h"
 #include "solve/MixedIntegerSolver.h"
+#include "solve/SparseCholesky.h"
 
 #include <gtest/gtest.h>
 
@@ -289,9 +290,36 @@ TEST(ConstraintElimination, IntegerPivotsAndGcdNormalisation) {
   EXPECT_EQ(elimination.integersNotGuaranteed, 0);
   EXPECT_EQ(elimination.freeIntegers, (std::vector<int>{0, 1}));  // the pivot left the set
 
-  // 2a + 3b = 1: no unit coefficient, the pivot is not guaranteed integral.
+  // 2a + 3b = 1: no unit coefficient. A unimodular change (a, b) = U (w1, w2) with new
+  // integers leaves one free auxiliary integer; every integral value of it gives
+  // integral a, b on the line.
   constraints[0].terms = {{0, 2.0}, {1, 3.0}};
   constraints[0].constant = -1.0;
+  elimination = eliminateConstraints(2, constraints, {0, 1});
+  EXPECT_EQ(elimination.integersNotGuaranteed, 0);
+  EXPECT_EQ(elimination.auxiliaries.size(), 2u);
+  ASSERT_EQ(elimination.freeIntegers.size(), 1u);
+  EXPECT_GE(elimination.freeToOriginal[size_t(elimination.freeIntegers[0])], 2);  // an auxiliary
+  EXPECT_EQ(elimination.T.rows(), 2);
+  for (double w = -3.0; w <= 3.0; w += 1.0) {
+    const Eigen::VectorXd x = backSubstitute(elimination, Eigen::VectorXd::Constant(1, w));
+    EXPECT_TRUE(isExactInteger(x[0]) && isExactInteger(x[1])) << x.transpose();
+    EXPECT_EQ(2.0 * x[0] + 3.0 * x[1], 1.0);
+    EXPECT_EQ(freeValuesOf(elimination, x)[0], w);  // the auxiliary's definition inverts it
+  }
+  // Three coefficients with pairwise gcds > 1 and overall gcd 1: 6a + 10b + 15c = 1.
+  constraints[0].terms = {{0, 6.0}, {1, 10.0}, {2, 15.0}};
+  elimination = eliminateConstraints(3, constraints, {0, 1, 2});
+  EXPECT_EQ(elimination.integersNotGuaranteed, 0);
+  EXPECT_EQ(elimination.freeIntegers.size(), 2u);
+  for (double w0 = -2.0; w0 <= 2.0; w0 += 1.0)
+    for (double w1 = -2.0; w1 <= 2.0; w1 += 1.0) {
+      const Eigen::VectorXd x = backSubstitute(elimination, Eigen::Vector2d(w0, w1));
+      for (int i = 0; i < 3; ++i) EXPECT_TRUE(isExactInteger(x[i]));
+      EXPECT_EQ(6.0 * x[0] + 10.0 * x[1] + 15.0 * x[2], 1.0);
+    }
+  // 2a + 4b = 1 has no integer solution: still reported.
+  constraints[0].terms = {{0, 2.0}, {1, 4.0}};
   elimination = eliminateConstraints(2, constraints, {0, 1});
   EXPECT_EQ(elimination.integersNotGuaranteed, 1);
 
@@ -556,6 +584,245 @@ TEST(MixedIntegerSolver, DeterministicRunToRun) {
     EXPECT_EQ(first.cgSolves, second.cgSolves);
     EXPECT_EQ(first.fullSolves, second.fullSolves);
     EXPECT_EQ(first.gaussSeidelUpdates, second.gaussSeidelUpdates);
+  }
+}
+
+
+// ---------------------------------------------------------------------------------------
+// IntegerUpdate::IntegerBlock: exact updates through (A_r^-1)_II.
+
+MixedIntegerOptions blockOptions(RoundingStrategy rounding) {
+  MixedIntegerOptions options;
+  options.update = IntegerUpdate::IntegerBlock;
+  options.rounding = rounding;
+  return options;
+}
+
+// Local updates that are all full solves: the exact greedy the block update must match.
+MixedIntegerOptions exactLocalOptions(RoundingStrategy rounding) {
+  MixedIntegerOptions options;
+  options.rounding = rounding;
+  options.maxGaussSeidelUpdates = 0;
+  options.maxCgIterations = 0;
+  return options;
+}
+
+TEST(SparseCholesky, TrailingBlockGivesTheInverseRestrictedToIt) {
+  const MixedIntegerProblem problem = gridProblem(12, 5);  // SPD apart from the seam translations
+  Eigen::SparseMatrix<double> A = problem.A;
+  for (int j = 0; j < A.rows(); ++j) A.coeffRef(j, j) += 0.01;
+  A.makeCompressed();
+  const std::vector<int> last = {149, 3, 77, 60, 148};
+  SparseCholesky factor;
+  factor.analyze(A, last);
+  ASSERT_TRUE(factor.factorize(A));
+  const Eigen::MatrixXd inverse = Eigen::MatrixXd(A).inverse();
+  Eigen::MatrixXd H;
+#ifdef QUADCAGE_HAVE_CHOLMOD
+  ASSERT_TRUE(factor.inverseOfTrailing(last, H));
+  for (size_t a = 0; a < last.size(); ++a)
+    for (size_t b = 0; b < last.size(); ++b)
+      EXPECT_NEAR(H(Eigen::Index(a), Eigen::Index(b)), inverse(last[a], last[b]), 1e-10 * inverse.norm());
+  // Another set (or the same set in a plain analysis) is refused.
+  EXPECT_FALSE(factor.inverseOfTrailing({149, 3, 77, 60, 147}, H));
+  factor.analyze(A);
+  ASSERT_TRUE(factor.factorize(A));
+  EXPECT_FALSE(factor.inverseOfTrailing(last, H));
+#else
+  EXPECT_FALSE(factor.inverseOfTrailing(last, H));
+#endif
+  // Solves are the same with either ordering.
+  const Eigen::VectorXd x = factor.solve(Eigen::VectorXd(problem.b));
+  EXPECT_LE((A * x - problem.b).norm(), 1e-10 * problem.b.norm());
+}
+
+TEST(MixedIntegerSolver, IntegerBlockIsTheExactGreedy) {
+  // Same choices as rounding with a full re-solve after every batch, on random problems
+  // (constraints on integers included) and on the seam grid.
+  std::mt19937 rng(4242);
+  std::vector<MixedIntegerProblem> problems;
+  for (int trial = 0; trial < 40; ++trial) problems.push_back(randomProblem(rng, 0.6, true));
+  problems.push_back(gridProblem(25, 7));
+  {  // every variable an integer: no continuous part to order first, so H comes from solves
+    MixedIntegerProblem pair;
+    Eigen::MatrixXd dense(2, 2);
+    dense << 1.0, -0.9, -0.9, 1.0;
+    pair.A = toSparse(dense);
+    pair.b = dense * Eigen::Vector2d(0.6, 0.45);
+    pair.integerVariables = {0, 1};
+    problems.push_back(pair);
+  }
+  for (size_t k = 0; k < problems.size(); ++k) {
+    const MixedIntegerProblem& problem = problems[k];
+    for (RoundingStrategy strategy : kAllStrategies) {
+      const MixedIntegerResult block = solveMixedInteger(problem, blockOptions(strategy));
+      const MixedIntegerResult exact = solveMixedInteger(problem, exactLocalOptions(strategy));
+      ASSERT_TRUE(block.success && exact.success) << block.message << exact.message;
+      EXPECT_TRUE(block.integerBlock);
+      EXPECT_EQ(block.roundingSteps, exact.roundingSteps) << "problem " << k;
+      for (int i : problem.integerVariables) {
+        EXPECT_TRUE(isExactInteger(block.x[i]));
+        EXPECT_EQ(block.x[i], exact.x[i]) << "problem " << k << " variable " << i;
+      }
+      EXPECT_LE((block.x - exact.x).lpNorm<Eigen::Infinity>(), 1e-8 * (1.0 + exact.x.lpNorm<Eigen::Infinity>()));
+      EXPECT_NEAR(block.energy, exact.energy, 1e-9 * (1.0 + std::abs(exact.energy)));
+      EXPECT_LE(block.maxConstraintResidual, 1e-10);
+      EXPECT_LE(block.fullSolves, 2);  // relaxed (+ a fallback settle at most)
+    }
+  }
+}
+
+TEST(MixedIntegerSolver, IntegerBlockFallsBackToLocalAboveItsLimit) {
+  const MixedIntegerProblem problem = gridProblem(20, 7);
+  MixedIntegerOptions options = blockOptions(RoundingStrategy::GreedyMultiple);
+  options.integerBlockLimit = 10;
+  const MixedIntegerResult result = solveMixedInteger(problem, options);
+  ASSERT_TRUE(result.success) << result.message;
+  EXPECT_FALSE(result.integerBlock);
+  EXPECT_GT(result.freeIntegers, 10);
+  EXPECT_GT(result.localSolves + result.cgSolves, 0);
+}
+
+// The diagonal of A and b scaled by `weight` >= 1 (same pattern, still SPD).
+MixedIntegerProblem reweighted(const MixedIntegerProblem& problem, double weight) {
+  MixedIntegerProblem copy = problem;
+  for (int col = 0; col < copy.A.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(copy.A, col); it; ++it)
+      if (it.row() == col) it.valueRef() *= weight;
+  copy.b *= weight;
+  return copy;
+}
+
+TEST(MixedIntegerSolverObject, RepeatedSolvesMatchTheOneShotSolver) {
+  MixedIntegerProblem problem = gridProblem(30, 6);
+  // A constraint with a constant, so the reduction's T^T A t0 term is exercised.
+  LinearConstraint pin;
+  pin.terms = {{40, 1.0}, {41, -1.0}};
+  pin.constant = 0.25;
+  problem.constraints.push_back(pin);
+  for (IntegerUpdate update : {IntegerUpdate::Local, IntegerUpdate::IntegerBlock}) {
+    MixedIntegerOptions options;
+    options.update = update;
+    MixedIntegerSolver solver(int(problem.b.size()), problem.constraints, problem.integerVariables, options);
+    for (double weight : {1.0, 3.0, 1.5}) {  // >= 1 keeps the diagonal scaling SPD
+      const MixedIntegerProblem p = reweighted(problem, weight);
+      const MixedIntegerResult once = solveMixedInteger(p, options);
+      const MixedIntegerResult repeated = solver.solve(p.A, p.b);
+      ASSERT_TRUE(once.success && repeated.success) << once.message << repeated.message;
+      EXPECT_EQ(repeated.reusedAnalysis, weight != 1.0);
+      EXPECT_LE((once.x - repeated.x).lpNorm<Eigen::Infinity>(), 1e-8 * (1.0 + once.x.lpNorm<Eigen::Infinity>()));
+      EXPECT_NEAR(once.energy, repeated.energy, 1e-9 * std::abs(once.energy));
+      EXPECT_NEAR(once.relaxedEnergy, repeated.relaxedEnergy, 1e-9 * std::abs(once.relaxedEnergy));
+      EXPECT_LE(repeated.maxConstraintResidual, 1e-10);
+      for (int i : problem.integerVariables) EXPECT_EQ(once.x[i], repeated.x[i]);
+      // The relaxed optimum is reported and is what solveRelaxed returns.
+      const MixedIntegerResult relaxed = solver.solveRelaxed(p.A, p.b);
+      ASSERT_TRUE(relaxed.success);
+      EXPECT_LE((relaxed.x - repeated.relaxedX).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + relaxed.x.norm()));
+      EXPECT_NEAR(relaxed.energy, repeated.relaxedEnergy, 1e-9 * std::abs(relaxed.energy));
+      EXPECT_LE(relaxed.maxConstraintResidual, 1e-10);
+    }
+  }
+  // Another pattern: the map and the analysis are rebuilt.
+  MixedIntegerSolver solver(int(problem.b.size()), problem.constraints, problem.integerVariables);
+  ASSERT_TRUE(solver.solve(problem.A, problem.b).success);
+  Eigen::SparseMatrix<double> wider = problem.A;
+  wider.coeffRef(0, 2) += 0.01;
+  wider.coeffRef(2, 0) += 0.01;
+  wider.makeCompressed();
+  const MixedIntegerResult rebuilt = solver.solve(wider, problem.b);
+  ASSERT_TRUE(rebuilt.success);
+  EXPECT_FALSE(rebuilt.reusedAnalysis);
+  MixedIntegerProblem widerProblem = problem;
+  widerProblem.A = wider;
+  EXPECT_NEAR(rebuilt.energy, solveMixedInteger(widerProblem).energy, 1e-9 * std::abs(rebuilt.energy));
+  // Malformed input is reported, not thrown.
+  EXPECT_FALSE(solver.solve(problem.A, Eigen::VectorXd::Zero(3)).success);
+  MixedIntegerSolver broken(3, {LinearConstraint{{{7, 1.0}}, 0.0}}, {});
+  const MixedIntegerResult refused = broken.solve(toSparse(Eigen::MatrixXd::Identity(3, 3)), Eigen::VectorXd::Zero(3));
+  EXPECT_FALSE(refused.success);
+  EXPECT_NE(refused.message.find("variable 7"), std::string::npos);
+}
+
+TEST(MixedIntegerSolverObject, FixedIntegersKeepTheValuesAndReSolveTheRest) {
+  const MixedIntegerProblem problem = gridProblem(25, 6);
+  MixedIntegerSolver solver(int(problem.b.size()), problem.constraints, problem.integerVariables,
+                            blockOptions(RoundingStrategy::GreedySingle));
+  const MixedIntegerResult first = solver.solve(problem.A, problem.b);
+  ASSERT_TRUE(first.success) << first.message;
+  // Same system: the same answer.
+  const MixedIntegerResult same = solver.solveWithFixedIntegers(problem.A, problem.b, first.x);
+  ASSERT_TRUE(same.success) << same.message;
+  EXPECT_TRUE(same.reusedAnalysis);
+  EXPECT_EQ(same.roundingSteps, 0);
+  EXPECT_LE((same.x - first.x).lpNorm<Eigen::Infinity>(), 1e-8 * (1.0 + first.x.lpNorm<Eigen::Infinity>()));
+  // New weights: the integers stay, the rest is the constrained optimum for them.
+  const MixedIntegerProblem heavier = reweighted(problem, 4.0);
+  const MixedIntegerResult kept = solver.solveWithFixedIntegers(heavier.A, heavier.b, first.x);
+  ASSERT_TRUE(kept.success) << kept.message;
+  std::vector<double> values;
+  for (int i : problem.integerVariables) {
+    EXPECT_EQ(kept.x[i], first.x[i]);
+    values.push_back(first.x[i]);
+  }
+  Eigen::VectorXd expected;
+  ASSERT_TRUE(denseConstrainedMinimum(heavier, problem.integerVariables, values, expected));
+  EXPECT_LE((kept.x - expected).lpNorm<Eigen::Infinity>(), 1e-6 * (1.0 + expected.lpNorm<Eigen::Infinity>()));
+  EXPECT_LE(kept.maxConstraintResidual, 1e-10);
+  // The same A again (other b, other integers): no factorisation, the same answer as a
+  // fresh solver's.
+  Eigen::VectorXd shiftedIntegers = first.x;
+  for (int i : problem.integerVariables) shiftedIntegers[i] += 1.0;
+  const MixedIntegerResult again = solver.solveWithFixedIntegers(heavier.A, 2.0 * heavier.b, shiftedIntegers);
+  ASSERT_TRUE(again.success) << again.message;
+  EXPECT_EQ(again.fullSolves, 0);
+  MixedIntegerSolver fresh(int(problem.b.size()), problem.constraints, problem.integerVariables);
+  const MixedIntegerResult reference = fresh.solveWithFixedIntegers(heavier.A, 2.0 * heavier.b, shiftedIntegers);
+  ASSERT_TRUE(reference.success);
+  EXPECT_EQ(reference.fullSolves, 1);
+  EXPECT_LE((again.x - reference.x).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + reference.x.lpNorm<Eigen::Infinity>()));
+  for (int i : problem.integerVariables) EXPECT_EQ(again.x[i], first.x[i] + 1.0);
+  EXPECT_FALSE(solver.solveWithFixedIntegers(heavier.A, heavier.b, Eigen::VectorXd::Zero(2)).success);
+}
+
+TEST(MixedIntegerSolver, ParityRelationsStayIntegral) {
+  // Integer rows without a +-1 coefficient (2a + 3b - 5c = 0; 6a + 10b - 15c = 0: gcd 1
+  // overall, > 1 pairwise): before the unimodular change of variables the pivot came out
+  // fractional. Every strategy must now return integers on the relation, never better
+  // than brute force.
+  for (const std::vector<double>& coefficients : {std::vector<double>{2.0, 3.0, -5.0}, std::vector<double>{6.0, 10.0, -15.0}}) {
+    MixedIntegerProblem problem;
+    problem.A = toSparse(Eigen::MatrixXd::Identity(3, 3));
+    problem.b = Eigen::Vector3d(0.4, 1.3, 2.7);  // pulls towards fractional values
+    LinearConstraint relation;
+    for (int i = 0; i < 3; ++i) relation.terms.emplace_back(i, coefficients[size_t(i)]);
+    problem.constraints = {relation};
+    problem.integerVariables = {0, 1, 2};
+    const double optimum = bruteForceOptimum(problem, 3);
+    for (IntegerUpdate update : {IntegerUpdate::Local, IntegerUpdate::IntegerBlock})
+      for (RoundingStrategy strategy : kAllStrategies) {
+        MixedIntegerOptions options;
+        options.update = update;
+        options.rounding = strategy;
+        const MixedIntegerResult result = solveMixedInteger(problem, options);
+        ASSERT_TRUE(result.success) << result.message;
+        EXPECT_EQ(result.integersNotGuaranteed, 0);
+        double value = 0.0;
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_TRUE(isExactInteger(result.x[i])) << result.x.transpose();
+          value += coefficients[size_t(i)] * result.x[i];
+        }
+        EXPECT_EQ(value, 0.0);
+        EXPECT_GE(result.energy, optimum - 1e-9);
+      }
+    // Fixed integers from a result: the free auxiliary integers are recovered from x.
+    MixedIntegerSolver solver(3, problem.constraints, problem.integerVariables,
+                              blockOptions(RoundingStrategy::GreedySingle));
+    const MixedIntegerResult first = solver.solve(problem.A, problem.b);
+    ASSERT_TRUE(first.success);
+    const MixedIntegerResult kept = solver.solveWithFixedIntegers(problem.A, Eigen::Vector3d(-5.0, 4.0, 1.0), first.x);
+    ASSERT_TRUE(kept.success) << kept.message;
+    EXPECT_EQ(kept.x, first.x);  // every variable is an integer: nothing else can move
   }
 }
 

@@ -12,7 +12,10 @@ namespace {
 using quadcage::MixedIntegerOptions;
 using quadcage::MixedIntegerProblem;
 using quadcage::MixedIntegerResult;
+using quadcage::IntegerUpdate;
 using quadcage::RoundingStrategy;
+
+enum class Settings { CoMISo, Thesis, IntegerBlock };
 
 // side x side grid, every integerStride-th node an integer; anchorWeight sets how far
 // the influence of one rounding reaches (small = global, like a parametrization).
@@ -41,14 +44,15 @@ MixedIntegerProblem gridProblem(int side, int integerStride, double anchorWeight
   return problem;
 }
 
-void solveGrid(benchmark::State& state, RoundingStrategy strategy, bool parametrizationSet) {
+void solveGrid(benchmark::State& state, RoundingStrategy strategy, Settings settings) {
   const MixedIntegerProblem problem = gridProblem(int(state.range(0)), 10, state.range(1) * 1e-3);
   MixedIntegerOptions options;
   options.rounding = strategy;
-  if (parametrizationSet) {  // Bommes' thesis: no Gauss-Seidel, CG <= 20
+  if (settings == Settings::Thesis) {  // Bommes' thesis: no Gauss-Seidel, CG <= 20
     options.maxGaussSeidelUpdates = 0;
     options.maxCgIterations = 20;
   }
+  if (settings == Settings::IntegerBlock) options.update = IntegerUpdate::IntegerBlock;  // exact updates
   MixedIntegerResult result;
   for (auto _ : state) {
     result = quadcage::solveMixedInteger(problem, options);
@@ -68,10 +72,12 @@ void solveGrid(benchmark::State& state, RoundingStrategy strategy, bool parametr
 
 // Args: grid side, anchor weight in thousandths.
 #define QUADCAGE_GRID_ARGS ->Args({100, 50})->Args({100, 1})->Args({200, 50})->Unit(benchmark::kMillisecond)
-BENCHMARK_CAPTURE(solveGrid, single, RoundingStrategy::GreedySingle, false) QUADCAGE_GRID_ARGS;
-BENCHMARK_CAPTURE(solveGrid, multiple, RoundingStrategy::GreedyMultiple, false) QUADCAGE_GRID_ARGS;
-BENCHMARK_CAPTURE(solveGrid, direct, RoundingStrategy::Direct, false) QUADCAGE_GRID_ARGS;
-BENCHMARK_CAPTURE(solveGrid, multipleParam, RoundingStrategy::GreedyMultiple, true) QUADCAGE_GRID_ARGS;
+BENCHMARK_CAPTURE(solveGrid, single, RoundingStrategy::GreedySingle, Settings::CoMISo) QUADCAGE_GRID_ARGS;
+BENCHMARK_CAPTURE(solveGrid, multiple, RoundingStrategy::GreedyMultiple, Settings::CoMISo) QUADCAGE_GRID_ARGS;
+BENCHMARK_CAPTURE(solveGrid, direct, RoundingStrategy::Direct, Settings::CoMISo) QUADCAGE_GRID_ARGS;
+BENCHMARK_CAPTURE(solveGrid, multipleParam, RoundingStrategy::GreedyMultiple, Settings::Thesis) QUADCAGE_GRID_ARGS;
+BENCHMARK_CAPTURE(solveGrid, singleBlock, RoundingStrategy::GreedySingle, Settings::IntegerBlock) QUADCAGE_GRID_ARGS;
+BENCHMARK_CAPTURE(solveGrid, multipleBlock, RoundingStrategy::GreedyMultiple, Settings::IntegerBlock) QUADCAGE_GRID_ARGS;
 
 }  // namespace
 

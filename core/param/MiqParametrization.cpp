@@ -2,6 +2,8 @@
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -79,6 +81,63 @@ Jacobian faceJacobian(const FaceElement& el, const std::array<Eigen::Vector2d, 3
   return j;
 }
 
+
+// One cut edge of a seam segment, oriented along the segment's walk: the left side is
+// face(alongHalfedge), periodJump is p(left -> right).
+struct SeamEdge {
+  int alongHalfedge;
+  int periodJump;
+  int segment;
+};
+
+// Seam segments: maximal chains of cut edges through vertices that are regular, interior
+// and of cut degree 2 (there the transition cannot change), walked from the nodes; loops
+// without a node form one segment each. A change of period jump inside a chain (cannot
+// happen after combing, but cheap to respect) starts a new segment.
+std::vector<SeamEdge> seamSegments(const TriMesh& mesh, const CutGraph& cut, const CrossField& combed,
+                                   const std::vector<char>& singularVertex) {
+  std::vector<int> cutDegree(mesh.n_vertices(), 0);
+  for (auto e : mesh.edges())
+    if (cut.isCut(e.idx())) {
+      ++cutDegree[e.v0().idx()];
+      ++cutDegree[e.v1().idx()];
+    }
+  auto isNode = [&](OpenMesh::SmartVertexHandle v) {
+    return cutDegree[v.idx()] != 2 || singularVertex[v.idx()] || v.is_boundary();
+  };
+  auto jumpAlong = [&](OpenMesh::SmartHalfedgeHandle h) {
+    int p = combed.periodJump[h.edge().idx()];
+    return h == h.edge().h0() ? p : -p;
+  };
+  std::vector<SeamEdge> seams;
+  std::vector<char> done(mesh.n_edges(), 0);
+  int segments = 0;
+  auto walk = [&](OpenMesh::SmartHalfedgeHandle h) {
+    const int p = jumpAlong(h);
+    const int segment = segments++;
+    while (!done[h.edge().idx()] && jumpAlong(h) == p) {
+      done[h.edge().idx()] = 1;
+      seams.push_back({h.idx(), p, segment});
+      auto v = h.to();
+      if (isNode(v)) return;
+      OpenMesh::SmartHalfedgeHandle next;
+      for (auto out : v.outgoing_halfedges())
+        if (out.edge() != h.edge() && cut.isCut(out.edge().idx())) next = out;
+      if (!next.is_valid()) return;
+      h = next;
+    }
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (auto v : mesh.vertices()) {
+      if (pass == 0 && !isNode(v)) continue;
+      for (auto out : v.outgoing_halfedges())
+        if (cut.isCut(out.edge().idx()) && !done[out.edge().idx()]) walk(out);
+    }
+  // Edges left over by a period-jump change mid-chain.
+  for (auto e : mesh.edges())
+    if (cut.isCut(e.idx()) && !done[e.idx()]) walk(e.h0());
+  return seams;
+}
 }  // namespace
 
 MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& geometry, const CrossField& field,
@@ -125,18 +184,26 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     integers.push_back(var);
   };
 
-  // Seams: uv_g(q) = R^{-p} uv_f(q) + t_e at both endpoints, one integer pair per cut edge.
-  for (auto e : mesh.edges()) {
-    if (!cut.isCut(e.idx())) continue;
-    auto h0 = e.h0(), h1 = e.h1();
-    const Eigen::Matrix2d R = quarterTurns(-combed.periodJump[e.idx()]);
-    const int tu = n, tv = n + 1;
-    n += 2;
-    markInteger(tu);
-    markInteger(tv);
-    // Endpoint a = from(h0): corner prev(h0) in f, corner h1 in g. Endpoint b = to(h0):
-    // corner h0 in f, corner prev(h1) in g.
-    const std::pair<int, int> sides[2] = {{h0.prev().idx(), h1.idx()}, {h0.idx(), h1.prev().idx()}};
+  // Seams: uv_right(q) = R^{-p} uv_left(q) + t_s at both endpoints of every cut edge,
+  // one integer pair per seam segment (a chain of cut edges between nodes), so the
+  // rounding has few integers and a whole segment moves by one grid translation.
+  std::vector<char> singularVertex(mesh.n_vertices(), 0);
+  for (int v : singularVertices)
+    if (v >= 0) singularVertex[v] = 1;
+  for (const SeamEdge& seam : seamSegments(mesh, cut, combed, singularVertex)) {
+    if (seam.segment >= result.seamSegments) {
+      result.seamSegments = seam.segment + 1;
+      n += 2;
+      markInteger(n - 2);
+      markInteger(n - 1);
+    }
+    const int tu = uvVariables + 2 * seam.segment, tv = tu + 1;
+    auto hp = OpenMesh::make_smart(mesh.halfedge_handle(seam.alongHalfedge), mesh);
+    auto ho = hp.opp();
+    const Eigen::Matrix2d R = quarterTurns(-seam.periodJump);
+    // Endpoint from(hp): corner prev(hp) on the left, corner ho on the right. Endpoint
+    // to(hp): corner hp on the left, corner prev(ho) on the right.
+    const std::pair<int, int> sides[2] = {{hp.prev().idx(), ho.idx()}, {hp.idx(), ho.prev().idx()}};
     for (auto [cf, cg] : sides) {
       for (int c = 0; c < 2; ++c) {
         LinearConstraint row;
@@ -212,31 +279,63 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   result.integerVariables = static_cast<int>(integers.size());
 
   std::vector<double> weight(mesh.n_faces(), 1.0);
-  auto assemble = [&](MixedIntegerProblem& problem) {
+  // A's pattern is the same for every weight: built once, then the element entries are
+  // added at positions found once (the same summation order in every round).
+  std::vector<std::array<int, 18>> entryPosition(mesh.n_faces());
+  MixedIntegerProblem problem;
+  {
     std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(18 * mesh.n_faces() + n);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+    triplets.reserve(18 * mesh.n_faces());
+    for (auto f : mesh.faces()) {
+      const FaceElement& el = elements[f.idx()];
+      if (el.area <= 0) continue;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          triplets.emplace_back(uVar(el.corner[i]), uVar(el.corner[j]), 0.0);
+          triplets.emplace_back(uVar(el.corner[i]) + 1, uVar(el.corner[j]) + 1, 0.0);
+        }
+    }
+    problem.A.resize(n, n);
+    problem.A.setFromTriplets(triplets.begin(), triplets.end());
+    problem.A.makeCompressed();
+    const int* outer = problem.A.outerIndexPtr();
+    const int* inner = problem.A.innerIndexPtr();
+    auto position = [&](int row, int col) {
+      return int(std::lower_bound(inner + outer[col], inner + outer[col + 1], row) - inner);
+    };
+    for (auto f : mesh.faces()) {
+      const FaceElement& el = elements[f.idx()];
+      if (el.area <= 0) continue;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          const int vi = uVar(el.corner[i]), vj = uVar(el.corner[j]);
+          entryPosition[f.idx()][2 * (3 * i + j)] = position(vi, vj);
+          entryPosition[f.idx()][2 * (3 * i + j) + 1] = position(vi + 1, vj + 1);
+        }
+    }
+    problem.constraints = std::move(constraints);
+    problem.integerVariables = integers;
+  }
+  auto assemble = [&]() {
+    double* values = problem.A.valuePtr();
+    std::fill(values, values + problem.A.nonZeros(), 0.0);
+    problem.b = Eigen::VectorXd::Zero(n);
     for (auto f : mesh.faces()) {
       const FaceElement& el = elements[f.idx()];
       if (el.area <= 0) continue;
       const double wa = weight[f.idx()] * el.area;
+      const std::array<int, 18>& at = entryPosition[f.idx()];
       for (int i = 0; i < 3; ++i) {
-        int vi = uVar(el.corner[i]);
+        const int vi = uVar(el.corner[i]);
         for (int j = 0; j < 3; ++j) {
-          double k = 2 * wa * el.grad[i].dot(el.grad[j]);
-          int vj = uVar(el.corner[j]);
-          triplets.emplace_back(vi, vj, k);
-          triplets.emplace_back(vi + 1, vj + 1, k);
+          const double k = 2 * wa * el.grad[i].dot(el.grad[j]);
+          values[at[2 * (3 * i + j)]] += k;
+          values[at[2 * (3 * i + j) + 1]] += k;
         }
-        b[vi] += 2 * wa * s * el.grad[i].dot(el.a);
-        b[vi + 1] += 2 * wa * s * el.grad[i].dot(el.b);
+        problem.b[vi] += 2 * wa * s * el.grad[i].dot(el.a);
+        problem.b[vi + 1] += 2 * wa * s * el.grad[i].dot(el.b);
       }
     }
-    problem.A.resize(n, n);
-    problem.A.setFromTriplets(triplets.begin(), triplets.end());
-    problem.b = b;
-    problem.constraints = constraints;
-    problem.integerVariables = integers;
   };
   auto extract = [&](const Eigen::VectorXd& x) {
     result.map.cornerUv.assign(mesh.n_halfedges(), Uv{0.0, 0.0});
@@ -248,30 +347,40 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     for (int i = 0; i < 3; ++i) uv[i] = {result.map.cornerUv[el.corner[i]][0], result.map.cornerUv[el.corner[i]][1]};
     return uv;
   };
+  // Folded or degenerate: det J <= a round-off level of the target det s^2. A tolerance
+  // rather than the sign, because triangles collapsed to a point or a segment (two
+  // singularities on one grid point) have det 0 up to round-off, and the stiffening
+  // treats flipped ones very differently: a sign decided by round-off would steer the
+  // rounds differently for the same mesh moved rigidly.
+  const double foldTolerance = 1e-12 * s * s;
   auto countFlips = [&]() {
     int flipped = 0;
     for (auto f : mesh.faces())
-      if (elements[f.idx()].area > 0 && faceJacobian(elements[f.idx()], faceUv(elements[f.idx()])).det <= 0) ++flipped;
+      if (elements[f.idx()].area > 0 && faceJacobian(elements[f.idx()], faceUv(elements[f.idx()])).det <= foldTolerance)
+        ++flipped;
     return flipped;
   };
-  result.seconds.assembly = since(t1);
-
-  auto t2 = Clock::now();
-  MixedIntegerProblem problem;
-  assemble(problem);
-  result.solver = solveMixedInteger(problem, options.mixedInteger);
-  if (!result.solver.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + result.solver.message);
-  extract(result.solver.x);
-  result.flipped = result.flippedBeforeStiffening = countFlips();
-  result.seconds.solve = since(t2);
-
+  // Energy at unit weights, in the units of the thesis' E = sum A (|h grad u - u_t|^2 ...) / h^2.
+  auto unitEnergy = [&]() {
+    double energy = 0;
+    for (auto f : mesh.faces()) {
+      const FaceElement& el = elements[f.idx()];
+      if (el.area <= 0) continue;
+      auto uv = faceUv(el);
+      Eigen::Vector2d gu(0, 0), gv(0, 0);
+      for (int i = 0; i < 3; ++i) {
+        gu += uv[i][0] * el.grad[i];
+        gv += uv[i][1] * el.grad[i];
+      }
+      energy += el.area * ((gu - s * el.a).squaredNorm() + (gv - s * el.b).squaredNorm());
+    }
+    return energy;
+  };
   // Stiffening (BZK09 section 5, libigl's normalisation): raise the weight of triangles
-  // whose Jacobian is far from the frame's, smoothed by a uniform dual Laplacian.
-  auto t3 = Clock::now();
-  IntegerGridMap bestMap = result.map;
-  MixedIntegerResult bestSolver = result.solver;
-  int bestFlips = result.flipped;
-  for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
+  // whose Jacobian is far from the frame's, smoothed by a uniform dual Laplacian. The
+  // increments are snapped to 2^-20 so that round-off in the map does not reach the
+  // weights (the same mesh moved rigidly gets the same weights).
+  auto stiffen = [&]() {
     std::vector<double> distortion(mesh.n_faces(), 0.0);
     for (auto f : mesh.faces()) {
       const FaceElement& el = elements[f.idx()];
@@ -281,47 +390,107 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       }
       Jacobian j = faceJacobian(el, faceUv(el));
       Eigen::JacobiSVD<Eigen::Matrix2d> svd(j.J);
-      double tau = j.det <= 0 ? -1.0 : 1.0;
+      const double tau = j.det <= foldTolerance ? -1.0 : 1.0;
       Eigen::Vector2d sigma = svd.singularValues();
       distortion[f.idx()] = std::fabs(tau * sigma[0] / s - 1) + std::fabs(tau * sigma[1] / s - 1);
     }
     for (auto f : mesh.faces()) {
       double laplacian = 0;
       for (auto g : f.faces()) laplacian += distortion[f.idx()] - distortion[g.idx()];
-      weight[f.idx()] += std::min(options.stiffeningRate * std::fabs(laplacian), options.stiffeningMax);
+      const double increase = std::min(options.stiffeningRate * std::fabs(laplacian), options.stiffeningMax);
+      weight[f.idx()] += snapToGrid(increase, std::ldexp(1.0, -20));
     }
-    assemble(problem);
-    MixedIntegerResult solved = solveMixedInteger(problem, options.mixedInteger);
+  };
+  assemble();
+  result.seconds.assembly = since(t1);
+
+  // First solve. Where the relaxed (continuous) map already folds, the weights are
+  // stiffened on it first, so that the rounding works in a metric in which the
+  // continuous map is fold-free; flips left after rounding come from the integers.
+  auto t2 = Clock::now();
+  // One elimination, reduction map and symbolic analysis for every solve below.
+  MixedIntegerSolver solver(n, problem.constraints, problem.integerVariables, options.mixedInteger);
+  auto check = [](MixedIntegerResult solved) {
+    if (!solved.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + solved.message);
+    return solved;
+  };
+  if (options.relaxedStiffeningRounds > 0) {
+    // The relaxed solves leave their factorisation in the solver: the rounding below
+    // starts from the last one without factorising again.
+    MixedIntegerResult relaxed = check(solver.solveRelaxed(problem.A, problem.b));
+    result.firstSolver = relaxed;  // replaced by the integer solve if no round follows
+    for (int round = 0; round < options.relaxedStiffeningRounds; ++round) {
+      extract(relaxed.x);
+      const int flips = countFlips();
+      if (round == 0) result.flippedRelaxed = flips;
+      if (flips == 0) break;
+      stiffen();
+      assemble();
+      relaxed = check(solver.solveRelaxed(problem.A, problem.b));
+      ++result.relaxedStiffeningRoundsUsed;
+    }
+  }
+  // Integer pivots the elimination could not make integral (rows with fractional
+  // coefficients; parity relations such as 2a + 3b = c it handles with auxiliary
+  // integers) may come out fractional for some weights: such a map is not seamless and
+  // is not kept.
+  auto integral = [&](const MixedIntegerResult& solved) {
+    if (solved.integersNotGuaranteed == 0) return true;
+    for (int i : integers)
+      if (std::fabs(solved.x[i] - std::round(solved.x[i])) > 1e-6) return false;
+    return true;
+  };
+  result.solver = check(solver.solve(problem.A, problem.b));
+  if (!integral(result.solver) && result.relaxedStiffeningRoundsUsed > 0) {  // round at unit weights instead
+    ++result.rejectedSolves;
+    std::fill(weight.begin(), weight.end(), 1.0);
+    assemble();
+    result.solver = check(solver.solve(problem.A, problem.b));
+  }
+  if (result.relaxedStiffeningRoundsUsed == 0) result.firstSolver = result.solver;
+  extract(result.solver.x);
+  result.flipped = result.flippedBeforeStiffening = countFlips();
+  result.energyBeforeStiffening = unitEnergy();
+  result.seconds.solve = since(t2);
+
+  // Stiffening of the integer map: re-solve with raised weights while triangles fold,
+  // keep the round with the fewest.
+  auto t3 = Clock::now();
+  IntegerGridMap bestMap = result.map;
+  MixedIntegerResult bestSolver = result.solver;
+  int bestFlips = result.flipped;
+  for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
+    stiffen();
+    assemble();
+    const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
+    MixedIntegerResult solved =
+        reround ? solver.solve(problem.A, problem.b) : solver.solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
     if (!solved.success) break;
-    extract(solved.x);
-    int flips = countFlips();
+    if (reround) ++result.stiffeningReroundings;
     ++result.stiffeningRoundsUsed;
+    if (!integral(solved)) {  // not kept: this round keeps the last integral map's integers
+      ++result.rejectedSolves;
+      solved = solver.solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
+      if (!solved.success) break;
+    }
+    extract(solved.x);
+    const int flips = countFlips();
+    result.stiffeningFlips.push_back(flips);
     if (flips < bestFlips) {
       bestFlips = flips;
       bestMap = result.map;
       bestSolver = solved;
     }
+    result.solver = std::move(solved);
   }
-  result.map = bestMap;
-  result.solver = bestSolver;
+
+  result.map = std::move(bestMap);
+  result.solver = std::move(bestSolver);
   result.flipped = bestFlips;
   result.droppedConstraints = result.solver.droppedConstraints;
   result.seconds.stiffening = since(t3);
 
-  // Energy at unit weights, in the units of the thesis' E = sum A (|h grad u - u_t|^2 ...) / h^2.
-  double energy = 0;
-  for (auto f : mesh.faces()) {
-    const FaceElement& el = elements[f.idx()];
-    if (el.area <= 0) continue;
-    auto uv = faceUv(el);
-    Eigen::Vector2d gu(0, 0), gv(0, 0);
-    for (int i = 0; i < 3; ++i) {
-      gu += uv[i][0] * el.grad[i];
-      gv += uv[i][1] * el.grad[i];
-    }
-    energy += el.area * ((gu - s * el.a).squaredNorm() + (gv - s * el.b).squaredNorm());
-  }
-  result.energy = energy;
+  result.energy = unitEnergy();
   return result;
 }
 

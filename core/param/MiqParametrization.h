@@ -13,6 +13,21 @@
 
 namespace quadcage {
 
+// How a stiffening round re-solves with the raised weights.
+enum class StiffeningSolve {
+  Reround,       // a whole mixed-integer solve (libigl)
+  KeepIntegers,  // the integers of the previous round kept: one linear solve
+};
+
+// The solver settings for the parametrization: few integers (the singularities and the
+// seam translations left after elimination) with global influence, so exact updates.
+inline MixedIntegerOptions parametrizationSolverOptions() {
+  MixedIntegerOptions options;
+  options.update = IntegerUpdate::IntegerBlock;
+  options.rounding = RoundingStrategy::GreedySingle;
+  return options;
+}
+
 struct MiqOptions {
   // Scale: target quad edge length in mesh units, or (when <= 0) from targetFaces:
   // h = sqrt(total area / targetFaces).
@@ -21,28 +36,48 @@ struct MiqOptions {
   bool boundaryIsoLines = true;
   // Sharp feature edges (per edge flags) on iso-lines too; empty = none.
   std::vector<char> featureEdges;
-  int stiffeningRounds = 5;   // extra solves with raised weights while triangles are flipped
+  // Before rounding: stiffening rounds on the relaxed (continuous) map while it folds,
+  // so that the integers are rounded in a metric where the continuous map is fold-free
+  // (0: round at unit weights, as libigl).
+  int relaxedStiffeningRounds = 5;
+  int stiffeningRounds = 5;   // then: solves with raised weights while triangles are flipped
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
-  MixedIntegerOptions mixedInteger;
+  StiffeningSolve stiffeningSolve = StiffeningSolve::Reround;
+  MixedIntegerOptions mixedInteger = parametrizationSolverOptions();
 };
 
 struct MiqTimings {
-  double combing = 0, assembly = 0, solve = 0, stiffening = 0;
+  double combing = 0, assembly = 0;
+  double solve = 0;       // the first integer map, relaxed stiffening rounds included
+  double stiffening = 0;  // the rounds after it
 };
 
 struct MiqResult {
   IntegerGridMap map;
   CrossField combedField;
   double edgeLength = 0;         // h used
+  double energyBeforeStiffening = 0; // the same energy (unit weights) of the first integer map
   double energy = 0;             // sum_t A_t (|grad u - s a|^2 + |grad v - s b|^2) at weight 1
   int instances = 0;
   int integerVariables = 0;
+  int seamSegments = 0;          // one integer translation pair each
   int stiffeningRoundsUsed = 0;
-  int flippedBeforeStiffening = 0;
-  int flipped = 0;               // after the last round (det <= 0)
+  int flippedRelaxed = 0;        // folded or degenerate in the relaxed map at unit weights
+  int relaxedStiffeningRoundsUsed = 0;
+  int flippedBeforeStiffening = 0;  // in the first integer map
+  int flipped = 0;               // in the kept map (det J <= 1e-12 s^2: folded or degenerate)
   int droppedConstraints = 0;
-  MixedIntegerResult solver;     // last solve
+  std::vector<int> stiffeningFlips;  // flipped triangles after each stiffening round
+  // Solves whose integers came out fractional (integer pivots the elimination could not
+  // guarantee integral), replaced: the first by rounding at unit weights, a stiffening
+  // round's by a solve with the last integral map's integers.
+  int rejectedSolves = 0;
+  int stiffeningReroundings = 0; // stiffening rounds that rounded the integers again
+  // The first solve at unit weights: the relaxed one when the relaxed map folded (and
+  // was stiffened before rounding), else the first integer solve.
+  MixedIntegerResult firstSolver;
+  MixedIntegerResult solver;     // the solve whose map is kept
   MiqTimings seconds;
 };
 

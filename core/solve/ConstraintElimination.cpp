@@ -116,6 +116,35 @@ std::vector<int> substitutePivot(WorkingRow& row, const EliminatedPivot& pivot, 
   return fill;
 }
 
+// g = gcd(a, b) > 0 and p a + q b = g.
+void extendedGcd(long long a, long long b, long long& g, long long& p, long long& q) {
+  long long oldR = a, r = b, oldS = 1, sCoef = 0, oldT = 0, t = 1;
+  while (r != 0) {
+    const long long quotient = oldR / r;
+    long long next = oldR - quotient * r;
+    oldR = r, r = next;
+    next = oldS - quotient * sCoef;
+    oldS = sCoef, sCoef = next;
+    next = oldT - quotient * t;
+    oldT = t, t = next;
+  }
+  if (oldR < 0) oldR = -oldR, oldS = -oldS, oldT = -oldT;
+  g = oldR, p = oldS, q = oldT;
+}
+
+bool hasUnitCoefficient(const WorkingRow& row, double epsilon) {
+  for (const auto& term : row.terms)
+    if (std::abs(std::abs(term.second) - 1.0) <= epsilon) return true;
+  return false;
+}
+
+bool allIntegral(const WorkingRow& row, double epsilon) {
+  if (!isIntegral(row.constant, epsilon)) return false;
+  for (const auto& term : row.terms)
+    if (!isIntegral(term.second, epsilon) || std::abs(term.second) > 1e9) return false;
+  return true;
+}
+
 }  // namespace
 
 ConstraintElimination eliminateConstraints(int variableCount,
@@ -150,6 +179,35 @@ ConstraintElimination eliminateConstraints(int variableCount,
   for (size_t r = 0; r < rows.size(); ++r) queue.emplace(int(rows[r].terms.size()), int(r));
 
   std::vector<char> isPivot(variableCount, 0);
+  std::vector<int> workingCount{variableCount};  // original + auxiliary variables so far
+
+  // x_p := its expression in all rows not processed yet (and `alsoIn`, if given).
+  auto substituteEverywhere = [&](const EliminatedPivot& pivot, WorkingRow* alsoIn) {
+    isPivot[size_t(pivot.variable)] = 1;
+    std::vector<int> touchedRows = std::move(rowsOfVariable[size_t(pivot.variable)]);
+    rowsOfVariable[size_t(pivot.variable)].clear();
+    for (int other : touchedRows) {
+      WorkingRow& otherRow = rows[size_t(other)];
+      if (otherRow.processed) continue;
+      const bool contains = std::binary_search(
+          otherRow.terms.begin(), otherRow.terms.end(), std::make_pair(pivot.variable, 0.0),
+          [](const auto& a, const auto& b) { return a.first < b.first; });
+      if (!contains) continue;  // stale or duplicate entry
+      queue.erase({int(otherRow.terms.size()), other});
+      for (int variable : substitutePivot(otherRow, pivot, epsilon)) rowsOfVariable[size_t(variable)].push_back(other);
+      queue.emplace(int(otherRow.terms.size()), other);
+    }
+    if (alsoIn) substitutePivot(*alsoIn, pivot, epsilon);
+  };
+  auto newAuxiliary = [&](std::vector<std::pair<int, double>> definition) {
+    const int variable = workingCount[0]++;
+    isInteger.push_back(1);
+    isPivot.push_back(0);
+    rowsOfVariable.emplace_back();
+    result.auxiliaries.push_back({variable, std::move(definition)});
+    return variable;
+  };
+
   while (!queue.empty()) {
     const int r = queue.begin()->second;
     queue.erase(queue.begin());
@@ -166,6 +224,47 @@ ConstraintElimination eliminateConstraints(int variableCount,
     size_t pivotIndex = choosePivot(row, isInteger, pivotIsInteger);
     if (pivotIsInteger) {
       divideByCoefficientGcd(row, epsilon);
+      // An all-integer row with coefficients of gcd 1 but none +-1 (2a + 3b = c: a
+      // parity relation) has no integral pivot among its variables. A unimodular change
+      // of two of them, (x, y) = U (w1, w2) with new integers w1, w2 and
+      // a x + b y = gcd(a, b) w1, reduces the coefficients until one is +-1. x and y
+      // become pivots in w1, w2, integral for every integral w.
+      while (row.terms.size() >= 2 && !hasUnitCoefficient(row, epsilon) && allIntegral(row, epsilon)) {
+        size_t first = 0, second = 1;
+        long long best = -1;
+        for (size_t i = 0; i < row.terms.size(); ++i)
+          for (size_t j = i + 1; j < row.terms.size(); ++j) {
+            const long long g = std::gcd(std::llabs(std::llround(row.terms[i].second)),
+                                         std::llabs(std::llround(row.terms[j].second)));
+            if (best < 0 || g < best) best = g, first = i, second = j;
+          }
+        const int x = row.terms[first].first, y = row.terms[second].first;
+        const long long a = std::llround(row.terms[first].second), b = std::llround(row.terms[second].second);
+        long long g = 1, p = 0, q = 0;
+        extendedGcd(a, b, g, p, q);
+        // U = [p, -b/g; q, a/g] (det 1); U^-1 = [a/g, b/g; -q, p] defines w1, w2.
+        const int w1 = newAuxiliary({{x, double(a / g)}, {y, double(b / g)}});
+        const int w2 = newAuxiliary({{x, double(-q)}, {y, double(p)}});
+        EliminatedPivot px, py;
+        px.variable = x;
+        px.integer = py.integer = true;
+        px.terms = {{w1, double(p)}, {w2, double(-b / g)}};
+        py.variable = y;
+        py.terms = {{w1, double(q)}, {w2, double(a / g)}};
+        for (EliminatedPivot* pivot : {&px, &py}) {
+          auto& terms = pivot->terms;
+          terms.erase(std::remove_if(terms.begin(), terms.end(), [](const auto& t) { return t.second == 0.0; }),
+                      terms.end());
+          substituteEverywhere(*pivot, &row);
+          result.pivots.push_back(std::move(*pivot));
+        }
+        divideByCoefficientGcd(row, epsilon);
+      }
+      if (row.terms.empty()) {  // cannot happen for a row of gcd 1, but stay safe
+        ++result.droppedConstraints;
+        if (std::abs(row.constant) > epsilon * row.scale) ++result.inconsistentConstraints;
+        continue;
+      }
       pivotIndex = choosePivot(row, isInteger, pivotIsInteger);
     }
 
@@ -185,37 +284,26 @@ ConstraintElimination eliminateConstraints(int variableCount,
       for (const auto& term : pivot.terms) integral = integral && isIntegral(term.second, epsilon);
       if (!integral) ++result.integersNotGuaranteed;
     }
-    isPivot[pivot.variable] = 1;
-
-    std::vector<int> touchedRows = std::move(rowsOfVariable[pivot.variable]);
-    rowsOfVariable[pivot.variable].clear();
-    for (int other : touchedRows) {
-      WorkingRow& otherRow = rows[other];
-      if (otherRow.processed) continue;
-      const bool contains = std::binary_search(
-          otherRow.terms.begin(), otherRow.terms.end(), std::make_pair(pivot.variable, 0.0),
-          [](const auto& a, const auto& b) { return a.first < b.first; });
-      if (!contains) continue;  // stale or duplicate entry
-      queue.erase({int(otherRow.terms.size()), other});
-      for (int variable : substitutePivot(otherRow, pivot, epsilon))
-        rowsOfVariable[variable].push_back(other);
-      queue.emplace(int(otherRow.terms.size()), other);
-    }
+    substituteEverywhere(pivot, nullptr);
     result.pivots.push_back(std::move(pivot));
   }
 
-  result.originalToFree.assign(variableCount, -1);
-  for (int v = 0; v < variableCount; ++v) {
-    if (isPivot[v]) continue;
-    result.originalToFree[v] = int(result.freeToOriginal.size());
+  // Free variables: the original ones, then the auxiliary integers (indices from
+  // variableCount on), so freeToOriginal stays increasing.
+  const int totalCount = workingCount[0];
+  std::vector<int> toFree(size_t(totalCount), -1);
+  for (int v = 0; v < totalCount; ++v) {
+    if (isPivot[size_t(v)]) continue;
+    toFree[size_t(v)] = int(result.freeToOriginal.size());
     result.freeToOriginal.push_back(v);
-    if (isInteger[v]) result.freeIntegers.push_back(result.originalToFree[v]);
+    if (isInteger[size_t(v)]) result.freeIntegers.push_back(toFree[size_t(v)]);
   }
+  result.originalToFree.assign(toFree.begin(), toFree.begin() + variableCount);
 
   // Express every pivot in free variables only, latest pivot first: a pivot's terms
   // may only mention pivots eliminated after it.
   const int freeCount = int(result.freeToOriginal.size());
-  std::vector<int> pivotPosition(variableCount, -1);
+  std::vector<int> pivotPosition(size_t(totalCount), -1);
   for (size_t i = 0; i < result.pivots.size(); ++i) pivotPosition[result.pivots[i].variable] = int(i);
   std::vector<SparseRow> expressions(result.pivots.size());
   std::vector<double> expressionConstants(result.pivots.size(), 0.0);
@@ -233,8 +321,8 @@ ConstraintElimination eliminateConstraints(int variableCount,
       accumulator[freeIndex] += value;
     };
     for (const auto& [variable, coefficient] : pivot.terms) {
-      if (result.originalToFree[variable] >= 0) {
-        add(result.originalToFree[variable], coefficient);
+      if (toFree[size_t(variable)] >= 0) {
+        add(toFree[size_t(variable)], coefficient);
       } else {
         const int later = pivotPosition[variable];
         constant += coefficient * expressionConstants[later];
@@ -254,9 +342,11 @@ ConstraintElimination eliminateConstraints(int variableCount,
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(freeCount);
   result.t0 = Eigen::VectorXd::Zero(variableCount);
-  for (int y = 0; y < freeCount; ++y) triplets.emplace_back(result.freeToOriginal[y], y, 1.0);
+  for (int y = 0; y < freeCount; ++y)
+    if (result.freeToOriginal[size_t(y)] < variableCount) triplets.emplace_back(result.freeToOriginal[size_t(y)], y, 1.0);
   for (size_t i = 0; i < result.pivots.size(); ++i) {
     const int variable = result.pivots[i].variable;
+    if (variable >= variableCount) continue;  // an auxiliary: only its expression is used
     result.t0[variable] = expressionConstants[i];
     for (const auto& [freeIndex, value] : expressions[i]) triplets.emplace_back(variable, freeIndex, value);
   }
@@ -267,7 +357,8 @@ ConstraintElimination eliminateConstraints(int variableCount,
 
 Eigen::VectorXd backSubstitute(const ConstraintElimination& elimination,
                                const Eigen::VectorXd& freeValues) {
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(elimination.variableCount);
+  const Eigen::Index total = elimination.variableCount + Eigen::Index(elimination.auxiliaries.size());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(total);
   for (size_t y = 0; y < elimination.freeToOriginal.size(); ++y)
     x[elimination.freeToOriginal[y]] = freeValues[Eigen::Index(y)];
   for (size_t i = elimination.pivots.size(); i-- > 0;) {
@@ -276,7 +367,21 @@ Eigen::VectorXd backSubstitute(const ConstraintElimination& elimination,
     for (const auto& [variable, coefficient] : pivot.terms) value += coefficient * x[variable];
     x[pivot.variable] = value;
   }
-  return x;
+  if (total == elimination.variableCount) return x;
+  return x.head(elimination.variableCount);
+}
+
+Eigen::VectorXd freeValuesOf(const ConstraintElimination& elimination, const Eigen::VectorXd& x) {
+  Eigen::VectorXd all(elimination.variableCount + Eigen::Index(elimination.auxiliaries.size()));
+  all.head(elimination.variableCount) = x;
+  for (const AuxiliaryInteger& auxiliary : elimination.auxiliaries) {
+    double value = 0.0;
+    for (const auto& [variable, coefficient] : auxiliary.definition) value += coefficient * all[variable];
+    all[auxiliary.variable] = value;
+  }
+  Eigen::VectorXd free(Eigen::Index(elimination.freeToOriginal.size()));
+  for (size_t y = 0; y < elimination.freeToOriginal.size(); ++y) free[Eigen::Index(y)] = all[elimination.freeToOriginal[y]];
+  return free;
 }
 
 void reduceQuadratic(const ConstraintElimination& elimination,

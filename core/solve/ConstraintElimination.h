@@ -27,17 +27,31 @@ struct EliminatedPivot {
   bool integer = false;
 };
 
+// An integer variable the elimination introduced (index >= variableCount), defined as an
+// integral combination of earlier variables (original or auxiliary).
+struct AuxiliaryInteger {
+  int variable = -1;
+  std::vector<std::pair<int, double>> definition;
+};
+
 struct ConstraintElimination {
   int variableCount = 0;
   std::vector<EliminatedPivot> pivots;  // in elimination order
-  std::vector<int> freeToOriginal;      // y index -> x index, increasing
+  // y index -> variable, increasing: the original free variables, then the free
+  // auxiliary integers (>= variableCount; they have no x entry).
+  std::vector<int> freeToOriginal;
   std::vector<int> originalToFree;      // x index -> y index, -1 for pivots
+  // Integer rows whose coefficients have gcd 1 but none is +-1 (parity relations such
+  // as 2a + 3b = c) get a unimodular change of variables with new integers, so that
+  // every integer pivot stays integral.
+  std::vector<AuxiliaryInteger> auxiliaries;
   std::vector<int> freeIntegers;        // y indices of the integers that stay integers
-  Eigen::SparseMatrix<double> T;        // n x m
+  Eigen::SparseMatrix<double> T;        // n x m (original variables only)
   Eigen::VectorXd t0;                   // n
   int droppedConstraints = 0;           // dependent rows (consistent or not)
   int inconsistentConstraints = 0;      // dependent rows with a nonzero constant
   int integersNotGuaranteed = 0;        // integer pivots whose substitution is not integral
+                                        // (rows with fractional coefficients)
 };
 
 // Throws std::invalid_argument for a variable index outside [0, variableCount).
@@ -49,6 +63,9 @@ ConstraintElimination eliminateConstraints(int variableCount,
 // x from the free variables y, pivots evaluated in reverse elimination order.
 Eigen::VectorXd backSubstitute(const ConstraintElimination& elimination,
                                const Eigen::VectorXd& freeValues);
+
+// y from a full x that satisfies the constraints (auxiliaries from their definitions).
+Eigen::VectorXd freeValuesOf(const ConstraintElimination& elimination, const Eigen::VectorXd& x);
 
 // A_r = T^T A T and b_r = T^T (b - A t0), with A_r symmetrised exactly.
 void reduceQuadratic(const ConstraintElimination& elimination,

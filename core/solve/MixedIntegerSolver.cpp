@@ -3,6 +3,8 @@
 #include "solve/ConstraintElimination.h"
 #include "solve/SparseCholesky.h"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -189,15 +191,6 @@ IterationOutcome conjugateGradient(WorkingSystem& system, const SparseCholesky* 
   return outcome;
 }
 
-// Numeric refactorisation with the kept analysis, then the triangular solves.
-bool fullSolve(WorkingSystem& system, SparseCholesky& factor) {
-  if (!factor.factorize(system.A)) return false;
-  system.x = factor.solve(system.b);
-  for (int j = 0; j < system.size(); ++j)
-    if (system.fixed[j]) system.x[j] = system.b[j];  // exact integers, no round-off
-  return true;
-}
-
 double roundingError(double value) { return std::abs(value - std::round(value)); }
 
 // Order key for the rounding choice: errors that differ only by round-off compare
@@ -241,139 +234,717 @@ double quadraticEnergy(const SparseMatrix& A, const Eigen::VectorXd& b, const Ei
   return 0.5 * x.dot(Ax) - b.dot(x);
 }
 
-std::string validate(const MixedIntegerProblem& problem) {
-  const Eigen::Index n = problem.b.size();
-  if (problem.A.rows() != n || problem.A.cols() != n)
-    return "A is " + std::to_string(problem.A.rows()) + "x" + std::to_string(problem.A.cols()) +
-           " but b has " + std::to_string(n) + " entries";
-  if (!problem.b.allFinite()) return "b has non-finite entries";
-  for (int col = 0; col < problem.A.outerSize(); ++col)
-    for (SparseMatrix::InnerIterator it(problem.A, col); it; ++it)
+std::string validate(const SparseMatrix& A, const Eigen::VectorXd& b) {
+  const Eigen::Index n = b.size();
+  if (A.rows() != n || A.cols() != n)
+    return "A is " + std::to_string(A.rows()) + "x" + std::to_string(A.cols()) + " but b has " +
+           std::to_string(n) + " entries";
+  if (!b.allFinite()) return "b has non-finite entries";
+  for (int col = 0; col < A.outerSize(); ++col)
+    for (SparseMatrix::InnerIterator it(A, col); it; ++it)
       if (!std::isfinite(it.value())) return "A has non-finite entries";
   return {};
 }
 
-// Relaxed solve. A factorisation that fails (semi-definite beyond round-off) retries
-// with a stronger diagonal shift, up to 1e-6 relative: more would change the answer.
-bool relaxedSolve(WorkingSystem& system, SparseCholesky& factor, double shift, double diagonalScale,
-                  int& fullSolves) {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Numeric refactorisation with the kept analysis, then the triangular solves.
+bool fullSolve(WorkingSystem& system, SparseCholesky& factor, MixedIntegerResult& result) {
+  const auto start = Clock::now();
+  const bool factored = factor.factorize(system.A);
+  if (factored) {
+    system.x = factor.solve(system.b);
+    for (int j = 0; j < system.size(); ++j)
+      if (system.fixed[j]) system.x[j] = system.b[j];  // exact integers, no round-off
+    ++result.fullSolves;
+  }
+  result.secondsFactorization += since(start);
+  return factored;
+}
+
+// A factorisation that fails (semi-definite beyond round-off) retries with a stronger
+// diagonal shift, up to 1e-6 relative: more would change the answer.
+bool shiftedFullSolve(WorkingSystem& system, SparseCholesky& factor, double shift, double diagonalScale,
+                      MixedIntegerResult& result) {
   double current = shift;
-  while (!fullSolve(system, factor)) {
+  while (!fullSolve(system, factor, result)) {
     const double next = std::max(current * 1e2, 1e-10 * diagonalScale);
     if (next > 1e-6 * diagonalScale) return false;
     addToFreeDiagonal(system, next - current);
     current = next;
   }
-  ++fullSolves;
   return true;
+}
+
+// Greedy rounding with CoMISo's local updates (Gauss-Seidel front, PCG, full solve).
+bool roundLocal(WorkingSystem& system, SparseCholesky& factor, std::vector<int> candidates,
+                const MixedIntegerOptions& options, MixedIntegerResult& result) {
+  const bool anyIntegers = !candidates.empty();
+  std::vector<int> frontSeeds;
+  while (!candidates.empty()) {
+    frontSeeds.clear();
+    for (int i : chooseBatch(candidates, system.x, options)) fixVariable(system, i, std::round(system.x[i]), frontSeeds);
+    candidates.erase(
+        std::remove_if(candidates.begin(), candidates.end(), [&](int i) { return system.fixed[i] != 0; }),
+        candidates.end());
+    ++result.roundingSteps;
+    if (candidates.empty() && options.finalFullSolve) break;  // the final solve settles it
+
+    if (options.maxGaussSeidelUpdates > 0) {
+      const IterationOutcome local =
+          gaussSeidelFront(system, frontSeeds, options.gaussSeidelTolerance, options.maxGaussSeidelUpdates);
+      result.gaussSeidelUpdates += local.work;
+      if (local.converged) {
+        ++result.localSolves;
+        continue;
+      }
+    }
+    if (options.maxCgIterations > 0) {
+      const SparseCholesky* preconditioner =
+          options.cgCholeskyPreconditioner && factor.factored() ? &factor : nullptr;
+      const IterationOutcome cg = conjugateGradient(system, preconditioner, options.cgTolerance, options.maxCgIterations);
+      result.cgIterations += int(cg.work);
+      if (cg.converged) {
+        ++result.cgSolves;
+        continue;
+      }
+    }
+    if (!fullSolve(system, factor, result)) {
+      result.message = "sparse Cholesky failed after fixing integers";
+      return false;
+    }
+  }
+  if (anyIntegers && options.finalFullSolve && !fullSolve(system, factor, result)) {
+    result.message = "sparse Cholesky failed in the final solve";
+    return false;
+  }
+  return true;
+}
+
+// Greedy rounding with exact updates through H = (A^-1)_II (IntegerUpdate::IntegerBlock).
+// Fixing x_i = z conditions the relaxed optimum: x_I += (z - x_i) H_:i / H_ii and
+// H -= H_:i H_i: / H_ii. Fixed integers move to the back of H, so the updates work on the
+// leading free block only. `factor` holds the relaxed factorisation of system.A.
+bool roundIntegerBlock(WorkingSystem& system, SparseCholesky& factor, const std::vector<int>& integers,
+                       const MixedIntegerOptions& options, MixedIntegerResult& result) {
+  const int k = int(integers.size());
+  const int m = system.size();
+  result.integerBlock = true;
+  const auto blockStart = Clock::now();
+  Eigen::MatrixXd H;
+  if (!factor.inverseOfTrailing(integers, H)) {  // else one solve per integer, in blocks
+    H.resize(k, k);
+    constexpr int kBlockColumns = 64;
+    Eigen::MatrixXd rhs;
+    for (int c0 = 0; c0 < k; c0 += kBlockColumns) {
+      const int columns = std::min(kBlockColumns, k - c0);
+      rhs.setZero(m, columns);
+      for (int c = 0; c < columns; ++c) rhs(integers[size_t(c0 + c)], c) = 1.0;
+      const Eigen::MatrixXd solution = factor.solve(rhs);
+      for (int c = 0; c < columns; ++c)
+        for (int r = 0; r < k; ++r) H(r, c0 + c) = solution(integers[size_t(r)], c);
+    }
+  }
+  H = (0.5 * (H + H.transpose())).eval();
+  const Eigen::LDLT<Eigen::MatrixXd> initial(H);  // for the final correction
+  result.secondsIntegerBlock += since(blockStart);
+
+  const Eigen::VectorXd relaxed = system.x;
+  std::vector<int> slotOf(size_t(m), -1), atSlot(integers);
+  Eigen::VectorXd xs(k);
+  for (int r = 0; r < k; ++r) {
+    xs[r] = relaxed[integers[size_t(r)]];
+    slotOf[size_t(integers[size_t(r)])] = r;
+  }
+  auto swapSlots = [&](int a, int b) {
+    if (a == b) return;
+    H.row(a).swap(H.row(b));
+    H.col(a).swap(H.col(b));
+    std::swap(xs[a], xs[b]);
+    std::swap(atSlot[size_t(a)], atSlot[size_t(b)]);
+    slotOf[size_t(atSlot[size_t(a)])] = a;
+    slotOf[size_t(atSlot[size_t(b)])] = b;
+  };
+
+  int active = k;  // slots [0, active) are still free
+  std::vector<int> candidates = integers;
+  std::vector<char> done(size_t(m), 0);
+  std::vector<std::pair<int, double>> batch;
+  Eigen::VectorXd column;
+  while (!candidates.empty()) {
+    batch.clear();
+    for (int i : chooseBatch(candidates, system.x, options)) batch.emplace_back(i, std::round(system.x[i]));
+    for (const auto& [i, z] : batch) {
+      const int slot = slotOf[size_t(i)];
+      const double h = H(slot, slot);
+      if (h > 0.0) {
+        column = H.col(slot).head(active);
+        xs.head(active) += ((z - xs[slot]) / h) * column;
+        H.topLeftCorner(active, active).noalias() -= (column / h) * column.transpose();
+      }
+      xs[slot] = z;
+      swapSlots(slot, active - 1);
+      --active;
+      done[size_t(i)] = 1;
+    }
+    for (int r = 0; r < k; ++r) system.x[atSlot[size_t(r)]] = xs[r];
+    candidates.erase(std::remove_if(candidates.begin(), candidates.end(), [&](int i) { return done[size_t(i)] != 0; }),
+                     candidates.end());
+    ++result.roundingSteps;
+  }
+
+  // The continuous part for the chosen integers: x = x_relaxed + A^-1 E_I mu with
+  // H mu = z - x_relaxed,I (the KKT system of "x_I = z"), then PCG on the system with
+  // the integers fixed polishes the round-off (a full solve if it does not converge).
+  Eigen::VectorXd delta(k);
+  for (int r = 0; r < k; ++r) delta[r] = system.x[integers[size_t(r)]] - relaxed[integers[size_t(r)]];
+  const auto correctionStart = Clock::now();
+  const Eigen::VectorXd mu = initial.solve(delta);
+  Eigen::VectorXd spread = Eigen::VectorXd::Zero(m);
+  for (int r = 0; r < k; ++r) spread[integers[size_t(r)]] = mu[r];
+  Eigen::VectorXd corrected = relaxed + factor.solve(spread);
+  result.secondsIntegerBlock += since(correctionStart);
+  std::vector<int> seeds;
+  for (int i : integers) fixVariable(system, i, system.x[i], seeds);
+  for (int j = 0; j < m; ++j)
+    if (!system.fixed[j]) system.x[j] = corrected[j];
+  if (corrected.allFinite()) {
+    if (!options.finalFullSolve) return true;
+    const IterationOutcome cg = conjugateGradient(system, &factor, options.settleTolerance, 50);
+    result.cgIterations += int(cg.work);
+    if (cg.converged) return true;
+  }
+  if (!fullSolve(system, factor, result)) {
+    result.message = "sparse Cholesky failed in the final solve";
+    return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------
+// out[r] = sum of coefficient[k] * in[column[k]] over k in [start[r], start[r + 1]).
+struct LinearMap {
+  std::vector<size_t> start{0};
+  std::vector<int> column;
+  std::vector<double> coefficient;
+
+  size_t rows() const { return start.size() - 1; }
+  void apply(const double* in, double* out) const {
+    for (size_t r = 0; r + 1 < start.size(); ++r) {
+      double sum = 0.0;
+      for (size_t k = start[r]; k < start[r + 1]; ++k) sum += coefficient[k] * in[column[k]];
+      out[r] = sum;
+    }
+  }
+};
+
+// The reduction A -> T^T A T, T^T (b - A t0) as a linear map of A's stored values, for
+// repeated solves with one pattern, in two stages as the sparse products do it:
+// P = A T, then the lower triangle of T^T P (the upper one is copied from it, so the
+// working matrix is exactly symmetric). Expanding T^T A T in one go would cost
+// |T_i| |T_j| per entry of A, which is large where seam translations depend on many
+// singularities (each seam instance's row of T carries its translation's expression).
+struct ReductionMap {
+  std::vector<int> outer, inner;  // the compressed pattern of A this map is for
+  WorkingSystem pattern;          // the working system with zero values
+  LinearMap toProduct;            // values of P = A T (column-major) <- values of A
+  LinearMap toLower;              // lower triangle of T^T P, column by column <- values of P
+  std::vector<Eigen::Index> lowerPosition;  // lower entry -> position in the working matrix
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> mirrors;  // (upper, lower) positions
+  Eigen::SparseMatrix<double, Eigen::RowMajor> shiftMap;  // T^T A t0 <- values of A
+  SparseMatrix transposedT;
+
+  bool matches(const SparseMatrix& A) const {
+    return A.isCompressed() && A.outerSize() + 1 == Eigen::Index(outer.size()) &&
+           A.nonZeros() == Eigen::Index(inner.size()) &&
+           std::equal(outer.begin(), outer.end(), A.outerIndexPtr()) &&
+           std::equal(inner.begin(), inner.end(), A.innerIndexPtr());
+  }
+};
+
+ReductionMap buildReductionMap(const ConstraintElimination& elimination, const SparseMatrix& A) {
+  ReductionMap map;
+  map.outer.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
+  map.inner.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+  const int n = int(A.rows());
+  const int m = int(elimination.freeToOriginal.size());
+  const SparseMatrix& T = elimination.T;  // n x m, column-major
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> rowsOfT = T;
+  using RowIterator = Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator;
+  const int* aOuter = A.outerIndexPtr();
+  const int* aInner = A.innerIndexPtr();
+
+  // Stage 1: P = A T, column q of P = sum_j A(:, j) T(j, q). A P entry (i, q) collects
+  // one term per A entry (i, j) with T(j, q) != 0, never two for the same A entry.
+  std::vector<int> pOuter(size_t(m) + 1, 0), pInner;
+  std::vector<int> slot(size_t(n), -1);  // row -> P entry within the current column
+  std::vector<int> here;
+  std::vector<size_t> cursor;
+  {  // Reserve the bounds (untouched reserved pages cost nothing; regrowing would).
+    const int* tOuter = rowsOfT.outerIndexPtr();
+    size_t terms = 0;
+    for (int j = 0; j < n; ++j) terms += size_t(aOuter[j + 1] - aOuter[j]) * size_t(tOuter[j + 1] - tOuter[j]);
+    map.toProduct.column.reserve(terms);
+    map.toProduct.coefficient.reserve(terms);
+    map.toProduct.start.reserve(terms + 1);
+    pInner.reserve(terms);
+  }
+  for (int q = 0; q < m; ++q) {
+    here.clear();
+    for (SparseMatrix::InnerIterator t(T, q); t; ++t)
+      for (int a = aOuter[t.row()]; a < aOuter[t.row() + 1]; ++a)
+        if (slot[size_t(aInner[a])]++ < 0) {  // -1 -> 0 on first sight, then counts terms
+          here.push_back(aInner[a]);
+        }
+    std::sort(here.begin(), here.end());
+    const size_t base = pInner.size();
+    cursor.resize(here.size());
+    for (size_t k = 0; k < here.size(); ++k) {
+      const int i = here[k];
+      const size_t terms = size_t(slot[size_t(i)]) + 1;
+      pInner.push_back(i);
+      cursor[k] = map.toProduct.start.back();
+      map.toProduct.start.push_back(map.toProduct.start.back() + terms);
+      slot[size_t(i)] = int(base + k);
+    }
+    map.toProduct.column.resize(map.toProduct.start.back());
+    map.toProduct.coefficient.resize(map.toProduct.start.back());
+    for (SparseMatrix::InnerIterator t(T, q); t; ++t)
+      for (int a = aOuter[t.row()]; a < aOuter[t.row() + 1]; ++a) {
+        const size_t entry = size_t(slot[size_t(aInner[a])]);
+        size_t& next = cursor[entry - base];
+        map.toProduct.column[next] = a;
+        map.toProduct.coefficient[next] = t.value();
+        ++next;
+      }
+    for (int i : here) slot[size_t(i)] = -1;
+    pOuter[size_t(q) + 1] = int(pInner.size());
+  }
+
+  // Stage 2: the lower triangle of T^T P, entry (p, q) = sum_i T(i, p) P(i, q), p >= q;
+  // again one term per P entry at most.
+  std::vector<int> lowerOuter(size_t(m) + 1, 0), lowerInner;
+  std::vector<int> freeSlot(size_t(m), -1);
+  {
+    size_t terms = 0;
+    for (int i : pInner) terms += size_t(rowsOfT.outerIndexPtr()[i + 1] - rowsOfT.outerIndexPtr()[i]);
+    map.toLower.column.reserve(terms);
+    map.toLower.coefficient.reserve(terms);
+    map.toLower.start.reserve(terms + size_t(m) + 1);
+    lowerInner.reserve(terms + size_t(m));
+  }
+  for (int q = 0; q < m; ++q) {
+    here.clear();
+    auto see = [&](int p) {
+      if (freeSlot[size_t(p)]++ < 0) here.push_back(p);
+    };
+    for (int k = pOuter[size_t(q)]; k < pOuter[size_t(q) + 1]; ++k)
+      for (RowIterator t(rowsOfT, pInner[size_t(k)]); t; ++t)
+        if (t.col() >= q) see(int(t.col()));
+    if (freeSlot[size_t(q)] < 0) here.push_back(q);  // every diagonal is explicit, maybe with no terms
+    std::sort(here.begin(), here.end());
+    const size_t base = lowerInner.size();
+    cursor.resize(here.size());
+    for (size_t k = 0; k < here.size(); ++k) {
+      const int p = here[k];
+      const size_t terms = size_t(freeSlot[size_t(p)] + 1);
+      lowerInner.push_back(p);
+      cursor[k] = map.toLower.start.back();
+      map.toLower.start.push_back(map.toLower.start.back() + terms);
+      freeSlot[size_t(p)] = int(base + k);
+    }
+    map.toLower.column.resize(map.toLower.start.back());
+    map.toLower.coefficient.resize(map.toLower.start.back());
+    for (int k = pOuter[size_t(q)]; k < pOuter[size_t(q) + 1]; ++k)
+      for (RowIterator t(rowsOfT, pInner[size_t(k)]); t; ++t)
+        if (t.col() >= q) {
+          size_t& next = cursor[size_t(freeSlot[size_t(t.col())]) - base];
+          map.toLower.column[next] = k;
+          map.toLower.coefficient[next] = t.value();
+          ++next;
+        }
+    for (int p : here) freeSlot[size_t(p)] = -1;
+    lowerOuter[size_t(q) + 1] = int(lowerInner.size());
+  }
+
+  // The working pattern: the lower triangle and its mirror image (values zero). Column q
+  // holds the mirrored entries (rows < q, in increasing order as they are generated)
+  // and then its lower entries.
+  std::vector<int> upperCount(size_t(m), 0);
+  for (int q = 0; q < m; ++q)
+    for (int k = lowerOuter[size_t(q)]; k < lowerOuter[size_t(q) + 1]; ++k)
+      if (lowerInner[size_t(k)] != q) ++upperCount[size_t(lowerInner[size_t(k)])];
+  WorkingSystem& system = map.pattern;
+  const Eigen::Index entries = Eigen::Index(2 * lowerInner.size()) - m;
+  system.A.resize(m, m);
+  system.A.resizeNonZeros(entries);
+  int* outer = system.A.outerIndexPtr();
+  int* inner = system.A.innerIndexPtr();
+  outer[0] = 0;
+  for (int q = 0; q < m; ++q)
+    outer[q + 1] = outer[q] + upperCount[size_t(q)] + (lowerOuter[size_t(q) + 1] - lowerOuter[size_t(q)]);
+  std::vector<int> upperCursor(outer, outer + m);
+  map.lowerPosition.resize(lowerInner.size());
+  map.mirrors.reserve(lowerInner.size() - size_t(m));
+  for (int q = 0; q < m; ++q)
+    for (int k = lowerOuter[size_t(q)]; k < lowerOuter[size_t(q) + 1]; ++k) {
+      const int p = lowerInner[size_t(k)];
+      const Eigen::Index at = outer[q] + upperCount[size_t(q)] + (k - lowerOuter[size_t(q)]);
+      map.lowerPosition[size_t(k)] = at;
+      inner[at] = p;
+      if (p != q) {
+        const int mirror = upperCursor[size_t(p)]++;
+        inner[mirror] = q;
+        map.mirrors.emplace_back(mirror, at);
+      }
+    }
+  std::fill(system.A.valuePtr(), system.A.valuePtr() + entries, 0.0);
+  system.b = Eigen::VectorXd::Zero(m);
+  system.x = Eigen::VectorXd::Zero(m);
+  system.fixed.assign(size_t(m), 0);
+  system.inQueue.assign(size_t(m), 0);
+  system.diagonalPosition.resize(size_t(m));
+  for (int j = 0; j < m; ++j) system.diagonalPosition[size_t(j)] = map.lowerPosition[size_t(lowerOuter[size_t(j)])];
+  // T^T A t0 = T^T (A t0): entry p gets T(i, p) A(i, j) t0_j.
+  std::vector<Eigen::Triplet<double>> shiftTriplets;
+  for (int j = 0; j < n; ++j) {
+    if (elimination.t0[j] == 0.0) continue;
+    for (int a = aOuter[j]; a < aOuter[j + 1]; ++a)
+      for (RowIterator t(rowsOfT, aInner[a]); t; ++t)
+        shiftTriplets.emplace_back(int(t.col()), a, t.value() * elimination.t0[j]);
+  }
+  map.shiftMap.resize(m, A.nonZeros());
+  map.shiftMap.setFromTriplets(shiftTriplets.begin(), shiftTriplets.end());
+  map.transposedT = T.transpose();
+  return map;
+}
+
+// The working system for A, b through the map (its pattern equals the map's), written
+// into `system` (which has the map's pattern, or none yet): every value is rewritten.
+void mappedWorkingSystem(const ReductionMap& map, const SparseMatrix& A, const Eigen::VectorXd& b,
+                         double regularization, double& shift, double& diagonalScale, WorkingSystem& system,
+                         std::vector<double>& product, std::vector<double>& lower) {
+  if (system.A.nonZeros() != map.pattern.A.nonZeros() || system.size() != map.pattern.size()) {
+    system = map.pattern;
+  } else {
+    std::fill(system.fixed.begin(), system.fixed.end(), 0);
+    system.x.setZero();
+  }
+  const Eigen::Map<const Eigen::VectorXd> values(A.valuePtr(), A.nonZeros());
+  product.resize(map.toProduct.rows());
+  lower.resize(map.toLower.rows());
+  map.toProduct.apply(A.valuePtr(), product.data());
+  map.toLower.apply(product.data(), lower.data());
+  double* out = system.A.valuePtr();
+  for (size_t k = 0; k < lower.size(); ++k) out[map.lowerPosition[k]] = lower[k];
+  for (const auto& [upper, low] : map.mirrors) out[upper] = out[low];
+  system.b = map.transposedT * b;
+  if (map.shiftMap.nonZeros() > 0) system.b -= map.shiftMap * values;
+  double maxDiagonal = 0.0;
+  for (int j = 0; j < system.size(); ++j) maxDiagonal = std::max(maxDiagonal, system.diagonal(j));
+  diagonalScale = maxDiagonal > 0.0 ? maxDiagonal : 1.0;
+  shift = regularization * diagonalScale;
+  for (int j = 0; j < system.size(); ++j) out[system.diagonalPosition[j]] += shift;
+}
+
+// Back substitution, energy, residuals and warnings into result.
+void finishResult(const ConstraintElimination& elimination, const WorkingSystem& system,
+                  const std::vector<LinearConstraint>& constraints, const SparseMatrix& A, const Eigen::VectorXd& b,
+                  MixedIntegerResult& result) {
+  result.x = backSubstitute(elimination, system.x);
+  result.energy = quadraticEnergy(A, b, result.x);
+  result.maxConstraintResidual = maxConstraintResidual(constraints, result.x);
+  if (!result.x.allFinite()) {
+    result.message = "solution has non-finite entries";
+    return;
+  }
+  result.success = true;
+  if (result.inconsistentConstraints > 0)
+    result.message = std::to_string(result.inconsistentConstraints) + " inconsistent constraint(s) dropped";
+  if (result.integersNotGuaranteed > 0)
+    result.message += (result.message.empty() ? "" : "; ") + std::to_string(result.integersNotGuaranteed) +
+                      " integer pivot(s) not guaranteed integral";
+}
+
+void copyEliminationCounts(const ConstraintElimination& elimination, MixedIntegerResult& result) {
+  result.droppedConstraints = elimination.droppedConstraints;
+  result.inconsistentConstraints = elimination.inconsistentConstraints;
+  result.integersNotGuaranteed = elimination.integersNotGuaranteed;
+  result.eliminatedVariables = int(elimination.pivots.size());
+  result.freeIntegers = int(elimination.freeIntegers.size());
+}
+
+bool useIntegerBlock(const ConstraintElimination& elimination, const MixedIntegerOptions& options) {
+  return options.update == IntegerUpdate::IntegerBlock && !elimination.freeIntegers.empty() &&
+         int(elimination.freeIntegers.size()) <= options.integerBlockLimit;
+}
+
+// The variables the analysis should order last: the free integers with IntegerBlock
+// (the factor's trailing block then gives (A^-1)_II), none otherwise.
+std::vector<int> blockIntegers(const ConstraintElimination& elimination, const MixedIntegerOptions& options) {
+  return useIntegerBlock(elimination, options) ? elimination.freeIntegers : std::vector<int>{};
+}
+
+// Relaxed solve, rounding, back substitution. `factor` has analysed system.A's pattern.
+void roundAndFinish(const ConstraintElimination& elimination, WorkingSystem& system, SparseCholesky& factor,
+                    double shift, double diagonalScale, const std::vector<LinearConstraint>& constraints,
+                    const SparseMatrix& A, const Eigen::VectorXd& b, const MixedIntegerOptions& options,
+                    MixedIntegerResult& result, bool relaxedOnly = false,
+                    const Eigen::VectorXd* knownRelaxed = nullptr) {
+  if (knownRelaxed) {
+    system.x = *knownRelaxed;  // `factor` already holds this system's factorisation
+  } else if (system.size() > 0 && !shiftedFullSolve(system, factor, shift, diagonalScale, result)) {
+    result.message = "sparse Cholesky failed on the relaxed system (not positive definite?)";
+    return;
+  }
+  result.relaxedX = backSubstitute(elimination, system.x);
+  result.relaxedEnergy = quadraticEnergy(A, b, result.relaxedX);
+  if (relaxedOnly) {
+    finishResult(elimination, system, constraints, A, b, result);
+    return;
+  }
+  const auto roundingStart = Clock::now();
+  const double factorizationBefore = result.secondsFactorization;
+  const std::vector<int>& integers = elimination.freeIntegers;
+  const bool block = useIntegerBlock(elimination, options);
+  const bool rounded = block ? roundIntegerBlock(system, factor, integers, options, result)
+                             : roundLocal(system, factor, integers, options, result);
+  result.secondsRounding = since(roundingStart) - (result.secondsFactorization - factorizationBefore) -
+                           result.secondsIntegerBlock;
+  if (rounded) finishResult(elimination, system, constraints, A, b, result);
 }
 
 }  // namespace
 
-MixedIntegerResult solveMixedInteger(const MixedIntegerProblem& problem,
-                                     const MixedIntegerOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+MixedIntegerResult solveMixedInteger(const MixedIntegerProblem& problem, const MixedIntegerOptions& options) {
+  const auto start = Clock::now();
   MixedIntegerResult result;
-  auto finish = [&]() -> MixedIntegerResult& {
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return result;
-  };
-  result.message = validate(problem);
-  if (!result.message.empty()) return finish();
+  result.message = validate(problem.A, problem.b);
+  if (result.message.empty()) {
+    try {
+      const int n = int(problem.b.size());
+      const ConstraintElimination elimination = eliminateConstraints(
+          n, problem.constraints, problem.integerVariables, EliminationOptions{options.constraintEpsilon});
+      copyEliminationCounts(elimination, result);
+      result.secondsElimination = since(start);
 
+      const auto reductionStart = Clock::now();
+      SparseMatrix reducedA;
+      Eigen::VectorXd reducedB;
+      reduceQuadratic(elimination, problem.A, problem.b, reducedA, reducedB);
+      double maxDiagonal = 0.0;
+      for (int j = 0; j < reducedA.outerSize(); ++j) maxDiagonal = std::max(maxDiagonal, reducedA.coeff(j, j));
+      const double diagonalScale = maxDiagonal > 0.0 ? maxDiagonal : 1.0;
+      const double shift = options.regularization * diagonalScale;
+      WorkingSystem system = makeWorkingSystem(reducedA, reducedB, shift);
+      result.secondsReduction = since(reductionStart);
+
+      SparseCholesky factor;  // one symbolic analysis for the whole run: fixing keeps the pattern
+      if (system.size() > 0) {
+        const auto analysisStart = Clock::now();
+        factor.analyze(system.A, blockIntegers(elimination, options));
+        result.secondsAnalysis = since(analysisStart);
+      }
+      roundAndFinish(elimination, system, factor, shift, diagonalScale, problem.constraints, problem.A, problem.b,
+                     options, result);
+    } catch (const std::exception& error) {
+      result.success = false;
+      result.message = error.what();
+    }
+  }
+  result.seconds = since(start);
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------
+struct MixedIntegerSolver::Impl {
+  int variableCount = 0;
+  std::vector<LinearConstraint> constraints;
+  MixedIntegerOptions options;
+  ConstraintElimination elimination;
+  std::string eliminationError;  // the elimination threw: every solve reports it
+  double secondsElimination = 0.0;
+  bool eliminationReported = false;
+  ReductionMap map;
+  bool haveMap = false;
+  SparseCholesky factor;  // analysed for map.pattern when haveMap
+  bool analysedWithBlock = false;  // the analysis put the free integers last
+  WorkingSystem work;              // the last working system, reused for its pattern
+  // After solveRelaxed: the factor holds that system's factorisation; a solve() of the
+  // same system rounds from it instead of factorising again.
+  bool relaxedCached = false;
+  bool fixedCached = false;  // the same after solveWithFixedIntegers (matrix with the integers fixed)
+  std::vector<double> fixedValues;
+  std::vector<double> relaxedValues;
+  Eigen::VectorXd relaxedB, relaxedWorkingX;
+  std::vector<double> productBuffer, lowerBuffer;
+
+  // Validation, the map (rebuilt for a new pattern) and the working system.
+  // anyOrdering: the kept analysis will do whatever it put last (fixed integers).
+  bool prepare(const SparseMatrix& input, const Eigen::VectorXd& b, bool anyOrdering, SparseMatrix& compressed,
+               const SparseMatrix*& A, double& shift, double& diagonalScale, MixedIntegerResult& result) {
+    result.message = !eliminationError.empty() ? eliminationError : validate(input, b);
+    if (result.message.empty() && b.size() != variableCount)
+      result.message = "b has " + std::to_string(b.size()) + " entries, the solver was set up for " +
+                       std::to_string(variableCount) + " variables";
+    if (!result.message.empty()) return false;
+    copyEliminationCounts(elimination, result);
+    if (!eliminationReported) {
+      result.secondsElimination = secondsElimination;
+      eliminationReported = true;
+    }
+    A = &input;
+    if (!input.isCompressed()) {
+      compressed = input;
+      compressed.makeCompressed();
+      A = &compressed;
+    }
+    const auto reductionStart = Clock::now();
+    const bool reuse = haveMap && map.matches(*A);
+    if (!reuse) {
+      map = buildReductionMap(elimination, *A);
+      haveMap = true;
+    }
+    if (!reuse) work = WorkingSystem{};
+    mappedWorkingSystem(map, *A, b, options.regularization, shift, diagonalScale, work, productBuffer, lowerBuffer);
+    result.secondsReduction = since(reductionStart);
+    const bool block = useIntegerBlock(elimination, options);
+    result.reusedAnalysis = reuse && factor.analysed() && (anyOrdering || analysedWithBlock == block);
+    if (!result.reusedAnalysis && work.size() > 0) {
+      const auto analysisStart = Clock::now();
+      factor.analyze(work.A, blockIntegers(elimination, options));
+      analysedWithBlock = block;
+      result.secondsAnalysis = since(analysisStart);
+    }
+    return true;
+  }
+};
+
+MixedIntegerSolver::MixedIntegerSolver(int variableCount, std::vector<LinearConstraint> constraints,
+                                       std::vector<int> integerVariables, const MixedIntegerOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  const auto start = Clock::now();
+  impl_->variableCount = variableCount;
+  impl_->constraints = std::move(constraints);
+  impl_->options = options;
   try {
-    const int n = int(problem.b.size());
-    const ConstraintElimination elimination = eliminateConstraints(
-        n, problem.constraints, problem.integerVariables, EliminationOptions{options.constraintEpsilon});
-    result.droppedConstraints = elimination.droppedConstraints;
-    result.inconsistentConstraints = elimination.inconsistentConstraints;
-    result.integersNotGuaranteed = elimination.integersNotGuaranteed;
-    result.eliminatedVariables = int(elimination.pivots.size());
+    impl_->elimination = eliminateConstraints(variableCount, impl_->constraints, integerVariables,
+                                              EliminationOptions{options.constraintEpsilon});
+  } catch (const std::exception& error) {
+    impl_->eliminationError = error.what();
+  }
+  impl_->secondsElimination = since(start);
+}
 
-    SparseMatrix reducedA;
-    Eigen::VectorXd reducedB;
-    reduceQuadratic(elimination, problem.A, problem.b, reducedA, reducedB);
+MixedIntegerSolver::~MixedIntegerSolver() = default;
+MixedIntegerSolver::MixedIntegerSolver(MixedIntegerSolver&&) noexcept = default;
+MixedIntegerSolver& MixedIntegerSolver::operator=(MixedIntegerSolver&&) noexcept = default;
 
-    double maxDiagonal = 0.0;
-    for (int j = 0; j < reducedA.outerSize(); ++j) maxDiagonal = std::max(maxDiagonal, reducedA.coeff(j, j));
-    const double diagonalScale = maxDiagonal > 0.0 ? maxDiagonal : 1.0;
-    const double shift = options.regularization * diagonalScale;
-    WorkingSystem system = makeWorkingSystem(reducedA, reducedB, shift);
+const MixedIntegerOptions& MixedIntegerSolver::options() const { return impl_->options; }
+void MixedIntegerSolver::setOptions(const MixedIntegerOptions& options) {
+  const double epsilon = impl_->options.constraintEpsilon;
+  impl_->options = options;
+  impl_->options.constraintEpsilon = epsilon;
+}
 
-    SparseCholesky factor;  // one symbolic analysis for the whole run: fixing keeps the pattern
-    if (system.size() > 0) {
-      factor.analyze(system.A);
-      if (!relaxedSolve(system, factor, shift, diagonalScale, result.fullSolves)) {
-        result.message = "sparse Cholesky failed on the relaxed system (not positive definite?)";
-        return finish();
-      }
+MixedIntegerResult MixedIntegerSolver::solve(const SparseMatrix& A, const Eigen::VectorXd& b) {
+  const auto start = Clock::now();
+  MixedIntegerResult result;
+  try {
+    SparseMatrix compressed;
+    const SparseMatrix* matrix = nullptr;
+    WorkingSystem& system = impl_->work;
+    double shift = 0.0, diagonalScale = 1.0;
+    const bool cached = impl_->relaxedCached;
+    impl_->relaxedCached = impl_->fixedCached = false;
+    if (impl_->prepare(A, b, false, compressed, matrix, shift, diagonalScale, result)) {
+      const bool sameSystem = cached && result.reusedAnalysis && system.b == impl_->relaxedB &&
+                              std::equal(impl_->relaxedValues.begin(), impl_->relaxedValues.end(), system.A.valuePtr());
+      roundAndFinish(impl_->elimination, system, impl_->factor, shift, diagonalScale, impl_->constraints, *matrix, b,
+                     impl_->options, result, false, sameSystem ? &impl_->relaxedWorkingX : nullptr);
     }
-    result.relaxedEnergy = quadraticEnergy(problem.A, problem.b, backSubstitute(elimination, system.x));
-
-    std::vector<int> candidates = elimination.freeIntegers;
-    std::vector<int> frontSeeds;
-    while (!candidates.empty()) {
-      frontSeeds.clear();
-      for (int i : chooseBatch(candidates, system.x, options))
-        fixVariable(system, i, std::round(system.x[i]), frontSeeds);
-      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
-                                      [&](int i) { return system.fixed[i] != 0; }),
-                       candidates.end());
-      ++result.roundingSteps;
-      if (candidates.empty() && options.finalFullSolve) break;  // the final solve settles it
-
-      if (options.maxGaussSeidelUpdates > 0) {
-        const IterationOutcome local = gaussSeidelFront(system, frontSeeds, options.gaussSeidelTolerance,
-                                                        options.maxGaussSeidelUpdates);
-        result.gaussSeidelUpdates += local.work;
-        if (local.converged) {
-          ++result.localSolves;
-          continue;
-        }
-      }
-      if (options.maxCgIterations > 0) {
-        const SparseCholesky* preconditioner =
-            options.cgCholeskyPreconditioner && factor.factored() ? &factor : nullptr;
-        const IterationOutcome cg =
-            conjugateGradient(system, preconditioner, options.cgTolerance, options.maxCgIterations);
-        result.cgIterations += int(cg.work);
-        if (cg.converged) {
-          ++result.cgSolves;
-          continue;
-        }
-      }
-      if (!fullSolve(system, factor)) {
-        result.message = "sparse Cholesky failed after fixing integers";
-        return finish();
-      }
-      ++result.fullSolves;
-    }
-    if (!elimination.freeIntegers.empty() && options.finalFullSolve) {
-      if (!fullSolve(system, factor)) {
-        result.message = "sparse Cholesky failed in the final solve";
-        return finish();
-      }
-      ++result.fullSolves;
-    }
-
-    result.x = backSubstitute(elimination, system.x);
-    result.energy = quadraticEnergy(problem.A, problem.b, result.x);
-    result.maxConstraintResidual = maxConstraintResidual(problem.constraints, result.x);
-    if (!result.x.allFinite()) {
-      result.message = "solution has non-finite entries";
-      return finish();
-    }
-    result.success = true;
-    if (result.inconsistentConstraints > 0)
-      result.message = std::to_string(result.inconsistentConstraints) + " inconsistent constraint(s) dropped";
-    if (result.integersNotGuaranteed > 0)
-      result.message += (result.message.empty() ? "" : "; ") + std::to_string(result.integersNotGuaranteed) +
-                        " integer pivot(s) not guaranteed integral";
   } catch (const std::exception& error) {
     result.success = false;
     result.message = error.what();
   }
-  return finish();
+  result.seconds = since(start) + result.secondsElimination;
+  return result;
+}
+
+MixedIntegerResult MixedIntegerSolver::solveRelaxed(const SparseMatrix& A, const Eigen::VectorXd& b) {
+  const auto start = Clock::now();
+  MixedIntegerResult result;
+  try {
+    SparseMatrix compressed;
+    const SparseMatrix* matrix = nullptr;
+    WorkingSystem& system = impl_->work;
+    double shift = 0.0, diagonalScale = 1.0;
+    impl_->relaxedCached = impl_->fixedCached = false;
+    if (impl_->prepare(A, b, false, compressed, matrix, shift, diagonalScale, result)) {
+      roundAndFinish(impl_->elimination, system, impl_->factor, shift, diagonalScale, impl_->constraints, *matrix, b,
+                     impl_->options, result, true);
+      if (result.success) {
+        impl_->relaxedValues.assign(system.A.valuePtr(), system.A.valuePtr() + system.A.nonZeros());
+        impl_->relaxedB = system.b;
+        impl_->relaxedWorkingX = system.x;
+        impl_->relaxedCached = true;
+      }
+    }
+  } catch (const std::exception& error) {
+    result.success = false;
+    result.message = error.what();
+  }
+  result.seconds = since(start) + result.secondsElimination;
+  return result;
+}
+
+MixedIntegerResult MixedIntegerSolver::solveWithFixedIntegers(const SparseMatrix& A, const Eigen::VectorXd& b,
+                                                              const Eigen::VectorXd& integerSource) {
+  const auto start = Clock::now();
+  MixedIntegerResult result;
+  impl_->relaxedCached = false;  // the factor will hold another system
+  const bool fixedCached = impl_->fixedCached;
+  impl_->fixedCached = false;
+  try {
+    SparseMatrix compressed;
+    const SparseMatrix* matrix = nullptr;
+    WorkingSystem& system = impl_->work;
+    double shift = 0.0, diagonalScale = 1.0;
+    if (integerSource.size() != impl_->variableCount) {
+      result.message = "integerSource has " + std::to_string(integerSource.size()) + " entries, expected " +
+                       std::to_string(impl_->variableCount);
+    } else if (!integerSource.allFinite()) {
+      result.message = "integerSource has non-finite entries";
+    } else if (impl_->prepare(A, b, true, compressed, matrix, shift, diagonalScale, result)) {
+      const ConstraintElimination& elimination = impl_->elimination;
+      std::vector<int> seeds;
+      const Eigen::VectorXd source = freeValuesOf(elimination, integerSource);
+      for (int i : elimination.freeIntegers) fixVariable(system, i, std::round(source[i]), seeds);
+      // With the integers fixed the matrix no longer depends on their values: the same
+      // A as the last call needs the triangular solves only (other integers, other b).
+      const bool sameMatrix = fixedCached && result.reusedAnalysis &&
+                              std::equal(impl_->fixedValues.begin(), impl_->fixedValues.end(), system.A.valuePtr());
+      if (sameMatrix) {
+        system.x = impl_->factor.solve(system.b);
+        for (int j = 0; j < system.size(); ++j)
+          if (system.fixed[size_t(j)]) system.x[j] = system.b[j];
+        impl_->fixedCached = true;
+        finishResult(elimination, system, impl_->constraints, *matrix, b, result);
+      } else if (system.size() > 0 && !shiftedFullSolve(system, impl_->factor, shift, diagonalScale, result)) {
+        result.message = "sparse Cholesky failed with the integers fixed (not positive definite?)";
+      } else {
+        impl_->fixedValues.assign(system.A.valuePtr(), system.A.valuePtr() + system.A.nonZeros());
+        impl_->fixedCached = system.size() > 0;
+        finishResult(elimination, system, impl_->constraints, *matrix, b, result);
+      }
+    }
+  } catch (const std::exception& error) {
+    result.success = false;
+    result.message = error.what();
+  }
+  result.seconds = since(start) + result.secondsElimination;
+  return result;
 }
 
 }  // namespace quadcage
