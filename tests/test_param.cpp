@@ -74,6 +74,36 @@ INSTANTIATE_TEST_SUITE_P(Samples, SampleMap,
                            return name.substr(0, name.find('.'));
                          });
 
+// Two singular vertices joined by an edge must not share a grid point: the edge and its
+// triangles would collapse (fertility at 3000 quads has such a pair, 4.2 mesh units long
+// at a grid spacing of 4.5). Checked on every sample at a coarse and a fine grid.
+TEST(MiqMap, AdjacentSingularitiesNeverShareAGridPoint) {
+  int separated = 0;
+  for (const char* file : {"fertility.obj", "spot.obj", "kitten.obj", "fandisk.obj", "camelhead.obj"}) {
+    for (int faces : {500, 3000}) {
+      MiqOptions options;
+      options.targetFaces = faces;
+      MapRun run = runMap(loadTriMesh(quadcage::test::samplePath(file)).mesh, options);
+      separated += run.map.separatedSingularPairs;
+      std::vector<char> singular(run.mesh.n_vertices(), 0);
+      for (int v : run.stage.singularVertices) singular[v] = 1;
+      for (auto hh : run.mesh.halfedges()) {
+        if (hh.is_boundary() || !singular[hh.from().idx()] || !singular[hh.to().idx()]) continue;
+        const Uv a = run.map.map.cornerUv[hh.prev().idx()], b = run.map.map.cornerUv[hh.idx()];
+        EXPECT_GE(std::fabs(b[0] - a[0]) + std::fabs(b[1] - a[1]), 1.0 - 1e-9)
+            << file << " @" << faces << ": singular vertices " << hh.from().idx() << " and " << hh.to().idx();
+      }
+      EXPECT_LE(run.quality.integerResidual, 1e-9) << file;
+      EXPECT_LE(run.quality.seamlessResidual, 1e-9) << file;
+      if (std::string(file) == "fertility.obj" && faces == 3000) {
+        EXPECT_GE(run.map.separatedSingularPairs, 1);
+        EXPECT_EQ(run.quality.flipped + run.quality.degenerate, 0);
+      }
+    }
+  }
+  std::printf("[ info ] %d singular pairs separated over the runs\n", separated);
+}
+
 TEST(MiqMap, FlatSquareIsTheScaledIdentity) {
   // A unit square, boundary-aligned field, edge length 1/4: u = 4x + c, v = 4y + c'
   // up to a quarter turn, zero energy, every corner on the grid. Tolerances 1e-7:

@@ -50,6 +50,7 @@ int runParam(const ParamOptions& o) {
       {"singularities", stage.singularVertices.size()},
       {"flipped", quality.flipped},
       {"flipped_before_stiffening", map.flippedBeforeStiffening},
+      {"separated_singular_pairs", map.separatedSingularPairs},
       {"degenerate", quality.degenerate},
       {"stiffening_rounds", map.stiffeningRoundsUsed},
       {"seamless_residual", quality.seamlessResidual},

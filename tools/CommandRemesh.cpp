@@ -123,6 +123,7 @@ int runRemesh(const RemeshOptions& o) {
                       {"singularities", stage.singularVertices.size()},
                       {"map", {{"flipped", mapQuality.flipped},
                                {"flipped_before_stiffening", map.flippedBeforeStiffening},
+                               {"separated_singular_pairs", map.separatedSingularPairs},
                                {"flipped_before_repair", mapStage.repair.flippedBefore},
                                {"repair_rounds", mapStage.repair.rounds},
                                {"degenerate", mapQuality.degenerate},

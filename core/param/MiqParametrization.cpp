@@ -404,91 +404,133 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   assemble();
   result.seconds.assembly = since(t1);
 
-  // First solve. Where the relaxed (continuous) map already folds, the weights are
-  // stiffened on it first, so that the rounding works in a metric in which the
-  // continuous map is fold-free; flips left after rounding come from the integers.
-  auto t2 = Clock::now();
-  // One elimination, reduction map and symbolic analysis for every solve below.
-  MixedIntegerSolver solver(n, problem.constraints, problem.integerVariables, options.mixedInteger);
-  auto check = [](MixedIntegerResult solved) {
-    if (!solved.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + solved.message);
-    return solved;
+  // Two singular vertices joined by an edge can round onto the same grid point when the
+  // grid is about as coarse as the mesh (fertility at 3000 quads: 4.2 vs 4.5 units); the
+  // edge and its two triangles then collapse, and no stiffening can undo an integer
+  // coincidence. Such pairs get a separation constraint, uv_b - uv_a = the nearest
+  // non-zero integer step to the frame's image of the edge, and everything is solved
+  // again (rare: a few passes at most).
+  auto collapsedSingularEdges = [&]() {
+    std::vector<LinearConstraint> separations;
+    for (auto e : mesh.edges()) {
+      if (!singularVertex[e.v0().idx()] || !singularVertex[e.v1().idx()]) continue;
+      auto hh = e.h0().is_boundary() ? e.h1() : e.h0();
+      const int ca = hh.prev().idx(), cb = hh.idx();  // corners of from(hh) and to(hh)
+      const Uv ua = result.map.cornerUv[ca], ub = result.map.cornerUv[cb];
+      if (std::fabs(ub[0] - ua[0]) + std::fabs(ub[1] - ua[1]) > 0.5) continue;
+      const FaceElement& el = elements[hh.face().idx()];
+      auto local = [&](int corner) { return int(std::find(el.corner.begin(), el.corner.end(), corner) - el.corner.begin()); };
+      const Eigen::Vector2d d = el.x[local(cb)] - el.x[local(ca)];
+      Eigen::Vector2d step(std::round(s * d.dot(el.a)), std::round(s * d.dot(el.b)));
+      if (step.isZero()) {
+        const Eigen::Vector2d image(d.dot(el.a), d.dot(el.b));
+        const int axis = std::fabs(image[0]) >= std::fabs(image[1]) ? 0 : 1;
+        step[axis] = image[axis] >= 0 ? 1.0 : -1.0;
+      }
+      for (int c = 0; c < 2; ++c)
+        separations.push_back(LinearConstraint{{{uVar(cb) + c, 1.0}, {uVar(ca) + c, -1.0}}, -step[c]});
+    }
+    return separations;
   };
-  if (options.relaxedStiffeningRounds > 0) {
-    // The relaxed solves leave their factorisation in the solver: the rounding below
-    // starts from the last one without factorising again.
-    MixedIntegerResult relaxed = check(solver.solveRelaxed(problem.A, problem.b));
-    result.firstSolver = relaxed;  // replaced by the integer solve if no round follows
-    for (int round = 0; round < options.relaxedStiffeningRounds; ++round) {
-      extract(relaxed.x);
-      const int flips = countFlips();
-      if (round == 0) result.flippedRelaxed = flips;
-      if (flips == 0) break;
+
+  auto t2 = Clock::now();
+  for (int pass = 0;; ++pass) {
+    // First solve. Where the relaxed (continuous) map already folds, the weights are
+    // stiffened on it first, so that the rounding works in a metric in which the
+    // continuous map is fold-free; flips left after rounding come from the integers.
+    // One elimination, reduction map and symbolic analysis for every solve below.
+    MixedIntegerSolver solver(n, problem.constraints, problem.integerVariables, options.mixedInteger);
+    auto check = [](MixedIntegerResult solved) {
+      if (!solved.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + solved.message);
+      return solved;
+    };
+    if (options.relaxedStiffeningRounds > 0) {
+      // The relaxed solves leave their factorisation in the solver: the rounding below
+      // starts from the last one without factorising again.
+      MixedIntegerResult relaxed = check(solver.solveRelaxed(problem.A, problem.b));
+      result.firstSolver = relaxed;  // replaced by the integer solve if no round follows
+      for (int round = 0; round < options.relaxedStiffeningRounds; ++round) {
+        extract(relaxed.x);
+        const int flips = countFlips();
+        if (round == 0) result.flippedRelaxed = flips;
+        if (flips == 0) break;
+        stiffen();
+        assemble();
+        relaxed = check(solver.solveRelaxed(problem.A, problem.b));
+        ++result.relaxedStiffeningRoundsUsed;
+      }
+    }
+    // Integer pivots the elimination could not make integral (rows with fractional
+    // coefficients; parity relations such as 2a + 3b = c it handles with auxiliary
+    // integers) may come out fractional for some weights: such a map is not seamless and
+    // is not kept.
+    auto integral = [&](const MixedIntegerResult& solved) {
+      if (solved.integersNotGuaranteed == 0) return true;
+      for (int i : integers)
+        if (std::fabs(solved.x[i] - std::round(solved.x[i])) > 1e-6) return false;
+      return true;
+    };
+    result.solver = check(solver.solve(problem.A, problem.b));
+    if (!integral(result.solver) && result.relaxedStiffeningRoundsUsed > 0) {  // round at unit weights instead
+      ++result.rejectedSolves;
+      std::fill(weight.begin(), weight.end(), 1.0);
+      assemble();
+      result.solver = check(solver.solve(problem.A, problem.b));
+    }
+    if (result.relaxedStiffeningRoundsUsed == 0) result.firstSolver = result.solver;
+    extract(result.solver.x);
+    result.flipped = result.flippedBeforeStiffening = countFlips();
+    result.energyBeforeStiffening = unitEnergy();
+    result.seconds.solve += since(t2);
+
+    // Stiffening of the integer map: re-solve with raised weights while triangles fold,
+    // keep the round with the fewest.
+    auto t3 = Clock::now();
+    IntegerGridMap bestMap = result.map;
+    MixedIntegerResult bestSolver = result.solver;
+    int bestFlips = result.flipped;
+    for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
       stiffen();
       assemble();
-      relaxed = check(solver.solveRelaxed(problem.A, problem.b));
-      ++result.relaxedStiffeningRoundsUsed;
+      const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
+      MixedIntegerResult solved =
+          reround ? solver.solve(problem.A, problem.b) : solver.solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
+      if (!solved.success) break;
+      if (reround) ++result.stiffeningReroundings;
+      ++result.stiffeningRoundsUsed;
+      if (!integral(solved)) {  // not kept: this round keeps the last integral map's integers
+        ++result.rejectedSolves;
+        solved = solver.solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
+        if (!solved.success) break;
+      }
+      extract(solved.x);
+      const int flips = countFlips();
+      result.stiffeningFlips.push_back(flips);
+      if (flips < bestFlips) {
+        bestFlips = flips;
+        bestMap = result.map;
+        bestSolver = solved;
+      }
+      result.solver = std::move(solved);
     }
-  }
-  // Integer pivots the elimination could not make integral (rows with fractional
-  // coefficients; parity relations such as 2a + 3b = c it handles with auxiliary
-  // integers) may come out fractional for some weights: such a map is not seamless and
-  // is not kept.
-  auto integral = [&](const MixedIntegerResult& solved) {
-    if (solved.integersNotGuaranteed == 0) return true;
-    for (int i : integers)
-      if (std::fabs(solved.x[i] - std::round(solved.x[i])) > 1e-6) return false;
-    return true;
-  };
-  result.solver = check(solver.solve(problem.A, problem.b));
-  if (!integral(result.solver) && result.relaxedStiffeningRoundsUsed > 0) {  // round at unit weights instead
-    ++result.rejectedSolves;
+
+    result.map = std::move(bestMap);
+    result.solver = std::move(bestSolver);
+    result.flipped = bestFlips;
+    result.seconds.stiffening += since(t3);
+
+    std::vector<LinearConstraint> separations = collapsedSingularEdges();
+    if (separations.empty() || pass >= 3) break;
+    result.separatedSingularPairs += int(separations.size()) / 2;
+    for (auto& row : separations) problem.constraints.push_back(std::move(row));
     std::fill(weight.begin(), weight.end(), 1.0);
     assemble();
-    result.solver = check(solver.solve(problem.A, problem.b));
+    result.stiffeningFlips.clear();
+    result.stiffeningRoundsUsed = result.relaxedStiffeningRoundsUsed = 0;
+    result.stiffeningReroundings = 0;
+    t2 = Clock::now();
   }
-  if (result.relaxedStiffeningRoundsUsed == 0) result.firstSolver = result.solver;
-  extract(result.solver.x);
-  result.flipped = result.flippedBeforeStiffening = countFlips();
-  result.energyBeforeStiffening = unitEnergy();
-  result.seconds.solve = since(t2);
-
-  // Stiffening of the integer map: re-solve with raised weights while triangles fold,
-  // keep the round with the fewest.
-  auto t3 = Clock::now();
-  IntegerGridMap bestMap = result.map;
-  MixedIntegerResult bestSolver = result.solver;
-  int bestFlips = result.flipped;
-  for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
-    stiffen();
-    assemble();
-    const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
-    MixedIntegerResult solved =
-        reround ? solver.solve(problem.A, problem.b) : solver.solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
-    if (!solved.success) break;
-    if (reround) ++result.stiffeningReroundings;
-    ++result.stiffeningRoundsUsed;
-    if (!integral(solved)) {  // not kept: this round keeps the last integral map's integers
-      ++result.rejectedSolves;
-      solved = solver.solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
-      if (!solved.success) break;
-    }
-    extract(solved.x);
-    const int flips = countFlips();
-    result.stiffeningFlips.push_back(flips);
-    if (flips < bestFlips) {
-      bestFlips = flips;
-      bestMap = result.map;
-      bestSolver = solved;
-    }
-    result.solver = std::move(solved);
-  }
-
-  result.map = std::move(bestMap);
-  result.solver = std::move(bestSolver);
-  result.flipped = bestFlips;
   result.droppedConstraints = result.solver.droppedConstraints;
-  result.seconds.stiffening = since(t3);
 
   result.energy = unitEnergy();
   return result;

@@ -68,6 +68,9 @@ struct MiqResult {
   int flippedBeforeStiffening = 0;  // in the first integer map
   int flipped = 0;               // in the kept map (det J <= 1e-12 s^2: folded or degenerate)
   int droppedConstraints = 0;
+  // Edges between two singular vertices that rounded onto one grid point and were
+  // constrained one grid step apart (the map was solved again with them).
+  int separatedSingularPairs = 0;
   std::vector<int> stiffeningFlips;  // flipped triangles after each stiffening round
   // Solves whose integers came out fractional (integer pivots the elimination could not
   // guarantee integral), replaced: the first by rounding at unit weights, a stiffening
