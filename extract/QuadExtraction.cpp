@@ -221,7 +221,10 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
       continue;
     }
     ++stats.faces;
-    if (cycle.size() != 4) ++stats.nonQuads;
+    if (cycle.size() != 4) {  // built, but a defect: the user is shown where
+      ++stats.nonQuads;
+      for (int v : cycle) defects.push_back(ownerFace(v));
+    }
   }
 
   // Output arrays; grid points in no face are dropped.

@@ -283,6 +283,32 @@ TEST(QuadExtraction, RepairUntanglesALocalFoldAndKeepsTheGrid) {
   EXPECT_EQ(stage.quads.n_faces(), 16u);
 }
 
+TEST(QuadExtraction, KernelMovesUntangleWithoutEverAddingAFlip) {
+  // A vertex of the 8x8 patch (not a grid point) thrown across its neighbour: with no
+  // Laplacian sweeps at all, moving vertices of flipped faces into their link's kernel
+  // untangles it, and every face ends with a positive area.
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    map.cornerUv[h.idx()] = {2.5 * p[0], 2.5 * p[1]};  // no vertex but the corner on a grid point
+    if (std::fabs(p[0] - 0.5) < 1e-9 && std::fabs(p[1] - 0.5) < 1e-9) map.cornerUv[h.idx()] = {1.25 + 0.45, 1.25 + 0.1};
+  }
+  const int before = measureMapQuality(mesh, map, {}).flipped;
+  ASSERT_GT(before, 0);
+  FoldoverRepairOptions options;
+  options.sweeps = 0;
+  FoldoverRepairResult repair = repairFoldovers(mesh, map, {}, options);
+  EXPECT_EQ(repair.flippedBefore, before);
+  EXPECT_EQ(repair.flippedAfter, 0);
+  EXPECT_GE(repair.kernelSweeps, 1);
+  MapQuality after = measureMapQuality(mesh, map, {});
+  EXPECT_EQ(after.flipped + after.degenerate, 0);
+  for (auto f : mesh.faces()) EXPECT_GT(uvSignedArea(mesh, map, f), 0.0);
+}
+
 TEST(QuadExtraction, MalformedInputIsRejected) {
   TriMesh mesh = quadcage::test::makeGridPatch(2);
   ExtractionInput good = affineMap(mesh, 2.0, 0.0, {0, 0});

@@ -108,6 +108,126 @@ bool hasArea(const TriMesh& mesh, OpenMesh::SmartFaceHandle f) {
 
 bool isInteger(double x) { return x == std::round(x); }
 
+// A vertex the repair may move, with what it must keep.
+struct Free {
+  OpenMesh::SmartVertexHandle v;
+  VertexFan fan;
+  std::array<bool, 2> keep{false, false};  // coordinates (reference chart) that must not change
+};
+
+// Whether v may move: boundary and aligned (feature) edges at v keep their iso-line
+// (the shared integer coordinate, in v's reference chart, stays); an aligned edge on
+// no iso-line, two families meeting at v, or an interior grid point pin it.
+bool makeFree(const TriMesh& mesh, const IntegerGridMap& map, OpenMesh::SmartVertexHandle v,
+              const FoldoverRepairOptions& options, Free& fv) {
+  fv = Free{v, makeFan(mesh, map, v), {false, false}};
+  if (!fv.fan.usable || fv.fan.out.empty()) return false;
+  std::array<bool, 2> keep{false, false};
+  for (size_t k = 0; k < fv.fan.out.size(); ++k) {
+    const int rotation = fv.fan.fromReference[k].rotation;
+    const Uv& self = map.cornerUv[fv.fan.out[k].prev().idx()];
+    for (auto edgeHalf : {fv.fan.out[k], fv.fan.out[k].prev()}) {
+      auto e = edgeHalf.edge();
+      const bool aligned = e.is_boundary() || (!options.alignedEdges.empty() && options.alignedEdges[e.idx()]);
+      if (!aligned) continue;
+      const Uv& other = edgeHalf == fv.fan.out[k] ? map.cornerUv[fv.fan.out[k].idx()]
+                                                  : map.cornerUv[fv.fan.out[k].next().idx()];
+      bool onIsoLine = false;
+      for (int c = 0; c < 2; ++c)
+        if (self[c] == other[c] && isInteger(self[c])) {
+          keep[rotation % 2 == 0 ? c : 1 - c] = true;
+          onIsoLine = true;
+        }
+      if (!onIsoLine) return false;
+    }
+  }
+  const Uv& self = map.cornerUv[fv.fan.out[0].prev().idx()];
+  if (keep[0] && keep[1]) return false;
+  if (!keep[0] && !keep[1] && isInteger(self[0]) && isInteger(self[1])) return false;
+  fv.keep = keep;
+  return true;
+}
+
+// The fan's far edges (a_k, b_k) in v's reference chart: face k is positive iff v lies
+// strictly left of a_k -> b_k.
+std::vector<std::array<Uv, 2>> linkEdges(const IntegerGridMap& map, const VertexFan& fan) {
+  std::vector<std::array<Uv, 2>> link;
+  for (size_t k = 0; k < fan.out.size(); ++k) {
+    const GridMap toReference = fan.fromReference[k].inverse();
+    link.push_back({toReference.apply(map.cornerUv[fan.out[k].idx()]),
+                    toReference.apply(map.cornerUv[fan.out[k].next().idx()])});
+  }
+  return link;
+}
+
+// A point of the kernel of v's link (every incident face positive, by a margin of
+// 1e-3 of the far edge's length), as near to `target` as the kernel's centroid allows:
+// `target` itself when it is inside. Coordinates with keep set stay at `self`'s.
+// False when the kernel is empty.
+bool kernelPoint(const std::vector<std::array<Uv, 2>>& link, const Uv& self, const std::array<bool, 2>& keep,
+                 const Uv& target, Uv& out) {
+  auto margin = [](const std::array<Uv, 2>& e, const Uv& p) {  // signed distance left of e minus the margin
+    const double dx = e[1][0] - e[0][0], dy = e[1][1] - e[0][1];
+    const double length = std::sqrt(dx * dx + dy * dy);
+    if (!(length > 0)) return -1.0;
+    return (dx * (p[1] - e[0][1]) - dy * (p[0] - e[0][0])) / length - 1e-3 * length;
+  };
+  auto inside = [&](const Uv& p) {
+    for (const auto& e : link)
+      if (!(margin(e, p) > 0)) return false;
+    return true;
+  };
+  if (inside(target)) {
+    out = target;
+    return true;
+  }
+  // Start from the bounding box of the link and clip by every half-plane
+  // (Sutherland-Hodgman); with a kept coordinate the box is a segment on its line.
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (const auto& e : link)
+    for (const Uv& p : e)
+      for (int c = 0; c < 2; ++c) {
+        lo[c] = std::min(lo[c], p[c]);
+        hi[c] = std::max(hi[c], p[c]);
+      }
+  std::vector<Uv> polygon;
+  if (keep[0]) polygon = {{self[0], lo[1]}, {self[0], hi[1]}};
+  else if (keep[1]) polygon = {{lo[0], self[1]}, {hi[0], self[1]}};
+  else polygon = {{lo[0], lo[1]}, {hi[0], lo[1]}, {hi[0], hi[1]}, {lo[0], hi[1]}};
+  const bool segment = polygon.size() == 2;
+  for (const auto& e : link) {
+    std::vector<Uv> clipped;
+    const size_t n = polygon.size();
+    for (size_t i = 0; i < (segment ? 1 : n); ++i) {
+      const Uv& p = polygon[i];
+      const Uv& q = polygon[(i + 1) % n];
+      const double dp = margin(e, p), dq = margin(e, q);
+      if (dp > 0) clipped.push_back(p);
+      if ((dp > 0) != (dq > 0)) {
+        const double t = dp / (dp - dq);
+        clipped.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+      }
+      if (segment && dq > 0) clipped.push_back(q);
+    }
+    polygon.swap(clipped);
+    if (polygon.size() < (segment ? 2u : 3u)) return false;
+  }
+  Uv centroid{0, 0};
+  for (const Uv& p : polygon) {
+    centroid[0] += p[0] / polygon.size();
+    centroid[1] += p[1] / polygon.size();
+  }
+  for (int c = 0; c < 2; ++c)
+    if (keep[c]) centroid[c] = self[c];
+  if (!inside(centroid)) return false;  // a sliver kernel lost to round-off
+  out = centroid;
+  return true;
+}
+
+void placeVertex(IntegerGridMap& map, const VertexFan& fan, const Uv& p) {
+  for (size_t k = 0; k < fan.out.size(); ++k) map.cornerUv[fan.out[k].prev().idx()] = fan.fromReference[k].apply(p);
+}
+
 }  // namespace
 
 FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, const std::vector<int>& fixedVertices,
@@ -149,50 +269,14 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
             }
       front.swap(next);
     }
-    // Free vertices: every face in the region, not pinned; boundary vertices slide along
-    // their iso-line (the coordinate shared by their boundary edge stays).
-    struct Free {
-      OpenMesh::SmartVertexHandle v;
-      VertexFan fan;
-      std::array<bool, 2> keep{false, false};  // coordinates (reference chart) that must not change
-    };
     std::vector<Free> free;
     for (auto v : mesh.vertices()) {
       if (pinned[v.idx()]) continue;
       bool inside = true;
       for (auto f : v.faces()) inside = inside && inRegion[f.idx()];
       if (!inside) continue;
-      Free fv{v, makeFan(mesh, map, v), {false, false}};
-      if (!fv.fan.usable || fv.fan.out.empty()) continue;
-      // Boundary and aligned (feature) edges at v keep their iso-line: the shared integer
-      // coordinate, expressed in v's reference chart, stays. An aligned edge that is on
-      // no iso-line, or two families meeting at v, pin it.
-      bool pin = false;
-      std::array<bool, 2> keep{false, false};
-      for (size_t k = 0; k < fv.fan.out.size() && !pin; ++k) {
-        const int rotation = fv.fan.fromReference[k].rotation;
-        const Uv& self = map.cornerUv[fv.fan.out[k].prev().idx()];
-        for (auto edgeHalf : {fv.fan.out[k], fv.fan.out[k].prev()}) {
-          auto e = edgeHalf.edge();
-          const bool aligned = e.is_boundary() || (!options.alignedEdges.empty() && options.alignedEdges[e.idx()]);
-          if (!aligned) continue;
-          const Uv& other = edgeHalf == fv.fan.out[k] ? map.cornerUv[fv.fan.out[k].idx()]
-                                                      : map.cornerUv[fv.fan.out[k].next().idx()];
-          bool onIsoLine = false;
-          for (int c = 0; c < 2; ++c)
-            if (self[c] == other[c] && isInteger(self[c])) {
-              keep[rotation % 2 == 0 ? c : 1 - c] = true;
-              onIsoLine = true;
-            }
-          if (!onIsoLine) pin = true;
-        }
-      }
-      const Uv& self = map.cornerUv[fv.fan.out[0].prev().idx()];
-      if (pin || (keep[0] && keep[1])) continue;
-      // An interior grid point stays where the solver put it.
-      if (!keep[0] && !keep[1] && isInteger(self[0]) && isInteger(self[1])) continue;
-      fv.keep = keep;
-      free.push_back(std::move(fv));
+      Free fv;
+      if (makeFree(mesh, map, v, options, fv)) free.push_back(std::move(fv));
     }
     for (int sweep = 0; sweep < options.sweeps; ++sweep) {
       for (Free& fv : free) {
@@ -217,7 +301,7 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
         const Uv self = map.cornerUv[fan.out[0].prev().idx()];
         for (int c = 0; c < 2; ++c)
           if (fv.keep[c]) p[c] = self[c];
-        for (size_t k = 0; k < fan.out.size(); ++k) map.cornerUv[fan.out[k].prev().idx()] = fan.fromReference[k].apply(p);
+        placeVertex(map, fan, p);
         moved[fv.v.idx()] = 1;
       }
     }
@@ -228,6 +312,48 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
     }
   }
   if (flipped.size() > bestFlipped) map.cornerUv = best;
+
+  // Then kernel moves: a vertex of a flipped face (or a neighbour of one, whose move can
+  // open that vertex's kernel) goes to a point of its link's kernel, near the average of
+  // its neighbours. Only its own faces change and they all end positive, so the flip
+  // count never grows. Fixes the slivers next to pinned singularities that Laplacian
+  // smoothing leaves (its fixed point need not be fold-free around a cone).
+  flipped = flippedFaces();
+  for (int sweep = 0; sweep < options.kernelSweeps && !flipped.empty(); ++sweep) {
+    std::vector<char> candidate(mesh.n_vertices(), 0);
+    for (int fi : flipped)
+      for (auto v : OpenMesh::make_smart(mesh.face_handle(fi), mesh).vertices()) {
+        candidate[v.idx()] = 1;
+        for (auto w : v.vertices()) candidate[w.idx()] = 1;
+      }
+    for (auto v : mesh.vertices()) {
+      if (!candidate[v.idx()] || pinned[v.idx()]) continue;
+      Free fv;
+      if (!makeFree(mesh, map, v, options, fv)) continue;
+      const auto link = linkEdges(map, fv.fan);
+      Uv target{0, 0};
+      double count = 0;
+      for (size_t k = 0; k < link.size(); ++k) {
+        target = {target[0] + link[k][0][0], target[1] + link[k][0][1]};
+        ++count;
+        if (fv.fan.open && k + 1 == link.size()) {
+          target = {target[0] + link[k][1][0], target[1] + link[k][1][1]};
+          ++count;
+        }
+      }
+      target = {target[0] / count, target[1] / count};
+      const Uv self = map.cornerUv[fv.fan.out[0].prev().idx()];
+      for (int c = 0; c < 2; ++c)
+        if (fv.keep[c]) target[c] = self[c];
+      Uv p;
+      if (!kernelPoint(link, self, fv.keep, target, p)) continue;
+      placeVertex(map, fv.fan, p);
+      moved[v.idx()] = 1;
+    }
+    flipped = flippedFaces();
+    ++result.kernelSweeps;
+  }
+  bestFlipped = std::min(bestFlipped, flipped.size());
   result.flippedAfter = static_cast<int>(bestFlipped);
   for (char m : moved) result.movedVertices += m;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -2,7 +2,8 @@
 // Local untangling of an integer-grid map: around flipped triangles, free vertices are
 // moved to the uniform average of their neighbours (Gauss-Seidel towards the local
 // Tutte embedding, which is fold-free when the region's rim is convex), region grown
-// while flips remain. A vertex moves as one point in its own chart and every corner
+// while flips remain; then vertices of the remaining flipped faces are moved into the
+// kernel of their link (all their faces positive), which never adds a flip. A vertex moves as one point in its own chart and every corner
 // follows through the seam transitions, so the map stays seamless bit for bit;
 // singular vertices, grid corners and boundary iso-lines keep their integer values.
 #include <vector>
@@ -15,6 +16,7 @@ namespace quadcage {
 struct FoldoverRepairOptions {
   int growthRounds = 5;   // region = flipped triangles grown by 2, 3, ... rings
   int sweeps = 200;       // Gauss-Seidel sweeps per round
+  int kernelSweeps = 20;  // then: sweeps moving vertices of flipped faces into their link's kernel
   // Per edge: must stay on its iso-line (sharp features); boundary edges always do.
   std::vector<char> alignedEdges;
 };
@@ -22,6 +24,7 @@ struct FoldoverRepairOptions {
 struct FoldoverRepairResult {
   int flippedBefore = 0, flippedAfter = 0;  // uv signed area <= 0 (faces with 3D area)
   int rounds = 0;
+  int kernelSweeps = 0;
   int movedVertices = 0;
   double seconds = 0;
 };

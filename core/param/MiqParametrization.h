@@ -68,8 +68,8 @@ struct MiqResult {
   int flippedBeforeStiffening = 0;  // in the first integer map
   int flipped = 0;               // in the kept map (det J <= 1e-12 s^2: folded or degenerate)
   int droppedConstraints = 0;
-  // Edges between two singular vertices that rounded onto one grid point and were
-  // constrained one grid step apart (the map was solved again with them).
+  // Pairs of nearby singular vertices (up to three rings apart in the cut mesh) that
+  // rounded onto one grid point and were constrained a grid step apart (then re-solved).
   int separatedSingularPairs = 0;
   std::vector<int> stiffeningFlips;  // flipped triangles after each stiffening round
   // Solves whose integers came out fractional (integer pivots the elimination could not
