@@ -48,3 +48,33 @@ TEST(CliRemesh, BadInputFailsCleanlyAndKeepsExistingFiles) {
   EXPECT_EQ(remesh(quote(samplePath("torus.obj")), &text), 2) << "missing -o is a usage error";
   EXPECT_EQ(remesh(quote(samplePath("torus.obj")) + " -o " + quote(out) + " --faces 0", &text), 2);
 }
+
+TEST(CliRemesh, SmoothMethodWritesAPureQuadCageAndItsReport) {
+  std::string dir = scratchDir("CliRemeshSmooth");
+  std::string cage = dir + "/torus_cage.obj", report = dir + "/report.json", text;
+  ASSERT_EQ(remesh(quote(samplePath("torus.obj")) + " -o " + quote(cage) + " --method smooth --faces 600 --report " +
+                       quote(report),
+                   &text),
+            0)
+      << text;
+  for (const char* stage : {"smooth schedule", "finish", "extract", "quality"})
+    EXPECT_NE(text.find(stage), std::string::npos) << "per-stage progress on stderr: " << stage << "\n" << text;
+  nlohmann::json j = nlohmann::json::parse(readFile(report));
+  EXPECT_EQ(j["method"], "smooth");
+  EXPECT_EQ(j["quality"]["non_quads"], 0);
+  EXPECT_EQ(j["quality"]["genus"], 1);
+  EXPECT_EQ(j["quality"]["genus_reference"], 1);
+  EXPECT_TRUE(j["quality"]["manifold"].get<bool>());
+  EXPECT_NEAR(j["quality"]["faces"].get<double>(), 600, 150);
+  EXPECT_EQ(j["map"]["flipped"], 0);
+  EXPECT_EQ(j["map"]["max_flipped_iterate"], 0);
+  EXPECT_LE(j["map"]["seamless_residual"].get<double>(), 1e-9);
+  EXPECT_LE(j["map"]["integer_residual"].get<double>(), 1e-9);
+  for (const char* stage : {"load", "smooth", "finish", "map", "extract", "quality"})
+    EXPECT_TRUE(j["seconds"].contains(stage)) << stage;
+  quadcage::PolyMeshLoad load = quadcage::loadPolyMesh(cage);
+  EXPECT_EQ(static_cast<int>(load.mesh.n_faces()), j["quality"]["faces"].get<int>());
+  for (auto f : load.mesh.faces()) EXPECT_EQ(load.mesh.valence(f), 4u);
+  // An unknown method is a usage error.
+  EXPECT_EQ(remesh(quote(samplePath("torus.obj")) + " -o " + quote(dir + "/x.obj") + " --method lscm", &text), 2);
+}

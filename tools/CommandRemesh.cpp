@@ -1,5 +1,6 @@
 // quadcage remesh IN -o OUT: load -> validate -> field -> cut -> MIQ map -> extract ->
-// quality report. Progress and per-stage time on stderr; the cage and the report are
+// quality report; with --method smooth the map is the smooth Newton schedule plus its
+// exact integer-grid finish (seed 000, no cross field). Progress and per-stage time on stderr; the cage and the report are
 // written atomically, and only when every stage succeeded.
 #include <chrono>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "quality/QuadMeshQuality.h"
 #include "session/Pipeline.h"
 #include "session/QuadExtractionStage.h"
+#include "session/SmoothMapStage.h"
 
 namespace quadcage::cli {
 
@@ -25,6 +27,8 @@ struct RemeshOptions {
   bool features = false;
   bool json = false;
   bool quiet = false;
+  std::string method = "miq";
+  bool eigenSolver = true;  // smooth: Eigen's SimplicialLLT (faster than CHOLMOD on these systems)
 };
 
 using Clock = std::chrono::steady_clock;
@@ -86,24 +90,102 @@ int runRemesh(const RemeshOptions& o) {
   const double secondsLoad = since(t);
   progress("load", secondsLoad);
 
-  FieldStageOptions fieldOptions;
-  fieldOptions.constraints.alignToFeatures = true;
-  FieldStage stage = runFieldStage(load.mesh, fieldOptions);
-  progress("field + cut (" + std::to_string(stage.singularVertices.size()) + " singularities)",
-           stage.secondsGeometry + stage.secondsConstraints + stage.secondsField + stage.secondsCut);
+  // The map: MIQ (field -> cut -> MIQ) or smooth (Newton schedule -> exact finish).
+  IntegerGridMap gridMap;
+  nlohmann::json mapJson, secondsJson;
+  double edgeLength = 0;
+  size_t singularities = 0;
+  double secondsMap = 0;
+  if (o.method == "smooth") {
+    if (o.features) std::cerr << "note: --features is not used by --method smooth (no feature alignment yet)\n";
+    SmoothMapStageOptions smooth;
+    smooth.smooth.targetFaces = o.faces;
+    smooth.smooth.edgeLength = o.edgeLength;
+    if (o.eigenSolver) smooth.smooth.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
+    t = Clock::now();
+    SmoothMapStage stage = runSmoothMapStage(load.mesh, smooth);
+    const SmoothResult& r = stage.smooth;
+    const SmoothFinishResult& f = stage.finish;
+    double assembly = 0, factorization = 0, solve = 0, lineSearch = 0;
+    for (const auto& it : r.history) {
+      assembly += it.secondsAssembly;
+      factorization += it.secondsFactorization;
+      solve += it.secondsSolve;
+      lineSearch += it.secondsLineSearch;
+    }
+    progress("smooth schedule (" + std::to_string(r.totalIterations) + " Newton iterations in " +
+                 std::to_string(r.stages.size()) + " stages, " + std::to_string(r.maxFlipped) + " flipped)",
+             stage.secondsSmooth);
+    progress("finish (" + std::to_string(f.singularVertices.size()) + " singularities, " +
+                 std::to_string(f.flippedBeforeRepair) + " flipped before repair, " + std::to_string(f.flipped) + " after)",
+             stage.secondsFinish);
+    MapQuality mapQuality = measureMapQuality(load.mesh, f.map, f.singularVertices);
+    secondsMap = since(t);
+    gridMap = f.map;
+    edgeLength = r.edgeLength;
+    singularities = f.singularVertices.size();
+    mapJson = {{"method", "smooth"},
+               {"flipped", mapQuality.flipped},
+               {"flipped_before_repair", f.flippedBeforeRepair},
+               {"repair_rounds", f.repair.rounds},
+               {"degenerate", mapQuality.degenerate},
+               {"seamless_residual", mapQuality.seamlessResidual},
+               {"integer_residual", mapQuality.integerResidual},
+               {"newton_iterations", r.totalIterations},
+               {"stages", r.stages.size()},
+               {"max_flipped_iterate", r.maxFlipped},
+               {"before_finish",
+                {{"angle_degrees", r.residuals.maxAngleDegrees},
+                 {"length_ratio", r.residuals.maxLengthRatio},
+                 {"translation", r.residuals.maxTranslation},
+                 {"singularity", r.residuals.maxSingularity}}},
+               {"finish",
+                {{"seam_segments", f.seamSegments},
+                 {"free_integers", f.freeIntegers},
+                 {"translation_rounding", f.translationRounding},
+                 {"cone_rounding", f.coneRounding},
+                 {"max_uv_change", f.maxUvChange},
+                 {"seamless_residual", f.seamlessResidual},
+                 {"integer_residual", f.integerResidual}}},
+               {"seconds_newton",
+                {{"assembly", assembly}, {"factorization", factorization}, {"solve", solve}, {"line_search", lineSearch}}}};
+    secondsJson = {{"load", secondsLoad}, {"smooth", stage.secondsSmooth}, {"finish", stage.secondsFinish}, {"map", secondsMap}};
+  } else {
+    FieldStageOptions fieldOptions;
+    fieldOptions.constraints.alignToFeatures = true;
+    FieldStage stage = runFieldStage(load.mesh, fieldOptions);
+    progress("field + cut (" + std::to_string(stage.singularVertices.size()) + " singularities)",
+             stage.secondsGeometry + stage.secondsConstraints + stage.secondsField + stage.secondsCut);
 
-  MiqOptions miq;
-  miq.targetFaces = o.faces;
-  miq.edgeLength = o.edgeLength;
-  t = Clock::now();
-  MapStage mapStage = runMapStage(load.mesh, stage, miq, o.features);
-  const MiqResult& map = mapStage.miq;
-  MapQuality mapQuality = measureMapQuality(load.mesh, map.map, stage.singularVertices);
-  const double secondsMap = since(t);
-  progress("map (" + std::to_string(mapQuality.flipped) + " flipped)", secondsMap);
+    MiqOptions miq;
+    miq.targetFaces = o.faces;
+    miq.edgeLength = o.edgeLength;
+    t = Clock::now();
+    MapStage mapStage = runMapStage(load.mesh, stage, miq, o.features);
+    const MiqResult& map = mapStage.miq;
+    MapQuality mapQuality = measureMapQuality(load.mesh, map.map, stage.singularVertices);
+    secondsMap = since(t);
+    progress("map (" + std::to_string(mapQuality.flipped) + " flipped)", secondsMap);
+    gridMap = map.map;
+    edgeLength = map.edgeLength;
+    singularities = stage.singularVertices.size();
+    mapJson = {{"method", "miq"},
+               {"flipped", mapQuality.flipped},
+               {"flipped_before_stiffening", map.flippedBeforeStiffening},
+               {"separated_singular_pairs", map.separatedSingularPairs},
+               {"flipped_before_repair", mapStage.repair.flippedBefore},
+               {"repair_rounds", mapStage.repair.rounds},
+               {"degenerate", mapQuality.degenerate},
+               {"seamless_residual", mapQuality.seamlessResidual},
+               {"integer_residual", mapQuality.integerResidual}};
+    secondsJson = {{"load", secondsLoad},
+                   {"field", stage.secondsGeometry + stage.secondsConstraints + stage.secondsField},
+                   {"cut", stage.secondsCut},
+                   {"map", secondsMap}};
+  }
 
   t = Clock::now();
-  QuadExtractionStage quads = runQuadExtraction(load.mesh, map.map);
+  QuadExtractionStage quads = runQuadExtraction(load.mesh, gridMap);
   const double secondsExtract = since(t);
   progress("extract (" + std::to_string(quads.quads.n_faces()) + " faces)", secondsExtract);
 
@@ -116,34 +198,24 @@ int runRemesh(const RemeshOptions& o) {
                              std::to_string(quads.report.defectTriangles.size()) + " defect triangles)");
 
   const auto& rs = quads.report.stats;
+  secondsJson["extract"] = secondsExtract;
+  secondsJson["quality"] = secondsQuality;
   nlohmann::json j = {{"file", o.input},
                       {"output", o.output},
+                      {"method", o.method},
                       {"target_faces", o.edgeLength > 0 ? 0 : o.faces},
-                      {"edge_length", map.edgeLength},
-                      {"singularities", stage.singularVertices.size()},
-                      {"map", {{"flipped", mapQuality.flipped},
-                               {"flipped_before_stiffening", map.flippedBeforeStiffening},
-                               {"separated_singular_pairs", map.separatedSingularPairs},
-                               {"flipped_before_repair", mapStage.repair.flippedBefore},
-                               {"repair_rounds", mapStage.repair.rounds},
-                               {"degenerate", mapQuality.degenerate},
-                               {"seamless_residual", mapQuality.seamlessResidual},
-                               {"integer_residual", mapQuality.integerResidual}}},
+                      {"edge_length", edgeLength},
+                      {"singularities", singularities},
+                      {"map", mapJson},
                       {"extraction", extractionJson(rs, quads.report.defectTriangles.size())},
                       {"quality", qualityJson(quality)},
-                      {"seconds",
-                       {{"load", secondsLoad},
-                        {"field", stage.secondsGeometry + stage.secondsConstraints + stage.secondsField},
-                        {"cut", stage.secondsCut},
-                        {"map", secondsMap},
-                        {"extract", secondsExtract},
-                        {"quality", secondsQuality}}}};
+                      {"seconds", secondsJson}};
   writeMesh(quads.quads, o.output);
   if (!o.report.empty()) writeTextFileAtomically(o.report, j.dump(2) + "\n");
   if (!quads.report.clean())
     std::cerr << "warning: " << o.input << ": extraction left defects near " << quads.report.defectTriangles.size()
               << " triangles (" << rs.abortedFaces + rs.rejectedFaces << " faces not built, " << rs.nonQuads
-              << " non-quads, " << rs.unwantedHoles << " holes; map had " << mapQuality.flipped
+              << " non-quads, " << rs.unwantedHoles << " holes; map had " << mapJson["flipped"].get<int>()
               << " flipped triangles)\n";
   if (o.json) {
     std::cout << j.dump(2) << "\n";
@@ -159,14 +231,18 @@ int runRemesh(const RemeshOptions& o) {
 
 void addRemeshCommand(CLI::App& app, RunFunction& run) {
   auto o = std::make_shared<RemeshOptions>();
-  CLI::App* cmd = app.add_subcommand("remesh", "Triangle mesh -> pure-quad cage (MIQ map + extraction)");
+  CLI::App* cmd = app.add_subcommand("remesh", "Triangle mesh -> pure-quad cage (MIQ or smooth map + extraction)");
   cmd->add_option("mesh", o->input, "Triangle mesh")->required();
   cmd->add_option("-o,--output", o->output, "Quad mesh to write (.obj, .ply, .off)")->required();
   auto faces = cmd->add_option("--faces", o->faces, "Target number of quads (default 2000)")->check(CLI::PositiveNumber);
   cmd->add_option("--edge-length", o->edgeLength, "Target quad edge length in mesh units")
       ->check(CLI::PositiveNumber)
       ->excludes(faces);
-  cmd->add_flag("--features", o->features, "Sharp feature edges become edge loops");
+  cmd->add_flag("--features", o->features, "Sharp feature edges become edge loops (miq)");
+  cmd->add_option("--method", o->method, "Map: miq (cross field + mixed-integer map, default) or smooth "
+                                         "(Newton schedule of seed 000 + exact integer-grid finish)")
+      ->check(CLI::IsMember({"miq", "smooth"}));
+  cmd->add_flag("!--cholmod", o->eigenSolver, "smooth: CHOLMOD instead of Eigen's SimplicialLLT for the Newton systems");
   cmd->add_option("--report", o->report, "Write the quality report (.json)");
   cmd->add_flag("--json", o->json, "Print the report as JSON");
   cmd->add_flag("-q,--quiet", o->quiet, "No per-stage progress on stderr");

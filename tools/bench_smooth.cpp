@@ -4,9 +4,14 @@
 //   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot, fandisk
 //                                                  with CHOLMOD and with Eigen's SimplicialLLT
 //   bench_smooth --report [--faces N] [--eigen] [--csv file] [--stage name,it,sd,angle,length,transl,sing,dir]...
-//                [--ramp w0] [--field w] a.obj ...   a whole schedule, per stage and per phase
+//                [--ramp w0] [--field w] [--finish] [--miq] a.obj ...
+//                                                  a whole schedule, per stage and per phase; --finish: then
+//                                                  the exact finish (nearest and greedy rounding), extraction
+//                                                  and the quad quality report; --miq: the MIQ path's report
+//                                                  on the same mesh and face count, side by side
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -15,7 +20,10 @@
 #include <vector>
 
 #include "mesh/MeshIO.h"
+#include "param/SmoothFinish.h"
 #include "param/SmoothParametrizer.h"
+#include "quality/QuadMeshQuality.h"
+#include "session/QuadExtractionStage.h"
 #include "session/Pipeline.h"
 
 namespace {
@@ -35,6 +43,18 @@ const char* csvPath = nullptr;
 double rampStart = 0;  // > 0: seamless weights from rampStart up by x sqrt(10) to 100 before the default stages
 double fieldWeight = 0;
 bool eigenSolver = false;
+bool runFinish = false, runMiq = false;
+
+// One row of the side-by-side quality comparison.
+void printQuality(const char* label, const QuadMeshQuality& q, const QuadExtractionStage& quads, int flippedBefore,
+                  int flippedAfter, double seconds) {
+  std::printf("  %-16s faces %6d  non-quads %3d  irregular %4d  manifold %d  genus %d/%d  angle dev mean %.2f p95 %.2f "
+              "max %.1f  scaled J min %.3f mean %.3f  Hausdorff %.5f  rms %.5f  clean %d  flipped %d -> %d  %.2f s\n",
+              label, q.topology.faces, q.nonQuads, q.irregularVertices, q.topology.manifold ? 1 : 0, q.topology.genus,
+              q.referenceTopology.genus, q.angleDeviationMean, q.angleDeviationP95, q.angleDeviationMax,
+              q.scaledJacobianMin, q.scaledJacobianMean, q.hausdorff, q.rms, quads.report.clean() ? 1 : 0, flippedBefore,
+              flippedAfter, seconds);
+}
 std::vector<SmoothStage> customStages;  // --stage name,iterations,sd,angle,length,translation,singularity,direction  // > 0: the smooth cross field of the field stage as direction targets on every face
 
 int report(const std::vector<std::string>& files, int faces) {
@@ -108,6 +128,46 @@ int report(const std::vector<std::string>& files, int faces) {
       std::fclose(out);
     }
     std::printf("  max flipped over all iterates %d, min det J %.3g\n", r.maxFlipped, r.minDet);
+    // Iterations per stage on one line, and the per-iteration split in milliseconds.
+    std::printf("  iterations per stage:");
+    for (const auto& st : r.stages) std::printf(" %d", st.iterations);
+    std::printf("\n  ms per iteration: assembly %.2f, factorization %.2f, solve %.2f, line search %.2f, total %.2f\n",
+                1e3 * sa / std::max(1, steps), 1e3 * sf / std::max(1, steps), 1e3 * ss / std::max(1, steps),
+                1e3 * sl / std::max(1, steps), 1e3 * (sa + sf + ss + sl) / std::max(1, steps));
+    if (runFinish) {
+      for (FinishRounding rounding : {FinishRounding::Nearest, FinishRounding::Greedy}) {
+        SmoothFinishOptions fo;
+        fo.rounding = rounding;
+        SmoothFinishResult f = finishSmoothMap(mesh, p.cut(), r.map, fo);
+        if (!f.success) {
+          std::printf("  finish failed: %s\n", f.message.c_str());
+          continue;
+        }
+        std::printf("  finish %s: %zu cones, %d segments, %d free integers, rounding translation %.3g cone %.3g, max uv "
+                    "change %.3g, seamless %.2g integer %.2g, energy %.4g, %.3f s\n",
+                    rounding == FinishRounding::Nearest ? "nearest" : "greedy", f.singularVertices.size(), f.seamSegments,
+                    f.freeIntegers, f.translationRounding, f.coneRounding, f.maxUvChange, f.seamlessResidual,
+                    f.integerResidual, f.energy, f.seconds);
+        QuadExtractionStage quads = runQuadExtraction(mesh, f.map);
+        QuadMeshQuality q = measureQuadMeshQuality(quads.quads, &mesh, {});
+        printQuality(rounding == FinishRounding::Nearest ? "smooth nearest" : "smooth greedy", q, quads,
+                     f.flippedBeforeRepair, f.flipped, r.seconds + f.seconds);
+      }
+    }
+    if (runMiq) {
+      auto t = std::chrono::steady_clock::now();
+      FieldStageOptions fieldOptions;
+      fieldOptions.constraints.alignToFeatures = true;
+      FieldStage field = runFieldStage(mesh, fieldOptions);
+      MiqOptions miq;
+      miq.targetFaces = faces;
+      MapStage map = runMapStage(mesh, field, miq, false);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+      QuadExtractionStage quads = runQuadExtraction(mesh, map.miq.map);
+      QuadMeshQuality q = measureQuadMeshQuality(quads.quads, &mesh, {});
+      std::printf("  miq: %zu singularities\n", field.singularVertices.size());
+      printQuality("miq", q, quads, map.miq.flippedBeforeStiffening, map.miq.flipped, seconds);
+    }
     std::printf("  residuals before: angle %.3g deg, length %.3g, translation %.3g, singular %.3g (%d singular, sum 4I %d)\n",
                 before.maxAngleDegrees, before.maxLengthRatio, before.maxTranslation, before.maxSingularity,
                 before.singularVertices, before.indexSum4);
@@ -163,6 +223,8 @@ int main(int argc, char** argv) {
     for (int i = 2; i < argc; ++i) {
       if (std::strcmp(argv[i], "--faces") == 0 && i + 1 < argc) faces = std::atoi(argv[++i]);
       else if (std::strcmp(argv[i], "--eigen") == 0) eigenSolver = true;
+      else if (std::strcmp(argv[i], "--finish") == 0) runFinish = true;
+      else if (std::strcmp(argv[i], "--miq") == 0) runMiq = true;
       else if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csvPath = argv[++i];
       else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {
         SmoothStage st;
