@@ -52,7 +52,7 @@ TEST(CliRemesh, BadInputFailsCleanlyAndKeepsExistingFiles) {
 TEST(CliRemesh, SmoothMethodWritesAPureQuadCageAndItsReport) {
   std::string dir = scratchDir("CliRemeshSmooth");
   std::string cage = dir + "/torus_cage.obj", report = dir + "/report.json", text;
-  ASSERT_EQ(remesh(quote(samplePath("torus.obj")) + " -o " + quote(cage) + " --method smooth --faces 600 --report " +
+  ASSERT_EQ(remesh(quote(samplePath("torus.obj")) + " -o " + quote(cage) + " --method smooth --faces 1000 --report " +
                        quote(report),
                    &text),
             0)
@@ -65,7 +65,7 @@ TEST(CliRemesh, SmoothMethodWritesAPureQuadCageAndItsReport) {
   EXPECT_EQ(j["quality"]["genus"], 1);
   EXPECT_EQ(j["quality"]["genus_reference"], 1);
   EXPECT_TRUE(j["quality"]["manifold"].get<bool>());
-  EXPECT_NEAR(j["quality"]["faces"].get<double>(), 600, 150);
+  EXPECT_NEAR(j["quality"]["faces"].get<double>(), 1000, 150);
   EXPECT_EQ(j["map"]["flipped"], 0);
   EXPECT_EQ(j["map"]["max_flipped_iterate"], 0);
   EXPECT_LE(j["map"]["seamless_residual"].get<double>(), 1e-9);

@@ -148,6 +148,24 @@ int report(const std::vector<std::string>& files, int faces) {
                     rounding == FinishRounding::Nearest ? "nearest" : "greedy", f.singularVertices.size(), f.seamSegments,
                     f.freeIntegers, f.translationRounding, f.coneRounding, f.maxUvChange, f.seamlessResidual,
                     f.integerResidual, f.energy, f.seconds);
+        {
+          // Where the folds are: at cones, and cones adjacent to cones (dipoles).
+          std::vector<char> cone(mesh.n_vertices(), 0);
+          for (int v : f.singularVertices) cone[v] = 1;
+          int atCone = 0, folded = 0, adjacentCones = 0;
+          for (auto fh : mesh.faces())
+            if (uvSignedArea(mesh, f.map, fh) <= 0) {
+              ++folded;
+              for (auto v : fh.vertices())
+                if (cone[v.idx()]) {
+                  ++atCone;
+                  break;
+                }
+            }
+          for (auto e : mesh.edges())
+            if (cone[e.v0().idx()] && cone[e.v1().idx()]) ++adjacentCones;
+          std::printf("  folds %d (%d touching a cone), %d mesh edges between two cones\n", folded, atCone, adjacentCones);
+        }
         QuadExtractionStage quads = runQuadExtraction(mesh, f.map);
         QuadMeshQuality q = measureQuadMeshQuality(quads.quads, &mesh, {});
         printQuality(rounding == FinishRounding::Nearest ? "smooth nearest" : "smooth greedy", q, quads,

@@ -16,6 +16,8 @@ add_executable(quadcage-viewer
   ParamData.cpp
   ParamPreview.cpp
   ParamRenderer.cpp
+  SmoothOptimizerData.cpp
+  SmoothOptimizer.cpp
   OverlayGL.cpp
   CageData.cpp
   RemeshPreview.cpp

@@ -28,6 +28,7 @@
 #include "FieldPreview.h"
 #include "LoadedMesh.h"
 #include "ParamPreview.h"
+#include "SmoothOptimizer.h"
 #include "ParamRenderer.h"
 #include "RemeshPreview.h"
 #include "Scene.h"
@@ -381,6 +382,7 @@ class App {
         uploadField();
       }
       if (param_ && param_->poll()) uploadParam();
+      if (smooth_ && smooth_->poll()) uploadSmooth();
       if (remesh_ && remesh_->poll()) uploadRemesh();
       if (cagePreview_ && cagePreview_->poll()) refreshCageUpload();
       ImGui_ImplOpenGL3_NewFrame();
@@ -465,6 +467,8 @@ class App {
     preview_.reset();  // waits for a job on the old cage
     field_.reset();    // and for a field job on the old mesh
     param_.reset();    // and for a map job (core's solver cannot be interrupted)
+    smooth_.reset();   // and for the optimizer's running iteration
+    smoothShown_ = false;
     remesh_.reset();   // and for a remesh job
     cagePreview_.reset();
     fieldRenderer_->clear();
@@ -487,6 +491,7 @@ class App {
       auto tri = std::make_shared<const TriMesh>(*mesh_->tri);
       field_ = std::make_unique<FieldPreview>(tri);
       param_ = std::make_unique<ParamPreview>(tri);
+      smooth_ = std::make_unique<SmoothOptimizer>(tri);
       remesh_ = std::make_unique<RemeshPreview>(tri);
       // The edge length field starts at the scale of the default face count.
       double area = 0;
@@ -571,6 +576,7 @@ class App {
 
   // A new map (or error): its draw data, and its field becomes the overlay.
   void uploadParam() {
+    smoothShown_ = false;  // the MIQ map replaces the optimizer's on the surface
     if (param_ && param_->result()) {
       paramRenderer_->upload(param_->result()->draw);
       fieldFromMap_ = true;
@@ -588,6 +594,7 @@ class App {
 
   bool working() const {
     return (preview_ && preview_->busy()) || (field_ && field_->busy()) || (param_ && param_->busy()) ||
+           (smooth_ && smooth_->busy()) ||
            (remesh_ && remesh_->busy()) || (cagePreview_ && cagePreview_->busy());
   }
 
@@ -703,6 +710,7 @@ class App {
     panelSubdivision();
     panelField();
     panelParam();
+    panelSmooth();
     panelRemesh();
     panelScreenshot();
     panelHelp();
@@ -1005,6 +1013,113 @@ class App {
     ImGui::PopID();
   }
 
+
+  // The optimizer's map on the surface (the same checkerboard / grid shader as MIQ's),
+  // every iteration while "show on the surface" is on.
+  void uploadSmooth() {
+    if (!smoothShown_ || !smooth_ || !smooth_->snapshot()) return;
+    paramRenderer_->upload(smooth_->snapshot()->draw);
+  }
+
+  // Issue 6 item 6: the smooth direct parametrization, steered live.
+  void panelSmooth() {
+    if (!mesh_) return;
+    if (!ImGui::CollapsingHeader("Smooth optimizer")) return;
+    if (!smooth_) {
+      ImGui::TextColored(kGrey, "polygon mesh: maps are computed on triangle meshes only");
+      return;
+    }
+    ImGui::PushID("smooth");
+    ImGui::SetNextItemWidth(120);
+    ImGui::InputInt("target faces", &smoothFacesUi_, 100, 1000);
+    smoothFacesUi_ = std::clamp(smoothFacesUi_, 1, 10000000);
+    ImGui::SameLine();
+    if (ImGui::Button(smooth_->snapshot() ? "Restart" : "Start")) {
+      smooth_->restart({smoothFacesUi_, 0.0});
+      smoothShown_ = true;
+    }
+    const std::optional<SmoothSnapshot>& snap = smooth_->snapshot();
+    const bool running = smooth_->running();
+    ImGui::BeginDisabled(!snap || snap->finished);
+    if (ImGui::Button(running ? "Pause" : "Run")) running ? smooth_->pause() : smooth_->run();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(running);
+    if (ImGui::Button("Single step")) smooth_->step();
+    ImGui::EndDisabled();
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!snap || running);
+    if (ImGui::Button("Finish (exact map)")) smooth_->finish();
+    ImGui::EndDisabled();
+    const std::string error = smooth_->error();
+    if (!error.empty()) ImGui::TextColored(kRed, "%s", error.c_str());
+    if (!snap) {
+      ImGui::TextColored(kGrey, "press Start: tree layout of the cut mesh, then Newton iterations");
+      ImGui::PopID();
+      return;
+    }
+    ImGui::Text("stage %d / %d %s, %d iterations%s", snap->stage + 1, snap->stageCount, snap->stageName.c_str(),
+                snap->iterations, snap->finished ? " (schedule done)" : "");
+    // The sliders show the weights in effect; an edit is sent to the worker and takes
+    // effect at its next iteration (a stage change brings the schedule's weights).
+    if (!smoothWeightsEdited_ || snap->stage != smoothWeightsStage_) {
+      smoothWeightsUi_ = snap->weights;
+      smoothWeightsStage_ = snap->stage;
+      smoothWeightsEdited_ = false;
+    }
+    bool changed = false;
+    auto slider = [&](const char* label, double& value) {
+      float v = static_cast<float>(value);
+      ImGui::SetNextItemWidth(200);
+      if (ImGui::SliderFloat(label, &v, 0.0f, 1e4f, "%.3g", ImGuiSliderFlags_Logarithmic)) {
+        value = v;
+        changed = true;
+      }
+    };
+    slider("symmetric Dirichlet", smoothWeightsUi_.dirichlet);
+    slider("angle", smoothWeightsUi_.angle);
+    slider("length", smoothWeightsUi_.length);
+    slider("translation", smoothWeightsUi_.translation);
+    slider("singularity", smoothWeightsUi_.singularity);
+    slider("direction (comb)", smoothWeightsUi_.direction);
+    if (smoothWeightsUi_.dirichlet <= 0) smoothWeightsUi_.dirichlet = 1e-4;  // the barrier must stay on
+    if (changed) {
+      smooth_->setWeights(smoothWeightsUi_);
+      smoothWeightsEdited_ = true;
+    }
+    ImGui::TextColored(snap->flipped > 0 || snap->maxFlippedIterate > 0 ? kRed : kGreen,
+                       "%d flipped triangles (max over iterates %d), min det J %.3g", snap->flipped,
+                       snap->maxFlippedIterate, snap->minDet);
+    const SmoothResiduals& r = snap->residuals;
+    ImGui::Text("seams: angle %.3g deg, translation %.3g; cones %d, off grid %.3g", r.maxAngleDegrees, r.maxTranslation,
+                r.singularVertices, r.maxSingularity);
+    ImGui::Text("last iteration: assembly %.1f, factor %.1f, solve %.1f, line search %.1f ms", snap->msAssembly,
+                snap->msFactorization, snap->msSolve, snap->msLineSearch);
+    if (snap->exact)
+      ImGui::TextColored(snap->flipped > 0 ? kYellow : kGreen,
+                         "exact map: %d cones, seamless %.2g, integral %.2g, %d folded before repair", snap->exactCones,
+                         snap->exactSeamless, snap->exactInteger, snap->exactFlippedBeforeRepair);
+    const SmoothEnergySeries& e = snap->series;
+    if (e.size() > 0) {
+      const std::pair<const char*, const std::vector<float>*> curves[] = {
+          {"total", &e.total},         {"dirichlet", &e.dirichlet},     {"angle", &e.angle},
+          {"length", &e.length},       {"translation", &e.translation}, {"singularity", &e.singularity},
+          {"direction", &e.direction}};
+      ImGui::TextColored(kGrey, "log10 energy per iteration (weighted)");
+      for (const auto& [name, values] : curves) {
+        const float last = values->back();
+        if (last <= kSmoothPlotFloor && name != std::string("total")) continue;  // term off
+        ImGui::PlotLines(name, values->data(), static_cast<int>(values->size()), 0,
+                         (std::string("10^") + formatDouble(last)).c_str(), FLT_MAX, FLT_MAX, ImVec2(260, 40));
+      }
+    }
+    if (ImGui::Checkbox("show on the surface", &smoothShown_)) {
+      if (smoothShown_) uploadSmooth();
+      else uploadParam();
+    }
+    ImGui::PopID();
+  }
+
   void panelRemesh() {
     if (!mesh_) return;
     ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);
@@ -1210,6 +1325,12 @@ class App {
   FieldSettings fieldUi_;
   std::unique_ptr<ParamRenderer> paramRenderer_;
   std::unique_ptr<ParamPreview> param_;  // null for polygon meshes
+  std::unique_ptr<SmoothOptimizer> smooth_;  // null for polygon meshes
+  bool smoothShown_ = false;                 // the optimizer's map is the one drawn
+  int smoothFacesUi_ = 2000;
+  SmoothWeights smoothWeightsUi_;
+  int smoothWeightsStage_ = -1;
+  bool smoothWeightsEdited_ = false;
   std::unique_ptr<CageRenderer> cageRenderer_;
   std::unique_ptr<RemeshPreview> remesh_;          // null for polygon meshes
   std::unique_ptr<SubdivisionPreview> cagePreview_;  // of the last cage, null before one arrives
