@@ -48,7 +48,7 @@ TEST(ViewerSmoothData, SnapshotMatchesTheParametrizer) {
   EXPECT_EQ(s.iterations, 3);
   ASSERT_EQ(s.series.size(), 3u);
   EXPECT_NEAR(s.series.total.back(), std::log10(p.history().back().energy), 1e-5);
-  EXPECT_EQ(s.series.angle.back(), kSmoothPlotFloor);  // the plain stage: seam terms off
+  EXPECT_EQ(s.series.angle.front(), kSmoothPlotFloor);  // the plain stage: seam terms off
   EXPECT_EQ(s.stageCount, static_cast<int>(defaultSmoothSchedule().size()));
   EXPECT_EQ(s.stageName, defaultSmoothSchedule()[p.stage()].name);
   // The drawn uvs are the parametrizer's map.

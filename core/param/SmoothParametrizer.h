@@ -24,9 +24,10 @@
 // singularity stages run before the translation stages (then the translations of
 // meshes with surplus cones stay off instead).
 //
-// Not here yet (issue 6): the exact integer-grid finish (rounding rotations,
-// translations, singular positions and the constrained solve), boundary alignment,
-// `quadcage remesh --method smooth`, the viewer panel.
+// The exact integer-grid finish is param/SmoothFinish.h (session/SmoothMapStage.h chains
+// both; `quadcage remesh --method smooth`, the viewer's Smooth optimizer panel). Not here
+// yet: boundary alignment in the continuous energy, removal of the adjacent cone pairs
+// the schedule creates (after the finish they leave a few folds: spot, kitten, fandisk).
 #include <memory>
 #include <string>
 #include <vector>
