@@ -461,6 +461,13 @@ TEST_P(SmoothDisk, NewtonReachesTheIsometryMonotonicallyWithoutFlips) {
             << r.stages[0].iterations << " Newton iterations\n";
 }
 
+namespace quadcage {
+// Names the solver in test listings (ctest shows the bytes of the enum otherwise).
+void PrintTo(SmoothOptions::LinearSolver solver, std::ostream* os) {
+  *os << (solver == SmoothOptions::LinearSolver::Cholmod ? "Cholmod" : "EigenSimplicial");
+}
+}  // namespace quadcage
+
 INSTANTIATE_TEST_SUITE_P(SmoothSolvers, SmoothDisk,
                          ::testing::Values(SmoothOptions::LinearSolver::Cholmod, SmoothOptions::LinearSolver::EigenSimplicial),
                          [](const auto& info) {

@@ -175,6 +175,8 @@ struct SampleCase {
   bool clean;
   int maxFolds, maxNonQuads, maxHoles;
 };
+// Names the case in test listings (ctest shows the bytes of the struct otherwise).
+void PrintTo(const SampleCase& c, std::ostream* os) { *os << c.file << " @" << c.faces; }
 
 }  // namespace
 
