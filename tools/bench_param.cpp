@@ -147,8 +147,9 @@ int main(int argc, char** argv) {
       for (int flips : map.stiffeningFlips) rounds += " " + std::to_string(flips);
       int miqFlips = map.flippedBeforeStiffening;
       for (int flips : map.stiffeningFlips) miqFlips = std::min(miqFlips, flips);
-      std::printf("  relaxed map: %d flips at unit weights, %d stiffening rounds on it; %d fractional solves replaced\n",
-                  map.flippedRelaxed, map.relaxedStiffeningRoundsUsed, map.rejectedSolves);
+      std::printf("  relaxed map: %d flips at unit weights, %d stiffening rounds on it; %d fractional solves replaced; "
+                  "%d singular pairs separated\n",
+                  map.flippedRelaxed, map.relaxedStiffeningRoundsUsed, map.rejectedSolves, map.separatedSingularPairs);
       std::printf("  flips %d before stiffening, %d after (per round:%s), %d after the foldover repair (%.3f s); "
                   "quality: %d flipped, %d degenerate\n",
                   map.flippedBeforeStiffening, miqFlips, rounds.c_str(), map.flipped, mapStage.repair.seconds,

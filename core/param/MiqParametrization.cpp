@@ -480,7 +480,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       if (!solved.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + solved.message);
       return solved;
     };
-    if (options.relaxedStiffeningRounds > 0) {
+    if (pass == 0 && options.relaxedStiffeningRounds > 0) {
       // The relaxed solves leave their factorisation in the solver: the rounding below
       // starts from the last one without factorising again.
       MixedIntegerResult relaxed = check(solver.solveRelaxed(problem.A, problem.b));
@@ -567,10 +567,12 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     previous = result;
     result.separatedSingularPairs += int(separations.size()) / 2;
     for (auto& row : separations) problem.constraints.push_back(std::move(row));
+    // The next pass starts again from unit weights but without the relaxed rounds (a
+    // pass then costs one elimination, one rounding and the stiffening rounds).
     std::fill(weight.begin(), weight.end(), 1.0);
     assemble();
     result.stiffeningFlips.clear();
-    result.stiffeningRoundsUsed = result.relaxedStiffeningRoundsUsed = 0;
+    result.stiffeningRoundsUsed = 0;
     result.stiffeningReroundings = 0;
     t2 = Clock::now();
   }
