@@ -1,0 +1,31 @@
+#pragma once
+// The local cross field (thesis 3.2) as a scope of the global solver: inner faces free,
+// outer faces keep their angle, outer edges (both faces fixed) keep their period jump,
+// boundary edges (an inner face on one side) are free. What the thesis lists beyond
+// that is what computeCrossField already does for a scope: the Dijkstra ("Voronoi")
+// forest grown from all fixed faces (outer ring and inner constraints) sets p = 0 on
+// its edges, and a region component without outer faces and constraints gets one gauge
+// face. A region of all faces is the global problem.
+#include "field/CrossFieldSolver.h"
+#include "local/Region.h"
+
+namespace quadcage {
+
+struct LocalFieldOptions {
+  CrossFieldOptions field;
+};
+
+struct LocalFieldResult {
+  CrossFieldResult solve;  // field on the whole mesh: outside bit-identical to `current`
+  std::vector<int> singularVertices;  // of the new field, ascending (whole mesh)
+  int regionSingularitiesBefore = 0, regionSingularitiesAfter = 0;  // at region vertices
+  int regionIndex4Before = 0, regionIndex4After = 0;                // sum of 4 I over them
+};
+
+// `constraints`: the direction constraints to honour (those on faces outside the region
+// are ignored: the faces are fixed anyway).
+LocalFieldResult computeLocalCrossField(const TriMesh& mesh, const SurfaceGeometry& geometry, const Region& region,
+                                        const FieldConstraints& constraints, const CrossField& current,
+                                        const LocalFieldOptions& options = {});
+
+}  // namespace quadcage

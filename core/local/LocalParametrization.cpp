@@ -1,0 +1,513 @@
+#include "local/LocalParametrization.h"
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <queue>
+#include <stdexcept>
+
+#include "mesh/UnionFind.h"
+
+namespace quadcage {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The element of the global map (MiqParametrization.cpp): face-frame corners snapped to
+// a power-of-two grid, basis gradients, target directions of the combed frame.
+struct Element {
+  std::array<int, 3> corner;  // halfedge whose to-corner is p0, p1, p2
+  std::array<Eigen::Vector2d, 3> x, grad;
+  double area = 0;
+  Eigen::Vector2d a, b;
+};
+
+Eigen::Vector2d rot90(const Eigen::Vector2d& v) { return {-v[1], v[0]}; }
+
+Element makeElement(const TriMesh& mesh, const SurfaceGeometry& geometry, double theta, OpenMesh::SmartFaceHandle f,
+                    double lengthCell) {
+  Element el;
+  auto h = f.halfedge();
+  el.corner = {h.prev().idx(), h.idx(), h.next().idx()};
+  const FaceFrame& fr = geometry.frames[f.idx()];
+  Vec3 p0 = mesh.point(h.from()), p1 = mesh.point(h.to()), p2 = mesh.point(h.next().to());
+  el.x[0] = {0, 0};
+  el.x[1] = {snapToGrid(dot(p1 - p0, fr.e1), lengthCell), snapToGrid(dot(p1 - p0, fr.e2), lengthCell)};
+  el.x[2] = {snapToGrid(dot(p2 - p0, fr.e1), lengthCell), snapToGrid(dot(p2 - p0, fr.e2), lengthCell)};
+  el.area = 0.5 * (el.x[1][0] * el.x[2][1] - el.x[1][1] * el.x[2][0]);
+  if (!(el.area > 0) || fr.area <= 0) el.area = 0;
+  for (int i = 0; i < 3; ++i)
+    el.grad[i] = el.area > 0 ? Eigen::Vector2d(rot90(el.x[(i + 2) % 3] - el.x[(i + 1) % 3]) / (2 * el.area))
+                             : Eigen::Vector2d(0, 0);
+  theta = snapAngle(theta);
+  el.a = {std::cos(theta), std::sin(theta)};
+  el.b = rot90(el.a);
+  return el;
+}
+
+Eigen::Matrix2d quarterTurns(int k) {
+  k = ((k % 4) + 4) % 4;
+  Eigen::Matrix2d r;
+  switch (k) {
+    case 0: r << 1, 0, 0, 1; break;
+    case 1: r << 0, -1, 1, 0; break;
+    case 2: r << -1, 0, 0, -1; break;
+    default: r << 0, 1, -1, 0; break;
+  }
+  return r;
+}
+
+double jacobianDet(const Element& el, const std::array<Eigen::Vector2d, 3>& uv) {
+  Eigen::Matrix2d X, U;
+  X.col(0) = el.x[1] - el.x[0];
+  X.col(1) = el.x[2] - el.x[0];
+  U.col(0) = uv[1] - uv[0];
+  U.col(1) = uv[2] - uv[0];
+  if (!(std::fabs(X.determinant()) > 0)) return 0;
+  return (U * X.inverse()).determinant();
+}
+
+Eigen::Matrix2d jacobian(const Element& el, const std::array<Eigen::Vector2d, 3>& uv) {
+  Eigen::Matrix2d X, U;
+  X.col(0) = el.x[1] - el.x[0];
+  X.col(1) = el.x[2] - el.x[0];
+  U.col(0) = uv[1] - uv[0];
+  U.col(1) = uv[2] - uv[0];
+  return std::fabs(X.determinant()) > 0 ? Eigen::Matrix2d(U * X.inverse()) : Eigen::Matrix2d::Zero();
+}
+
+// Combing from the outer ring inward (thesis 3.4): non-inner faces keep the current
+// combed frame; p_c = p + k_from - k_to with theta_c = theta - pi/2 k.
+int combLocally(const TriMesh& mesh, const Region& region, const CrossField& field, const CutGraph& cut,
+                const CrossField& currentCombed, CrossField& combed) {
+  combed = currentCombed;
+  const size_t nf = mesh.n_faces();
+  std::vector<int> k(nf, 0);
+  auto inner = [&](int f) { return region.faceRole[f] == RegionRole::Inner; };
+  for (int f : region.outerFaces) k[f] = static_cast<int>(std::lround((field.theta[f] - currentCombed.theta[f]) / M_PI_2));
+  for (int f : region.innerFaces) combed.theta[f] = field.theta[f];
+  auto regionEdge = [&](int e) {
+    return region.edgeRole[e] == RegionRole::Inner || region.edgeRole[e] == RegionRole::Boundary;
+  };
+  std::vector<int> edges = region.innerEdges;
+  edges.insert(edges.end(), region.boundaryEdges.begin(), region.boundaryEdges.end());
+  for (int ei : edges) {
+    auto e = OpenMesh::make_smart(mesh.edge_handle(static_cast<unsigned>(ei)), mesh);
+    if (e.is_boundary()) {
+      combed.periodJump[ei] = 0;
+      continue;
+    }
+    int f0 = e.h0().face().idx(), f1 = e.h1().face().idx();
+    combed.periodJump[ei] = field.periodJump[ei] + (inner(f0) ? 0 : k[f0]) - (inner(f1) ? 0 : k[f1]);
+  }
+  // BFS (as combField) from the outer faces next to the region, then from any inner face
+  // not reached (a region component without outer faces).
+  std::vector<char> visited(nf, 1);
+  for (int f : region.innerFaces) visited[f] = 0;
+  std::queue<int> queue;
+  auto run = [&]() {
+    while (!queue.empty()) {
+      auto f = OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(queue.front())), mesh);
+      queue.pop();
+      for (auto h : f.halfedges()) {
+        auto g = h.opp().face();
+        if (!g.is_valid() || visited[g.idx()] || cut.isCut(h.edge().idx())) continue;
+        int r = acrossSign(h.opp()) * combed.periodJump[h.edge().idx()];
+        combed.theta[g.idx()] -= M_PI_2 * r;
+        for (auto gh : g.halfedges()) {
+          if (gh.edge().is_boundary()) continue;
+          int& p = combed.periodJump[gh.edge().idx()];
+          if (gh.idx() == gh.edge().h0().idx()) p += r;
+          else p -= r;
+        }
+        visited[g.idx()] = 1;
+        queue.push(g.idx());
+      }
+    }
+  };
+  for (int f : region.outerFaces) queue.push(f);
+  run();
+  for (int f : region.innerFaces)
+    if (!visited[f]) {
+      visited[f] = 1;
+      queue.push(f);
+      run();
+    }
+  int bad = 0;
+  for (int ei : edges) {
+    auto e = OpenMesh::make_smart(mesh.edge_handle(static_cast<unsigned>(ei)), mesh);
+    if (!e.is_boundary() && regionEdge(ei) && !cut.isCut(ei) && combed.periodJump[ei] % 4 != 0) ++bad;
+  }
+  return bad;
+}
+
+}  // namespace
+
+LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                             const Region& region, const CrossField& field, const CutGraph& cut,
+                                             const std::vector<int>& singularVertices,
+                                             const CrossField& currentCombed, const IntegerGridMap& currentMap,
+                                             const LocalParamOptions& options) {
+  LocalParamResult result;
+  if (region.innerFaces.size() == mesh.n_faces()) {
+    // The whole mesh: the global problem (as runMapStage: map, then the fold repair).
+    auto t = Clock::now();
+    MiqResult miq = computeMiqParametrization(mesh, geometry, field, cut, singularVertices, options.miq);
+    result.global = true;
+    result.secondsSolve = since(t);
+    result.map = std::move(miq.map);
+    result.combed = std::move(miq.combedField);
+    result.instances = result.freeInstances = miq.instances;
+    result.integerVariables = miq.integerVariables;
+    result.flipped = result.flippedBeforeStiffening = miq.flipped;
+    result.stiffeningRoundsUsed = miq.stiffeningRoundsUsed;
+    result.relaxedStiffeningRoundsUsed = miq.relaxedStiffeningRoundsUsed;
+    result.solver = std::move(miq.solver);
+    if (result.flipped > 0 && options.repairFolds) {
+      t = Clock::now();
+      FoldoverRepairOptions repair = options.repair;
+      if (repair.alignedEdges.empty()) repair.alignedEdges = options.miq.featureEdges;
+      result.repair = repairFoldovers(mesh, result.map, singularVertices, repair);
+      result.flipped = result.repair.flippedAfter;
+      result.secondsRepair = since(t);
+    }
+    return result;
+  }
+
+  auto t0 = Clock::now();
+  result.nonCutRotations = combLocally(mesh, region, field, cut, currentCombed, result.combed);
+  if (result.nonCutRotations > 0)
+    throw std::runtime_error("local combing left " + std::to_string(result.nonCutRotations) +
+                             " uncut region edges with a rotation: the cut misses a singularity");
+  const CrossField& combed = result.combed;
+  result.secondsCombing = since(t0);
+
+  auto t1 = Clock::now();
+  const double s = currentMap.scale;
+  // Corners: the region's half-edges (inner, then outer), united across uncut edges
+  // that have an inner face.
+  const int corners = static_cast<int>(region.localHalfedge.size());
+  const int innerCorners = static_cast<int>(region.innerHalfedges.size());
+  UnionFind unionFind(corners);
+  auto local = [&](int h) { return region.halfedgeIndex[h]; };
+  auto uniteAcross = [&](int ei) {
+    auto e = OpenMesh::make_smart(mesh.edge_handle(static_cast<unsigned>(ei)), mesh);
+    if (e.is_boundary() || cut.isCut(ei)) return;
+    auto h0 = e.h0(), h1 = e.h1();
+    unionFind.unite(local(h0.idx()), local(h1.prev().idx()));
+    unionFind.unite(local(h1.idx()), local(h0.prev().idx()));
+  };
+  for (int e : region.innerEdges) uniteAcross(e);
+  for (int e : region.boundaryEdges) uniteAcross(e);
+  std::vector<int> instanceOfRoot(corners, -1), cornerInstance(corners);
+  std::vector<int> instanceFixedCorner;  // outer corner giving a fixed instance its value, -1: free
+  for (int c = 0; c < corners; ++c) {
+    size_t root = unionFind.find(c);
+    if (instanceOfRoot[root] < 0) {
+      instanceOfRoot[root] = result.instances++;
+      instanceFixedCorner.push_back(-1);
+    }
+    cornerInstance[c] = instanceOfRoot[root];
+    if (c >= innerCorners && instanceFixedCorner[cornerInstance[c]] < 0)
+      instanceFixedCorner[cornerInstance[c]] = region.localHalfedge[c];
+  }
+  // Region components without outer faces: one gauge instance each (a singular one if
+  // possible), held at its current uv rounded to the grid.
+  std::vector<char> singular(mesh.n_vertices(), 0);
+  for (int v : singularVertices)
+    if (v >= 0) singular[v] = 1;
+  std::vector<Uv> gaugeValue(result.instances, Uv{0, 0});
+  std::vector<char> isGauge(result.instances, 0);
+  {
+    std::vector<int> gaugeCorner(region.components, -1);
+    for (int c = 0; c < innerCorners; ++c) {
+      const int h = region.localHalfedge[c];
+      const int v = OpenMesh::make_smart(mesh.halfedge_handle(static_cast<unsigned>(h)), mesh).to().idx();
+      const int comp = region.vertexComponent[v];
+      if (region.componentHasOuterFaces[comp]) continue;
+      if (gaugeCorner[comp] < 0 || (singular[v] && !singular[OpenMesh::make_smart(
+                                        mesh.halfedge_handle(static_cast<unsigned>(gaugeCorner[comp])), mesh).to().idx()]))
+        gaugeCorner[comp] = h;
+    }
+    for (int h : gaugeCorner) {
+      if (h < 0) continue;
+      int i = cornerInstance[local(h)];
+      isGauge[i] = 1;
+      gaugeValue[i] = {std::round(currentMap.cornerUv[h][0]), std::round(currentMap.cornerUv[h][1])};
+      ++result.gaugeInstances;
+    }
+  }
+  std::vector<int> var(result.instances, -1);
+  int n = 0;
+  for (int i = 0; i < result.instances; ++i) {
+    if (instanceFixedCorner[i] >= 0) {
+      ++result.fixedInstances;
+    } else {
+      var[i] = n;
+      n += 2;
+      ++result.freeInstances;
+    }
+  }
+  const int uvVariables = n;
+  auto instanceOf = [&](int h) { return cornerInstance[local(h)]; };
+  auto fixedValue = [&](int i) { return currentMap.cornerUv[instanceFixedCorner[i]]; };
+
+  std::vector<LinearConstraint> constraints;
+  std::vector<int> integers;
+  std::vector<char> isInteger(uvVariables, 0);
+  auto markInteger = [&](int v) {
+    if (v < uvVariables) {
+      if (isInteger[v]) return;
+      isInteger[v] = 1;
+    }
+    integers.push_back(v);
+  };
+  // Adds coef * (coordinate c of corner h) to a row: a term, or a constant if fixed.
+  auto addCorner = [&](LinearConstraint& row, int h, int c, double coef) {
+    int i = instanceOf(h);
+    if (var[i] >= 0) row.terms.push_back({var[i] + c, coef});
+    else row.constant += coef * fixedValue(i)[c];
+  };
+  // Seams on cut inner and boundary edges: uv_right = R^{-p} uv_left + t (per edge).
+  std::vector<int> regionEdges = region.innerEdges;
+  regionEdges.insert(regionEdges.end(), region.boundaryEdges.begin(), region.boundaryEdges.end());
+  for (int ei : regionEdges) {
+    if (!cut.isCut(ei)) continue;
+    auto e = OpenMesh::make_smart(mesh.edge_handle(static_cast<unsigned>(ei)), mesh);
+    if (e.is_boundary()) continue;
+    const int tu = n, tv = n + 1;
+    n += 2;
+    markInteger(tu);
+    markInteger(tv);
+    auto hp = e.h0(), ho = e.h1();
+    const Eigen::Matrix2d R = quarterTurns(-combed.periodJump[ei]);
+    const std::pair<int, int> sides[2] = {{hp.prev().idx(), ho.idx()}, {hp.idx(), ho.prev().idx()}};
+    for (auto [cf, cg] : sides)
+      for (int c = 0; c < 2; ++c) {
+        LinearConstraint row;
+        addCorner(row, cg, c, 1.0);
+        for (int d = 0; d < 2; ++d)
+          if (R(c, d) != 0) addCorner(row, cf, d, -R(c, d));
+        row.terms.push_back({c == 0 ? tu : tv, -1.0});
+        constraints.push_back(std::move(row));
+      }
+  }
+  // Mesh-boundary (and feature) edges of inner faces on iso-lines.
+  std::vector<Element> elements(region.innerFaces.size());
+  const double lengthCell =
+      geometry.meanEdgeLength > 0 ? std::ldexp(1.0, std::ilogb(geometry.meanEdgeLength) - 30) : 0.0;
+  for (size_t k = 0; k < region.innerFaces.size(); ++k) {
+    auto f = OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(region.innerFaces[k])), mesh);
+    elements[k] = makeElement(mesh, geometry, combed.theta[f.idx()], f, lengthCell);
+  }
+  for (size_t k = 0; k < region.innerFaces.size(); ++k) {
+    auto f = OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(region.innerFaces[k])), mesh);
+    for (auto hh : f.halfedges()) {
+      const bool meshBoundary = hh.opp().is_boundary();
+      const bool feature = !meshBoundary && !options.miq.featureEdges.empty() && options.miq.featureEdges[hh.edge().idx()];
+      if (!((options.miq.boundaryIsoLines && meshBoundary) || feature)) continue;
+      const Element& el = elements[k];
+      const FaceFrame& fr = geometry.frames[f.idx()];
+      Vec3 E = mesh.point(hh.to()) - mesh.point(hh.from());
+      Eigen::Vector2d d(dot(E, fr.e1), dot(E, fr.e2));
+      const int across = std::fabs(d.dot(el.a)) >= std::fabs(d.dot(el.b)) ? 1 : 0;
+      const int from = instanceOf(hh.prev().idx()), to = instanceOf(hh.idx());
+      if (from != to && (var[from] >= 0 || var[to] >= 0)) {
+        LinearConstraint row;
+        addCorner(row, hh.prev().idx(), across, 1.0);
+        addCorner(row, hh.idx(), across, -1.0);
+        constraints.push_back(std::move(row));
+      }
+      if (var[from] >= 0) markInteger(var[from] + across);
+      else if (var[to] >= 0) markInteger(var[to] + across);
+    }
+  }
+  // Singular vertices of free instances on integer points.
+  for (int h : region.innerHalfedges) {
+    auto hh = OpenMesh::make_smart(mesh.halfedge_handle(static_cast<unsigned>(h)), mesh);
+    if (!singular[hh.to().idx()]) continue;
+    int i = instanceOf(h);
+    if (var[i] < 0) continue;
+    markInteger(var[i]);
+    markInteger(var[i] + 1);
+  }
+  for (int i = 0; i < result.instances; ++i)
+    if (isGauge[i] && var[i] >= 0)
+      for (int c = 0; c < 2; ++c) constraints.push_back(LinearConstraint{{{var[i] + c, 1.0}}, -gaugeValue[i][c]});
+  result.variables = n;
+  result.integerVariables = static_cast<int>(integers.size());
+  result.constraints = static_cast<int>(constraints.size());
+
+  // Energy of the inner faces; fixed corners move to the right-hand side.
+  std::vector<double> weight(elements.size(), 1.0);
+  Eigen::SparseMatrix<double> A(n, n);
+  Eigen::VectorXd b;
+  std::vector<Eigen::Triplet<double>> triplets;
+  auto assemble = [&]() {
+    triplets.clear();
+    b = Eigen::VectorXd::Zero(n);
+    for (size_t k = 0; k < elements.size(); ++k) {
+      const Element& el = elements[k];
+      if (el.area <= 0) continue;
+      const double wa = weight[k] * el.area;
+      for (int i = 0; i < 3; ++i) {
+        const int ii = instanceOf(el.corner[i]);
+        if (var[ii] < 0) continue;
+        const int vi = var[ii];
+        for (int j = 0; j < 3; ++j) {
+          const double kij = 2 * wa * el.grad[i].dot(el.grad[j]);
+          const int jj = instanceOf(el.corner[j]);
+          if (var[jj] >= 0) {
+            triplets.emplace_back(vi, var[jj], kij);
+            triplets.emplace_back(vi + 1, var[jj] + 1, kij);
+          } else {
+            const Uv& x = fixedValue(jj);
+            b[vi] -= kij * x[0];
+            b[vi + 1] -= kij * x[1];
+          }
+        }
+        b[vi] += 2 * wa * s * el.grad[i].dot(el.a);
+        b[vi + 1] += 2 * wa * s * el.grad[i].dot(el.b);
+      }
+    }
+    // Translation variables have no energy: an explicit zero keeps the pattern square.
+    for (int v = uvVariables; v < n; ++v) triplets.emplace_back(v, v, 0.0);
+    A.setZero();
+    A.setFromTriplets(triplets.begin(), triplets.end());
+  };
+  std::vector<Uv> instanceUv(result.instances);
+  auto extract = [&](const Eigen::VectorXd& x) {
+    for (int i = 0; i < result.instances; ++i)
+      instanceUv[i] = var[i] >= 0 ? Uv{x[var[i]], x[var[i] + 1]} : fixedValue(i);
+  };
+  auto faceUv = [&](const Element& el) {
+    std::array<Eigen::Vector2d, 3> uv;
+    for (int i = 0; i < 3; ++i) {
+      const Uv& p = instanceUv[instanceOf(el.corner[i])];
+      uv[i] = {p[0], p[1]};
+    }
+    return uv;
+  };
+  const double foldTolerance = 1e-12 * s * s;
+  auto countFlips = [&]() {
+    int flipped = 0;
+    for (const Element& el : elements)
+      if (el.area > 0 && jacobianDet(el, faceUv(el)) <= foldTolerance) ++flipped;
+    return flipped;
+  };
+  // The global stiffening, on the inner faces (Laplacian over inner neighbours).
+  std::vector<int> innerSlot(mesh.n_faces(), -1);
+  for (size_t k = 0; k < region.innerFaces.size(); ++k) innerSlot[region.innerFaces[k]] = static_cast<int>(k);
+  auto stiffen = [&]() {
+    std::vector<double> distortion(elements.size(), 10.0);
+    for (size_t k = 0; k < elements.size(); ++k) {
+      const Element& el = elements[k];
+      if (el.area <= 0) continue;
+      Eigen::Matrix2d J = jacobian(el, faceUv(el));
+      Eigen::JacobiSVD<Eigen::Matrix2d> svd(J);
+      const double tau = J.determinant() <= foldTolerance ? -1.0 : 1.0;
+      Eigen::Vector2d sigma = svd.singularValues();
+      distortion[k] = std::fabs(tau * sigma[0] / s - 1) + std::fabs(tau * sigma[1] / s - 1);
+    }
+    for (size_t k = 0; k < elements.size(); ++k) {
+      double laplacian = 0;
+      for (auto g : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(region.innerFaces[k])), mesh).faces())
+        if (innerSlot[g.idx()] >= 0) laplacian += distortion[k] - distortion[innerSlot[g.idx()]];
+      const double increase = std::min(options.miq.stiffeningRate * std::fabs(laplacian), options.miq.stiffeningMax);
+      weight[k] += snapToGrid(increase, std::ldexp(1.0, -20));
+    }
+  };
+  assemble();
+  result.secondsAssembly = since(t1);
+
+  auto t2 = Clock::now();
+  Eigen::VectorXd x;
+  if (n > 0) {
+    MixedIntegerSolver solver(n, constraints, integers, options.miq.mixedInteger);
+    auto check = [](MixedIntegerResult solved) {
+      if (!solved.success) throw std::runtime_error("local parametrization: mixed-integer solve failed: " + solved.message);
+      return solved;
+    };
+    auto integral = [&](const MixedIntegerResult& solved) {
+      if (solved.integersNotGuaranteed == 0) return true;
+      for (int i : integers)
+        if (std::fabs(solved.x[i] - std::round(solved.x[i])) > 1e-6) return false;
+      return true;
+    };
+    if (options.miq.relaxedStiffeningRounds > 0) {
+      MixedIntegerResult relaxed = check(solver.solveRelaxed(A, b));
+      for (int round = 0; round < options.miq.relaxedStiffeningRounds; ++round) {
+        extract(relaxed.x);
+        if (countFlips() == 0) break;
+        stiffen();
+        assemble();
+        relaxed = check(solver.solveRelaxed(A, b));
+        ++result.relaxedStiffeningRoundsUsed;
+      }
+    }
+    MixedIntegerResult solved = check(solver.solve(A, b));
+    if (!integral(solved) && result.relaxedStiffeningRoundsUsed > 0) {
+      std::fill(weight.begin(), weight.end(), 1.0);
+      assemble();
+      solved = check(solver.solve(A, b));
+    }
+    extract(solved.x);
+    int bestFlips = result.flippedBeforeStiffening = countFlips();
+    MixedIntegerResult best = solved;
+    for (int round = 0; round < options.miq.stiffeningRounds && bestFlips > 0; ++round) {
+      stiffen();
+      assemble();
+      MixedIntegerResult next = options.miq.stiffeningSolve == StiffeningSolve::Reround
+                                    ? solver.solve(A, b)
+                                    : solver.solveWithFixedIntegers(A, b, solved.x);
+      if (!next.success) break;
+      ++result.stiffeningRoundsUsed;
+      if (!integral(next)) {
+        next = solver.solveWithFixedIntegers(A, b, solved.x);
+        if (!next.success) break;
+      }
+      extract(next.x);
+      const int flips = countFlips();
+      if (flips < bestFlips) {
+        bestFlips = flips;
+        best = next;
+      }
+      solved = std::move(next);
+    }
+    result.solver = std::move(best);
+    x = result.solver.x;
+  }
+  extract(x);
+  result.flipped = countFlips();
+  result.secondsSolve = since(t2);
+
+  // Write the inner corners; every other corner keeps its bits.
+  result.map = currentMap;
+  for (int h : region.innerHalfedges) result.map.cornerUv[h] = instanceUv[instanceOf(h)];
+
+  if (result.flipped > 0 && options.repairFolds) {
+    auto t3 = Clock::now();
+    // Only vertices strictly inside the region may move (all their corners are inner).
+    std::vector<char> movable(mesh.n_vertices(), 0);
+    for (int v : region.vertices) movable[v] = 1;
+    for (int f : region.outerFaces)
+      for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices()) movable[v.idx()] = 0;
+    std::vector<int> fixedVertices;
+    for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v)
+      if (!movable[v] || singular[v]) fixedVertices.push_back(v);
+    FoldoverRepairOptions repair = options.repair;
+    if (repair.alignedEdges.empty()) repair.alignedEdges = options.miq.featureEdges;
+    result.repair = repairFoldovers(mesh, result.map, fixedVertices, repair);
+    for (int h : region.innerHalfedges) instanceUv[instanceOf(h)] = result.map.cornerUv[h];
+    result.flipped = countFlips();
+    result.secondsRepair = since(t3);
+  }
+  return result;
+}
+
+}  // namespace quadcage

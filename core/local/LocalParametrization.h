@@ -1,0 +1,59 @@
+#pragma once
+// The local parametrization (thesis 3.4). Combing runs from the outer ring inward:
+// outer faces keep the combed frames of the current map, inner faces are turned by
+// quarter turns (a BFS that stops at cut edges) so that only cut edges carry period
+// jumps. The unknowns are the vertex instances of the inner faces, united across uncut
+// inner and boundary edges; an instance that contains a corner of an outer face is
+// fixed to that corner's current uv (the outer ring's instances; an inner instance of
+// a region-boundary vertex across a cut stays free, tied to them by the seam
+// constraint). Cut inner and boundary edges get the seam constraints with one integer
+// translation pair per cut edge (the elimination merges the pairs along a seam),
+// singularities of free instances and mesh-boundary (and feature) iso-lines are
+// integer, a region component without outer faces gets one gauge instance. The same
+// mixed-integer solver as the global map solves it; the stiffening rounds and the fold
+// repair touch inner faces and vertices strictly inside the region only, so every
+// corner uv of a face outside the region stays bit for bit. A region of all faces is
+// the global problem and runs computeMiqParametrization.
+#include <string>
+#include <vector>
+
+#include "cut/CutGraph.h"
+#include "field/CrossField.h"
+#include "field/SurfaceGeometry.h"
+#include "local/Region.h"
+#include "param/FoldoverRepair.h"
+#include "param/MiqParametrization.h"
+
+namespace quadcage {
+
+struct LocalParamOptions {
+  // boundaryIsoLines, featureEdges, stiffening and solver settings as the global map;
+  // the scale is the current map's (targetFaces / edgeLength are not used).
+  MiqOptions miq;
+  bool repairFolds = true;
+  FoldoverRepairOptions repair;
+};
+
+struct LocalParamResult {
+  IntegerGridMap map;        // whole mesh: corners of non-inner faces copied from `currentMap`
+  CrossField combed;         // whole mesh: non-inner faces and their edges copied from `currentCombed`
+  int instances = 0, freeInstances = 0, fixedInstances = 0, gaugeInstances = 0;
+  int variables = 0, integerVariables = 0, constraints = 0;
+  int nonCutRotations = 0;   // uncut region edges left with p != 0 mod 4 (the cut misses a singularity)
+  int flippedBeforeStiffening = 0, flipped = 0;  // inner faces, det J <= 1e-12 s^2
+  int stiffeningRoundsUsed = 0, relaxedStiffeningRoundsUsed = 0;
+  FoldoverRepairResult repair;
+  MixedIntegerResult solver;
+  bool global = false;       // solved by the global solver (region of all faces)
+  double secondsCombing = 0, secondsAssembly = 0, secondsSolve = 0, secondsRepair = 0;
+};
+
+// `field`: the new (local) cross field, `cut`: the new (local) cut graph with every
+// singular vertex on it. Throws std::runtime_error when combing fails or the solver does.
+LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                             const Region& region, const CrossField& field, const CutGraph& cut,
+                                             const std::vector<int>& singularVertices,
+                                             const CrossField& currentCombed, const IntegerGridMap& currentMap,
+                                             const LocalParamOptions& options = {});
+
+}  // namespace quadcage

@@ -1,0 +1,174 @@
+#include "local/LocalRemesh.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "quality/MapQuality.h"
+
+namespace quadcage {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double gridDistance(const Uv& p) { return std::max(std::fabs(p[0] - std::round(p[0])), std::fabs(p[1] - std::round(p[1]))); }
+}  // namespace
+
+FieldConstraints changedConstraints(const FieldConstraints& current, const Region& region,
+                                    const LocalRemeshOptions& options) {
+  FieldConstraints next;
+  next.featureEdge = current.featureEdge;
+  std::vector<char> replaced(region.faceRole.size(), 0);
+  for (const FaceDirection& d : options.directions)
+    if (d.face >= 0 && d.face < static_cast<int>(replaced.size())) replaced[d.face] = 1;
+  for (const FaceDirection& d : current.directions) {
+    if (replaced[d.face]) continue;
+    if (options.clearInnerConstraints && region.faceRole[d.face] == RegionRole::Inner) continue;
+    next.directions.push_back(d);
+  }
+  for (const FaceDirection& d : options.directions)
+    if (d.face >= 0 && d.face < static_cast<int>(replaced.size())) next.directions.push_back(d);
+  std::stable_sort(next.directions.begin(), next.directions.end(),
+                   [](const FaceDirection& a, const FaceDirection& b) { return a.face < b.face; });
+  return next;
+}
+
+LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
+                              const LocalRemeshOptions& options) {
+  LocalRemeshResult result;
+  auto start = Clock::now();
+  std::vector<int> faces = options.innerFaces;
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  std::vector<std::string> failures;
+  int firstRegionSingularities = -1;
+  for (int attempt = 0; attempt <= std::max(0, options.maxGrowRounds); ++attempt) {
+    LocalRemeshTimings t;
+    auto t0 = Clock::now();
+    if (attempt > 0) faces = growFaces(mesh, faces, options.ringWidth);
+    Region region = makeRegion(mesh, faces);
+    result.grown = attempt;
+    result.regionFaces = static_cast<int>(faces.size());
+    t.region = since(t0);
+    LocalState next;
+    LocalValidation& check = result.validation;
+    check = LocalValidation{};
+    try {
+      // Field.
+      auto t1 = Clock::now();
+      next.constraints = changedConstraints(state.constraints, region, options);
+      result.field = computeLocalCrossField(mesh, geometry, region, next.constraints, state.field, options.field);
+      next.field = result.field.solve.field;
+      next.singularVertices = result.field.singularVertices;
+      if (attempt == 0) firstRegionSingularities = result.field.regionSingularitiesBefore;
+      t.field = since(t1);
+      // Cut graph.
+      auto t2 = Clock::now();
+      result.cut = computeLocalCutGraph(mesh, geometry, region, state.cut, next.singularVertices);
+      next.cut = result.cut.cut;
+      t.cut = since(t2);
+      for (int v : next.singularVertices) {
+        if (!region.isRegionVertex[v]) continue;
+        auto vh = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh);
+        bool on = vh.is_boundary();
+        for (auto h : vh.outgoing_halfedges()) on = on || next.cut.isCut(h.edge().idx());
+        check.cutValid = check.cutValid && on;
+      }
+      // Map.
+      auto t3 = Clock::now();
+      result.param = computeLocalParametrization(mesh, geometry, region, next.field, next.cut, next.singularVertices,
+                                                 state.combed, state.map, options.param);
+      next.combed = std::move(result.param.combed);
+      next.map = std::move(result.param.map);
+      t.param = since(t3);
+      // Validation of the map in the region.
+      auto t4 = Clock::now();
+      for (int f : region.innerFaces) {
+        auto fh = mesh.face_handle(static_cast<unsigned>(f));
+        if (geometry.frames[f].area > 0 && uvSignedArea(mesh, next.map, fh) <= 0) ++check.flippedInner;
+      }
+      auto seam = [&](int e) {
+        auto eh = mesh.edge_handle(static_cast<unsigned>(e));
+        if (mesh.is_boundary(eh)) return;
+        EdgeTransition tr = edgeTransition(mesh, next.map, eh);
+        double r = tr.residual;
+        if (!next.cut.isCut(e))  // uncut: the identity
+          r = std::max(r, std::max(std::fabs(tr.translation[0]), std::fabs(tr.translation[1])) +
+                              (tr.rotation % 4 != 0 ? 1.0 : 0.0));
+        check.seamlessResidual = std::max(check.seamlessResidual, r);
+      };
+      for (int e : region.innerEdges) seam(e);
+      for (int e : region.boundaryEdges) seam(e);
+      for (int v : next.singularVertices) {
+        if (!region.isRegionVertex[v]) continue;
+        for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).incoming_halfedges())
+          if (!h.is_boundary() && region.faceRole[h.face().idx()] == RegionRole::Inner)
+            check.integerResidual = std::max(check.integerResidual, gridDistance(next.map.cornerUv[h.idx()]));
+      }
+      t.validation = since(t4);
+      std::ostringstream why;
+      if (!check.cutValid) why << "a singularity is off the cut; ";
+      if (check.flippedInner > 0) why << check.flippedInner << " flipped triangles; ";
+      if (!(check.seamlessResidual <= options.seamlessTolerance)) why << "seamless residual " << check.seamlessResidual << "; ";
+      if (!(check.integerResidual <= options.integerTolerance)) why << "singularities off the grid by " << check.integerResidual << "; ";
+      // Extraction (global; the map outside is unchanged, so its defects are too).
+      if (why.str().empty() && options.extract) {
+        auto t5 = Clock::now();
+        result.quads = runQuadExtraction(mesh, next.map, options.extraction);
+        const auto& report = result.quads.report;
+        check.nonQuads = report.stats.nonQuads;
+        check.extractionClean = report.clean();
+        for (int f : report.defectTriangles)
+          if (f >= 0 && f < static_cast<int>(mesh.n_faces()) && region.faceRole[f] != RegionRole::None) ++check.regionDefects;
+        next.nonQuadFaces = check.nonQuads;
+        next.extractionClean = check.extractionClean;
+        t.extraction = since(t5);
+        const bool baselineClean = state.nonQuadFaces < 0 || state.extractionClean;
+        if (baselineClean ? !check.extractionClean : (check.regionDefects > 0 || check.nonQuads > state.nonQuadFaces))
+          why << "extraction not pure quads (" << check.nonQuads << " non-quads, " << check.regionDefects
+              << " defect triangles in the region); ";
+      }
+      check.failure = why.str();
+      check.valid = check.failure.empty();
+    } catch (const std::exception& e) {
+      check.valid = false;
+      check.failure = e.what();
+    }
+    t.total = since(t0);
+    result.attempts.push_back(t);
+    result.seconds.region += t.region;
+    result.seconds.field += t.field;
+    result.seconds.cut += t.cut;
+    result.seconds.param += t.param;
+    result.seconds.extraction += t.extraction;
+    result.seconds.validation += t.validation;
+    if (check.valid) {
+      result.success = true;
+      state = std::move(next);
+      std::ostringstream msg;
+      msg << "region of " << faces.size() << " faces remeshed";
+      if (attempt > 0) msg << " after growing it " << attempt << " time" << (attempt > 1 ? "s" : "");
+      result.message = msg.str();
+      result.seconds.total = since(start);
+      return result;
+    }
+    failures.push_back(check.failure);
+  }
+  // Every attempt failed: the state was never written. Say why.
+  result.rolledBack = true;
+  std::ostringstream msg;
+  const bool constraintsChanged = !options.directions.empty() || options.clearInnerConstraints;
+  if (firstRegionSingularities == 1 && constraintsChanged)
+    msg << "a region with a single singularity cannot move it (Peng et al. 2011): ";
+  else if (firstRegionSingularities == 2 && result.field.regionSingularitiesAfter < 2)
+    msg << "a region with only two singularities cannot cancel them (Peng et al. 2011): ";
+  msg << "no valid map after " << result.attempts.size() << " attempt" << (result.attempts.size() > 1 ? "s" : "")
+      << " (region grown to " << faces.size() << " faces); last: " << failures.back() << "rolled back";
+  result.message = msg.str();
+  result.seconds.total = since(start);
+  return result;
+}
+
+}  // namespace quadcage

@@ -1,0 +1,78 @@
+#pragma once
+// One local remeshing operation (thesis ch. 3) that never leaves a broken result
+// (beyond the thesis, 4.2): field, cut graph and map are recomputed in the region, the
+// result validated (no flipped inner face, seamless to 1e-9 across the region's edges,
+// singularities on integer points, the extraction pure quads in and around the region).
+// A failed attempt is retried on the region grown by rings (the thesis' failures are
+// regions without the freedom the change needs); when all attempts fail the state is
+// left exactly as it was and the message says why (e.g. Peng et al. 2011: a region with
+// a single singularity cannot move it; two singularities in a region cannot cancel).
+#include <string>
+#include <vector>
+
+#include "QuadExtraction.h"
+#include "local/LocalCutGraph.h"
+#include "local/LocalField.h"
+#include "local/LocalParametrization.h"
+#include "local/LocalState.h"
+#include "session/QuadExtractionStage.h"
+
+namespace quadcage {
+
+struct LocalRemeshOptions {
+  std::vector<int> innerFaces;
+  // The constraint change: these directions replace any on the same face; with
+  // clearInnerConstraints, the state's constraints on inner faces are dropped first.
+  std::vector<FaceDirection> directions;
+  bool clearInnerConstraints = false;
+  int maxGrowRounds = 3;    // retries on a grown region
+  int ringWidth = 2;        // face rings added per retry
+  LocalFieldOptions field;
+  LocalParamOptions param;  // param.miq must be the global map's options (scale, iso-lines, features)
+  bool extract = true;      // re-extract the quad mesh (globally) and validate it
+  extract::ExtractionOptions extraction;
+  double seamlessTolerance = 1e-9;
+  double integerTolerance = 1e-9;
+};
+
+// What one attempt gave.
+struct LocalValidation {
+  bool valid = false;
+  int flippedInner = 0;
+  double seamlessResidual = 0;  // over inner and boundary edges
+  double integerResidual = 0;   // singular vertices of the region
+  bool cutValid = true;         // singularities of the region on the cut
+  int regionDefects = 0;        // extraction defect triangles in inner or outer faces
+  int nonQuads = -1;            // of the whole extraction (-1: not extracted)
+  bool extractionClean = false;
+  std::string failure;          // empty when valid
+};
+
+struct LocalRemeshTimings {
+  double region = 0, field = 0, cut = 0, param = 0, extraction = 0, validation = 0, total = 0;
+};
+
+struct LocalRemeshResult {
+  bool success = false;
+  bool rolledBack = false;
+  int grown = 0;            // grow rounds used (0: the requested region worked)
+  int regionFaces = 0;      // inner faces of the last attempt
+  std::string message;
+  LocalValidation validation;   // of the last attempt
+  LocalFieldResult field;       // of the last attempt
+  LocalCutResult cut;
+  LocalParamResult param;
+  QuadExtractionStage quads;    // the new quad mesh on success (when extracted)
+  std::vector<LocalRemeshTimings> attempts;  // per attempt
+  LocalRemeshTimings seconds;   // summed over the attempts
+};
+
+// `state` is replaced on success and untouched otherwise.
+LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
+                              const LocalRemeshOptions& options);
+
+// The constraints after the change of `options` (inner faces of `region`).
+FieldConstraints changedConstraints(const FieldConstraints& current, const Region& region,
+                                    const LocalRemeshOptions& options);
+
+}  // namespace quadcage

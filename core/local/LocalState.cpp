@@ -1,0 +1,67 @@
+#include "local/LocalState.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace quadcage {
+
+LocalState makeLocalState(const FieldStage& field, const MapStage& map) {
+  LocalState s;
+  s.constraints = field.constraints;
+  s.field = field.field.field;
+  s.singularVertices = field.singularVertices;
+  std::sort(s.singularVertices.begin(), s.singularVertices.end());
+  s.cut = field.cut;
+  s.combed = map.miq.combedField;
+  s.map = map.miq.map;
+  return s;
+}
+
+namespace {
+// Bitwise: -0.0 != 0.0 and NaN == NaN, as a memcmp sees them.
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameConstraints(const FieldConstraints& a, const FieldConstraints& b) {
+  if (a.directions.size() != b.directions.size() || a.featureEdge != b.featureEdge) return false;
+  for (size_t i = 0; i < a.directions.size(); ++i)
+    if (a.directions[i].face != b.directions[i].face || !sameBits(a.directions[i].theta, b.directions[i].theta) ||
+        a.directions[i].source != b.directions[i].source)
+      return false;
+  return true;
+}
+}  // namespace
+
+StateDiff diffStates(const LocalState& a, const LocalState& b) {
+  StateDiff d;
+  d.constraintsChanged = !sameConstraints(a.constraints, b.constraints);
+  const size_t nf = std::max(a.field.theta.size(), b.field.theta.size());
+  for (size_t f = 0; f < nf; ++f) {
+    bool same = f < a.field.theta.size() && f < b.field.theta.size() && sameBits(a.field.theta[f], b.field.theta[f]) &&
+                f < a.combed.theta.size() && f < b.combed.theta.size() && sameBits(a.combed.theta[f], b.combed.theta[f]);
+    if (!same) d.faces.push_back(static_cast<int>(f));
+  }
+  const size_t ne = std::max(a.field.periodJump.size(), b.field.periodJump.size());
+  for (size_t e = 0; e < ne; ++e) {
+    bool same = e < a.field.periodJump.size() && e < b.field.periodJump.size() &&
+                a.field.periodJump[e] == b.field.periodJump[e] && e < a.combed.periodJump.size() &&
+                e < b.combed.periodJump.size() && a.combed.periodJump[e] == b.combed.periodJump[e] &&
+                e < a.cut.edgeKind.size() && e < b.cut.edgeKind.size() && a.cut.edgeKind[e] == b.cut.edgeKind[e];
+    if (!same) d.edges.push_back(static_cast<int>(e));
+  }
+  const size_t nh = std::max(a.map.cornerUv.size(), b.map.cornerUv.size());
+  for (size_t h = 0; h < nh; ++h) {
+    bool same = h < a.map.cornerUv.size() && h < b.map.cornerUv.size() &&
+                sameBits(a.map.cornerUv[h][0], b.map.cornerUv[h][0]) && sameBits(a.map.cornerUv[h][1], b.map.cornerUv[h][1]);
+    if (!same) d.halfedges.push_back(static_cast<int>(h));
+  }
+  return d;
+}
+
+bool identicalStates(const LocalState& a, const LocalState& b) {
+  StateDiff d = diffStates(a, b);
+  return d.faces.empty() && d.edges.empty() && d.halfedges.empty() && !d.constraintsChanged &&
+         a.singularVertices == b.singularVertices && sameBits(a.map.scale, b.map.scale) &&
+         a.cut.diskCutEdges == b.cut.diskCutEdges && a.cut.singularityCutEdges == b.cut.singularityCutEdges &&
+         a.nonQuadFaces == b.nonQuadFaces && a.extractionClean == b.extractionClean;
+}
+
+}  // namespace quadcage
