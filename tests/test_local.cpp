@@ -1,0 +1,308 @@
+// Local remeshing (thesis ch. 3): the local field, cut graph and map, and the
+// validate / grow / rollback operation. What must hold: a region of all faces is the
+// global pipeline; after a local operation everything outside the region is bit for
+// bit what it was, the field still satisfies Poincare-Hopf, the map is seamless with
+// integral singularities and extracts to pure quads; impossible operations (thesis
+// figs 4.6-4.8) leave the state exactly as it was and say why.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <set>
+
+#include "TestMeshes.h"
+#include "TestPaths.h"
+#include "local/LocalRemesh.h"
+#include "mesh/MeshIO.h"
+#include "quality/MapQuality.h"
+
+using namespace quadcage;
+
+namespace {
+
+struct Fixture {
+  TriMesh mesh;
+  FieldStage stage;
+  MiqOptions miq;
+  MapStage map;
+  LocalState state;
+};
+
+Fixture setup(TriMesh mesh, int targetFaces = 1500) {
+  Fixture s;
+  s.mesh = std::move(mesh);
+  s.stage = runFieldStage(s.mesh, {});
+  s.miq.targetFaces = targetFaces;
+  s.map = runMapStage(s.mesh, s.stage, s.miq, false);
+  s.state = makeLocalState(s.stage, s.map);
+  QuadExtractionStage quads = runQuadExtraction(s.mesh, s.state.map);
+  s.state.nonQuadFaces = quads.report.stats.nonQuads;
+  s.state.extractionClean = quads.report.clean();
+  std::cout << "[ global ] " << s.mesh.n_faces() << " faces: " << s.stage.singularVertices.size()
+            << " singularities, flipped " << s.map.miq.flipped << ", extraction " << (s.state.extractionClean ? "clean" : "NOT clean")
+            << " (" << s.state.nonQuadFaces << " non-quads)\n";
+  return s;
+}
+
+Fixture setupSample(const char* name, int targetFaces = std::getenv("QC_TF") ? std::atoi(std::getenv("QC_TF")) : 2500) {
+  return setup(loadTriMesh(quadcage::test::samplePath(name)).mesh, targetFaces);
+}
+
+LocalRemeshOptions remeshOptions(const Fixture& s, std::vector<int> faces) {
+  LocalRemeshOptions o;
+  o.innerFaces = std::move(faces);
+  o.param.miq = s.miq;
+  return o;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// Everything outside the region (faces not inner, edges without an inner face, corners
+// of faces not inner) is bit-identical.
+void expectOutsideUnchanged(const TriMesh& mesh, const LocalState& before, const LocalState& after,
+                            const std::vector<int>& innerFaces) {
+  std::vector<char> inner(mesh.n_faces(), 0);
+  for (int f : innerFaces) inner[f] = 1;
+  int faces = 0, edges = 0, corners = 0;
+  for (auto f : mesh.faces())
+    if (!inner[f.idx()])
+      faces += !sameBits(before.field.theta[f.idx()], after.field.theta[f.idx()]) ||
+               !sameBits(before.combed.theta[f.idx()], after.combed.theta[f.idx()]);
+  for (auto e : mesh.edges()) {
+    bool touches = (!e.h0().is_boundary() && inner[e.h0().face().idx()]) ||
+                   (!e.h1().is_boundary() && inner[e.h1().face().idx()]);
+    if (touches) continue;
+    edges += before.field.periodJump[e.idx()] != after.field.periodJump[e.idx()] ||
+             before.combed.periodJump[e.idx()] != after.combed.periodJump[e.idx()] ||
+             before.cut.edgeKind[e.idx()] != after.cut.edgeKind[e.idx()];
+  }
+  for (auto h : mesh.halfedges())
+    if (!h.is_boundary() && !inner[h.face().idx()])
+      corners += !sameBits(before.map.cornerUv[h.idx()][0], after.map.cornerUv[h.idx()][0]) ||
+                 !sameBits(before.map.cornerUv[h.idx()][1], after.map.cornerUv[h.idx()][1]);
+  EXPECT_EQ(faces, 0) << "faces outside with another angle";
+  EXPECT_EQ(edges, 0) << "edges outside with another period jump or cut flag";
+  EXPECT_EQ(corners, 0) << "corners outside with another uv";
+}
+
+int eulerCharacteristic(const TriMesh& mesh) {
+  return static_cast<int>(mesh.n_vertices()) - static_cast<int>(mesh.n_edges()) + static_cast<int>(mesh.n_faces());
+}
+
+// The state is a valid one: Poincare-Hopf, a valid cut, a seamless integral flip-free
+// map, pure quads.
+void expectValidState(const Fixture& s, const LocalState& state, const std::string& what) {
+  FieldIndices indices = computeFieldIndices(s.mesh, s.stage.geometry, state.field);
+  EXPECT_NEAR(indices.indexSum, eulerCharacteristic(s.mesh), 1e-6) << what;
+  CutValidity cut = checkCutGraph(s.mesh, state.cut, state.singularVertices);
+  EXPECT_TRUE(cut.valid) << what << ": " << cut.message;
+  MapQuality q = measureMapQuality(s.mesh, state.map, state.singularVertices);
+  EXPECT_LE(q.seamlessResidual, 1e-9) << what;
+  EXPECT_LE(q.integerResidual, 1e-9) << what;
+  QuadExtractionStage quads = runQuadExtraction(s.mesh, state.map);
+  EXPECT_TRUE(quads.report.clean()) << what << ": " << quads.report.stats.nonQuads << " non-quads";
+  EXPECT_EQ(quads.report.stats.nonQuads, 0) << what;
+}
+
+// A face near the centroid of the mesh's vertices with the largest |x| (a far spot).
+int faceNear(const TriMesh& mesh, const Vec3& point) {
+  int best = 0;
+  double bestDistance = 1e300;
+  for (auto f : mesh.faces()) {
+    Vec3 c(0, 0, 0);
+    for (auto v : f.vertices()) c += mesh.point(v) / 3.0;
+    double d = (c - point).sqrnorm();
+    if (d < bestDistance) bestDistance = d, best = f.idx();
+  }
+  return best;
+}
+
+// The direction constraint change: the faces within `rings` of `center` turned by
+// `angle` from the current field.
+std::vector<FaceDirection> turnedDirections(const TriMesh& mesh, const LocalState& state, int center, int rings,
+                                            double angle) {
+  std::vector<FaceDirection> d;
+  for (int f : growFaces(mesh, {center}, rings)) d.push_back({f, state.field.theta[f] + angle, ConstraintSource::User});
+  return d;
+}
+
+int regionSingularities(const TriMesh& mesh, const std::vector<int>& singular, const std::vector<int>& faces) {
+  Region r = makeRegion(mesh, faces);
+  int n = 0;
+  for (int v : singular) n += r.isRegionVertex[v];
+  return n;
+}
+
+}  // namespace
+
+TEST(LocalField, WholeMeshRegionIsTheGlobalField) {
+  Fixture s = setupSample("kitten.obj");
+  std::vector<int> all(s.mesh.n_faces());
+  for (int f = 0; f < static_cast<int>(all.size()); ++f) all[f] = f;
+  Region region = makeRegion(s.mesh, all);
+  LocalFieldResult field = computeLocalCrossField(s.mesh, s.stage.geometry, region, s.stage.constraints, s.state.field);
+  EXPECT_EQ(field.solve.field.theta, s.stage.field.field.theta);
+  EXPECT_EQ(field.solve.field.periodJump, s.stage.field.field.periodJump);
+}
+
+TEST(LocalField, OuterRingAndOuterJumpsFixedBoundaryJumpsFree) {
+  Fixture s = setupSample("spot.obj");
+  int center = faceNear(s.mesh, s.mesh.point(s.mesh.vertex_handle(0)));
+  std::vector<int> faces = growFaces(s.mesh, {center}, 6);
+  Region region = makeRegion(s.mesh, faces);
+  FieldConstraints constraints = s.state.constraints;
+  for (const FaceDirection& d : turnedDirections(s.mesh, s.state, center, 1, 0.5)) constraints.directions.push_back(d);
+  LocalFieldResult field = computeLocalCrossField(s.mesh, s.stage.geometry, region, constraints, s.state.field);
+  for (int f : region.outerFaces) EXPECT_TRUE(sameBits(field.solve.field.theta[f], s.state.field.theta[f]));
+  for (int e : region.outerEdges) EXPECT_EQ(field.solve.field.periodJump[e], s.state.field.periodJump[e]);
+  int changed = 0;
+  for (int f : region.innerFaces) changed += !sameBits(field.solve.field.theta[f], s.state.field.theta[f]);
+  EXPECT_GT(changed, 0);
+  // Every fixed face (outer ring + the solver's own fixed faces) is a root of the
+  // Voronoi forest: no gauge face is added when the region has an outer ring.
+  EXPECT_EQ(field.solve.gaugeFaces, 0);
+  EXPECT_EQ(field.solve.realVariables, static_cast<int>(region.innerFaces.size()) -
+                                           (field.solve.fixedFaces - static_cast<int>(s.mesh.n_faces() - region.innerFaces.size())));
+  EXPECT_EQ(field.regionIndex4After, field.regionIndex4Before) << "the boundary fixes the index sum of the region";
+}
+
+TEST(LocalField, WholeComponentGetsOneGaugeFace) {
+  // Two tori, the region covers all of the first: no outer faces there, no constraint
+  // (a torus of revolution has no curvature constraint set here: constraints empty).
+  TriMesh mesh = quadcage::test::makeTorus(2.0, 0.7, 24, 12);
+  const int first = static_cast<int>(mesh.n_faces());
+  TriMesh other = quadcage::test::makeTorus(2.0, 0.7, 24, 12);
+  std::vector<TriMesh::VertexHandle> map;
+  for (auto v : other.vertices()) map.push_back(mesh.add_vertex(other.point(v) + Vec3(10, 0, 0)));
+  for (auto f : other.faces()) {
+    std::vector<TriMesh::VertexHandle> vs;
+    for (auto v : f.vertices()) vs.push_back(map[v.idx()]);
+    mesh.add_face(vs);
+  }
+  SurfaceGeometry geometry = computeSurfaceGeometry(mesh);
+  CrossFieldResult global = computeCrossField(mesh, geometry, {}, {});
+  std::vector<int> faces(first);
+  for (int f = 0; f < first; ++f) faces[f] = f;
+  Region region = makeRegion(mesh, faces);
+  ASSERT_FALSE(region.componentHasOuterFaces[0]);
+  LocalFieldResult field = computeLocalCrossField(mesh, geometry, region, {}, global.field);
+  EXPECT_EQ(field.solve.gaugeFaces, 1);
+  for (int f = first; f < static_cast<int>(mesh.n_faces()); ++f)
+    EXPECT_TRUE(sameBits(field.solve.field.theta[f], global.field.theta[f]));
+}
+
+TEST(LocalCut, WholeMeshRegionIsTheGlobalCut) {
+  for (const char* name : {"spot.obj", "kitten.obj", "fertility.obj"}) {
+    Fixture s = setupSample(name);
+    std::vector<int> all(s.mesh.n_faces());
+    for (int f = 0; f < static_cast<int>(all.size()); ++f) all[f] = f;
+    Region region = makeRegion(s.mesh, all);
+    LocalCutResult cut = computeLocalCutGraph(s.mesh, s.stage.geometry, region, s.state.cut, s.state.singularVertices);
+    EXPECT_EQ(cut.cut.edgeKind, s.state.cut.edgeKind) << name;
+    EXPECT_EQ(cut.joinedComponents, 0) << name;
+  }
+}
+
+TEST(LocalCut, ValidAfterMovedSingularities) {
+  for (const char* name : {"spot.obj", "kitten.obj", "fertility.obj", "torus.obj"}) {
+    Fixture s = setupSample(name);
+    int center = faceNear(s.mesh, s.mesh.point(s.mesh.vertex_handle(s.mesh.n_vertices() / 3)));
+    std::vector<int> faces = growFaces(s.mesh, {center}, 8);
+    Region region = makeRegion(s.mesh, faces);
+    FieldConstraints constraints = s.state.constraints;
+    for (const FaceDirection& d : turnedDirections(s.mesh, s.state, center, 2, 0.6)) constraints.directions.push_back(d);
+    LocalFieldResult field = computeLocalCrossField(s.mesh, s.stage.geometry, region, constraints, s.state.field);
+    LocalCutResult cut = computeLocalCutGraph(s.mesh, s.stage.geometry, region, s.state.cut, field.singularVertices);
+    CutValidity validity = checkCutGraph(s.mesh, cut.cut, field.singularVertices);
+    EXPECT_TRUE(validity.valid) << name << ": " << validity.message;
+    EXPECT_EQ(cut.unreachedComponents, 0) << name;
+    for (int e : region.outerEdges) EXPECT_EQ(cut.cut.edgeKind[e], s.state.cut.edgeKind[e]) << name;
+    std::cout << "[ local cut ] " << name << ": cleared " << cut.clearedEdges << ", singularity paths "
+              << cut.singularityPathEdges << ", connections " << cut.connectionEdges << " (" << cut.joinedComponents
+              << " joins), entry points " << cut.entryPoints << ", cut-mesh parts " << validity.cutMeshComponents << "\n";
+  }
+}
+
+TEST(LocalRemesh, WholeMeshRegionIsTheGlobalPipeline) {
+  Fixture s = setupSample("kitten.obj");
+  std::vector<int> all(s.mesh.n_faces());
+  for (int f = 0; f < static_cast<int>(all.size()); ++f) all[f] = f;
+  LocalState state = s.state;
+  LocalRemeshOptions options = remeshOptions(s, all);
+  LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, options);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_TRUE(r.param.global);
+  EXPECT_EQ(state.field.theta, s.state.field.theta);
+  EXPECT_EQ(state.field.periodJump, s.state.field.periodJump);
+  EXPECT_EQ(state.cut.edgeKind, s.state.cut.edgeKind);
+  StateDiff d = diffStates(state, s.state);
+  EXPECT_TRUE(d.halfedges.empty()) << d.halfedges.size() << " corners differ";
+  EXPECT_TRUE(d.faces.empty());
+}
+
+class LocalOperation : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(LocalOperation, TurnedDirectionsChangeOnlyTheRegion) {
+  Fixture s = setupSample(GetParam());
+  ASSERT_TRUE(s.state.extractionClean) << "the global baseline must extract clean";
+  int center = faceNear(s.mesh, s.mesh.point(s.mesh.vertex_handle(s.mesh.n_vertices() / 2)));
+  LocalState state = s.state;
+  LocalRemeshOptions options = remeshOptions(s, growFaces(s.mesh, {center}, 10));
+  options.directions = turnedDirections(s.mesh, s.state, center, 2, 0.5);
+  LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, options);
+  std::cout << "[ local ] " << GetParam() << ": " << r.message << "; region " << r.regionFaces << " faces, "
+            << r.field.regionSingularitiesBefore << " -> " << r.field.regionSingularitiesAfter
+            << " singularities, flips " << r.param.flippedBeforeStiffening << " -> " << r.param.flipped
+            << ", free instances " << r.param.freeInstances << ", integers " << r.param.integerVariables
+            << "; s: field " << r.seconds.field << " cut " << r.seconds.cut << " param " << r.seconds.param
+            << " extraction " << r.seconds.extraction << "\n";
+  ASSERT_TRUE(r.success) << r.message;
+  std::vector<int> inner = growFaces(s.mesh, options.innerFaces, r.grown * options.ringWidth);
+  expectOutsideUnchanged(s.mesh, s.state, state, inner);
+  expectValidState(s, state, GetParam());
+  // The change did something: the field in the constrained faces follows the new angle.
+  for (const FaceDirection& d : options.directions) {
+    double diff = std::remainder(state.field.theta[d.face] - d.theta, M_PI_2);
+    EXPECT_LT(std::fabs(diff), 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, LocalOperation, ::testing::Values("spot.obj", "kitten.obj", "fertility.obj", "torus.obj"));
+
+namespace {
+// Directions of one 3D vector projected into each face: a field without singularities
+// on a patch that is not too curved.
+std::vector<FaceDirection> parallelDirections(const Fixture& s, const std::vector<int>& faces, const Vec3& direction) {
+  std::vector<FaceDirection> d;
+  for (int f : faces) d.push_back({f, angleInFace(s.stage.geometry.frames[f], direction), ConstraintSource::User});
+  return d;
+}
+Vec3 fieldDirection(const Fixture& s, int face) {
+  return directionInFace(s.stage.geometry.frames[face], s.state.field.theta[face]);
+}
+int someFace(const TriMesh& mesh, int vertex) {
+  for (auto f : OpenMesh::make_smart(mesh.vertex_handle(vertex), mesh).faces()) return f.idx();
+  return -1;
+}
+}  // namespace
+
+TEST(LocalExperiment, Peng) {
+  for (const char* name : {"kitten.obj", "spot.obj", "fertility.obj"}) {
+    Fixture s = setupSample(name);
+    FieldIndices idx = computeFieldIndices(s.mesh, s.stage.geometry, s.state.field);
+    for (int v : s.state.singularVertices) {
+      std::vector<int> faces = growFaces(s.mesh, {someFace(s.mesh, v)}, 6);
+      int k = regionSingularities(s.mesh, s.state.singularVertices, faces);
+      if (k != 1 && k != 2) continue;
+      LocalState state = s.state;
+      LocalRemeshOptions o = remeshOptions(s, faces);
+      o.maxGrowRounds = 2;
+      o.directions = parallelDirections(s, growFaces(s.mesh, {someFace(s.mesh, v)}, 2), fieldDirection(s, someFace(s.mesh, v)));
+      LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, o);
+      std::cout << name << " v" << v << " i4 " << idx.index4[v] << " k=" << k << ": " << (r.success ? "OK " : "FAIL ")
+                << r.field.regionSingularitiesBefore << "->" << r.field.regionSingularitiesAfter << " grown " << r.grown << " " << r.message << "\n";
+    }
+  }
+}
