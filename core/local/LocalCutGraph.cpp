@@ -130,6 +130,31 @@ LocalCutResult computeLocalCutGraph(const TriMesh& mesh, const SurfaceGeometry& 
     onGraph[s] = 1;  // also when nothing was reached: it roots the graph of its component
   }
 
+  // 2b. Entry points where a cleared cut path ended: the cut now stops there (a tip), and
+  // the uncut inner fan around it would join the two sides of the outer seam, whose
+  // rotation is fixed outside. Each such tip is continued into the region to the
+  // nearest other graph vertex (this may close a global cycle, thesis fig. 3.8e).
+  auto graphDegree = [&](int v) {
+    int degree = 0;
+    for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).outgoing_halfedges())
+      degree += h.edge().is_boundary() || cut.isCut(h.edge().idx());
+    return degree;
+  };
+  for (int a : region.vertices) {
+    if (graphDegree(a) != 1) continue;
+    bool entry = false;
+    for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(a)), mesh).outgoing_halfedges())
+      entry = entry || (cut.isCut(h.edge().idx()) && region.edgeRole[h.edge().idx()] == RegionRole::Outer);
+    if (!entry) continue;
+    search.run({a}, [&](int v) { return v != a && onGraph[v] != 0; }, [&](int e, int v) {
+      if (e >= 0 && !cut.isCut(e)) {
+        cut.edgeKind[e] = CutKind::Singularity;
+        ++result.entryPathEdges;
+      }
+      onGraph[v] = 1;
+    });
+  }
+
   // 3. Graph components inside the region: union-find over graph edges (cut or mesh
   // boundary) whose endpoints are both region vertices.
   UnionFind components(nv);

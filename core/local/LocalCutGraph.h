@@ -4,7 +4,8 @@
 // as it is); then every singularity of the new field at a region vertex is joined to
 // the graph by a shortest path (the first one roots it in a region component without
 // any graph), and the graph components met inside a region component are joined by
-// multi-source Dijkstra searches, so that every cut path entering the region (an
+// multi-source Dijkstra searches (an entry point where a cleared path ended is first
+// continued to the nearest graph vertex: see the .cpp), so that every cut path entering the region (an
 // entry point: a region vertex on a cut outer edge) is connected on. Paths use inner
 // and boundary edges only. Joining components that are also connected outside the
 // region closes a global cycle (thesis fig. 3.8e): the cut mesh gets one more part;
@@ -23,8 +24,10 @@ struct LocalCutResult {
   CutGraph cut;                 // whole mesh; only inner and boundary edges differ from `current`
   int clearedEdges = 0;         // singularity cut edges removed in the region
   int singularityPathEdges = 0; // added to join singularities
+  int entryPathEdges = 0;       // added to continue cut paths that now end at an entry point
   int connectionEdges = 0;      // added to join graph components
   int entryPoints = 0;
+  int combingEdges = 0;         // added by localRemesh from localCombingConflicts (see there)
   int joinedComponents = 0;     // joins made by the component step
   int unreachedComponents = 0;  // graph components no path inside the region reached (should be 0)
   int rootedComponents = 0;     // region components whose graph was started at a singularity

@@ -84,7 +84,7 @@ Eigen::Matrix2d jacobian(const Element& el, const std::array<Eigen::Vector2d, 3>
 // Combing from the outer ring inward (thesis 3.4): non-inner faces keep the current
 // combed frame; p_c = p + k_from - k_to with theta_c = theta - pi/2 k.
 int combLocally(const TriMesh& mesh, const Region& region, const CrossField& field, const CutGraph& cut,
-                const CrossField& currentCombed, CrossField& combed) {
+                const CrossField& currentCombed, CrossField& combed, std::vector<int>* conflicts = nullptr) {
   combed = currentCombed;
   const size_t nf = mesh.n_faces();
   std::vector<int> k(nf, 0);
@@ -141,12 +141,24 @@ int combLocally(const TriMesh& mesh, const Region& region, const CrossField& fie
   int bad = 0;
   for (int ei : edges) {
     auto e = OpenMesh::make_smart(mesh.edge_handle(static_cast<unsigned>(ei)), mesh);
-    if (!e.is_boundary() && regionEdge(ei) && !cut.isCut(ei) && combed.periodJump[ei] % 4 != 0) ++bad;
+    if (!e.is_boundary() && regionEdge(ei) && !cut.isCut(ei) && combed.periodJump[ei] % 4 != 0) {
+      ++bad;
+      if (conflicts) conflicts->push_back(ei);
+    }
   }
   return bad;
 }
 
 }  // namespace
+
+std::vector<int> localCombingConflicts(const TriMesh& mesh, const Region& region, const CrossField& field,
+                                       const CutGraph& cut, const CrossField& currentCombed) {
+  std::vector<int> conflicts;
+  if (region.innerFaces.size() == mesh.n_faces()) return conflicts;
+  CrossField combed;
+  combLocally(mesh, region, field, cut, currentCombed, combed, &conflicts);
+  return conflicts;
+}
 
 LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceGeometry& geometry,
                                              const Region& region, const CrossField& field, const CutGraph& cut,

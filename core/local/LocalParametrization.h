@@ -48,6 +48,16 @@ struct LocalParamResult {
   double secondsCombing = 0, secondsAssembly = 0, secondsSolve = 0, secondsRepair = 0;
 };
 
+// The uncut inner / boundary edges that local combing leaves with a rotation (p != 0
+// mod 4). Global combing picks every frame and never has any with a valid cut; locally
+// the outer frames are given, and a seam that ran into the region from outside (its
+// rotation fixed there) may find no path of the new cut that carries its rotation to
+// the new singularities. The conflicts form chains between graph vertices exactly
+// where that seam has to run: adding them to the cut makes combing succeed (each
+// chain splits a cut-mesh disk in two, a global cycle of thesis 3.3).
+std::vector<int> localCombingConflicts(const TriMesh& mesh, const Region& region, const CrossField& field,
+                                       const CutGraph& cut, const CrossField& currentCombed);
+
 // `field`: the new (local) cross field, `cut`: the new (local) cut graph with every
 // singular vertex on it. Throws std::runtime_error when combing fails or the solver does.
 LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceGeometry& geometry,

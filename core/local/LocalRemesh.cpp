@@ -68,6 +68,11 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       auto t2 = Clock::now();
       result.cut = computeLocalCutGraph(mesh, geometry, region, state.cut, next.singularVertices);
       next.cut = result.cut.cut;
+      for (int e : localCombingConflicts(mesh, region, next.field, next.cut, state.combed)) {
+        next.cut.edgeKind[e] = CutKind::Singularity;
+        ++next.cut.singularityCutEdges;
+        ++result.cut.combingEdges;
+      }
       t.cut = since(t2);
       for (int v : next.singularVertices) {
         if (!region.isRegionVertex[v]) continue;
