@@ -17,6 +17,7 @@
 #include "local/LocalRemesh.h"
 #include "mesh/MeshIO.h"
 #include "quality/MapQuality.h"
+#include "param/Combing.h"
 
 using namespace quadcage;
 
@@ -93,7 +94,10 @@ int eulerCharacteristic(const TriMesh& mesh) {
 
 // The state is a valid one: Poincare-Hopf, a valid cut, a seamless integral flip-free
 // map, pure quads.
-void expectValidState(const Fixture& s, const LocalState& state, const std::string& what) {
+// A baseline that does not extract clean (camelhead's global map) must not get worse:
+// no more non-quads, and no extraction defect in or around the region.
+void expectValidState(const Fixture& s, const LocalState& state, const std::string& what,
+                      const std::vector<int>* regionFaces = nullptr) {
   FieldIndices indices = computeFieldIndices(s.mesh, s.stage.geometry, state.field);
   EXPECT_NEAR(indices.indexSum, eulerCharacteristic(s.mesh), 1e-6) << what;
   CutValidity cut = checkCutGraph(s.mesh, state.cut, state.singularVertices);
@@ -102,8 +106,17 @@ void expectValidState(const Fixture& s, const LocalState& state, const std::stri
   EXPECT_LE(q.seamlessResidual, 1e-9) << what;
   EXPECT_LE(q.integerResidual, 1e-9) << what;
   QuadExtractionStage quads = runQuadExtraction(s.mesh, state.map);
-  EXPECT_TRUE(quads.report.clean()) << what << ": " << quads.report.stats.nonQuads << " non-quads";
-  EXPECT_EQ(quads.report.stats.nonQuads, 0) << what;
+  if (s.state.extractionClean) {
+    EXPECT_TRUE(quads.report.clean()) << what << ": " << quads.report.stats.nonQuads << " non-quads";
+    EXPECT_EQ(quads.report.stats.nonQuads, 0) << what;
+  } else {
+    ASSERT_NE(regionFaces, nullptr) << what << ": the baseline must extract clean";
+    EXPECT_LE(quads.report.stats.nonQuads, s.state.nonQuadFaces) << what;
+    Region region = makeRegion(s.mesh, *regionFaces);
+    int defects = 0;
+    for (int f : quads.report.defectTriangles) defects += region.faceRole[f] != RegionRole::None;
+    EXPECT_EQ(defects, 0) << what << ": extraction defects in or around the region";
+  }
 }
 
 // A face near the centroid of the mesh's vertices with the largest |x| (a far spot).
@@ -288,21 +301,133 @@ int someFace(const TriMesh& mesh, int vertex) {
 }
 }  // namespace
 
-TEST(LocalExperiment, Peng) {
-  for (const char* name : {"kitten.obj", "spot.obj", "fertility.obj"}) {
-    Fixture s = setupSample(name);
-    FieldIndices idx = computeFieldIndices(s.mesh, s.stage.geometry, s.state.field);
-    for (int v : s.state.singularVertices) {
-      std::vector<int> faces = growFaces(s.mesh, {someFace(s.mesh, v)}, 6);
-      int k = regionSingularities(s.mesh, s.state.singularVertices, faces);
-      if (k != 1 && k != 2) continue;
-      LocalState state = s.state;
-      LocalRemeshOptions o = remeshOptions(s, faces);
-      o.maxGrowRounds = 2;
-      o.directions = parallelDirections(s, growFaces(s.mesh, {someFace(s.mesh, v)}, 2), fieldDirection(s, someFace(s.mesh, v)));
-      LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, o);
-      std::cout << name << " v" << v << " i4 " << idx.index4[v] << " k=" << k << ": " << (r.success ? "OK " : "FAIL ")
-                << r.field.regionSingularitiesBefore << "->" << r.field.regionSingularitiesAfter << " grown " << r.grown << " " << r.message << "\n";
+// Forces every singularity whose region holds it alone (thesis fig. 4.7) or together
+// with one other (fig. 4.8: the pair asked to cancel) to leave: the region's faces all
+// get one 3D direction. Either the operation succeeds with a valid state and an
+// untouched outside, or it rolls back to the identical state with a message; the
+// thesis' failures must show up (some operations roll back).
+void forceSingularitiesOut(const char* name, int alone, int* rolledBack, int* succeeded) {
+  Fixture s = setupSample(name);
+  ASSERT_TRUE(s.state.extractionClean);
+  for (int v : s.state.singularVertices) {
+    std::vector<int> faces = growFaces(s.mesh, {someFace(s.mesh, v)}, 6);
+    if (regionSingularities(s.mesh, s.state.singularVertices, faces) != alone) continue;
+    LocalState state = s.state;
+    LocalRemeshOptions o = remeshOptions(s, faces);
+    o.maxGrowRounds = 1;
+    o.directions = parallelDirections(s, faces, fieldDirection(s, someFace(s.mesh, v)));
+    LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, o);
+    if (r.rolledBack) {
+      ++*rolledBack;
+      EXPECT_FALSE(r.success);
+      EXPECT_TRUE(identicalStates(state, s.state)) << name << " v" << v << ": rollback changed the state";
+      EXPECT_EQ(r.grown, 1);
+      EXPECT_NE(r.message.find("rolled back"), std::string::npos) << r.message;
+      if (alone == 1) EXPECT_NE(r.message.find("single singularity cannot move it"), std::string::npos) << r.message;
+      std::cout << "[ rollback ] " << name << " v" << v << ": " << r.message << "\n";
+    } else {
+      ++*succeeded;
+      ASSERT_TRUE(r.success);
+      expectOutsideUnchanged(s.mesh, s.state, state, growFaces(s.mesh, faces, r.grown * o.ringWidth));
+      expectValidState(s, state, std::string(name) + " v" + std::to_string(v));
     }
   }
+}
+
+TEST(LocalRemesh, Fig47SingleSingularityCannotMoveRollsBack) {
+  int rolledBack = 0, succeeded = 0;
+  for (const char* name : {"kitten.obj", "spot.obj"}) forceSingularitiesOut(name, 1, &rolledBack, &succeeded);
+  std::cout << "[ fig 4.7 ] " << rolledBack << " rolled back, " << succeeded << " succeeded\n";
+  EXPECT_GT(rolledBack, 0);
+}
+
+TEST(LocalRemesh, Fig48TwoSingularitiesCannotCancelRollsBack) {
+  int rolledBack = 0, succeeded = 0;
+  for (const char* name : {"kitten.obj", "fertility.obj"}) forceSingularitiesOut(name, 2, &rolledBack, &succeeded);
+  std::cout << "[ fig 4.8 ] " << rolledBack << " rolled back, " << succeeded << " succeeded\n";
+  EXPECT_GT(rolledBack, 0);
+}
+
+TEST(LocalRemesh, FailedValidationRestoresTheExactState) {
+  // Fig. 4.6's broken transitions, made certain: no residual can meet a negative
+  // tolerance, so every attempt fails and the region grows maxGrowRounds times.
+  Fixture s = setupSample("kitten.obj");
+  LocalState state = s.state;
+  int center = faceNear(s.mesh, s.mesh.point(s.mesh.vertex_handle(100)));
+  LocalRemeshOptions o = remeshOptions(s, growFaces(s.mesh, {center}, 5));
+  o.directions = turnedDirections(s.mesh, s.state, center, 1, 0.4);
+  o.seamlessTolerance = -1;
+  o.maxGrowRounds = 2;
+  LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, o);
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(r.rolledBack);
+  EXPECT_EQ(r.grown, 2);
+  EXPECT_EQ(r.attempts.size(), 3u);
+  EXPECT_NE(r.message.find("seamless residual"), std::string::npos) << r.message;
+  EXPECT_TRUE(identicalStates(state, s.state));
+}
+
+// Region cases of thesis fig. 3.3.
+void expectLocalSuccess(Fixture& s, const std::vector<int>& faces, std::vector<FaceDirection> directions,
+                        const std::string& what) {
+  LocalState state = s.state;
+  LocalRemeshOptions o = remeshOptions(s, faces);
+  o.directions = std::move(directions);
+  LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, o);
+  std::cout << "[ " << what << " ] " << r.message << " (" << r.regionFaces << " faces, cut +" << r.cut.singularityPathEdges
+            << "/" << r.cut.entryPathEdges << "/" << r.cut.connectionEdges << "/" << r.cut.combingEdges << ")\n";
+  ASSERT_TRUE(r.success) << what << ": " << r.message;
+  std::vector<int> inner = growFaces(s.mesh, faces, r.grown * o.ringWidth);
+  expectOutsideUnchanged(s.mesh, s.state, state, inner);
+  expectValidState(s, state, what, &inner);
+}
+
+TEST(LocalRemesh, Fig33RegionTouchingTheMeshBoundary) {
+  Fixture s = setupSample("camelhead.obj");  // its global map has a few non-quads (not in this region)
+  int boundaryFace = -1;
+  for (auto f : s.mesh.faces())
+    if (s.mesh.is_boundary(f)) boundaryFace = f.idx();
+  ASSERT_GE(boundaryFace, 0);
+  std::vector<int> faces = growFaces(s.mesh, {boundaryFace}, 8);
+  ASSERT_TRUE(makeRegion(s.mesh, faces).touchesMeshBoundary);
+  // Turn the directions of faces off the boundary, two rings in.
+  int inner = growFaces(s.mesh, {boundaryFace}, 4).back();
+  std::vector<FaceDirection> d;
+  for (const FaceDirection& x : turnedDirections(s.mesh, s.state, inner, 1, 0.3))
+    if (!s.mesh.is_boundary(s.mesh.face_handle(x.face))) d.push_back(x);
+  expectLocalSuccess(s, faces, d, "camelhead boundary");
+}
+
+TEST(LocalRemesh, Fig33LoopAroundTheTorusHandle) {
+  Fixture s = setupSample("torus.obj");
+  std::vector<int> band;
+  for (auto f : s.mesh.faces()) {
+    Vec3 c(0, 0, 0);
+    for (auto v : f.vertices()) c += s.mesh.point(v) / 3.0;
+    if (std::fabs(std::atan2(c[2], c[0])) < 0.35) band.push_back(f.idx());
+  }
+  Region region = makeRegion(s.mesh, band);
+  ASSERT_EQ(region.boundaryLoops, 2) << "a band around the tube";
+  expectLocalSuccess(s, band, turnedDirections(s.mesh, s.state, band[band.size() / 2], 1, 0.35), "torus band");
+}
+
+TEST(LocalRemesh, Fig33WholeComponentBesideAnother) {
+  // kitten + a torus far away: the region is the whole torus (no outer faces: one
+  // gauge instance); the kitten stays bit for bit.
+  TriMesh mesh = loadTriMesh(quadcage::test::samplePath("kitten.obj")).mesh;
+  const int kittenFaces = static_cast<int>(mesh.n_faces());
+  TriMesh torus = loadTriMesh(quadcage::test::samplePath("torus.obj")).mesh;
+  std::vector<TriMesh::VertexHandle> vs;
+  for (auto v : torus.vertices()) vs.push_back(mesh.add_vertex(torus.point(v) * 20.0 + Vec3(200, 0, 0)));
+  for (auto f : torus.faces()) {
+    std::vector<TriMesh::VertexHandle> corners;
+    for (auto v : f.vertices()) corners.push_back(vs[v.idx()]);
+    mesh.add_face(corners);
+  }
+  Fixture s = setup(std::move(mesh), 4000);
+  std::vector<int> faces;
+  for (int f = kittenFaces; f < static_cast<int>(s.mesh.n_faces()); ++f) faces.push_back(f);
+  Region region = makeRegion(s.mesh, faces);
+  ASSERT_TRUE(region.outerFaces.empty());
+  expectLocalSuccess(s, faces, turnedDirections(s.mesh, s.state, faces[100], 1, 0.3), "whole torus component");
 }
