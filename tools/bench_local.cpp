@@ -1,0 +1,129 @@
+// Per-stage timing of a local remeshing operation (thesis table 4.2) against the region
+// size: bench_local MESH [--faces N] [--regions 2800,5500,11000,22000] [--repeat K]
+//                        [--turn ANGLE] [--no-extract]
+// The global pipeline runs once (field with the default constraints, MIQ map for N
+// quads, extraction). Then per region size: a disk of faces grown ring by ring around
+// one centre face until it holds at least that many faces, and one local operation on
+// it: without constraint changes (a reparameterization, as the thesis' tables), or with
+// the directions of the centre's 2-ring turned by ANGLE radians (--turn). Printed per
+// run: the region, success / grow rounds, wall seconds of field / cut / param (combing,
+// assembly, solve, repair) / extraction / validation / total, flips, residuals.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "local/LocalRemesh.h"
+#include "mesh/MeshIO.h"
+#include "quality/MapQuality.h"
+#include "session/Pipeline.h"
+
+namespace {
+
+using namespace quadcage;
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage();
+  const std::string path = argv[1];
+  int targetFaces = 10000, repeat = 1;
+  double turn = 0;
+  bool extract = true;
+  std::vector<int> sizes = {2800, 5500, 11000, 22000};
+  for (int k = 2; k < argc; ++k) {
+    const std::string arg = argv[k];
+    auto next = [&]() -> const char* { return k + 1 < argc ? argv[++k] : nullptr; };
+    const char* value = nullptr;
+    if (arg == "--faces" && (value = next())) targetFaces = std::atoi(value);
+    else if (arg == "--repeat" && (value = next())) repeat = std::max(1, std::atoi(value));
+    else if (arg == "--turn" && (value = next())) turn = std::atof(value);
+    else if (arg == "--no-extract") extract = false;
+    else if (arg == "--regions" && (value = next())) {
+      sizes.clear();
+      std::stringstream list(value);
+      std::string item;
+      while (std::getline(list, item, ',')) sizes.push_back(std::atoi(item.c_str()));
+    } else return usage();
+  }
+  try {
+    TriMeshLoad load = loadTriMesh(path);
+    const TriMesh& mesh = load.mesh;
+    auto t = Clock::now();
+    FieldStage stage = runFieldStage(mesh, {});
+    const double fieldSeconds = since(t);
+    MiqOptions miq;
+    miq.targetFaces = targetFaces;
+    t = Clock::now();
+    MapStage map = runMapStage(mesh, stage, miq, false);
+    const double mapSeconds = since(t);
+    LocalState state = makeLocalState(stage, map);
+    t = Clock::now();
+    QuadExtractionStage quads = runQuadExtraction(mesh, state.map);
+    const double extractSeconds = since(t);
+    state.nonQuadFaces = quads.report.stats.nonQuads;
+    state.extractionClean = quads.report.clean();
+    std::printf("%s: %zu faces, %zu singularities; global: field stage %.3f s, map %.3f s (%d flipped), extraction "
+                "%.3f s (%s, %d non-quads)\n",
+                path.c_str(), size_t(mesh.n_faces()), stage.singularVertices.size(), fieldSeconds, mapSeconds,
+                map.miq.flipped, extractSeconds, state.extractionClean ? "clean" : "not clean", state.nonQuadFaces);
+    // Centre: the face nearest to the mesh's centroid of vertices.
+    Vec3 centroid(0, 0, 0);
+    for (auto v : mesh.vertices()) centroid += mesh.point(v) / double(mesh.n_vertices());
+    int center = 0;
+    double best = 1e300;
+    for (auto f : mesh.faces()) {
+      Vec3 c(0, 0, 0);
+      for (auto v : f.vertices()) c += mesh.point(v) / 3.0;
+      if ((c - centroid).sqrnorm() < best) best = (c - centroid).sqrnorm(), center = f.idx();
+    }
+    std::printf("%7s %5s %5s | %7s %7s %7s (%6s %6s %6s %6s) %7s %7s | %7s | %5s %8s %8s  %s\n", "faces", "ok", "grown",
+                "field", "cut", "param", "comb", "asm", "solve", "repair", "extract", "valid", "total", "flips",
+                "seam", "integer", "message");
+    for (int size : sizes) {
+      std::vector<int> faces = {center};
+      while (static_cast<int>(faces.size()) < size) {
+        std::vector<int> grown = growFaces(mesh, faces, 1);
+        if (grown.size() == faces.size()) break;
+        faces.swap(grown);
+      }
+      for (int r = 0; r < repeat; ++r) {
+        LocalState work = state;
+        LocalRemeshOptions options;
+        options.innerFaces = faces;
+        options.param.miq = miq;
+        options.extract = extract;
+        if (turn != 0)
+          for (int f : growFaces(mesh, {center}, 2))
+            options.directions.push_back({f, state.field.theta[f] + turn, ConstraintSource::User});
+        auto start = Clock::now();
+        LocalRemeshResult result = localRemesh(mesh, stage.geometry, work, options);
+        const double total = since(start);
+        const LocalRemeshTimings& s = result.seconds;
+        const LocalParamResult& p = result.param;
+        std::printf("%7zu %5s %5d | %7.3f %7.3f %7.3f (%6.3f %6.3f %6.3f %6.3f) %7.3f %7.3f | %7.3f | %5d %8.1e %8.1e  %s\n",
+                    faces.size(), result.success ? "yes" : "no", result.grown, s.field, s.cut, s.param,
+                    p.secondsCombing, p.secondsAssembly, p.secondsSolve, p.secondsRepair, s.extraction,
+                    s.validation, total, result.validation.flippedInner, result.validation.seamlessResidual,
+                    result.validation.integerResidual, result.message.c_str());
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_local: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
