@@ -1,6 +1,6 @@
 // Per-stage timing of a local remeshing operation (thesis table 4.2) against the region
 // size: bench_local MESH [--faces N] [--regions 2800,5500,11000,22000] [--repeat K]
-//                        [--turn ANGLE] [--no-extract]
+//                        [--turn ANGLE] [--no-extract] [--complex | --warm] [--grow R]
 // The global pipeline runs once (field with the default constraints, MIQ map for N
 // quads, extraction). Then per region size: a disk of faces grown ring by ring around
 // one centre face until it holds at least that many faces, and one local operation on
@@ -31,7 +31,9 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 int usage() {
   std::fprintf(stderr,
-               "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n");
+               "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n"
+               "                   [--complex | --warm] [--grow R]\n"
+               "  --complex: the local field by the Dirichlet complex solve (Knoppel et al.), --warm: MIQ warm-started\n");
   return 2;
 }
 
@@ -42,7 +44,8 @@ int main(int argc, char** argv) {
   const std::string path = argv[1];
   int targetFaces = 10000, repeat = 1;
   double turn = 0;
-  bool extract = true;
+  bool extract = true, complexField = false, warmStart = false;
+  int growRounds = 3;
   std::vector<int> sizes = {2800, 5500, 11000, 22000};
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
@@ -52,6 +55,9 @@ int main(int argc, char** argv) {
     else if (arg == "--repeat" && (value = next())) repeat = std::max(1, std::atoi(value));
     else if (arg == "--turn" && (value = next())) turn = std::atof(value);
     else if (arg == "--no-extract") extract = false;
+    else if (arg == "--complex") complexField = true;
+    else if (arg == "--warm") warmStart = true;
+    else if (arg == "--grow" && (value = next())) growRounds = std::atoi(value);
     else if (arg == "--regions" && (value = next())) {
       sizes.clear();
       std::stringstream list(value);
@@ -80,32 +86,56 @@ int main(int argc, char** argv) {
                 "%.3f s (%s, %d non-quads)\n",
                 path.c_str(), size_t(mesh.n_faces()), stage.singularVertices.size(), fieldSeconds, mapSeconds,
                 map.miq.flipped, extractSeconds, state.extractionClean ? "clean" : "not clean", state.nonQuadFaces);
-    // Centre: the face nearest to the mesh's centroid of vertices.
+    // Centre: of the faces by distance to the vertex centroid, the first whose largest
+    // region holds no face the global map left flipped (a local operation must give a
+    // flip-free region, which it cannot where the global map is folded already).
     Vec3 centroid(0, 0, 0);
     for (auto v : mesh.vertices()) centroid += mesh.point(v) / double(mesh.n_vertices());
-    int center = 0;
-    double best = 1e300;
+    std::vector<std::pair<double, int>> byDistance;
     for (auto f : mesh.faces()) {
       Vec3 c(0, 0, 0);
       for (auto v : f.vertices()) c += mesh.point(v) / 3.0;
-      if ((c - centroid).sqrnorm() < best) best = (c - centroid).sqrnorm(), center = f.idx();
+      byDistance.push_back({(c - centroid).sqrnorm(), f.idx()});
     }
-    std::printf("%7s %5s %5s | %7s %7s %7s (%6s %6s %6s %6s) %7s %7s | %7s | %5s %8s %8s  %s\n", "faces", "ok", "grown",
-                "field", "cut", "param", "comb", "asm", "solve", "repair", "extract", "valid", "total", "flips",
-                "seam", "integer", "message");
-    for (int size : sizes) {
-      std::vector<int> faces = {center};
+    std::sort(byDistance.begin(), byDistance.end());
+    const int largest = *std::max_element(sizes.begin(), sizes.end());
+    auto regionOf = [&](int centerFace, int size) {
+      std::vector<int> faces = {centerFace};
       while (static_cast<int>(faces.size()) < size) {
         std::vector<int> grown = growFaces(mesh, faces, 1);
         if (grown.size() == faces.size()) break;
         faces.swap(grown);
       }
+      return faces;
+    };
+    auto flippedIn = [&](const std::vector<int>& faces) {
+      int flipped = 0;
+      for (int f : faces)
+        if (stage.geometry.frames[f].area > 0 && uvSignedArea(mesh, state.map, mesh.face_handle(f)) <= 0) ++flipped;
+      return flipped;
+    };
+    int center = byDistance.front().second;
+    for (size_t k = 0; k < byDistance.size(); k += 997)
+      if (flippedIn(regionOf(byDistance[k].second, largest)) == 0) {
+        center = byDistance[k].second;
+        break;
+      }
+    std::printf("centre face %d\n", center);
+    std::printf("%7s %5s %5s | %7s %7s %7s (%6s %6s %6s %6s) %7s %7s | %7s | %5s %8s %8s  %s\n", "faces", "ok", "grown",
+                "field", "cut", "param", "comb", "asm", "solve", "repair", "extract", "valid", "total", "flips",
+                "seam", "integer", "message");
+    for (int size : sizes) {
+      std::vector<int> faces = regionOf(center, size);
+      std::printf("region of %zu faces: %d flipped in the global map\n", faces.size(), flippedIn(faces));
       for (int r = 0; r < repeat; ++r) {
         LocalState work = state;
         LocalRemeshOptions options;
         options.innerFaces = faces;
         options.param.miq = miq;
         options.extract = extract;
+        options.maxGrowRounds = growRounds;
+        if (complexField) options.field.field.solver = FieldSolverKind::Complex;
+        options.field.field.warmStart = warmStart;
         if (turn != 0)
           for (int f : growFaces(mesh, {center}, 2))
             options.directions.push_back({f, state.field.theta[f] + turn, ConstraintSource::User});
@@ -114,6 +144,16 @@ int main(int argc, char** argv) {
         const double total = since(start);
         const LocalRemeshTimings& s = result.seconds;
         const LocalParamResult& p = result.param;
+        if (!result.attempts.empty()) {
+          const LocalRemeshTimings& a = result.attempts.front();
+          std::printf("  first attempt: field %.3f, cut %.3f, param %.3f, extraction %.3f, total %.3f; last attempt: field "
+                      "solver %.3f s (%d integers, %d reals), map %d unknowns, %d integers (%d free after "
+                      "elimination), %d constraints, solver %.3f s\n",
+                      a.field, a.cut, a.param, a.extraction, a.total, result.field.solve.solver.seconds,
+                      result.field.solve.integerVariables, result.field.solve.realVariables, result.param.variables,
+                      result.param.integerVariables, result.param.solver.freeIntegers, result.param.constraints,
+                      result.param.solver.seconds);
+        }
         std::printf("%7zu %5s %5d | %7.3f %7.3f %7.3f (%6.3f %6.3f %6.3f %6.3f) %7.3f %7.3f | %7.3f | %5d %8.1e %8.1e  %s\n",
                     faces.size(), result.success ? "yes" : "no", result.grown, s.field, s.cut, s.param,
                     p.secondsCombing, p.secondsAssembly, p.secondsSolve, p.secondsRepair, s.extraction,

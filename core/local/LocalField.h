@@ -18,8 +18,9 @@ struct LocalFieldOptions {
 struct LocalFieldResult {
   CrossFieldResult solve;  // field on the whole mesh: outside bit-identical to `current`
   std::vector<int> singularVertices;  // of the new field, ascending (whole mesh)
-  int regionSingularitiesBefore = 0, regionSingularitiesAfter = 0;  // at region vertices
-  int regionIndex4Before = 0, regionIndex4After = 0;                // sum of 4 I over them
+  // At the region's interior (not mesh-boundary) vertices: singularities and 4 * index sum.
+  int regionSingularitiesBefore = 0, regionSingularitiesAfter = 0;
+  int regionIndex4Before = 0, regionIndex4After = 0;
 };
 
 // `constraints`: the direction constraints to honour (those on faces outside the region
