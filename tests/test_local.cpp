@@ -47,7 +47,7 @@ Fixture setup(TriMesh mesh, int targetFaces = 1500) {
   return s;
 }
 
-Fixture setupSample(const char* name, int targetFaces = std::getenv("QC_TF") ? std::atoi(std::getenv("QC_TF")) : 2500) {
+Fixture setupSample(const char* name, int targetFaces = 2500) {
   return setup(loadTriMesh(quadcage::test::samplePath(name)).mesh, targetFaces);
 }
 

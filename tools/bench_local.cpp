@@ -154,6 +154,8 @@ int main(int argc, char** argv) {
                       result.param.integerVariables, result.param.solver.freeIntegers, result.param.constraints,
                       result.param.solver.seconds);
         }
+        for (size_t k = 0; k < result.failures.size(); ++k)
+          std::printf("  attempt %zu failed: %s\n", k + 1, result.failures[k].c_str());
         std::printf("%7zu %5s %5d | %7.3f %7.3f %7.3f (%6.3f %6.3f %6.3f %6.3f) %7.3f %7.3f | %7.3f | %5d %8.1e %8.1e  %s\n",
                     faces.size(), result.success ? "yes" : "no", result.grown, s.field, s.cut, s.param,
                     p.secondsCombing, p.secondsAssembly, p.secondsSolve, p.secondsRepair, s.extraction,

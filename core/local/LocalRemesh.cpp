@@ -42,7 +42,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
   std::vector<int> faces = options.innerFaces;
   std::sort(faces.begin(), faces.end());
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-  std::vector<std::string> failures;
+  std::vector<std::string>& failures = result.failures;
   int firstRegionSingularities = -1;
   for (int attempt = 0; attempt <= std::max(0, options.maxGrowRounds); ++attempt) {
     LocalRemeshTimings t;

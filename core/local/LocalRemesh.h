@@ -64,6 +64,7 @@ struct LocalRemeshResult {
   LocalParamResult param;
   QuadExtractionStage quads;    // the new quad mesh on success (when extracted)
   std::vector<LocalRemeshTimings> attempts;  // per attempt
+  std::vector<std::string> failures;         // why each failed attempt failed
   LocalRemeshTimings seconds;   // summed over the attempts
 };
 
