@@ -225,8 +225,12 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
       instanceFixedCorner.push_back(-1);
     }
     cornerInstance[c] = instanceOfRoot[root];
-    if (c >= innerCorners && instanceFixedCorner[cornerInstance[c]] < 0)
-      instanceFixedCorner[cornerInstance[c]] = region.localHalfedge[c];
+    if (c >= innerCorners) {
+      int& fixedCorner = instanceFixedCorner[cornerInstance[c]];
+      const int h = region.localHalfedge[c];
+      if (fixedCorner < 0) fixedCorner = h;
+      else if (currentMap.cornerUv[fixedCorner] != currentMap.cornerUv[h]) ++result.conflictingFixedCorners;
+    }
   }
   // Region components without outer faces: one gauge instance each (a singular one if
   // possible), held at its current uv rounded to the grid.

@@ -39,6 +39,9 @@ struct LocalParamResult {
   CrossField combed;         // whole mesh: non-inner faces and their edges copied from `currentCombed`
   int instances = 0, freeInstances = 0, fixedInstances = 0, gaugeInstances = 0;
   int variables = 0, integerVariables = 0, constraints = 0;
+  // Outer corners joined into one instance (through uncut inner faces) whose current uv
+  // differ: the new cut leaves an outer seam's two sides connected (not seamless).
+  int conflictingFixedCorners = 0;
   int nonCutRotations = 0;   // uncut region edges left with p != 0 mod 4 (the cut misses a singularity)
   int flippedBeforeStiffening = 0, flipped = 0;  // inner faces, det J <= 1e-12 s^2
   int stiffeningRoundsUsed = 0, relaxedStiffeningRoundsUsed = 0;

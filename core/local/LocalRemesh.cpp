@@ -116,7 +116,13 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       std::ostringstream why;
       if (!check.cutValid) why << "a singularity is off the cut; ";
       if (check.flippedInner > 0) why << check.flippedInner << " flipped triangles; ";
-      if (!(check.seamlessResidual <= options.seamlessTolerance)) why << "seamless residual " << check.seamlessResidual << "; ";
+      if (!(check.seamlessResidual <= options.seamlessTolerance)) {
+        why << "seamless residual " << check.seamlessResidual;
+        const LocalParamResult& p = result.param;
+        why << " (" << p.conflictingFixedCorners << " conflicting outer corners, " << p.solver.inconsistentConstraints
+            << " inconsistent constraints, " << p.solver.integersNotGuaranteed << " integers not guaranteed)";
+        why << "; ";
+      }
       if (!(check.integerResidual <= options.integerTolerance)) why << "singularities off the grid by " << check.integerResidual << "; ";
       // Extraction (global; the map outside is unchanged, so its defects are too).
       if (why.str().empty() && options.extract) {
