@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <exception>
 #include <sstream>
 #include <string>
@@ -140,12 +141,15 @@ int main(int argc, char** argv) {
           for (int f : growFaces(mesh, {center}, 2))
             options.directions.push_back({f, state.field.theta[f] + turn, ConstraintSource::User});
         auto start = Clock::now();
+        const std::clock_t cpuStart = std::clock();
         LocalRemeshResult result = localRemesh(mesh, stage.geometry, work, options);
         const double total = since(start);
+        const double cpu = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
         const LocalRemeshTimings& s = result.seconds;
         const LocalParamResult& p = result.param;
         if (!result.attempts.empty()) {
           const LocalRemeshTimings& a = result.attempts.front();
+          std::printf("  process CPU %.3f s for the operation (wall %.3f s)\n", cpu, total);
           std::printf("  first attempt: field %.3f, cut %.3f, param %.3f, extraction %.3f, total %.3f; last attempt: field "
                       "solver %.3f s (%d integers, %d reals), map %d unknowns, %d integers (%d free after "
                       "elimination), %d constraints, solver %.3f s\n",
