@@ -18,5 +18,6 @@ void addParamCommand(CLI::App& app, RunFunction& run);
 void addStatsCommand(CLI::App& app, RunFunction& run);
 void addRemeshCommand(CLI::App& app, RunFunction& run);
 void addBakeCommand(CLI::App& app, RunFunction& run);
+void addReportCommand(CLI::App& app, RunFunction& run);
 
 }  // namespace quadcage::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   addStatsCommand(app, run);
   addRemeshCommand(app, run);
   addBakeCommand(app, run);
+  addReportCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

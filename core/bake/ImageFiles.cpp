@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
@@ -114,6 +116,29 @@ void writePngRgb8(const std::string& path, int width, int height, const std::vec
     if (!io.writePngRgb8(tmp, width, height, rgb.data(), &error))
       throw std::runtime_error("cannot write " + path + ": " + error);
   });
+}
+
+std::string encodePngRgb8(int width, int height, const std::vector<uint8_t>& rgb) {
+  if (width <= 0 || height <= 0 || rgb.size() != static_cast<size_t>(width) * static_cast<size_t>(height) * 3)
+    throw std::runtime_error("cannot encode a PNG: empty or inconsistent image");
+  const ImageModuleApi& io = api();
+  // OpenImageIO picks the format by extension: a unique name ending in .png.
+  std::string pattern = (fs::temp_directory_path() / "quadcage-png-XXXXXX.png").string();
+  const int fd = ::mkstemps(pattern.data(), 4);
+  if (fd < 0) throw std::runtime_error("cannot encode a PNG: no temporary file in " + fs::temp_directory_path().string());
+  ::close(fd);
+  std::string error, bytes;
+  const bool ok = io.writePngRgb8(pattern, width, height, rgb.data(), &error);
+  if (ok) {
+    std::ifstream in(pattern, std::ios::binary);
+    std::ostringstream content;
+    content << in.rdbuf();
+    bytes = content.str();
+  }
+  std::error_code ignored;
+  fs::remove(pattern, ignored);
+  if (!ok || bytes.empty()) throw std::runtime_error("cannot encode a PNG: " + (ok ? std::string("empty file") : error));
+  return bytes;
 }
 
 FloatImage readImage(const std::string& path) {

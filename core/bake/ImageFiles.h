@@ -27,6 +27,9 @@ struct FloatImage {
 void writeExr(const std::string& path, const FloatImage& image);
 // 8-bit RGB PNG, rgb.size() == 3 * width * height. Atomic. Throws std::runtime_error.
 void writePngRgb8(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
+// The bytes of an 8-bit RGB PNG (for data: URIs), through a temporary file that is
+// removed again. Throws std::runtime_error.
+std::string encodePngRgb8(int width, int height, const std::vector<uint8_t>& rgb);
 // Any format OpenImageIO reads, converted to float; channel names as stored.
 FloatImage readImage(const std::string& path);
 

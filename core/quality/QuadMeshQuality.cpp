@@ -138,6 +138,7 @@ void measureQuads(const PolyMesh& mesh, QuadMeshQuality& q) {
     }
     if (degenerate) ++q.nearDegenerateQuads;
     jacobianSum += jacobian;
+    q.quadScaledJacobians.push_back(jacobian);
     q.scaledJacobianMin = std::min(q.scaledJacobianMin, jacobian);
   }
   if (quads == 0) {
@@ -151,6 +152,7 @@ void measureQuads(const PolyMesh& mesh, QuadMeshQuality& q) {
     q.angleDeviationMax = std::max(q.angleDeviationMax, d);
   }
   q.angleDeviationMean = sum / static_cast<double>(deviations.size());
+  q.cornerAngleDeviations = deviations;
   q.angleDeviationP95 = quantile(std::move(deviations), 0.95);
 }
 

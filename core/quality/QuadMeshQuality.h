@@ -4,6 +4,7 @@
 // between the two surfaces.
 #include <cstdint>
 #include <map>
+#include <vector>
 
 #include "mesh/MeshTypes.h"
 
@@ -49,6 +50,9 @@ struct QuadMeshQuality {
   // Per quad the smallest corner value of cross(e1, e2) . n / (|e1| |e2|), n the quad's
   // unit (Newell) normal: 1 for a rectangle, <= 0 for a folded or inverted corner.
   double scaledJacobianMin = 0, scaledJacobianMean = 0;
+  // The values behind those numbers (for histograms): |angle - 90| per corner of every
+  // quad (4 per quad, in face order), the smallest scaled Jacobian per quad.
+  std::vector<double> cornerAngleDeviations, quadScaledJacobians;
 
   // Edge lengths relative to their mean.
   double edgeLengthRelativeStd = 0, edgeLengthMinRatio = 0, edgeLengthMaxRatio = 0;
