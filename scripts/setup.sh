@@ -7,9 +7,11 @@ cd "$(dirname "$0")/.."
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
+# chromium (~120 MB download, ~20 s to install): the test that opens the HTML report
+# in a headless browser (tests/test_report.cpp; skipped without it).
 PACKAGES="cmake g++ make pkg-config libopenmesh-dev libosd-dev libeigen3-dev libglfw3-dev libimgui-dev \
 libopenimageio-dev libsuitesparse-dev libopenblas-dev libgl-dev libgl1-mesa-dri xvfb xauth mesa-utils \
-libcli11-dev nlohmann-json3-dev libtbb-dev libgtest-dev libbenchmark-dev libcgal-dev"
+libcli11-dev nlohmann-json3-dev libtbb-dev libgtest-dev libbenchmark-dev libcgal-dev chromium"
 
 missing=""
 for p in $PACKAGES; do
