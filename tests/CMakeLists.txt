@@ -19,8 +19,10 @@ if(QUADCAGE_BUILD_VIEWER)
     target_include_directories(quadcage_viewer_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(quadcage_viewer_tests PRIVATE
       QUADCAGE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples"
-      QUADCAGE_VIEWER_PATH="$<TARGET_FILE:quadcage-viewer>")
-    add_dependencies(quadcage_viewer_tests quadcage-viewer)
+      QUADCAGE_VIEWER_PATH="$<TARGET_FILE:quadcage-viewer>"
+      QUADCAGE_CLI_PATH="$<TARGET_FILE:quadcage>")
+    # The bake tests make their folders with `quadcage bake`.
+    add_dependencies(quadcage_viewer_tests quadcage-viewer quadcage)
     gtest_discover_tests(quadcage_viewer_tests DISCOVERY_TIMEOUT 60
       PROPERTIES RESOURCE_LOCK xvfb)
   endif()

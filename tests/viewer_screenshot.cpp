@@ -437,3 +437,70 @@ TEST_F(ViewerScreenshot, BadUsageExitsTwo) {
 }
 
 }  // namespace
+
+// --bake: a folder from `quadcage bake` drawn as its cage textured with one map, the
+// colour map's bar in the bottom-left corner; --bake-map switches the map.
+TEST_F(ViewerScreenshot, BakedMapsAreDrawnOnTheCageWithTheirLegend) {
+  const std::string bake = dir_ + "/torus_bake";
+  std::string log;
+  ASSERT_EQ(runCommand(quoted(quadcage::test::cliPath()) + " bake " + quoted(samplePath("torus.obj")) +
+                           " --faces 300 --size 512 -q -o " + quoted(bake) + " 2>&1",
+                       &log),
+            0)
+      << log;
+  const std::string conformal = dir_ + "/conformal.png", flip = dir_ + "/flip.png";
+  ASSERT_EQ(runViewer("--bake " + quoted(bake) + " --bake-map conformal --size 480x360 --screenshot " + quoted(conformal), &log), 0)
+      << log;
+  EXPECT_NE(log.find("map conformal: viridis"), std::string::npos) << "the legend's range on stdout: " << log;
+  ASSERT_EQ(runViewer("--bake " + quoted(bake) + " --bake-map flip --size 480x360 --screenshot " + quoted(flip), &log), 0) << log;
+  const Png c = readPng(conformal), f = readPng(flip);
+  for (const Png* png : {&c, &f}) {
+    ASSERT_EQ(png->width, 480);
+    ASSERT_EQ(png->height, 360);
+    EXPECT_GT(meshFraction(*png), 0.05);
+    EXPECT_TRUE(isBackground(png->at(479, 0)));
+  }
+  // Legend bar (viewer/BakeRenderer.h legendRect: x 16.., bottom 16 px up, width / 3).
+  const int barLeft = 16 + 2, barRight = 16 + 160 - 3, barY = 360 - 16 - 9 / 2 - 1;
+  auto near = [](const std::array<int, 3>& a, const std::array<uint8_t, 3>& b, int tolerance) {
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(a[k] - b[k]) > tolerance) return false;
+    return true;
+  };
+  const std::array<uint8_t, 3> viridis0 = {68, 1, 84}, viridis1 = {253, 231, 37};
+  EXPECT_TRUE(near(c.at(barLeft, barY), viridis0, 40)) << c.at(barLeft, barY)[0] << "," << c.at(barLeft, barY)[1];
+  EXPECT_TRUE(near(c.at(barRight, barY), viridis1, 40)) << c.at(barRight, barY)[0] << "," << c.at(barRight, barY)[1];
+  EXPECT_TRUE(near(f.at(barRight, barY), {242, 26, 26}, 30)) << "mask: red at 1";
+  // The conformal map is colourful (viridis), the torus's flip mask all 0 (dark grey).
+  auto colourful = [](const Png& png) {
+    size_t mesh = 0, coloured = 0;
+    for (int y = 0; y < png.height - 40; ++y)
+      for (int x = 0; x < png.width; ++x) {
+        const auto p = png.at(x, y);
+        if (isBackground(p)) continue;
+        ++mesh;
+        coloured += std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) > 40;
+      }
+    return static_cast<double>(coloured) / static_cast<double>(std::max<size_t>(mesh, 1));
+  };
+  EXPECT_GT(colourful(c), 0.5);
+  EXPECT_LT(colourful(f), 0.02);
+}
+
+TEST_F(ViewerScreenshot, BakeUsageErrorsExitTwoAndMissingFoldersOne) {
+  const std::string out = dir_ + "/out.png";
+  std::string log;
+  EXPECT_EQ(runViewer("--bake " + quoted(dir_ + "/none") + " --screenshot " + quoted(out), &log), 1) << log;
+  EXPECT_EQ(runViewer("--bake-map flip --screenshot " + quoted(out) + " " + quoted(samplePath("torus.obj")), &log), 2) << log;
+  EXPECT_EQ(runViewer(quoted(samplePath("torus.obj")) + " --bake " + quoted(dir_ + "/bake") + " --screenshot " + quoted(out), &log), 2)
+      << log;
+  const std::string bake = dir_ + "/bake";
+  ASSERT_EQ(runCommand(quoted(quadcage::test::cliPath()) + " bake " + quoted(samplePath("torus.obj")) +
+                           " --faces 200 --size 128 --maps flip -q -o " + quoted(bake) + " 2>&1",
+                       &log),
+            0)
+      << log;
+  EXPECT_EQ(runViewer("--bake " + quoted(bake) + " --bake-map conformal --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_NE(log.find("has flip"), std::string::npos) << log;
+  EXPECT_FALSE(fileExists(out));
+}

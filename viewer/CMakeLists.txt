@@ -24,7 +24,9 @@ add_executable(quadcage-viewer
   CageRenderer.cpp
   Offscreen.cpp
   Scene.cpp
-  Screenshot.cpp)
+  Screenshot.cpp
+  BakeData.cpp
+  BakeRenderer.cpp)
 target_compile_definitions(quadcage-viewer PRIVATE GL_GLEXT_PROTOTYPES)
 find_package(Threads REQUIRED)
 target_link_libraries(quadcage-viewer PRIVATE

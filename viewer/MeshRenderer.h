@@ -34,6 +34,9 @@ struct DrawOptions {
   CageMode cage = CageMode::Over;
   bool cageIrregular = true;  // irregular vertices as points coloured by valence
   bool cageDefects = true;    // input triangles near extraction defects in orange
+  // Baked map (BakeRenderer), drawn instead of the plain fill when the scene has one.
+  bool bakeMap = true;
+  bool bakeLegend = true;     // the colour map's bar in the bottom-left corner
 };
 
 class MeshRenderer {

@@ -24,6 +24,8 @@
 #include <string>
 #include <utility>
 
+#include "BakeData.h"
+#include "BakeRenderer.h"
 #include "CageRenderer.h"
 #include "FieldPreview.h"
 #include "LoadedMesh.h"
@@ -92,6 +94,30 @@ std::string paramSummary(const std::string& path, const ParamOutput& p) {
   return text + paramTimings(p);
 }
 
+// The bake folder and the map shown first: exit code, message on stderr. Unknown map
+// names are a usage error (the folder lists the ones it has).
+int loadBake(const ViewerOptions& options, std::optional<BakeView>* bake, int* mapIndex, MapTexture* texture) {
+  try {
+    *bake = loadBakeView(options.bakeFolder);
+  } catch (const std::exception& e) {
+    std::cerr << "cannot show the bake " << options.bakeFolder << ": " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  *mapIndex = options.bakeMap.empty() ? 0 : (*bake)->findMap(options.bakeMap);
+  if (*mapIndex < 0) {
+    std::cerr << "quadcage-viewer: --bake-map " << options.bakeMap << ": " << options.bakeFolder << " has "
+              << (*bake)->mapNames() << "\n";
+    return kExitUsage;
+  }
+  try {
+    *texture = loadMapTexture((*bake)->maps[static_cast<size_t>(*mapIndex)]);
+  } catch (const std::exception& e) {
+    std::cerr << "cannot show the bake " << options.bakeFolder << ": " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
 // ---------------------------------------------------------------------------------
 // Screenshot mode
 // ---------------------------------------------------------------------------------
@@ -152,6 +178,14 @@ int runScreenshot(const ViewerOptions& options) {
     }
     std::cout << baseName(options.meshPath) << ": " << remeshSummary(*remesh) << "\n";
   }
+  std::optional<BakeView> bake;
+  int bakeMap = 0;
+  MapTexture bakeTexture;
+  if (!options.bakeFolder.empty()) {
+    if (int code = loadBake(options, &bake, &bakeMap, &bakeTexture); code != kExitOk) return code;
+    std::cout << baseName(options.bakeFolder) << ": " << bake->draw.faces << " faces, map "
+              << legendSummary(bake->maps[static_cast<size_t>(bakeMap)]) << "\n";
+  }
   // --subdiv / --limit refine the cage when there is one, else the loaded mesh.
   std::optional<SubdivisionOutput> subdivided;
   const SubdivisionSettings settings = settingsFrom(options);
@@ -191,6 +225,12 @@ int runScreenshot(const ViewerOptions& options) {
       cageRenderer->upload(remesh->draw, remesh->defects);
       if (subdivided) cageRenderer->uploadSubdivision(subdivided->render);
     }
+    std::optional<BakeRenderer> bakeRenderer;
+    if (bake) {
+      bakeRenderer.emplace();
+      bakeRenderer->upload(bake->draw);
+      bakeRenderer->setMap(bakeTexture, legendColours(bake->maps[static_cast<size_t>(bakeMap)].colormap, 64));
+    }
     Camera camera;
     setupCamera(camera, options, cageData, static_cast<float>(options.width) / static_cast<float>(options.height));
     DrawOptions draw;
@@ -199,7 +239,8 @@ int runScreenshot(const ViewerOptions& options) {
     draw.paramStyle = options.paramStyle;
     draw.cage = options.cageMode;
     image = renderImage(renderer, fieldRenderer ? &*fieldRenderer : nullptr, paramRenderer ? &*paramRenderer : nullptr,
-                        cageRenderer ? &*cageRenderer : nullptr, camera, draw, options.width, options.height);
+                        cageRenderer ? &*cageRenderer : nullptr, camera, draw, options.width, options.height,
+                        bakeRenderer ? &*bakeRenderer : nullptr);
   } catch (const WindowError& e) {
     std::cerr << "quadcage-viewer: " << e.what() << "\n";
     return kExitNoWindow;
@@ -317,9 +358,16 @@ void drawReport(const ValidationReport& report) {
 
 class App {
  public:
-  App(const ViewerOptions& options, std::optional<LoadedMesh> initial)
+  App(const ViewerOptions& options, std::optional<LoadedMesh> initial, std::optional<BakeView> bake = std::nullopt,
+      int bakeMap = 0, const MapTexture* bakeTexture = nullptr)
       : options_(options), window_(windowOptions(options)), imgui_(window_.handle()) {
     renderer_ = std::make_unique<MeshRenderer>();
+    if (bake && bakeTexture) {
+      bake_ = std::move(bake);
+      bakeRenderer_ = std::make_unique<BakeRenderer>();
+      bakeRenderer_->upload(bake_->draw);
+      showBakeMap(bakeMap, *bakeTexture);
+    }
     fieldRenderer_ = std::make_unique<FieldRenderer>();
     paramRenderer_ = std::make_unique<ParamRenderer>();
     cageRenderer_ = std::make_unique<CageRenderer>();
@@ -394,7 +442,7 @@ class App {
       int width = 0, height = 0;
       window_.framebufferSize(&width, &height);
       if (width > 0 && height > 0) {
-        drawScene(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height);
+        drawScene(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height, bakeShown());
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         // The window as the user sees it, once ImGui has laid out its panel and any
         // subdivision or field asked for on the command line has arrived.
@@ -477,6 +525,12 @@ class App {
     cageUploaded_ = SubdivisionSettings{};
     cageSaveStatus_.clear();
     fieldFromMap_ = false;
+    // The bake's maps belong to its own cage.obj: another mesh drops them.
+    std::error_code ec;
+    if (bake_ && !std::filesystem::equivalent(std::filesystem::path(bake_->folder) / "cage.obj", mesh.path, ec)) {
+      bake_.reset();
+      bakeRenderer_.reset();
+    }
     mesh_ = std::make_unique<LoadedMesh>(std::move(mesh));
     cageRender_ = mesh_->renderData();
     maxValence_ = mesh_->maxFaceValence();
@@ -712,9 +766,70 @@ class App {
     panelParam();
     panelSmooth();
     panelRemesh();
+    panelBake();
     panelScreenshot();
     panelHelp();
     ImGui::End();
+  }
+
+  const BakeRenderer* bakeShown() const { return bake_ && bakeRenderer_ ? bakeRenderer_.get() : nullptr; }
+
+  void showBakeMap(int index, const MapTexture& texture) {
+    bakeMapIndex_ = index;
+    const BakeMapInfo& m = bake_->maps[static_cast<size_t>(index)];
+    bakeRenderer_->setMap(texture, legendColours(m.colormap, 64));
+    bakeError_.clear();
+  }
+
+  // The maps of the bake folder: pick one, its colour map with the value range.
+  void panelBake() {
+    if (!bake_) return;
+    ImGui::SetNextItemOpen(true, ImGuiCond_FirstUseEver);
+    if (!ImGui::CollapsingHeader("Baked maps")) return;
+    ImGui::PushID("bake");
+    ImGui::TextWrapped("%s: %d faces, atlas %dx%d", bake_->folder.c_str(), bake_->draw.faces, bake_->atlasWidth,
+                       bake_->atlasHeight);
+    ImGui::Checkbox("show map", &draw_.bakeMap);
+    ImGui::SameLine();
+    ImGui::Checkbox("legend bar", &draw_.bakeLegend);
+    for (size_t i = 0; i < bake_->maps.size(); ++i) {
+      if (ImGui::RadioButton(bake_->maps[i].name.c_str(), static_cast<int>(i) == bakeMapIndex_) &&
+          static_cast<int>(i) != bakeMapIndex_) {
+        try {
+          showBakeMap(static_cast<int>(i), loadMapTexture(bake_->maps[i]));
+        } catch (const std::exception& e) {
+          bakeError_ = e.what();
+        }
+      }
+      if (i + 1 < bake_->maps.size()) ImGui::SameLine();
+    }
+    if (!bakeError_.empty()) ImGui::TextColored(ImVec4(1, 0.35f, 0.3f, 1), "%s", bakeError_.c_str());
+    const BakeMapInfo& m = bake_->maps[static_cast<size_t>(bakeMapIndex_)];
+    ImGui::TextWrapped("%s", m.description.c_str());
+    // The legend: the colour map drawn in strips, the range's ends and middle under it.
+    const std::vector<std::array<uint8_t, 3>> colours = legendColours(m.colormap, 64);
+    const ImVec2 origin = ImGui::GetCursorScreenPos();
+    const float width = std::max(120.0f, ImGui::GetContentRegionAvail().x), height = 16;
+    ImDrawList* list = ImGui::GetWindowDrawList();
+    for (size_t k = 0; k < colours.size(); ++k) {
+      const float x0 = origin.x + width * static_cast<float>(k) / colours.size();
+      const float x1 = origin.x + width * static_cast<float>(k + 1) / colours.size();
+      list->AddRectFilled(ImVec2(x0, origin.y), ImVec2(x1, origin.y + height),
+                          IM_COL32(colours[k][0], colours[k][1], colours[k][2], 255));
+    }
+    ImGui::Dummy(ImVec2(width, height));
+    char lo[32], mid[32], hi[32];
+    std::snprintf(lo, sizeof lo, "%.4g", m.lo);
+    std::snprintf(mid, sizeof mid, "%.4g", 0.5 * (m.lo + m.hi));
+    std::snprintf(hi, sizeof hi, "%.4g", m.hi);
+    ImGui::TextUnformatted(lo);
+    ImGui::SameLine(0.5f * width - 0.5f * ImGui::CalcTextSize(mid).x);
+    ImGui::TextUnformatted(mid);
+    ImGui::SameLine(width - ImGui::CalcTextSize(hi).x);
+    ImGui::TextUnformatted(hi);
+    ImGui::Text("%s; min %.4g, mean %.4g, max %.4g", m.colormap.c_str(), m.min, m.mean, m.max);
+    ImGui::TextDisabled("values beyond the range are clamped; black: outside every tile, grey: no value");
+    ImGui::PopID();
   }
 
   void panelFile() {
@@ -1279,7 +1394,7 @@ class App {
         int width = 0, height = 0;
         window_.framebufferSize(&width, &height);
         writePng(screenshotPath_,
-                 renderImage(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height));
+                 renderImage(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height, bakeShown()));
         screenshotStatus_ = "wrote " + screenshotPath_;
         screenshotFailed_ = false;
       } catch (const std::exception& e) {
@@ -1331,6 +1446,10 @@ class App {
   SmoothWeights smoothWeightsUi_;
   int smoothWeightsStage_ = -1;
   bool smoothWeightsEdited_ = false;
+  std::optional<BakeView> bake_;  // --bake: the folder's cage and maps
+  std::unique_ptr<BakeRenderer> bakeRenderer_;
+  int bakeMapIndex_ = 0;
+  std::string bakeError_;
   std::unique_ptr<CageRenderer> cageRenderer_;
   std::unique_ptr<RemeshPreview> remesh_;          // null for polygon meshes
   std::unique_ptr<SubdivisionPreview> cagePreview_;  // of the last cage, null before one arrives
@@ -1366,8 +1485,13 @@ int runInteractive(const ViewerOptions& options) {
       return kExitBadInput;
     }
   }
+  std::optional<BakeView> bake;
+  int bakeMap = 0;
+  MapTexture bakeTexture;
+  if (!options.bakeFolder.empty())
+    if (int code = loadBake(options, &bake, &bakeMap, &bakeTexture); code != kExitOk) return code;
   try {
-    App app(options, std::move(initial));
+    App app(options, std::move(initial), std::move(bake), bakeMap, &bakeTexture);
     return app.run();
   } catch (const WindowError& e) {
     std::cerr << "quadcage-viewer: " << e.what() << "\n";

@@ -51,6 +51,10 @@ struct ViewerOptions {
   bool remesh = false;
   ParamSettings remeshSettings;
   CageMode cageMode = CageMode::Over;
+  // A folder written by `quadcage bake`: its cage.obj is the mesh, textured with the map
+  // named bakeMap (empty: the first in maps.json).
+  std::string bakeFolder;
+  std::string bakeMap;
 };
 
 // Runs the viewer; returns one of the exit codes. Messages go to stderr.

@@ -5,12 +5,14 @@
 //                 [--orbit YAW,PITCH] [--target X,Y,Z] [--zoom FACTOR]
 //                 [--param [N]] [--param-edge-length L] [--param-features]
 //                 [--param-style lines|checker|both] [--remesh [N]] [--cage over|alone]
+//                 [--bake FOLDER [--bake-map NAME]]
 //
 // Exit codes: 0 ok, 1 bad input (mesh cannot be loaded, subdivided or get a field, map or
 // cage, PNG cannot be written), 2 bad usage, 3 no window / OpenGL failure (run under `xvfb-run -a`).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <regex>
 #include <string>
@@ -147,6 +149,16 @@ int main(int argc, char** argv) {
       ->type_name("over|alone")
       ->needs(remesh);
 
+  CLI::Option* bake = app.add_option("--bake", options.bakeFolder,
+                                     "show a folder written by `quadcage bake`: its cage.obj textured with a baked map "
+                                     "and the map's colour legend (no MESH: the folder's cage is the mesh)")
+                          ->type_name("FOLDER");
+  app.add_option("--bake-map", options.bakeMap,
+                 "the baked map shown first (dirichlet, conformal, area, flip, deviation; default the first in "
+                 "maps.json)")
+      ->type_name("NAME")
+      ->needs(bake);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -215,8 +227,15 @@ int main(int argc, char** argv) {
     options.remeshSettings.features = paramFeatures;
     options.cageMode = cageMode == "alone" ? quadcage::viewer::CageMode::Alone : quadcage::viewer::CageMode::Over;
   }
+  if (bake->count() > 0) {
+    if (!options.meshPath.empty()) return usageError(app, "--bake shows the folder's own cage.obj: give no MESH");
+    if (field->count() > 0 || param->count() > 0 || wantRemesh || options.subdivLevel > 0 || options.limit)
+      return usageError(app, "--bake shows baked maps on their cage: it excludes --field, --param, --remesh, --subdiv "
+                             "and --limit");
+    options.meshPath = (std::filesystem::path(options.bakeFolder) / "cage.obj").string();
+  }
   if (!options.screenshotPath.empty()) {
-    if (options.meshPath.empty()) return usageError(app, "--screenshot needs a MESH file");
+    if (options.meshPath.empty()) return usageError(app, "--screenshot needs a MESH file (or --bake FOLDER)");
     if (!options.uiScreenshotPath.empty()) return usageError(app, "--screenshot and --ui-screenshot exclude each other");
   }
   for (const std::string* path : {&options.screenshotPath, &options.uiScreenshotPath})
