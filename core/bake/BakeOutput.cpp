@@ -156,6 +156,8 @@ nlohmann::json writeBakeFolder(const std::string& folder, const PolyMesh& cage, 
       files.push_back(group + ".exr");
       tasks.push_back([&result, &a, &staging, group] {
         FloatImage image;
+        // The deviation is smooth: zip saves ~3 % of it (armadillo, 2048^2) at 5x the time.
+        if (group == "deviation") image.compression = "rle";
         image.width = a.width;
         image.height = a.height;
         std::vector<const BakedChannel*> members;

@@ -14,6 +14,9 @@ struct FloatImage {
   int width = 0, height = 0;
   std::vector<std::string> channels;
   std::vector<float> pixels;  // width * height * channels.size()
+  // OpenEXR compression when written: zip (lossless, small for piecewise-constant maps)
+  // or rle (lossless, ~5x faster; as small as zip for smooth float data).
+  std::string compression = "zip";
 
   float at(int x, int y, int channel) const {
     return pixels[(static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * channels.size() +

@@ -15,7 +15,7 @@ struct ImageModuleApi {
   bool (*read)(const std::string& path, FloatImage* image, std::string* error);
 };
 
-constexpr int kImageModuleVersion = 1;
+constexpr int kImageModuleVersion = 2;  // 2: FloatImage::compression
 
 }  // namespace quadcage
 

@@ -47,13 +47,15 @@ bool writeExr(const std::string& path, const FloatImage& image, std::string* err
   OIIO::ImageSpec spec(image.width, image.height, static_cast<int>(image.channels.size()), OIIO::TypeDesc::FLOAT);
   spec.channelnames = image.channels;
   spec.alpha_channel = -1;
-  spec.attribute("compression", "zip");  // OpenImageIO picks zip level 4
+  // zip: OpenImageIO picks zip level 4.
+  spec.attribute("compression", image.compression == "rle" ? "rle" : "zip");
   return writeImage(path, "openexr", spec, OIIO::TypeDesc::FLOAT, image.pixels.data(), error);
 }
 
 bool writePngRgb8(const std::string& path, int width, int height, const uint8_t* rgb, std::string* error) {
   OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("png:compressionLevel", 3);  // previews: encoding speed over a few per cent of size
+  // Previews: zlib level 1 encodes ~2.5x faster than 3 for ~6 % more bytes (2048^2 maps).
+  spec.attribute("png:compressionLevel", 1);
   return writeImage(path, "png", spec, OIIO::TypeDesc::UINT8, rgb, error);
 }
 
