@@ -16,9 +16,11 @@ table { border-collapse: collapse; margin: 8px 0; }
 td, th { border: 1px solid #ddd; padding: 4px 10px; text-align: left; vertical-align: top; }
 th { background: #eee; } td.value { font-family: monospace; text-align: right; }
 tr.warn td { background: #fde2e1; }
-.row { display: flex; flex-wrap: wrap; gap: 10px; }
+/* Four views side by side at any page width (they shrink rather than wrap). */
+.row { display: grid; grid-template-columns: repeat(4, minmax(0, 300px)); gap: 10px; }
+.charts { display: flex; flex-wrap: wrap; gap: 10px; }
 figure { margin: 0; background: #fff; border: 1px solid #ddd; padding: 4px; }
-figure img { display: block; width: 300px; height: auto; image-rendering: auto; }
+figure img { display: block; width: 100%; height: auto; }
 figcaption { font-size: 12px; color: #555; text-align: center; }
 .warnings li { color: #a00; }
 .map { margin-bottom: 18px; } .note { color: #666; font-size: 13px; }
@@ -104,7 +106,7 @@ std::string reportHtml(const ReportPage& page) {
   table(s, page.quality, true);
   s << "</section>\n";
 
-  s << "<section id=\"histograms\">\n<h2>Histograms</h2>\n<div class=\"row\">\n";
+  s << "<section id=\"histograms\">\n<h2>Histograms</h2>\n<div class=\"charts\">\n";
   for (const auto& svg : page.histograms) s << svg;
   s << "</div>\n</section>\n</body>\n</html>\n";
   return s.str();
