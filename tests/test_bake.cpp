@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 
 #include "TestMeshes.h"
@@ -17,7 +16,6 @@
 #include "bake/BakeOutput.h"
 #include "bake/ImageFiles.h"
 #include "bake/MapBaker.h"
-#include "bake/SurfaceProjector.h"
 #include "bake/TextureAtlas.h"
 #include "session/Pipeline.h"
 #include "session/QuadExtractionStage.h"
@@ -487,34 +485,4 @@ TEST(CliBake, BadInputExitsOneAndLeavesNoFolder) {
   EXPECT_FALSE(fs::exists(out));
   for (const auto& e : fs::directory_iterator(root))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "staging left: " << e.path();
-}
-
-// The tile-local brute force (SurfaceProjector::closest with NearbyFaces) gives the
-// tree's distances, whether it answers itself or falls back to the tree.
-TEST(SurfaceProjectorNearby, GivesTheTreesDistancesInsideAndOutsideItsBox) {
-  TriMesh torus = makeTorus(2, 0.7, 48, 24);
-  SurfaceProjector projector(torus);
-  std::mt19937 random(7);
-  std::uniform_real_distribution<double> unit(-1, 1);
-  int compared = 0;
-  for (int batch = 0; batch < 20; ++batch) {
-    const Vec3 centre(2.7 * unit(random), 2.7 * unit(random), 0.7 * unit(random));
-    const double half = 0.3;
-    const Vec3 lo = centre - Vec3(half, half, half), hi = centre + Vec3(half, half, half);
-    const ClosestPoint start = projector.closest(centre);
-    const NearbyFaces nearby = projector.nearbyFaces(lo, hi, 2 * std::sqrt(start.squaredDistance) + 0.05);
-    ClosestPoint hint = start;
-    for (int k = 0; k < 200; ++k) {
-      // Mostly inside the box, some outside it (those must fall back to the tree).
-      const Vec3 p = centre + (k % 10 == 0 ? 2.5 : 1.0) * half * Vec3(unit(random), unit(random), unit(random));
-      const ClosestPoint local = projector.closest(p, hint, nearby);
-      const ClosestPoint tree = projector.closest(p);
-      ASSERT_GE(local.face, 0);
-      EXPECT_NEAR(local.squaredDistance, tree.squaredDistance, 1e-12 * (1 + tree.squaredDistance)) << p;
-      EXPECT_NEAR((local.point - p).sqrnorm(), local.squaredDistance, 1e-12);
-      hint = local;
-      ++compared;
-    }
-  }
-  EXPECT_EQ(compared, 4000);
 }

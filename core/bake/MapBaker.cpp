@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <Eigen/Dense>
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -213,43 +212,14 @@ BakeResult bakeMaps(const TriMesh& input, const IntegerGridMap& map, const PolyM
         }
       }
       const int x0 = a.tileX(face), y0 = a.tileY(face);
-      // The faces near this tile, gathered once: the bilinear points lie in the box of
-      // the corners (their convex hull), the limit points in the box of the samples.
-      // The radius is a guess from exact distances at the corners and the centre;
-      // queries it does not certify go to the tree (SurfaceProjector::closest).
-      std::vector<Vec3> points(st.size());
-      for (size_t j = 0; j < st.size(); ++j) {
-        const double s = st[j][0], tt = st[j][1];
-        points[j] = (1 - s) * (1 - tt) * p[0] + s * (1 - tt) * p[1] + s * tt * p[2] + (1 - s) * tt * p[3];
-      }
-      const ClosestPoint centre = projector.closest(0.25 * (p[0] + p[1] + p[2] + p[3]));
-      double reach = std::sqrt(centre.squaredDistance);
-      Vec3 lo = p[0], hi = p[0];
-      for (const Vec3& corner : p) {
-        reach = std::max(reach, std::sqrt(projector.closest(corner, centre).squaredDistance));
-        lo.minimize(corner);
-        hi.maximize(corner);
-      }
-      const double spacing = (hi - lo).norm() / T;
-      const NearbyFaces nearPoints = projector.nearbyFaces(lo, hi, 2 * reach + 2 * spacing);
-      NearbyFaces nearLimit;
-      if (hasLimit) {
-        Vec3 qlo = samples[0].position, qhi = samples[0].position;
-        double offset = 0;
-        for (size_t j = 0; j < samples.size(); ++j) {
-          qlo.minimize(samples[j].position);
-          qhi.maximize(samples[j].position);
-          offset = std::max(offset, (samples[j].position - points[j]).norm());
-        }
-        nearLimit = projector.nearbyFaces(qlo, qhi, 2 * reach + offset + 2 * spacing);
-      }
-      ClosestPoint hint = centre, rowHint = centre;
+      ClosestPoint hint, rowHint;
       for (int row = 0; row < T; ++row) {
         if (row > 0) hint = rowHint;
         for (int i = 0; i < T; ++i) {
           const size_t j = static_cast<size_t>(row) * static_cast<size_t>(T) + static_cast<size_t>(i);
-          const Vec3& point = points[j];
-          const ClosestPoint c = projector.closest(point, hint, nearPoints);
+          const double s = st[j][0], tt = st[j][1];
+          const Vec3 point = (1 - s) * (1 - tt) * p[0] + s * (1 - tt) * p[1] + s * tt * p[2] + (1 - s) * tt * p[3];
+          const ClosestPoint c = hint.face >= 0 ? projector.closest(point, hint) : projector.closest(point);
           hint = c;
           if (i == 0) rowHint = c;
           const size_t texel = r.texel(x0 + i, y0 + row);
@@ -266,7 +236,7 @@ BakeResult bakeMaps(const TriMesh& input, const IntegerGridMap& map, const PolyM
             r.channels[cDeviation].values[texel] = std::numeric_limits<float>::quiet_NaN();
           } else if (deviation) {
             const Vec3& onLimit = samples[j].position;
-            const ClosestPoint e = projector.closest(onLimit, c, nearLimit);
+            const ClosestPoint e = projector.closest(onLimit, c);
             r.channels[cDeviation].values[texel] = static_cast<float>(signedDistance(input, *normals, onLimit, e) / diagonal);
           }
           r.coverage[texel] = 1;
