@@ -99,7 +99,10 @@ std::string histogramSvg(const Histogram& histogram, const SvgChartOptions& o) {
   s << "<text x=\"" << left - 4 << "\" y=\"" << top + plotH << "\" text-anchor=\"end\">0</text>\n";
   const double slot = n ? static_cast<double>(plotW) / static_cast<double>(n) : 0;
   // Label every k-th bar so the labels do not overlap.
-  const size_t every = std::max<size_t>(1, static_cast<size_t>(std::ceil(28.0 / std::max(1.0, slot))));
+  size_t longest = 1;
+  for (const auto& label : histogram.labels) longest = std::max(longest, label.size());
+  const double labelWidth = 6.0 * static_cast<double>(longest) + 6;  // ~6 px per character at font-size 10
+  const size_t every = std::max<size_t>(1, static_cast<size_t>(std::ceil(labelWidth / std::max(1.0, slot))));
   for (size_t i = 0; i < n; ++i) {
     const long c = histogram.counts[i];
     const double hgt = peak > 0 ? plotH * static_cast<double>(c) / static_cast<double>(peak) : 0;
