@@ -439,7 +439,7 @@ TEST_F(ViewerScreenshot, BadUsageExitsTwo) {
 }  // namespace
 
 // --bake: a folder from `quadcage bake` drawn as its cage textured with one map, the
-// colour map's bar in the bottom-left corner; --bake-map switches the map.
+// colour map's bar in the bottom-right corner; --bake-map switches the map.
 TEST_F(ViewerScreenshot, BakedMapsAreDrawnOnTheCageWithTheirLegend) {
   const std::string bake = dir_ + "/torus_bake";
   std::string log;
@@ -460,8 +460,8 @@ TEST_F(ViewerScreenshot, BakedMapsAreDrawnOnTheCageWithTheirLegend) {
     EXPECT_GT(meshFraction(*png), 0.05);
     EXPECT_TRUE(isBackground(png->at(479, 0)));
   }
-  // Legend bar (viewer/BakeRenderer.h legendRect: x 16.., bottom 16 px up, width / 3).
-  const int barLeft = 16 + 2, barRight = 16 + 160 - 3, barY = 360 - 16 - 9 / 2 - 1;
+  // Legend bar (viewer/BakeRenderer.h legendRect: right edge 16 px in, bottom 16 px up, width / 3).
+  const int barLeft = 480 - 16 - 160 + 2, barRight = 480 - 16 - 3, barY = 360 - 16 - 9 / 2 - 1;
   auto near = [](const std::array<int, 3>& a, const std::array<uint8_t, 3>& b, int tolerance) {
     for (int k = 0; k < 3; ++k)
       if (std::abs(a[k] - b[k]) > tolerance) return false;

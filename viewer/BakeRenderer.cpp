@@ -61,7 +61,7 @@ LegendRect legendRect(int width, int height) {
   LegendRect r;
   r.width = std::clamp(width / 3, 16, 360);
   r.height = std::clamp(height / 40, 6, 18);
-  r.x = 16;
+  r.x = width - 16 - r.width;  // bottom right: the panel sits on the left
   r.y = height - 16 - r.height;
   return r;
 }

@@ -2,7 +2,7 @@
 // GPU side of a baked map on its cage (BakeData.h): the cage's fan triangles with the
 // map's PNG as a texture (linear + mip-maps: the bake's gutters keep tiles from
 // bleeding), lightly lit so the colours stay readable, and the colour map's bar in the
-// bottom-left corner (the numbers of its range are the panel's, and stdout's in
+// bottom-right corner (the numbers of its range are the panel's, and stdout's in
 // screenshot mode).
 #include <Eigen/Core>
 #include <array>

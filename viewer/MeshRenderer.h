@@ -36,7 +36,7 @@ struct DrawOptions {
   bool cageDefects = true;    // input triangles near extraction defects in orange
   // Baked map (BakeRenderer), drawn instead of the plain fill when the scene has one.
   bool bakeMap = true;
-  bool bakeLegend = true;     // the colour map's bar in the bottom-left corner
+  bool bakeLegend = true;     // the colour map's bar in the bottom-right corner
 };
 
 class MeshRenderer {

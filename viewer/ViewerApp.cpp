@@ -760,13 +760,13 @@ class App {
     ImGui::Begin("quadcage", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     panelFile();
     panelDisplay();
+    panelBake();
     panelReport();
     panelSubdivision();
     panelField();
     panelParam();
     panelSmooth();
     panelRemesh();
-    panelBake();
     panelScreenshot();
     panelHelp();
     ImGui::End();
@@ -828,7 +828,9 @@ class App {
     ImGui::SameLine(width - ImGui::CalcTextSize(hi).x);
     ImGui::TextUnformatted(hi);
     ImGui::Text("%s; min %.4g, mean %.4g, max %.4g", m.colormap.c_str(), m.min, m.mean, m.max);
+    ImGui::PushTextWrapPos(0.0f);
     ImGui::TextDisabled("values beyond the range are clamped; black: outside every tile, grey: no value");
+    ImGui::PopTextWrapPos();
     ImGui::PopID();
   }
 
