@@ -1,0 +1,59 @@
+#pragma once
+// An editing session (issue 7): the triangle mesh, its constraints, field, cut graph
+// and map (LocalState), the quad mesh extracted from the map, and an undo / redo stack
+// of brush operations. The mesh is kept as the vertex / triangle lists it was built
+// from, so that a loaded session rebuilds the same OpenMesh indices (edges and
+// halfedges are numbered by the order of add_face) that the state refers to.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "comb/CombTool.h"
+#include "session/Pipeline.h"
+#include "session/StateDelta.h"
+
+namespace quadcage {
+
+struct SessionSettings {
+  int targetFaces = 2000;       // the global map's scale, when edgeLength <= 0
+  double edgeLength = 0;
+  bool features = false;        // feature edges on iso-lines
+  bool boundaryIsoLines = true;
+};
+
+struct SessionEdit {
+  BrushKind kind = BrushKind::Comb;
+  StateDelta delta;
+  PolyMesh quads;  // the quad mesh of the other side (before on the undo stack, after on redo)
+};
+
+struct Session {
+  std::vector<Vec3> points;
+  std::vector<std::array<int, 3>> triangles;
+  TriMesh mesh;                 // built from points / triangles
+  SurfaceGeometry geometry;     // of mesh
+  SessionSettings settings;
+  LocalState state;
+  PolyMesh quads;
+  std::vector<SessionEdit> undo, redo;  // back() is the next to undo / redo
+};
+
+// The mesh of the lists, built in triangle order. Throws std::invalid_argument for an
+// index out of range or a triangle OpenMesh refuses (non-manifold).
+TriMesh buildSessionMesh(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles);
+
+// Global pipeline (field stage with feature alignment, as `quadcage remesh`, map stage,
+// extraction) on a copy of `mesh` rebuilt from its lists.
+Session createSession(const TriMesh& mesh, const SessionSettings& settings);
+
+// The global map's options for local operations.
+MiqOptions sessionMiqOptions(const Session& session);
+
+// Applies a brush; on success the change goes on the undo stack (redo is cleared) and
+// the quad mesh is replaced. `options.remesh.param.miq` is set from the session.
+BrushResult applyBrush(Session& session, const std::vector<SurfaceSample>& samples, BrushOptions options);
+
+bool undo(Session& session);  // false: nothing to undo
+bool redo(Session& session);
+
+}  // namespace quadcage

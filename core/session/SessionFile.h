@@ -1,0 +1,30 @@
+#pragma once
+// The session file: one binary file, written atomically (io/AtomicFile.h). Binary and
+// not JSON because the state must come back bit for bit (doubles as their 8 bytes, no
+// decimal round trip, -0.0 stays -0.0) and a session of a 350k-triangle mesh holds
+// millions of numbers. Layout (little endian):
+//   8 bytes magic "\x89QCSESS\n" (the high byte and the newline catch text-mode damage)
+//   u32 format version, u64 payload size, u64 FNV-1a hash of the payload, payload.
+// The payload: settings, mesh lists, LocalState, quad mesh (the undo stack is not
+// saved: a loaded session starts without history). Every count is checked against the
+// bytes left and against the mesh, so a damaged file is an error, never a crash.
+#include <string>
+
+#include "session/Session.h"
+
+namespace quadcage {
+
+constexpr unsigned kSessionFormatVersion = 1;
+
+// Throws std::runtime_error when the file cannot be written (nothing is left behind).
+void saveSession(const Session& session, const std::string& path);
+
+// Throws InputFileError (io/InputFileError.h) naming the file: missing, not a session,
+// another format version, truncated, checksum mismatch, inconsistent content.
+Session loadSession(const std::string& path);
+
+// The bytes saveSession writes (for tests: save -> load -> save is byte-identical).
+std::string serializeSession(const Session& session);
+Session deserializeSession(const std::string& bytes, const std::string& name);
+
+}  // namespace quadcage

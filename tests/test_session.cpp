@@ -1,0 +1,184 @@
+// The editing session: undo / redo of brush operations from stored deltas (undo after
+// N strokes is the initial state bit for bit, redo the final one), and the session
+// file: save -> load -> save is byte-identical, a loaded session edits exactly as the
+// saved one, and a truncated, corrupted, foreign or other-version file is refused with
+// a message naming it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "TestPaths.h"
+#include "io/InputFileError.h"
+#include "mesh/MeshIO.h"
+#include "session/SessionFile.h"
+
+using namespace quadcage;
+
+namespace {
+
+std::vector<SurfaceSample> strokeAt(const Session& s, int vertex, double turn, double length) {
+  const double h = 1.0 / s.state.map.scale;
+  auto v = OpenMesh::make_smart(s.mesh.vertex_handle(vertex), s.mesh);
+  Vec3 n(0, 0, 0);
+  for (auto f : v.faces()) n += s.geometry.frames[f.idx()].n;
+  n.normalize();
+  Vec3 a = s.mesh.point(v.outgoing_halfedges().begin()->to()) - s.mesh.point(v);
+  a = (a - dot(a, n) * n).normalized();
+  Vec3 t = std::cos(turn) * a + std::sin(turn) * cross(n, a);
+  std::vector<Vec3> points;
+  const int m = static_cast<int>(std::ceil(4 * length / h));
+  for (int j = 0; j <= m; ++j) points.push_back(s.mesh.point(v) + t * (length * j / m));
+  SurfaceProjector projector(s.mesh);
+  return projectStroke(s.mesh, projector, points);
+}
+
+bool sameQuads(const PolyMesh& a, const PolyMesh& b) {
+  if (a.n_vertices() != b.n_vertices() || a.n_faces() != b.n_faces()) return false;
+  for (auto v : a.vertices())
+    if (std::memcmp(&a.point(v), &b.point(b.vertex_handle(v.idx())), sizeof(Vec3)) != 0) return false;
+  for (auto f : a.faces()) {
+    std::vector<int> fa, fb;
+    for (auto v : f.vertices()) fa.push_back(v.idx());
+    for (auto v : OpenMesh::make_smart(b.face_handle(f.idx()), b).vertices()) fb.push_back(v.idx());
+    if (fa != fb) return false;
+  }
+  return true;
+}
+
+Session spotSession() {
+  SessionSettings settings;
+  settings.targetFaces = 2500;
+  return createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
+}
+
+void expectRefused(const std::string& path, const std::string& bytes, const std::string& why) {
+  quadcage::test::writeFile(path, bytes);
+  try {
+    loadSession(path);
+    ADD_FAILURE() << why << ": loaded";
+  } catch (const InputFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    EXPECT_EQ(e.file(), path);
+  }
+}
+
+}  // namespace
+
+TEST(Session, UndoAfterStrokesRestoresTheInitialStateRedoReapplies) {
+  Session s = spotSession();
+  ASSERT_TRUE(s.state.extractionClean);
+  const LocalState initial = s.state;
+  const PolyMesh initialQuads = s.quads;
+  const int n = static_cast<int>(s.mesh.n_vertices());
+  const double h = 1.0 / s.state.map.scale;
+  std::vector<std::vector<SurfaceSample>> strokes = {strokeAt(s, n / 2, 0.5, 6 * h), strokeAt(s, n / 5, 0.3, 5 * h),
+                                                     strokeAt(s, n / 2, 1.2, 4 * h)};
+  std::vector<LocalState> after;
+  for (const auto& stroke : strokes) {
+    BrushResult r = applyBrush(s, stroke, {});
+    ASSERT_TRUE(r.remesh.success) << r.remesh.message;
+    after.push_back(s.state);
+  }
+  EXPECT_EQ(s.undo.size(), 3u);
+  const PolyMesh finalQuads = s.quads;
+  // The stack holds what changed, not copies of the state.
+  for (const SessionEdit& e : s.undo) EXPECT_LT(e.delta.where.halfedges.size(), s.mesh.n_halfedges() / 2);
+  for (int i = 2; i >= 0; --i) {
+    EXPECT_TRUE(identicalStates(s.state, after[i])) << "before undo " << i;
+    ASSERT_TRUE(undo(s));
+  }
+  EXPECT_FALSE(undo(s));
+  EXPECT_TRUE(identicalStates(s.state, initial));
+  EXPECT_TRUE(sameQuads(s.quads, initialQuads));
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(redo(s));
+    EXPECT_TRUE(identicalStates(s.state, after[i])) << "redo " << i;
+  }
+  EXPECT_FALSE(redo(s));
+  EXPECT_TRUE(sameQuads(s.quads, finalQuads));
+  // A new operation after an undo drops the redo branch.
+  ASSERT_TRUE(undo(s));
+  BrushOptions re;
+  re.kind = BrushKind::Reparameterize;
+  re.radius = 3 * h;
+  ASSERT_TRUE(applyBrush(s, strokes[0], re).remesh.success);
+  EXPECT_TRUE(s.redo.empty());
+  // A rolled-back operation records nothing.
+  BrushOptions failing;
+  failing.remesh.seamlessTolerance = -1;
+  failing.remesh.maxGrowRounds = 0;
+  const LocalState beforeFailure = s.state;
+  BrushResult r = applyBrush(s, strokes[1], failing);
+  EXPECT_TRUE(r.remesh.rolledBack);
+  EXPECT_EQ(s.undo.size(), 3u);
+  EXPECT_TRUE(identicalStates(s.state, beforeFailure));
+}
+
+TEST(SessionFile, SaveLoadSaveIsByteIdenticalAndEditsTheSame) {
+  Session s = spotSession();
+  const double h = 1.0 / s.state.map.scale;
+  ASSERT_TRUE(applyBrush(s, strokeAt(s, static_cast<int>(s.mesh.n_vertices() / 2), 0.5, 6 * h), {}).remesh.success);
+  const std::string dir = quadcage::test::scratchDir("SessionFile");
+  const std::string a = dir + "/a.qcs", b = dir + "/b.qcs";
+  saveSession(s, a);
+  Session loaded = loadSession(a);
+  EXPECT_TRUE(identicalStates(loaded.state, s.state));
+  EXPECT_TRUE(sameQuads(loaded.quads, s.quads));
+  EXPECT_EQ(loaded.mesh.n_halfedges(), s.mesh.n_halfedges());
+  EXPECT_TRUE(loaded.undo.empty());
+  saveSession(loaded, b);
+  EXPECT_EQ(quadcage::test::readFile(a), quadcage::test::readFile(b));
+  // The rebuilt mesh numbers edges as the saved one did: the same stroke gives the same state.
+  auto stroke = strokeAt(s, static_cast<int>(s.mesh.n_vertices() / 5), 0.3, 5 * h);
+  BrushResult r1 = applyBrush(s, stroke, {});
+  BrushResult r2 = applyBrush(loaded, stroke, {});
+  ASSERT_TRUE(r1.remesh.success) << r1.remesh.message;
+  ASSERT_TRUE(r2.remesh.success);
+  EXPECT_TRUE(identicalStates(loaded.state, s.state));
+}
+
+TEST(SessionFile, DamagedForeignAndOtherVersionFilesAreRefused) {
+  Session s = spotSession();
+  const std::string dir = quadcage::test::scratchDir("SessionFileBad");
+  const std::string good = serializeSession(s), path = dir + "/bad.qcs";
+  expectRefused(path, good.substr(0, good.size() / 2), "truncated");
+  expectRefused(path, good.substr(0, 12), "truncated");
+  expectRefused(path, good.substr(0, 5), "not a quadcage session");
+  expectRefused(path, "v 0 0 0\nf 1 2 3\n", "not a quadcage session");
+  expectRefused(path, "", "not a quadcage session");
+  std::string flipped = good;
+  flipped[good.size() / 3] ^= 0x10;
+  expectRefused(path, flipped, "checksum");
+  expectRefused(path, good + "x", "bytes after the payload");
+  std::string version = good;
+  version[8] = 7;  // the u32 version after the magic
+  expectRefused(path, version, "version 7");
+  try {
+    loadSession(dir + "/missing.qcs");
+    ADD_FAILURE() << "missing file loaded";
+  } catch (const InputFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.qcs"), std::string::npos);
+  }
+  // Every truncation length and a corrupted payload with a matching checksum (a
+  // consistent lie the counts must catch) fail cleanly, never crash.
+  for (size_t n = 0; n < good.size(); n += good.size() / 97 + 1) {
+    EXPECT_THROW(deserializeSession(good.substr(0, n), "t"), InputFileError) << n;
+  }
+  auto withHash = [](std::string bytes) {  // FNV-1a of the payload, as the writer does
+    uint64_t h = 1469598103934665603ull;
+    for (size_t i = 28; i < bytes.size(); ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 1099511628211ull;
+    std::memcpy(&bytes[20], &h, 8);
+    return bytes;
+  };
+  EXPECT_NO_THROW(deserializeSession(withHash(good), "t"));
+  std::string lie = good;
+  const uint64_t huge = uint64_t(1) << 60;
+  std::memcpy(&lie[28 + 14], &huge, 8);  // the vertex count after the settings
+  expectRefused(path, withHash(lie), "exceeds the file");
+  lie = good;
+  const int32_t badIndex = 1 << 30;
+  std::memcpy(&lie[28 + 14 + 8 + 24 * s.points.size() + 8], &badIndex, 4);  // the first triangle's first vertex
+  expectRefused(path, withHash(lie), "out of range");
+}
