@@ -15,6 +15,7 @@
 #include "quality/QuadMeshQuality.h"
 #include "session/Pipeline.h"
 #include "session/QuadExtractionStage.h"
+#include "session/SessionFile.h"
 #include "session/SmoothMapStage.h"
 
 namespace quadcage::cli {
@@ -22,6 +23,7 @@ namespace quadcage::cli {
 namespace {
 struct RemeshOptions {
   std::string input, output, report;
+  std::string session;  // --save-session
   int faces = 2000;
   double edgeLength = 0;
   bool features = false;
@@ -81,12 +83,24 @@ int runRemesh(const RemeshOptions& o) {
     throw std::invalid_argument("-o " + o.output + ": unsupported mesh format (use .obj, .ply, .off or .stl)");
   if (!o.report.empty() && std::filesystem::path(o.report).extension() != ".json")
     throw std::invalid_argument("--report " + o.report + ": the report is JSON (use .json)");
+  if (!o.session.empty() && o.method != "miq")
+    throw std::invalid_argument("--save-session " + o.session + ": sessions hold a cross field (use --method miq)");
   auto progress = [&](const std::string& stage, double seconds) {
     if (!o.quiet) std::cerr << "  " << stage << " " << seconds << " s\n";
   };
   auto t = Clock::now();
   TriMeshLoad load = loadTriMesh(o.input);
   for (const auto& r : load.repairs) std::cerr << "note: " << o.input << ": " << r << "\n";
+  // A session refers to edges and halfedges by index: the pipeline runs on the mesh
+  // rebuilt from the lists the session file stores, so a loaded session numbers them alike.
+  std::vector<Vec3> sessionPoints;
+  std::vector<std::array<int, 3>> sessionTriangles;
+  if (!o.session.empty()) {
+    sessionMeshLists(load.mesh, sessionPoints, sessionTriangles);
+    load.mesh = buildSessionMesh(sessionPoints, sessionTriangles);
+  }
+  std::unique_ptr<FieldStage> sessionField;
+  std::unique_ptr<MapStage> sessionMap;
   const double secondsLoad = since(t);
   progress("load", secondsLoad);
 
@@ -182,6 +196,10 @@ int runRemesh(const RemeshOptions& o) {
                    {"field", stage.secondsGeometry + stage.secondsConstraints + stage.secondsField},
                    {"cut", stage.secondsCut},
                    {"map", secondsMap}};
+    if (!o.session.empty()) {
+      sessionField = std::make_unique<FieldStage>(std::move(stage));
+      sessionMap = std::make_unique<MapStage>(std::move(mapStage));
+    }
   }
 
   t = Clock::now();
@@ -210,6 +228,19 @@ int runRemesh(const RemeshOptions& o) {
                       {"extraction", extractionJson(rs, quads.report.defectTriangles.size())},
                       {"quality", qualityJson(quality)},
                       {"seconds", secondsJson}};
+  if (!o.session.empty()) {
+    t = Clock::now();
+    SessionSettings settings;
+    settings.targetFaces = o.faces;
+    settings.edgeLength = o.edgeLength;
+    settings.features = o.features;
+    Session session = sessionFromStages(std::move(sessionPoints), std::move(sessionTriangles), load.mesh, settings,
+                                        *sessionField, *sessionMap, quads);
+    saveSession(session, o.session);
+    secondsJson["session"] = since(t);
+    j["seconds"] = secondsJson;
+    j["session"] = o.session;
+  }
   writeMesh(quads.quads, o.output);
   if (!o.report.empty()) writeTextFileAtomically(o.report, j.dump(2) + "\n");
   if (!quads.report.clean())
@@ -244,6 +275,7 @@ void addRemeshCommand(CLI::App& app, RunFunction& run) {
       ->check(CLI::IsMember({"miq", "smooth"}));
   cmd->add_flag("!--cholmod", o->eigenSolver, "smooth: CHOLMOD instead of Eigen's SimplicialLLT for the Newton systems");
   cmd->add_option("--report", o->report, "Write the quality report (.json)");
+  cmd->add_option("--save-session", o->session, "Write an editing session for quadcage comb (miq; binary .qcs)");
   cmd->add_flag("--json", o->json, "Print the report as JSON");
   cmd->add_flag("-q,--quiet", o->quiet, "No per-stage progress on stderr");
   cmd->callback([o, &run] { run = [o] { return runRemesh(*o); }; });

@@ -19,5 +19,6 @@ void addStatsCommand(CLI::App& app, RunFunction& run);
 void addRemeshCommand(CLI::App& app, RunFunction& run);
 void addBakeCommand(CLI::App& app, RunFunction& run);
 void addReportCommand(CLI::App& app, RunFunction& run);
+void addCombCommand(CLI::App& app, RunFunction& run);
 
 }  // namespace quadcage::cli

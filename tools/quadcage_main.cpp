@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "Commands.h"
+#include "io/InputFileError.h"
 #include "mesh/MeshError.h"
 
 int main(int argc, char** argv) {
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   addRemeshCommand(app, run);
   addBakeCommand(app, run);
   addReportCommand(app, run);
+  addCombCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -36,6 +38,9 @@ int main(int argc, char** argv) {
   try {
     return run ? run() : kUsage;
   } catch (const quadcage::MeshError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const quadcage::InputFileError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kBadInput;
   } catch (const std::invalid_argument& e) {

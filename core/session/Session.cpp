@@ -3,7 +3,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "session/QuadExtractionStage.h"
 
 namespace quadcage {
 
@@ -30,30 +29,48 @@ MiqOptions sessionMiqOptions(const Session& s) {
   return miq;
 }
 
-Session createSession(const TriMesh& input, const SessionSettings& settings) {
+void sessionMeshLists(const TriMesh& mesh, std::vector<Vec3>& points, std::vector<std::array<int, 3>>& triangles) {
+  points.clear();
+  triangles.clear();
+  for (auto v : mesh.vertices()) points.push_back(mesh.point(v));
+  for (auto f : mesh.faces()) {
+    auto h = f.halfedge();
+    triangles.push_back({h.from().idx(), h.to().idx(), h.next().to().idx()});
+  }
+}
+
+Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 3>> triangles, TriMesh mesh,
+                          const SessionSettings& settings, const FieldStage& field, const MapStage& map,
+                          QuadExtractionStage quads) {
   Session s;
   s.settings = settings;
-  for (auto v : input.vertices()) s.points.push_back(input.point(v));
-  for (auto f : input.faces()) {
-    auto h = f.halfedge();
-    s.triangles.push_back({h.from().idx(), h.to().idx(), h.next().to().idx()});
-  }
-  s.mesh = buildSessionMesh(s.points, s.triangles);
-  FieldStageOptions fieldOptions;
-  fieldOptions.constraints.alignToFeatures = true;
-  FieldStage field = runFieldStage(s.mesh, fieldOptions);
-  MiqOptions miq;
-  miq.targetFaces = settings.targetFaces;
-  miq.edgeLength = settings.edgeLength;
-  miq.boundaryIsoLines = settings.boundaryIsoLines;
-  MapStage map = runMapStage(s.mesh, field, miq, settings.features);
-  s.geometry = std::move(field.geometry);
+  s.points = std::move(points);
+  s.triangles = std::move(triangles);
+  s.mesh = std::move(mesh);
+  s.geometry = field.geometry;
   s.state = makeLocalState(field, map);
-  QuadExtractionStage quads = runQuadExtraction(s.mesh, s.state.map);
   s.state.nonQuadFaces = quads.report.stats.nonQuads;
   s.state.extractionClean = quads.report.clean();
   s.quads = std::move(quads.quads);
   return s;
+}
+
+Session createSession(const TriMesh& input, const SessionSettings& settings) {
+  std::vector<Vec3> points;
+  std::vector<std::array<int, 3>> triangles;
+  sessionMeshLists(input, points, triangles);
+  TriMesh mesh = buildSessionMesh(points, triangles);
+  FieldStageOptions fieldOptions;
+  fieldOptions.constraints.alignToFeatures = true;
+  FieldStage field = runFieldStage(mesh, fieldOptions);
+  MiqOptions miq;
+  miq.targetFaces = settings.targetFaces;
+  miq.edgeLength = settings.edgeLength;
+  miq.boundaryIsoLines = settings.boundaryIsoLines;
+  MapStage map = runMapStage(mesh, field, miq, settings.features);
+  QuadExtractionStage quads = runQuadExtraction(mesh, map.miq.map);
+  return sessionFromStages(std::move(points), std::move(triangles), std::move(mesh), settings, field, map,
+                           std::move(quads));
 }
 
 BrushResult applyBrush(Session& s, const std::vector<SurfaceSample>& samples, BrushOptions options) {

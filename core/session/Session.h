@@ -10,6 +10,7 @@
 
 #include "comb/CombTool.h"
 #include "session/Pipeline.h"
+#include "session/QuadExtractionStage.h"
 #include "session/StateDelta.h"
 
 namespace quadcage {
@@ -42,9 +43,18 @@ struct Session {
 // index out of range or a triangle OpenMesh refuses (non-manifold).
 TriMesh buildSessionMesh(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles);
 
+// The vertex / triangle lists of a mesh (each triangle from the from-vertex of its halfedge).
+void sessionMeshLists(const TriMesh& mesh, std::vector<Vec3>& points, std::vector<std::array<int, 3>>& triangles);
+
 // Global pipeline (field stage with feature alignment, as `quadcage remesh`, map stage,
 // extraction) on a copy of `mesh` rebuilt from its lists.
 Session createSession(const TriMesh& mesh, const SessionSettings& settings);
+
+// A session from pipeline results computed elsewhere (quadcage remesh): `mesh` must be
+// buildSessionMesh(points, triangles) and the stages computed on it.
+Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 3>> triangles, TriMesh mesh,
+                          const SessionSettings& settings, const FieldStage& field, const MapStage& map,
+                          QuadExtractionStage quads);
 
 // The global map's options for local operations.
 MiqOptions sessionMiqOptions(const Session& session);
