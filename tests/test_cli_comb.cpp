@@ -60,6 +60,25 @@ TEST(CliComb, RemeshSaveSessionCombJsonExport) {
   EXPECT_EQ(j["output"], next);
 }
 
+TEST(CliComb, KittenSampleStroke) {
+  const std::string dir = scratchDir("CliCombKitten");
+  const std::string session = dir + "/kitten.qcs";
+  std::string text;
+  ASSERT_EQ(cli("remesh " + quote(samplePath("kitten.obj")) + " -o " + quote(dir + "/k.obj") +
+                    " -q --save-session " + quote(session),
+                &text),
+            0)
+      << text;
+  ASSERT_EQ(cli("comb " + quote(session) + " --stroke " + quote(samplePath("stroke_kitten_back.json")) + " --json -q",
+                &text, true),
+            0)
+      << text;
+  nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["radius"].get<double>(), 25.0) << "the stroke file's radius";
+  EXPECT_EQ(j["quads"]["non_quads"], 0);
+}
+
 TEST(CliComb, BadInputFailsCleanly) {
   const std::string dir = scratchDir("CliCombBad");
   const std::string session = dir + "/torus.qcs", out = dir + "/out.qcs", stroke = dir + "/stroke.json";
