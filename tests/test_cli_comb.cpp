@@ -28,6 +28,9 @@ TEST(CliComb, RemeshSaveSessionCombJsonExport) {
             0)
       << text;
   ASSERT_TRUE(fileExists(session));
+  // The session does not change the cage: the pipeline runs on the same numbering.
+  ASSERT_EQ(cli("remesh " + quote(samplePath("spot.obj")) + " -o " + quote(dir + "/plain.obj") + " --faces 2500 -q", &text), 0);
+  EXPECT_EQ(readFile(dir + "/plain.obj"), readFile(cage));
   const std::string before = readFile(session);
   ASSERT_EQ(cli("comb " + quote(session) + " --stroke " + quote(samplePath("stroke_spot_side.json")) + " -o " +
                     quote(next) + " --export " + quote(combed) + " --json -q",

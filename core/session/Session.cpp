@@ -33,9 +33,22 @@ void sessionMeshLists(const TriMesh& mesh, std::vector<Vec3>& points, std::vecto
   points.clear();
   triangles.clear();
   for (auto v : mesh.vertices()) points.push_back(mesh.point(v));
+  // Each triangle in the order add_face was given it, so that a mesh that was built
+  // face by face (as the loaders do) is rebuilt with the same edge and halfedge numbers:
+  // add_face makes the face's halfedge start at a fixed position of its vertex list.
+  static const int start = [] {
+    TriMesh probe;
+    auto a = probe.add_vertex(Vec3(0, 0, 0)), b = probe.add_vertex(Vec3(1, 0, 0)), c = probe.add_vertex(Vec3(0, 1, 0));
+    auto f = probe.add_face(a, b, c);
+    return probe.from_vertex_handle(probe.halfedge_handle(f)).idx();
+  }();
   for (auto f : mesh.faces()) {
     auto h = f.halfedge();
-    triangles.push_back({h.from().idx(), h.to().idx(), h.next().to().idx()});
+    std::array<int, 3> tri;
+    tri[start] = h.from().idx();
+    tri[(start + 1) % 3] = h.to().idx();
+    tri[(start + 2) % 3] = h.next().to().idx();
+    triangles.push_back(tri);
   }
 }
 

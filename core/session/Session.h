@@ -43,7 +43,8 @@ struct Session {
 // index out of range or a triangle OpenMesh refuses (non-manifold).
 TriMesh buildSessionMesh(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles);
 
-// The vertex / triangle lists of a mesh (each triangle from the from-vertex of its halfedge).
+// The vertex / triangle lists of a mesh; for a mesh built face by face, building them
+// again gives the same numbering of edges and halfedges.
 void sessionMeshLists(const TriMesh& mesh, std::vector<Vec3>& points, std::vector<std::array<int, 3>>& triangles);
 
 // Global pipeline (field stage with feature alignment, as `quadcage remesh`, map stage,
