@@ -26,7 +26,9 @@ add_executable(quadcage-viewer
   Scene.cpp
   Screenshot.cpp
   BakeData.cpp
-  BakeRenderer.cpp)
+  BakeRenderer.cpp
+  BrushData.cpp
+  BrushRenderer.cpp)
 target_compile_definitions(quadcage-viewer PRIVATE GL_GLEXT_PROTOTYPES)
 find_package(Threads REQUIRED)
 target_link_libraries(quadcage-viewer PRIVATE

@@ -59,6 +59,11 @@ inline constexpr std::array<uint8_t, 3> kParamDegenerateRGB8 = {255, 0, 255};
 inline constexpr std::array<uint8_t, 3> kCageEdgeRGB8 = {10, 75, 80};
 inline constexpr std::array<uint8_t, 3> kCageDefectRGB8 = {255, 105, 20};
 
+// Brushes (issue 7): the stroke on the surface and the region it will remesh, blended.
+inline constexpr std::array<uint8_t, 3> kBrushStrokeRGB8 = {255, 255, 255};
+inline constexpr std::array<float, 3> kBrushRegion = {0.20f, 0.55f, 1.00f};
+inline constexpr float kBrushRegionAlpha = 0.35f;
+
 inline constexpr std::array<uint8_t, 3> singularityRGB8(int index4) {
   switch (index4) {
     case 1: return kSingularity3RGB8;

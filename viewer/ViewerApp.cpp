@@ -12,13 +12,17 @@
 #include <algorithm>
 #include <array>
 #include <cfloat>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <fstream>
+#include <future>
 #include <iterator>
+#include <sstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -26,6 +30,8 @@
 
 #include "BakeData.h"
 #include "BakeRenderer.h"
+#include "BrushData.h"
+#include "BrushRenderer.h"
 #include "CageRenderer.h"
 #include "FieldPreview.h"
 #include "LoadedMesh.h"
@@ -39,6 +45,7 @@
 #include "SubdivisionPreview.h"
 #include "Window.h"
 #include "mesh/MeshIO.h"
+#include "session/SessionFile.h"
 
 namespace quadcage::viewer {
 
@@ -359,9 +366,11 @@ void drawReport(const ValidationReport& report) {
 class App {
  public:
   App(const ViewerOptions& options, std::optional<LoadedMesh> initial, std::optional<BakeView> bake = std::nullopt,
-      int bakeMap = 0, const MapTexture* bakeTexture = nullptr)
-      : options_(options), window_(windowOptions(options)), imgui_(window_.handle()) {
+      int bakeMap = 0, const MapTexture* bakeTexture = nullptr, std::optional<Session> session = std::nullopt,
+      std::vector<ReplayEvent> replay = {})
+      : options_(options), window_(windowOptions(options)), imgui_(window_.handle()), replay_(std::move(replay)) {
     renderer_ = std::make_unique<MeshRenderer>();
+    brushRenderer_ = std::make_unique<BrushRenderer>();
     if (bake && bakeTexture) {
       bake_ = std::move(bake);
       bakeRenderer_ = std::make_unique<BakeRenderer>();
@@ -379,6 +388,11 @@ class App {
     camera_.setPreset(options.view);
     glfwSetWindowUserPointer(window_.handle(), this);
     glfwSetDropCallback(window_.handle(), &App::onDrop);
+    // ImGui's backend installed its button and key callbacks: ours chain to them. The
+    // replay calls the same mouseButton / cursorMoved / keyEvent handlers.
+    glfwSetCursorPosCallback(window_.handle(), &App::onCursorPos);
+    imguiMouseButton_ = glfwSetMouseButtonCallback(window_.handle(), &App::onMouseButton);
+    imguiKey_ = glfwSetKeyCallback(window_.handle(), &App::onKey);
     const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const char* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
     glInfo_ = std::string(renderer ? renderer : "?") + ", OpenGL " + (version ? version : "?");
@@ -416,6 +430,7 @@ class App {
       } else if (options.field) {
         requestField();
       }
+      if (session) adoptSession(std::move(*session), "opened " + baseName(options.sessionPath));
     }
   }
 
@@ -423,6 +438,7 @@ class App {
     int eagerFrames = 3;
     int idleFrames = 0;
     const bool snapshotRun = !options_.uiScreenshotPath.empty();
+    const bool replayRun = !options_.replayPath.empty();
     for (int frame = 0; !window_.shouldClose(); ++frame) {
       if (preview_ && preview_->poll()) refreshUpload();
       if (field_ && field_->poll()) {
@@ -433,6 +449,12 @@ class App {
       if (smooth_ && smooth_->poll()) uploadSmooth();
       if (remesh_ && remesh_->poll()) uploadRemesh();
       if (cagePreview_ && cagePreview_->poll()) refreshCageUpload();
+      pollComb();
+      if (replayRun && replayStep(frame)) {
+        int width = 0, height = 0;
+        window_.framebufferSize(&width, &height);
+        return finishReplay(width, height);
+      }
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
@@ -443,6 +465,8 @@ class App {
       window_.framebufferSize(&width, &height);
       if (width > 0 && height > 0) {
         drawScene(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height, bakeShown());
+        brushRenderer_->draw(camera_.view(), camera_.projection(static_cast<float>(width) / static_cast<float>(height)),
+                             width, height);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         // The window as the user sees it, once ImGui has laid out its panel and any
         // subdivision or field asked for on the command line has arrived.
@@ -459,7 +483,7 @@ class App {
         open(path);
       }
       // Sleep while nothing happens; a few frames after every wake-up let ImGui settle.
-      if (eagerFrames > 0 || snapshotRun) {
+      if (eagerFrames > 0 || snapshotRun || replayRun) {
         glfwPollEvents();
         --eagerFrames;
       } else {
@@ -512,6 +536,7 @@ class App {
   }
 
   void setMesh(LoadedMesh mesh) {
+    dropSession();     // the session belongs to the old mesh (waits for its job)
     preview_.reset();  // waits for a job on the old cage
     field_.reset();    // and for a field job on the old mesh
     param_.reset();    // and for a map job (core's solver cannot be interrupted)
@@ -649,7 +674,7 @@ class App {
   bool working() const {
     return (preview_ && preview_->busy()) || (field_ && field_->busy()) || (param_ && param_->busy()) ||
            (smooth_ && smooth_->busy()) ||
-           (remesh_ && remesh_->busy()) || (cagePreview_ && cagePreview_->busy());
+           (remesh_ && remesh_->busy()) || (cagePreview_ && cagePreview_->busy()) || combJob_.valid();
   }
 
   void requestRemesh() {
@@ -729,7 +754,9 @@ class App {
     window_.windowSize(&windowWidth, &windowHeight);
     if (!io.WantCaptureMouse) {
       const bool panButton = io.MouseDown[1] || io.MouseDown[2] || (io.MouseDown[0] && io.KeyShift);
-      if (panButton)
+      if (brushing_)
+        ;  // the left drag draws a stroke (mouseButton / cursorMoved)
+      else if (panButton)
         camera_.pan(io.MouseDelta.x, io.MouseDelta.y, static_cast<float>(windowHeight));
       else if (io.MouseDown[0])
         camera_.orbit(io.MouseDelta.x, io.MouseDelta.y);
@@ -767,6 +794,7 @@ class App {
     panelParam();
     panelSmooth();
     panelRemesh();
+    panelComb();
     panelScreenshot();
     panelHelp();
     ImGui::End();
@@ -1411,6 +1439,392 @@ class App {
     }
   }
 
+  // ---- Comb (issue 7 item 8): a session, the brushes, undo / redo, the --replay ----
+
+  // What a worker job hands back: the session it owned, and what happened to it.
+  struct CombJob {
+    std::optional<Session> session;
+    std::string error;                 // the job threw (nothing changed)
+    std::optional<BrushResult> brush;  // a brush ran (success or rollback)
+    std::string created;               // a session was created: its description
+    CageDrawData draw;                 // of session->quads
+    double seconds = 0;
+  };
+
+  static void onCursorPos(GLFWwindow* window, double x, double y) {
+    if (auto* app = static_cast<App*>(glfwGetWindowUserPointer(window))) app->cursorMoved(x, y);
+  }
+  static void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
+    auto* app = static_cast<App*>(glfwGetWindowUserPointer(window));
+    if (app && app->imguiMouseButton_) app->imguiMouseButton_(window, button, action, mods);
+    if (app) app->mouseButton(button, action, mods);
+  }
+  static void onKey(GLFWwindow* window, int key, int scancode, int action, int mods) {
+    auto* app = static_cast<App*>(glfwGetWindowUserPointer(window));
+    if (app && app->imguiKey_) app->imguiKey_(window, key, scancode, action, mods);
+    if (app) app->keyEvent(key, action, mods);
+  }
+
+  bool combBusy() const { return combJob_.valid(); }
+  bool canBrush() const { return session_.has_value() && !combBusy() && picker_; }
+
+  double brushRadius() const { return combRadiusUi_ > 0 ? combRadiusUi_ : defaultRadius_; }
+
+  void mouseButton(int button, int action, int mods) {
+    if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+    if (action == GLFW_PRESS) {
+      const bool wanted = brushMode_ || (mods & GLFW_MOD_CONTROL);
+      if (!wanted || !canBrush() || ImGui::GetIO().WantCaptureMouse) return;
+      brushing_ = true;
+      stroke_.clear();
+      lastPixel_ = {static_cast<int>(std::floor(cursorX_)), static_cast<int>(std::floor(cursorY_))};
+      addStrokePixel(lastPixel_[0], lastPixel_[1]);
+      refreshStrokePreview();
+    } else if (action == GLFW_RELEASE && brushing_) {
+      brushing_ = false;
+      runBrush();
+    }
+  }
+
+  void cursorMoved(double x, double y) {
+    cursorX_ = x;
+    cursorY_ = y;
+    if (!brushing_) return;
+    const std::array<int, 2> pixel = {static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y))};
+    if (pixel == lastPixel_) return;
+    // A fast drag skips pixels: cast a ray through each pixel in between.
+    const auto line = bresenhamLine(lastPixel_[0], lastPixel_[1], pixel[0], pixel[1]);
+    for (size_t i = 1; i < line.size(); ++i) addStrokePixel(line[i][0], line[i][1]);
+    lastPixel_ = pixel;
+    refreshStrokePreview();
+  }
+
+  void keyEvent(int key, int action, int mods) {
+    if (action != GLFW_PRESS || !(mods & GLFW_MOD_CONTROL) || key != GLFW_KEY_Z) return;
+    if (ImGui::GetIO().WantTextInput) return;
+    if (mods & GLFW_MOD_SHIFT)
+      redoEdit();
+    else
+      undoEdit();
+  }
+
+  void addStrokePixel(int x, int y) {
+    int width = 0, height = 0;
+    window_.windowSize(&width, &height);
+    if (width <= 0 || height <= 0) return;
+    const Ray ray = screenRay(camera_.view(), camera_.projection(static_cast<float>(width) / static_cast<float>(height)),
+                              x, y, width, height);
+    const std::optional<PickHit> hit = picker_->pick(ray);
+    if (!hit) return;  // off the surface: the stroke continues where it comes back
+    if (!stroke_.empty() && stroke_.back().face == hit->sample.face && stroke_.back().bary == hit->sample.bary) return;
+    stroke_.push_back(hit->sample);
+  }
+
+  void refreshStrokePreview() {
+    if (!combMesh_) return;
+    std::vector<float> region;
+    if (!stroke_.empty()) region = regionTriangles(*combMesh_, strokeRegion(*combMesh_, stroke_, brushRadius()).faces);
+    brushRenderer_->upload(strokeSegments(*combMesh_, stroke_), region, static_cast<float>(0.05 * defaultRadius_ / 12.0));
+  }
+
+  BrushKind brushKind() const {
+    return combBrushUi_ == 1 ? BrushKind::Erase : combBrushUi_ == 2 ? BrushKind::Reparameterize : BrushKind::Comb;
+  }
+
+  void runBrush() {
+    const BrushKind kind = brushKind();
+    if (stroke_.size() < (kind == BrushKind::Comb ? 2u : 1u)) {
+      combStatus_ = stroke_.empty() ? "the stroke missed the surface" : "a comb stroke needs two samples on the surface";
+      combFailed_ = true;
+      brushRenderer_->clear();
+      return;
+    }
+    BrushOptions brush;
+    brush.kind = kind;
+    brush.radius = brushRadius();
+    brush.keepConstraints = combKeepUi_;
+    combStatus_ = std::string(toString(kind)) + ": " + std::to_string(stroke_.size()) + " samples ...";
+    combFailed_ = false;
+    startCombJob([s = std::move(*session_), samples = stroke_, brush]() mutable {
+      CombJob job;
+      const auto t = std::chrono::steady_clock::now();
+      try {
+        job.brush = applyBrush(s, samples, brush);
+        job.draw = makeCageDrawData(s.quads);
+      } catch (const std::exception& e) {
+        job.error = e.what();
+      }
+      job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+      job.session = std::move(s);
+      return job;
+    });
+    session_.reset();
+  }
+
+  template <class F>
+  void startCombJob(F&& f) {
+    combJob_ = std::async(std::launch::async, std::forward<F>(f));
+  }
+
+  void pollComb() {
+    if (!combJob_.valid() || combJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+    CombJob job = combJob_.get();
+    brushRenderer_->clear();
+    if (!job.created.empty()) {
+      if (!job.error.empty() || !job.session) {
+        combStatus_ = "session failed: " + job.error;
+        combFailed_ = true;
+        return;
+      }
+      adoptSession(std::move(*job.session), job.created + " in " + formatDouble(job.seconds) + " s");
+      return;
+    }
+    session_ = std::move(job.session);
+    if (!job.error.empty()) {
+      combStatus_ = job.error;
+      combFailed_ = true;
+      return;
+    }
+    lastBrush_ = job.brush;
+    const LocalRemeshResult& m = job.brush->remesh;
+    combFailed_ = !m.success;
+    combStatus_ = std::string(toString(brushKind())) + (m.success ? ": " : " rolled back: ") + m.message;
+    if (m.success) cageRenderer_->upload(job.draw, {});
+    std::cout << "comb: " << toString(job.brush ? brushKind() : BrushKind::Comb) << " region " << m.regionFaces
+              << " faces, grown " << m.grown << ", " << (m.success ? "applied" : "rolled back") << ", "
+              << m.seconds.total << " s (" << m.message << ")\n";
+  }
+
+  // A session (created, opened or loaded with --session) becomes the one brushed; the
+  // shown cage is its quad mesh.
+  void adoptSession(Session session, const std::string& status) {
+    combMesh_ = std::make_shared<const TriMesh>(session.mesh);
+    picker_ = std::make_unique<TrianglePicker>(*combMesh_);
+    const double h = session.state.map.scale > 0 ? 1.0 / session.state.map.scale : 0;
+    defaultRadius_ = defaultStrokeRadius(h);
+    combRadiusUi_ = static_cast<float>(defaultRadius_);
+    session_ = std::move(session);
+    lastBrush_.reset();
+    uploadSessionCage();
+    combStatus_ = status;
+    combFailed_ = false;
+  }
+
+  void uploadSessionCage() {
+    cagePreview_.reset();
+    cageUploaded_ = SubdivisionSettings{};
+    cageRenderer_->upload(makeCageDrawData(session_->quads), {});
+  }
+
+  void dropSession() {
+    if (combJob_.valid()) combJob_.wait();
+    combJob_ = {};
+    session_.reset();
+    combMesh_.reset();
+    picker_.reset();
+    brushing_ = false;
+    stroke_.clear();
+    if (brushRenderer_) brushRenderer_->clear();
+  }
+
+  void startSession() {
+    if (!mesh_ || !mesh_->tri || combBusy()) return;
+    dropSession();
+    SessionSettings settings;
+    settings.targetFaces = combFacesUi_;
+    combStatus_ = "creating a session at " + std::to_string(combFacesUi_) + " faces ...";
+    combFailed_ = false;
+    startCombJob([mesh = *mesh_->tri, settings]() {
+      CombJob job;
+      const auto t = std::chrono::steady_clock::now();
+      job.created = "session at " + std::to_string(settings.targetFaces) + " faces";
+      try {
+        job.session = createSession(mesh, settings);
+      } catch (const std::exception& e) {
+        job.error = e.what();
+      }
+      job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+      return job;
+    });
+  }
+
+  void openSession(const std::string& path) {
+    if (combBusy()) return;
+    try {
+      Session session = loadSession(path);
+      LoadedMesh mesh;
+      mesh.path = path;
+      mesh.tri = session.mesh;
+      setMesh(std::move(mesh));
+      adoptSession(std::move(session), "opened " + baseName(path));
+    } catch (const std::exception& e) {
+      combStatus_ = e.what();
+      combFailed_ = true;
+    }
+  }
+
+  void undoEdit() {
+    if (!session_ || combBusy()) return;
+    if (undo(*session_)) {
+      uploadSessionCage();
+      combStatus_ = "undone";
+    } else {
+      combStatus_ = "nothing to undo";
+    }
+    combFailed_ = false;
+  }
+
+  void redoEdit() {
+    if (!session_ || combBusy()) return;
+    if (redo(*session_)) {
+      uploadSessionCage();
+      combStatus_ = "redone";
+    } else {
+      combStatus_ = "nothing to redo";
+    }
+    combFailed_ = false;
+  }
+
+  void saveSessionTo(const std::string& path) {
+    if (!session_) return;
+    try {
+      saveSession(*session_, path);  // atomic
+      combStatus_ = "wrote " + path;
+      combFailed_ = false;
+    } catch (const std::exception& e) {
+      combStatus_ = e.what();
+      combFailed_ = true;
+    }
+  }
+
+  void panelComb() {
+    if (!mesh_ || !mesh_->tri) return;
+    ImGui::SetNextItemOpen(session_.has_value() || combBusy(), ImGuiCond_FirstUseEver);
+    if (!ImGui::CollapsingHeader("Comb")) return;
+    ImGui::PushID("comb");
+    ImGui::BeginDisabled(combBusy());
+    if (ImGui::Button("Start session")) startSession();
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(120);
+    ImGui::InputInt("faces", &combFacesUi_, 100, 1000);
+    combFacesUi_ = std::clamp(combFacesUi_, 50, 1000000);
+    ImGui::SetNextItemWidth(220);
+    ImGui::InputText("##session", &sessionPathUi_);
+    ImGui::SameLine();
+    if (ImGui::Button("Open")) openSession(sessionPathUi_);
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!session_);
+    if (ImGui::Button("Save")) saveSessionTo(sessionPathUi_);
+    ImGui::EndDisabled();
+    ImGui::EndDisabled();
+    if (combBusy()) ImGui::TextColored(kYellow, "%s", combStatus_.c_str());
+    if (!session_ && !combBusy()) {
+      if (!combStatus_.empty()) ImGui::TextColored(combFailed_ ? kRed : kGrey, "%s", combStatus_.c_str());
+      ImGui::TextColored(kGrey, "no session: start one or open a .qcs file");
+      ImGui::PopID();
+      return;
+    }
+    ImGui::RadioButton("comb", &combBrushUi_, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("eraser", &combBrushUi_, 1);
+    ImGui::SameLine();
+    ImGui::RadioButton("reparameterize", &combBrushUi_, 2);
+    ImGui::SetNextItemWidth(200);
+    ImGui::SliderFloat("radius", &combRadiusUi_, static_cast<float>(defaultRadius_ / 6), static_cast<float>(defaultRadius_ * 4),
+                       "%.4g");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("default")) combRadiusUi_ = static_cast<float>(defaultRadius_);
+    ImGui::Checkbox("keep earlier strokes", &combKeepUi_);
+    ImGui::SameLine();
+    ImGui::Checkbox("brush mode", &brushMode_);
+    ImGui::BeginDisabled(combBusy());
+    ImGui::BeginDisabled(!session_ || session_->undo.empty());
+    if (ImGui::Button("Undo")) undoEdit();
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!session_ || session_->redo.empty());
+    if (ImGui::Button("Redo")) redoEdit();
+    ImGui::EndDisabled();
+    ImGui::EndDisabled();
+    if (session_)
+      ImGui::TextColored(kGrey, "%zu undo, %zu redo; %zu quads", session_->undo.size(), session_->redo.size(),
+                         static_cast<size_t>(session_->quads.n_faces()));
+    if (!combBusy() && !combStatus_.empty()) {
+      ImGui::PushTextWrapPos(0.0f);
+      ImGui::TextColored(combFailed_ ? kRed : kGreen, "%s", combStatus_.c_str());
+      ImGui::PopTextWrapPos();
+    }
+    if (lastBrush_) {
+      const LocalRemeshResult& m = lastBrush_->remesh;
+      ImGui::TextColored(kGrey, "last: region %d faces, grown %d, %s s", m.regionFaces, m.grown,
+                         formatDouble(m.seconds.total).c_str());
+    }
+    ImGui::TextColored(kGrey, "%s", brushMode_ ? "left drag strokes" : "ctrl+left drag strokes");
+    ImGui::PopID();
+  }
+
+  // The replay: events in file order, each not before its frame (counted from the first
+  // frame with no startup job), "wait_idle" holding the rest until no job runs. True
+  // once every event is delivered and the last job has finished.
+  bool replayStep(int frame) {
+    if (replayStart_ < 0) {
+      if (working()) return false;
+      replayStart_ = frame;
+    }
+    const int local = frame - replayStart_;
+    while (replayNext_ < replay_.size()) {
+      const ReplayEvent& e = replay_[replayNext_];
+      if (e.frame > local) return false;
+      if (e.type == ReplayEvent::Type::WaitIdle) {
+        if (working()) return false;
+        ++replayNext_;
+        continue;
+      }
+      switch (e.type) {
+        case ReplayEvent::Type::Move: cursorMoved(e.x, e.y); break;
+        case ReplayEvent::Type::Press: mouseButton(e.button, GLFW_PRESS, e.mods); break;
+        case ReplayEvent::Type::Release: mouseButton(e.button, GLFW_RELEASE, e.mods); break;
+        case ReplayEvent::Type::Key:
+          keyEvent(e.key, GLFW_PRESS, e.mods);
+          keyEvent(e.key, GLFW_RELEASE, e.mods);
+          break;
+        case ReplayEvent::Type::WaitIdle: break;
+      }
+      ++replayNext_;
+      return false;  // one event a frame: the frame between draws the stroke preview
+    }
+    if (working()) return false;
+    return ++replayIdleFrames_ >= 3;
+  }
+
+  int finishReplay(int width, int height) {
+    int code = kExitOk;
+    if (!options_.saveSessionPath.empty()) {
+      if (!session_) {
+        std::cerr << "quadcage-viewer: --save-session: no session to save\n";
+        return kExitBadInput;
+      }
+      try {
+        saveSession(*session_, options_.saveSessionPath);
+      } catch (const std::exception& e) {
+        std::cerr << "quadcage-viewer: " << e.what() << "\n";
+        return kExitBadInput;
+      }
+    }
+    if (!options_.screenshotPath.empty()) {
+      try {
+        // The scene as the window shows it, without the panel.
+        writePng(options_.screenshotPath, renderImage(*renderer_, fieldShown(), paramShown(), cageShown(), camera_,
+                                                      draw_, width, height, bakeShown()));
+      } catch (const std::exception& e) {
+        std::cerr << "quadcage-viewer: " << e.what() << "\n";
+        code = kExitBadInput;
+      }
+    }
+    if (!combStatus_.empty()) std::cout << "comb status: " << combStatus_ << "\n";
+    return code;
+  }
+
   void panelHelp() {
     if (!ImGui::CollapsingHeader("Help")) return;
     ImGui::BulletText("left drag: orbit");
@@ -1418,6 +1832,7 @@ class App {
     ImGui::BulletText("wheel: zoom");
     ImGui::BulletText("F: fit   W: wireframe   1-4: front/side/top/iso");
     ImGui::BulletText("drop a mesh file on the window to open it");
+    ImGui::BulletText("Comb: ctrl+left drag (or Brush mode) strokes; ctrl+Z undo, ctrl+shift+Z redo");
     ImGui::TextColored(kGrey, "%s", glInfo_.c_str());
   }
 
@@ -1475,11 +1890,64 @@ class App {
   std::string screenshotStatus_;
   bool screenshotFailed_ = false;
   std::string glInfo_;
+  // Comb
+  GLFWmousebuttonfun imguiMouseButton_ = nullptr;
+  GLFWkeyfun imguiKey_ = nullptr;
+  std::vector<ReplayEvent> replay_;
+  size_t replayNext_ = 0;
+  int replayStart_ = -1;
+  int replayIdleFrames_ = 0;
+  std::optional<Session> session_;  // empty while a job owns it
+  std::future<CombJob> combJob_;
+  std::shared_ptr<const TriMesh> combMesh_;  // the session's mesh: picking and the region preview
+  std::unique_ptr<TrianglePicker> picker_;
+  std::unique_ptr<BrushRenderer> brushRenderer_;
+  std::optional<BrushResult> lastBrush_;
+  std::vector<SurfaceSample> stroke_;
+  std::array<int, 2> lastPixel_{0, 0};
+  double cursorX_ = 0, cursorY_ = 0;
+  bool brushing_ = false;
+  bool brushMode_ = false;
+  int combBrushUi_ = 0;
+  float combRadiusUi_ = 0;
+  double defaultRadius_ = 0;
+  bool combKeepUi_ = true;
+  int combFacesUi_ = 2500;
+  std::string sessionPathUi_ = "session.qcs";
+  std::string combStatus_;
+  bool combFailed_ = false;
 };
 
 int runInteractive(const ViewerOptions& options) {
   std::optional<LoadedMesh> initial;
-  if (!options.meshPath.empty()) {
+  std::optional<Session> session;
+  std::vector<ReplayEvent> replay;
+  if (!options.replayPath.empty()) {
+    std::ifstream in(options.replayPath);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!in) {
+      std::cerr << "quadcage-viewer: " << options.replayPath << ": cannot read the replay file\n";
+      return kExitBadInput;
+    }
+    try {
+      replay = parseReplay(text.str());
+    } catch (const std::exception& e) {
+      std::cerr << "quadcage-viewer: " << options.replayPath << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  if (!options.sessionPath.empty()) {
+    try {
+      session = loadSession(options.sessionPath);
+    } catch (const std::exception& e) {
+      std::cerr << "quadcage-viewer: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    initial.emplace();
+    initial->path = options.sessionPath;
+    initial->tri = session->mesh;
+  } else if (!options.meshPath.empty()) {
     try {
       initial = loadMesh(options.meshPath);
     } catch (const std::exception& e) {
@@ -1493,7 +1961,7 @@ int runInteractive(const ViewerOptions& options) {
   if (!options.bakeFolder.empty())
     if (int code = loadBake(options, &bake, &bakeMap, &bakeTexture); code != kExitOk) return code;
   try {
-    App app(options, std::move(initial), std::move(bake), bakeMap, &bakeTexture);
+    App app(options, std::move(initial), std::move(bake), bakeMap, &bakeTexture, std::move(session), std::move(replay));
     return app.run();
   } catch (const WindowError& e) {
     std::cerr << "quadcage-viewer: " << e.what() << "\n";
@@ -1507,7 +1975,8 @@ int runInteractive(const ViewerOptions& options) {
 }  // namespace
 
 int runViewer(const ViewerOptions& options) {
-  return options.screenshotPath.empty() ? runInteractive(options) : runScreenshot(options);
+  // A replay runs the window (its input handlers); its screenshot is taken at the end.
+  return options.screenshotPath.empty() || !options.replayPath.empty() ? runInteractive(options) : runScreenshot(options);
 }
 
 }  // namespace quadcage::viewer

@@ -55,6 +55,12 @@ struct ViewerOptions {
   // named bakeMap (empty: the first in maps.json).
   std::string bakeFolder;
   std::string bakeMap;
+  // Comb (issue 7): a session file to brush (its mesh is the mesh), a file of input
+  // events fed through the window's input handlers (then screenshotPath is the scene
+  // after the last event, and the window closes), and where to write the session then.
+  std::string sessionPath;
+  std::string replayPath;
+  std::string saveSessionPath;
 };
 
 // Runs the viewer; returns one of the exit codes. Messages go to stderr.

@@ -6,6 +6,7 @@
 //                 [--param [N]] [--param-edge-length L] [--param-features]
 //                 [--param-style lines|checker|both] [--remesh [N]] [--cage over|alone]
 //                 [--bake FOLDER [--bake-map NAME]]
+//                 [--session S.qcs] [--replay EVENTS.json [--save-session OUT.qcs]]
 //
 // Exit codes: 0 ok, 1 bad input (mesh cannot be loaded, subdivided or get a field, map or
 // cage, PNG cannot be written), 2 bad usage, 3 no window / OpenGL failure (run under `xvfb-run -a`).
@@ -159,6 +160,19 @@ int main(int argc, char** argv) {
       ->type_name("NAME")
       ->needs(bake);
 
+  CLI::Option* sessionOption =
+      app.add_option("--session", options.sessionPath,
+                     "open a session file (`quadcage remesh --save-session`) to brush in the Comb section (no MESH: "
+                     "the session's mesh is the mesh)")
+          ->type_name("S.qcs");
+  CLI::Option* replayOption =
+      app.add_option("--replay", options.replayPath,
+                     "feed the window a JSON file of mouse / keyboard events, then exit (with --screenshot: the scene "
+                     "after the last event)")
+          ->type_name("EVENTS.json");
+  app.add_option("--save-session", options.saveSessionPath, "with --replay: write the session after the last event")
+      ->type_name("OUT.qcs")
+      ->needs(replayOption);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -234,6 +248,18 @@ int main(int argc, char** argv) {
                              "and --limit");
     options.meshPath = (std::filesystem::path(options.bakeFolder) / "cage.obj").string();
   }
+  if (sessionOption->count() > 0) {
+    if (!options.meshPath.empty() || bake->count() > 0)
+      return usageError(app, "--session brings its own mesh: give no MESH or --bake");
+    if (field->count() > 0 || param->count() > 0 || wantRemesh || options.subdivLevel > 0 || options.limit)
+      return usageError(app, "--session shows the session's cage: it excludes --field, --param, --remesh, --subdiv "
+                             "and --limit");
+    options.meshPath = options.sessionPath;
+  }
+  if (sessionOption->count() > 0 && !options.screenshotPath.empty() && replayOption->count() == 0)
+    return usageError(app, "--session with --screenshot needs --replay (the image is taken after the events)");
+  if (replayOption->count() > 0 && !options.uiScreenshotPath.empty())
+    return usageError(app, "--replay writes its image with --screenshot, not --ui-screenshot");
   if (!options.screenshotPath.empty()) {
     if (options.meshPath.empty()) return usageError(app, "--screenshot needs a MESH file (or --bake FOLDER)");
     if (!options.uiScreenshotPath.empty()) return usageError(app, "--screenshot and --ui-screenshot exclude each other");
