@@ -1,0 +1,216 @@
+// The viewer's comb brush as a user uses it: a real window under `xvfb-run -a` gets a
+// recorded ctrl+left drag (--replay: the events go through the handlers the GLFW
+// callbacks call), then the session it wrote is checked with core's loader and the
+// screenshot against one taken before the stroke.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "TestPaths.h"
+#include "comb/StrokeRegion.h"
+#include "session/SessionFile.h"
+
+namespace {
+
+using quadcage::test::fileExists;
+using quadcage::test::runCommand;
+using quadcage::test::samplePath;
+using quadcage::test::scratchDir;
+using quadcage::test::writeFile;
+
+std::string shq(const std::string& text) { return "'" + text + "'"; }
+
+int runViewer(const std::string& arguments, std::string* output) {
+  return runCommand("xvfb-run -a " + shq(QUADCAGE_VIEWER_PATH) + " " + arguments + " 2>&1", output);
+}
+
+struct Image {
+  int width = 0, height = 0, channels = 0;
+  std::vector<uint8_t> pixels;
+  std::array<int, 3> at(int x, int y) const {
+    const size_t i = (static_cast<size_t>(y) * width + x) * channels;
+    return {pixels[i], pixels[i + 1], pixels[i + 2]};
+  }
+};
+
+Image readPng(const std::string& path) {
+  Image png;
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) return png;
+  png.width = in->spec().width;
+  png.height = in->spec().height;
+  png.channels = in->spec().nchannels;
+  png.pixels.resize(static_cast<size_t>(png.width) * png.height * png.channels);
+  if (!in->read_image(0, 0, 0, png.channels, OIIO::TypeDesc::UINT8, png.pixels.data())) png = Image{};
+  in->close();
+  return png;
+}
+
+// Pixels of the box [x0, x1) x [y0, y1) whose colour differs by more than tolerance.
+size_t countDifferentIn(const Image& a, const Image& b, int x0, int y0, int x1, int y1, int tolerance) {
+  size_t n = 0;
+  for (int y = std::max(0, y0); y < std::min(a.height, y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(a.width, x1); ++x) {
+      const auto p = a.at(x, y), q = b.at(x, y);
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(p[k] - q[k]) > tolerance) {
+          ++n;
+          break;
+        }
+    }
+  return n;
+}
+
+// A ctrl+left drag from (530, 360) to (620, 450) in 10 steps of 9 px (the viewer fills
+// the 8 px gaps with Bresenham), over spot's back in the 1024 x 768 iso view, right of
+// the panel; then the keys, once the brush job has finished.
+constexpr int kX0 = 530, kY0 = 360, kSteps = 10, kStep = 9;
+std::string dragEvents(const std::string& keys = "") {
+  std::string e = R"({"events": [{"type": "move", "x": 530, "y": 360}, {"type": "press", "button": 0, "mods": 2})";
+  for (int i = 1; i <= kSteps; ++i)
+    e += R"(, {"type": "move", "x": )" + std::to_string(kX0 + kStep * i) + R"(, "y": )" + std::to_string(kY0 + kStep * i) +
+         "}";
+  e += R"(, {"type": "release", "button": 0, "mods": 2}, {"type": "wait_idle"})" + keys + "]}";
+  return e;
+}
+
+class ViewerBrush : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (runCommand("command -v xvfb-run >/dev/null") != 0) GTEST_SKIP() << "xvfb-run not installed";
+    dir_ = scratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    session_ = dir_ + "/spot.qcs";
+    std::string log;
+    ASSERT_EQ(runCommand(shq(quadcage::test::cliPath()) + " remesh " + shq(samplePath("spot.obj")) +
+                             " --faces 2500 -q -o " + shq(dir_ + "/spot-quads.obj") + " --save-session " +
+                             shq(session_) + " 2>&1",
+                         &log),
+              0)
+        << log;
+  }
+  std::string replay(const std::string& name, const std::string& events) {
+    const std::string path = dir_ + "/" + name;
+    writeFile(path, events);
+    return path;
+  }
+  std::string dir_, session_;
+};
+
+TEST_F(ViewerBrush, ReplayedDragCombsTheRegionOnlyAndTheCageChangesUnderIt) {
+  const std::string before = dir_ + "/before.png", after = dir_ + "/after.png", saved = dir_ + "/after.qcs";
+  const std::string size = " --size 1024x768";
+  std::string log;
+  ASSERT_EQ(runViewer("--session " + shq(session_) + size + " --replay " +
+                          shq(replay("wait.json", R"({"events": [{"type": "wait_idle"}]})")) + " --screenshot " +
+                          shq(before),
+                      &log),
+            0)
+      << log;
+  ASSERT_EQ(runViewer("--session " + shq(session_) + size + " --replay " + shq(replay("drag.json", dragEvents())) +
+                          " --screenshot " + shq(after) + " --save-session " + shq(saved),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  EXPECT_NE(log.find("comb: comb region "), std::string::npos) << log;
+  EXPECT_NE(log.find(", applied,"), std::string::npos) << "the stroke was rolled back: " << log;
+
+  // The session: comb constraints on the stroke's faces, state changed only within the
+  // radius (12 target edge lengths) of them.
+  const quadcage::Session initial = quadcage::loadSession(session_);
+  const quadcage::Session brushed = quadcage::loadSession(saved);
+  EXPECT_EQ(initial.state.constraints.count(quadcage::ConstraintSource::User), 0);
+  std::vector<quadcage::SurfaceSample> path;
+  for (const auto& d : brushed.state.constraints.directions)
+    if (d.source == quadcage::ConstraintSource::User) path.push_back({d.face, {1 / 3.0, 1 / 3.0, 1 / 3.0}});
+  // A 127 px diagonal over faces of about 10 px: a dozen faces or more.
+  EXPECT_GE(path.size(), 10u);
+  const double radius = quadcage::defaultStrokeRadius(1.0 / initial.state.map.scale);
+  const quadcage::StrokeRegion region = quadcage::strokeRegion(brushed.mesh, path, radius);
+  const quadcage::StateDiff diff = quadcage::diffStates(initial.state, brushed.state);
+  EXPECT_TRUE(diff.constraintsChanged);
+  ASSERT_FALSE(diff.faces.empty());
+  auto inRegion = [&](int f) { return region.distance[static_cast<size_t>(f)] <= radius; };
+  for (int f : diff.faces) EXPECT_TRUE(inRegion(f)) << "face " << f << " changed at " << region.distance[f];
+  for (int e : diff.edges) {
+    const auto eh = brushed.mesh.edge_handle(static_cast<unsigned>(e));
+    bool near = false;
+    for (int side = 0; side < 2; ++side) {
+      const auto fh = brushed.mesh.face_handle(brushed.mesh.halfedge_handle(eh, side));
+      near = near || (fh.is_valid() && inRegion(fh.idx()));
+    }
+    EXPECT_TRUE(near) << "edge " << e << " changed outside the region";
+  }
+  for (int h : diff.halfedges) {
+    const auto fh = brushed.mesh.face_handle(brushed.mesh.halfedge_handle(static_cast<unsigned>(h)));
+    EXPECT_TRUE(fh.is_valid() && inRegion(fh.idx())) << "halfedge " << h << " changed outside the region";
+  }
+  EXPECT_LT(region.faces.size(), brushed.mesh.n_faces());  // a local operation, not the whole mesh
+  EXPECT_EQ(brushed.state.nonQuadFaces, 0);
+
+  // The screenshot shows the new cage: it differs from the one before the stroke under
+  // the stroke (its box padded by 30 px), and not in the image's far corner.
+  ASSERT_TRUE(fileExists(after));
+  const Image a = readPng(before), b = readPng(after);
+  ASSERT_EQ(a.width, 1024);
+  ASSERT_EQ(b.width, 1024);
+  ASSERT_EQ(b.height, 768);
+  const int x1 = kX0 + kStep * kSteps, y1 = kY0 + kStep * kSteps;
+  const size_t changed = countDifferentIn(a, b, kX0 - 30, kY0 - 30, x1 + 30, y1 + 30, 40);
+  EXPECT_GT(changed, 300u) << "the cage under the stroke did not change";
+  EXPECT_EQ(countDifferentIn(a, b, 0, 0, 200, 200, 8), 0u);
+}
+
+TEST_F(ViewerBrush, CtrlZUndoesTheStrokeAndCtrlShiftZRedoesIt) {
+  const std::string undone = dir_ + "/undone.qcs", redone = dir_ + "/redone.qcs", brushed = dir_ + "/brushed.qcs";
+  const std::string common = "--session " + shq(session_) + " --size 1024x768 --replay ";
+  const std::string ctrlZ = R"(, {"type": "key", "key": "Z", "mods": 2})";
+  const std::string ctrlShiftZ = R"(, {"type": "key", "key": "Z", "mods": 3})";
+  std::string log;
+  ASSERT_EQ(runViewer(common + shq(replay("drag.json", dragEvents())) + " --save-session " + shq(brushed), &log), 0)
+      << log;
+  ASSERT_EQ(runViewer(common + shq(replay("undo.json", dragEvents(ctrlZ))) + " --save-session " + shq(undone), &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("comb status: undone"), std::string::npos) << log;
+  ASSERT_EQ(runViewer(common + shq(replay("redo.json", dragEvents(ctrlZ + ctrlShiftZ))) + " --save-session " +
+                          shq(redone),
+                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("comb status: redone"), std::string::npos) << log;
+  const quadcage::Session initial = quadcage::loadSession(session_);
+  const quadcage::Session after = quadcage::loadSession(brushed);
+  EXPECT_FALSE(quadcage::identicalStates(initial.state, after.state));
+  EXPECT_TRUE(quadcage::identicalStates(initial.state, quadcage::loadSession(undone).state));
+  EXPECT_TRUE(quadcage::identicalStates(after.state, quadcage::loadSession(redone).state));
+}
+
+TEST_F(ViewerBrush, BadReplayAndSessionUsage) {
+  std::string log;
+  EXPECT_EQ(runViewer("--session " + shq(session_) + " --replay " +
+                          shq(replay("bad.json", R"({"events": [{"type": "teleport"}]})")),
+                      &log),
+            1)
+      << log;
+  EXPECT_NE(log.find("teleport"), std::string::npos) << log;
+  EXPECT_EQ(runViewer("--session " + shq(dir_ + "/none.qcs") + " --replay " + shq(replay("w.json", R"({"events": []})")),
+                      &log),
+            1)
+      << log;
+  EXPECT_EQ(runViewer(shq(samplePath("spot.obj")) + " --session " + shq(session_), &log), 2) << log;
+  EXPECT_EQ(runViewer("--session " + shq(session_) + " --screenshot " + shq(dir_ + "/x.png"), &log), 2) << log;
+  EXPECT_EQ(runViewer("--session " + shq(session_) + " --save-session " + shq(dir_ + "/x.qcs"), &log), 2) << log;
+  EXPECT_FALSE(fileExists(dir_ + "/x.png"));
+  EXPECT_FALSE(fileExists(dir_ + "/x.qcs"));
+}
+
+}  // namespace
