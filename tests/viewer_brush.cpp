@@ -169,6 +169,49 @@ TEST_F(ViewerBrush, ReplayedDragCombsTheRegionOnlyAndTheCageChangesUnderIt) {
   EXPECT_EQ(countDifferentIn(a, b, 0, 0, 200, 200, 8), 0u);
 }
 
+// A replay that ends with the button still down: the screenshot shows the stroke (a
+// white line on the surface, under the drag) and the region tinted blue around it.
+TEST_F(ViewerBrush, WhileBrushingTheStrokeAndItsRegionAreDrawn) {
+  std::string events = dragEvents();
+  events = events.substr(0, events.find(R"(, {"type": "release")")) + "]}";
+  const std::string before = dir_ + "/before.png", during = dir_ + "/during.png";
+  std::string log;
+  const std::string common = "--session " + shq(session_) + " --size 1024x768 --replay ";
+  ASSERT_EQ(runViewer(common + shq(replay("wait.json", R"({"events": [{"type": "wait_idle"}]})")) + " --screenshot " +
+                          shq(before),
+                      &log),
+            0)
+      << log;
+  ASSERT_EQ(runViewer(common + shq(replay("held.json", events)) + " --screenshot " + shq(during), &log), 0) << log;
+  EXPECT_EQ(log.find("comb: "), std::string::npos) << "no brush runs before the release: " << log;
+  const Image a = readPng(before), b = readPng(during);
+  ASSERT_EQ(b.width, 1024);
+  // White stroke pixels along the drag's diagonal (the mesh, its cage and its dots
+  // have none), at least a 60 px stretch of it.
+  int onLine = 0;
+  for (int i = 0; i <= kStep * kSteps; ++i) {
+    bool white = false;
+    for (int d = -2; d <= 2 && !white; ++d) {
+      const auto p = b.at(kX0 + i + d, kY0 + i);
+      white = p[0] > 235 && p[1] > 235 && p[2] > 235;
+    }
+    onLine += white;
+  }
+  EXPECT_GE(onLine, 60) << "no stroke drawn along the drag";
+  // The region's tint: pixels around the stroke turned bluer than the tan surface was.
+  size_t bluer = 0, tan = 0;
+  for (int y = kY0 - 40; y < kY0 + 130; ++y)
+    for (int x = kX0 - 40; x < kX0 + 130; ++x) {
+      const auto p = a.at(x, y), q = b.at(x, y);
+      if (p[0] - p[2] < 40) continue;  // not the tan surface before
+      ++tan;
+      bluer += (q[2] - q[0]) > (p[2] - p[0]) + 40;
+    }
+  EXPECT_GT(tan, 5000u);
+  EXPECT_GT(bluer, tan / 2) << "the region is not previewed";
+  EXPECT_EQ(countDifferentIn(a, b, 0, 0, 200, 200, 8), 0u);
+}
+
 TEST_F(ViewerBrush, CtrlZUndoesTheStrokeAndCtrlShiftZRedoesIt) {
   const std::string undone = dir_ + "/undone.qcs", redone = dir_ + "/redone.qcs", brushed = dir_ + "/brushed.qcs";
   const std::string common = "--session " + shq(session_) + " --size 1024x768 --replay ";

@@ -60,7 +60,8 @@ void BrushRenderer::draw(const Eigen::Matrix4f& view, const Eigen::Matrix4f& pro
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   }
   useThickLineShader(thick_, view, projection, width, height);
-  stroke_.draw(thick_, std::max(3.0f, static_cast<float>(height) / 250.0f), 2.0f * lift_);
+  // Above the cage edges (lifted 0.15 mean edge lengths): lift_ is 0.05 target edges.
+  stroke_.draw(thick_, std::max(3.0f, static_cast<float>(height) / 250.0f), 8.0f * lift_);
   glBindVertexArray(0);
   glUseProgram(0);
 }

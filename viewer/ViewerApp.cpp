@@ -35,6 +35,7 @@
 #include "CageRenderer.h"
 #include "FieldPreview.h"
 #include "LoadedMesh.h"
+#include "Offscreen.h"
 #include "ParamPreview.h"
 #include "SmoothOptimizer.h"
 #include "ParamRenderer.h"
@@ -1451,18 +1452,22 @@ class App {
     double seconds = 0;
   };
 
+  // During a --replay the real pointer (Xvfb's sits mid-screen and reports a motion
+  // when the window maps) must not reach the handlers: the replay alone drives them.
+  bool liveInput() const { return options_.replayPath.empty(); }
   static void onCursorPos(GLFWwindow* window, double x, double y) {
-    if (auto* app = static_cast<App*>(glfwGetWindowUserPointer(window))) app->cursorMoved(x, y);
+    auto* app = static_cast<App*>(glfwGetWindowUserPointer(window));
+    if (app && app->liveInput()) app->cursorMoved(x, y);
   }
   static void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
     auto* app = static_cast<App*>(glfwGetWindowUserPointer(window));
     if (app && app->imguiMouseButton_) app->imguiMouseButton_(window, button, action, mods);
-    if (app) app->mouseButton(button, action, mods);
+    if (app && app->liveInput()) app->mouseButton(button, action, mods);
   }
   static void onKey(GLFWwindow* window, int key, int scancode, int action, int mods) {
     auto* app = static_cast<App*>(glfwGetWindowUserPointer(window));
     if (app && app->imguiKey_) app->imguiKey_(window, key, scancode, action, mods);
-    if (app) app->keyEvent(key, action, mods);
+    if (app && app->liveInput()) app->keyEvent(key, action, mods);
   }
 
   bool combBusy() const { return combJob_.valid(); }
@@ -1813,9 +1818,17 @@ class App {
     }
     if (!options_.screenshotPath.empty()) {
       try {
-        // The scene as the window shows it, without the panel.
-        writePng(options_.screenshotPath, renderImage(*renderer_, fieldShown(), paramShown(), cageShown(), camera_,
-                                                      draw_, width, height, bakeShown()));
+        // The scene as the window shows it (a stroke still being drawn included),
+        // without the panel.
+        Offscreen target(width, height);
+        target.bindForDrawing();
+        drawScene(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height, bakeShown());
+        brushRenderer_->draw(camera_.view(),
+                             camera_.projection(static_cast<float>(width) / static_cast<float>(height)), width, height);
+        target.resolve();
+        const Image image = readPixels(width, height);
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        writePng(options_.screenshotPath, image);
       } catch (const std::exception& e) {
         std::cerr << "quadcage-viewer: " << e.what() << "\n";
         code = kExitBadInput;
