@@ -46,6 +46,8 @@
 #include "SubdivisionPreview.h"
 #include "Window.h"
 #include "mesh/MeshIO.h"
+#include "mesh/PolygonSoup.h"
+#include "mesh/Validation.h"
 #include "session/SessionFile.h"
 
 namespace quadcage::viewer {
@@ -124,6 +126,20 @@ int loadBake(const ViewerOptions& options, std::optional<BakeView>* bake, int* m
     return kExitBadInput;
   }
   return kExitOk;
+}
+
+// A session's mesh as the viewer's LoadedMesh, with core's validation report of the
+// session's vertex / triangle lists (what a mesh file would have given).
+LoadedMesh sessionMesh(const Session& session, const std::string& path) {
+  LoadedMesh mesh;
+  mesh.path = path;
+  mesh.tri = session.mesh;
+  PolygonSoup soup;
+  soup.sourcePath = path;
+  for (const Vec3& p : session.points) soup.positions.push_back({p[0], p[1], p[2]});
+  for (const auto& t : session.triangles) soup.faces.push_back({t[0], t[1], t[2]});
+  mesh.report = validateSoup(soup);
+  return mesh;
 }
 
 // ---------------------------------------------------------------------------------
@@ -431,7 +447,10 @@ class App {
       } else if (options.field) {
         requestField();
       }
-      if (session) adoptSession(std::move(*session), "opened " + baseName(options.sessionPath));
+      if (session) {
+        sessionPathUi_ = options.sessionPath;  // Save writes it back in place
+        adoptSession(std::move(*session), "opened " + baseName(options.sessionPath));
+      }
     }
   }
 
@@ -788,6 +807,9 @@ class App {
     ImGui::Begin("quadcage", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     panelFile();
     panelDisplay();
+    // A session is what the window is about: its section comes first.
+    const bool combFirst = session_.has_value() || combBusy();
+    if (combFirst) panelComb();
     panelBake();
     panelReport();
     panelSubdivision();
@@ -795,7 +817,7 @@ class App {
     panelParam();
     panelSmooth();
     panelRemesh();
-    panelComb();
+    if (!combFirst) panelComb();
     panelScreenshot();
     panelHelp();
     ImGui::End();
@@ -1657,10 +1679,8 @@ class App {
     if (combBusy()) return;
     try {
       Session session = loadSession(path);
-      LoadedMesh mesh;
-      mesh.path = path;
-      mesh.tri = session.mesh;
-      setMesh(std::move(mesh));
+      setMesh(sessionMesh(session, path));
+      pathInput_ = path;
       adoptSession(std::move(session), "opened " + baseName(path));
     } catch (const std::exception& e) {
       combStatus_ = e.what();
@@ -1957,9 +1977,7 @@ int runInteractive(const ViewerOptions& options) {
       std::cerr << "quadcage-viewer: " << e.what() << "\n";
       return kExitBadInput;
     }
-    initial.emplace();
-    initial->path = options.sessionPath;
-    initial->tri = session->mesh;
+    initial = sessionMesh(*session, options.sessionPath);
   } else if (!options.meshPath.empty()) {
     try {
       initial = loadMesh(options.meshPath);
