@@ -237,6 +237,37 @@ TEST_F(ViewerBrush, CtrlZUndoesTheStrokeAndCtrlShiftZRedoesIt) {
   EXPECT_TRUE(quadcage::identicalStates(after.state, quadcage::loadSession(redone).state));
 }
 
+// The same drag with the comb, then (key E) the eraser, then (key R) reparameterize:
+// the eraser removes the stroke's constraints again, reparameterize leaves them.
+TEST_F(ViewerBrush, EraserAndReparameterizeBrushesByKey) {
+  std::string drag = dragEvents();
+  drag = drag.substr(drag.find('[') + 1);
+  drag = drag.substr(0, drag.rfind(']'));
+  auto key = [](const char* k) { return std::string(R"({"type": "key", "key": ")") + k + R"("})"; };
+  const std::string erased = dir_ + "/erased.qcs", reparameterized = dir_ + "/reparameterized.qcs";
+  const std::string common = "--session " + shq(session_) + " --size 1024x768 --replay ";
+  std::string log;
+  ASSERT_EQ(runViewer(common + shq(replay("erase.json", "{\"events\": [" + drag + ", " + key("E") + ", " + drag + "]}")) +
+                          " --save-session " + shq(erased),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  EXPECT_NE(log.find("comb: erase region "), std::string::npos) << log;
+  const quadcage::Session e = quadcage::loadSession(erased);
+  EXPECT_EQ(e.state.constraints.count(quadcage::ConstraintSource::User), 0);
+  ASSERT_EQ(runViewer(common + shq(replay("rep.json", "{\"events\": [" + drag + ", " + key("R") + ", " + drag + "]}")) +
+                          " --save-session " + shq(reparameterized),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  EXPECT_NE(log.find("comb: reparameterize region "), std::string::npos) << log;
+  const quadcage::Session r = quadcage::loadSession(reparameterized);
+  EXPECT_GE(r.state.constraints.count(quadcage::ConstraintSource::User), 10);
+  EXPECT_EQ(r.state.nonQuadFaces, 0);
+}
+
 TEST_F(ViewerBrush, BadReplayAndSessionUsage) {
   std::string log;
   EXPECT_EQ(runViewer("--session " + shq(session_) + " --replay " +

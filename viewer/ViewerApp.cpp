@@ -1469,6 +1469,7 @@ class App {
     std::optional<Session> session;
     std::string error;                 // the job threw (nothing changed)
     std::optional<BrushResult> brush;  // a brush ran (success or rollback)
+    BrushKind kind = BrushKind::Comb;  // ... this one
     std::string created;               // a session was created: its description
     CageDrawData draw;                 // of session->quads
     double seconds = 0;
@@ -1527,8 +1528,15 @@ class App {
   }
 
   void keyEvent(int key, int action, int mods) {
-    if (action != GLFW_PRESS || !(mods & GLFW_MOD_CONTROL) || key != GLFW_KEY_Z) return;
-    if (ImGui::GetIO().WantTextInput) return;
+    if (action != GLFW_PRESS || ImGui::GetIO().WantTextInput) return;
+    // C / E / R pick the brush (comb, eraser, reparameterize) like the radio buttons.
+    if (!(mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT))) {
+      if (key == GLFW_KEY_C) combBrushUi_ = 0;
+      if (key == GLFW_KEY_E) combBrushUi_ = 1;
+      if (key == GLFW_KEY_R) combBrushUi_ = 2;
+      return;
+    }
+    if (!(mods & GLFW_MOD_CONTROL) || key != GLFW_KEY_Z) return;
     if (mods & GLFW_MOD_SHIFT)
       redoEdit();
     else
@@ -1574,6 +1582,7 @@ class App {
     combFailed_ = false;
     startCombJob([s = std::move(*session_), samples = stroke_, brush]() mutable {
       CombJob job;
+      job.kind = brush.kind;
       const auto t = std::chrono::steady_clock::now();
       try {
         job.brush = applyBrush(s, samples, brush);
@@ -1615,9 +1624,9 @@ class App {
     lastBrush_ = job.brush;
     const LocalRemeshResult& m = job.brush->remesh;
     combFailed_ = !m.success;
-    combStatus_ = std::string(toString(brushKind())) + (m.success ? ": " : " rolled back: ") + m.message;
+    combStatus_ = std::string(toString(job.kind)) + (m.success ? ": " : " rolled back: ") + m.message;
     if (m.success) cageRenderer_->upload(job.draw, {});
-    std::cout << "comb: " << toString(job.brush ? brushKind() : BrushKind::Comb) << " region " << m.regionFaces
+    std::cout << "comb: " << toString(job.kind) << " region " << m.regionFaces
               << " faces, grown " << m.grown << ", " << (m.success ? "applied" : "rolled back") << ", "
               << m.seconds.total << " s (" << m.message << ")\n";
   }
@@ -1865,7 +1874,8 @@ class App {
     ImGui::BulletText("wheel: zoom");
     ImGui::BulletText("F: fit   W: wireframe   1-4: front/side/top/iso");
     ImGui::BulletText("drop a mesh file on the window to open it");
-    ImGui::BulletText("Comb: ctrl+left drag (or Brush mode) strokes; ctrl+Z undo, ctrl+shift+Z redo");
+    ImGui::BulletText("Comb: ctrl+left drag (or Brush mode) strokes; C / E / R comb / eraser / reparameterize;");
+    ImGui::BulletText("ctrl+Z undo, ctrl+shift+Z redo");
     ImGui::TextColored(kGrey, "%s", glInfo_.c_str());
   }
 
