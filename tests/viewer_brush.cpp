@@ -138,6 +138,8 @@ TEST_F(ViewerBrush, ReplayedDragCombsTheRegionOnlyAndTheCageChangesUnderIt) {
   const quadcage::StateDiff diff = quadcage::diffStates(initial.state, brushed.state);
   EXPECT_TRUE(diff.constraintsChanged);
   ASSERT_FALSE(diff.faces.empty());
+  std::cout << path.size() << " stroke faces, " << region.faces.size() << " region faces, changed: " << diff.faces.size()
+            << " faces, " << diff.edges.size() << " edges, " << diff.halfedges.size() << " halfedges\n";
   auto inRegion = [&](int f) { return region.distance[static_cast<size_t>(f)] <= radius; };
   for (int f : diff.faces) EXPECT_TRUE(inRegion(f)) << "face " << f << " changed at " << region.distance[f];
   for (int e : diff.edges) {
@@ -165,6 +167,7 @@ TEST_F(ViewerBrush, ReplayedDragCombsTheRegionOnlyAndTheCageChangesUnderIt) {
   ASSERT_EQ(b.height, 768);
   const int x1 = kX0 + kStep * kSteps, y1 = kY0 + kStep * kSteps;
   const size_t changed = countDifferentIn(a, b, kX0 - 30, kY0 - 30, x1 + 30, y1 + 30, 40);
+  std::cout << changed << " pixels changed under the stroke\n";
   EXPECT_GT(changed, 300u) << "the cage under the stroke did not change";
   EXPECT_EQ(countDifferentIn(a, b, 0, 0, 200, 200, 8), 0u);
 }
