@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "mesh/UnionFind.h"
+#include "param/MapElement.h"
 
 namespace quadcage {
 
@@ -18,67 +19,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// The element of the global map (MiqParametrization.cpp): face-frame corners snapped to
-// a power-of-two grid, basis gradients, target directions of the combed frame.
-struct Element {
-  std::array<int, 3> corner;  // halfedge whose to-corner is p0, p1, p2
-  std::array<Eigen::Vector2d, 3> x, grad;
-  double area = 0;
-  Eigen::Vector2d a, b;
-};
-
-Eigen::Vector2d rot90(const Eigen::Vector2d& v) { return {-v[1], v[0]}; }
-
-Element makeElement(const TriMesh& mesh, const SurfaceGeometry& geometry, double theta, OpenMesh::SmartFaceHandle f,
-                    double lengthCell) {
-  Element el;
-  auto h = f.halfedge();
-  el.corner = {h.prev().idx(), h.idx(), h.next().idx()};
-  const FaceFrame& fr = geometry.frames[f.idx()];
-  Vec3 p0 = mesh.point(h.from()), p1 = mesh.point(h.to()), p2 = mesh.point(h.next().to());
-  el.x[0] = {0, 0};
-  el.x[1] = {snapToGrid(dot(p1 - p0, fr.e1), lengthCell), snapToGrid(dot(p1 - p0, fr.e2), lengthCell)};
-  el.x[2] = {snapToGrid(dot(p2 - p0, fr.e1), lengthCell), snapToGrid(dot(p2 - p0, fr.e2), lengthCell)};
-  el.area = 0.5 * (el.x[1][0] * el.x[2][1] - el.x[1][1] * el.x[2][0]);
-  if (!(el.area > 0) || fr.area <= 0) el.area = 0;
-  for (int i = 0; i < 3; ++i)
-    el.grad[i] = el.area > 0 ? Eigen::Vector2d(rot90(el.x[(i + 2) % 3] - el.x[(i + 1) % 3]) / (2 * el.area))
-                             : Eigen::Vector2d(0, 0);
-  theta = snapAngle(theta);
-  el.a = {std::cos(theta), std::sin(theta)};
-  el.b = rot90(el.a);
-  return el;
-}
-
-Eigen::Matrix2d quarterTurns(int k) {
-  k = ((k % 4) + 4) % 4;
-  Eigen::Matrix2d r;
-  switch (k) {
-    case 0: r << 1, 0, 0, 1; break;
-    case 1: r << 0, -1, 1, 0; break;
-    case 2: r << -1, 0, 0, -1; break;
-    default: r << 0, 1, -1, 0; break;
-  }
-  return r;
-}
+using Element = MapElement;
 
 double jacobianDet(const Element& el, const std::array<Eigen::Vector2d, 3>& uv) {
-  Eigen::Matrix2d X, U;
-  X.col(0) = el.x[1] - el.x[0];
-  X.col(1) = el.x[2] - el.x[0];
-  U.col(0) = uv[1] - uv[0];
-  U.col(1) = uv[2] - uv[0];
-  if (!(std::fabs(X.determinant()) > 0)) return 0;
-  return (U * X.inverse()).determinant();
-}
-
-Eigen::Matrix2d jacobian(const Element& el, const std::array<Eigen::Vector2d, 3>& uv) {
-  Eigen::Matrix2d X, U;
-  X.col(0) = el.x[1] - el.x[0];
-  X.col(1) = el.x[2] - el.x[0];
-  U.col(0) = uv[1] - uv[0];
-  U.col(1) = uv[2] - uv[0];
-  return std::fabs(X.determinant()) > 0 ? Eigen::Matrix2d(U * X.inverse()) : Eigen::Matrix2d::Zero();
+  return mapJacobian(el, uv).determinant();
 }
 
 // Combing from the outer ring inward (thesis 3.4): non-inner faces keep the current
@@ -319,7 +263,7 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
       geometry.meanEdgeLength > 0 ? std::ldexp(1.0, std::ilogb(geometry.meanEdgeLength) - 30) : 0.0;
   for (size_t k = 0; k < region.innerFaces.size(); ++k) {
     auto f = OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(region.innerFaces[k])), mesh);
-    elements[k] = makeElement(mesh, geometry, combed.theta[f.idx()], f, lengthCell);
+    elements[k] = makeMapElement(mesh, geometry, combed.theta[f.idx()], f, lengthCell);
   }
   for (size_t k = 0; k < region.innerFaces.size(); ++k) {
     auto f = OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(region.innerFaces[k])), mesh);
@@ -424,7 +368,7 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
     for (size_t k = 0; k < elements.size(); ++k) {
       const Element& el = elements[k];
       if (el.area <= 0) continue;
-      Eigen::Matrix2d J = jacobian(el, faceUv(el));
+      Eigen::Matrix2d J = mapJacobian(el, faceUv(el));
       Eigen::JacobiSVD<Eigen::Matrix2d> svd(J);
       const double tau = J.determinant() <= foldTolerance ? -1.0 : 1.0;
       Eigen::Vector2d sigma = svd.singularValues();

@@ -10,6 +10,7 @@
 
 #include "mesh/UnionFind.h"
 #include "param/Combing.h"
+#include "param/MapElement.h"
 
 namespace quadcage {
 
@@ -18,66 +19,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Local corner positions of face f in its frame and the basis-function gradients.
-struct FaceElement {
-  std::array<int, 3> corner;              // halfedge whose to-corner is p0, p1, p2
-  std::array<Eigen::Vector2d, 3> x;       // local positions
-  std::array<Eigen::Vector2d, 3> grad;    // g_i = R(x_{i+2} - x_{i+1}) / 2A
-  double area = 0;
-  Eigen::Vector2d a, b;                   // u and v target directions (unit)
-};
-
-Eigen::Vector2d rot90(const Eigen::Vector2d& v) { return {-v[1], v[0]}; }
-
-// lengthCell: local coordinates are snapped to this grid (a power of two) so that a
-// rigidly moved mesh gives a bit-identical system and the same greedy rounding path.
-FaceElement makeElement(const TriMesh& mesh, const SurfaceGeometry& geometry, double theta, OpenMesh::SmartFaceHandle f,
-                        double lengthCell) {
-  FaceElement el;
-  auto h = f.halfedge();
-  el.corner = {h.prev().idx(), h.idx(), h.next().idx()};
-  const FaceFrame& fr = geometry.frames[f.idx()];
-  Vec3 p0 = mesh.point(h.from()), p1 = mesh.point(h.to()), p2 = mesh.point(h.next().to());
-  el.x[0] = {0, 0};
-  el.x[1] = {snapToGrid(dot(p1 - p0, fr.e1), lengthCell), snapToGrid(dot(p1 - p0, fr.e2), lengthCell)};
-  el.x[2] = {snapToGrid(dot(p2 - p0, fr.e1), lengthCell), snapToGrid(dot(p2 - p0, fr.e2), lengthCell)};
-  el.area = 0.5 * (el.x[1][0] * el.x[2][1] - el.x[1][1] * el.x[2][0]);
-  if (!(el.area > 0) || fr.area <= 0) el.area = 0;
-  for (int i = 0; i < 3; ++i)
-    el.grad[i] = el.area > 0 ? Eigen::Vector2d(rot90(el.x[(i + 2) % 3] - el.x[(i + 1) % 3]) / (2 * el.area))
-                             : Eigen::Vector2d(0, 0);
-  theta = snapAngle(theta);  // solver output: round-off must not steer the rounding
-  el.a = {std::cos(theta), std::sin(theta)};
-  el.b = rot90(el.a);
-  return el;
-}
-
-// R^k applied to (x, y): quarter turns counter-clockwise.
-Eigen::Matrix2d quarterTurns(int k) {
-  k = ((k % 4) + 4) % 4;
-  Eigen::Matrix2d r;
-  switch (k) {
-    case 0: r << 1, 0, 0, 1; break;
-    case 1: r << 0, -1, 1, 0; break;
-    case 2: r << -1, 0, 0, -1; break;
-    default: r << 0, 1, -1, 0; break;
-  }
-  return r;
-}
-
 struct Jacobian {
   Eigen::Matrix2d J;
   double det;
 };
 
-Jacobian faceJacobian(const FaceElement& el, const std::array<Eigen::Vector2d, 3>& uv) {
-  Eigen::Matrix2d X, U;
-  X.col(0) = el.x[1] - el.x[0];
-  X.col(1) = el.x[2] - el.x[0];
-  U.col(0) = uv[1] - uv[0];
-  U.col(1) = uv[2] - uv[0];
+Jacobian faceJacobian(const MapElement& el, const std::array<Eigen::Vector2d, 3>& uv) {
   Jacobian j;
-  j.J = std::fabs(X.determinant()) > 0 ? Eigen::Matrix2d(U * X.inverse()) : Eigen::Matrix2d::Zero();
+  j.J = mapJacobian(el, uv);
   j.det = j.J.determinant();
   return j;
 }
@@ -167,11 +116,11 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   const double s = 1.0 / h;
   result.map.scale = s;
 
-  std::vector<FaceElement> elements;
+  std::vector<MapElement> elements;
   elements.reserve(mesh.n_faces());
   const double lengthCell =
       geometry.meanEdgeLength > 0 ? std::ldexp(1.0, std::ilogb(geometry.meanEdgeLength) - 30) : 0.0;
-  for (auto f : mesh.faces()) elements.push_back(makeElement(mesh, geometry, combed.theta[f.idx()], f, lengthCell));
+  for (auto f : mesh.faces()) elements.push_back(makeMapElement(mesh, geometry, combed.theta[f.idx()], f, lengthCell));
 
   const int uvVariables = 2 * topo.instances;
   auto uVar = [&](int halfedge) { return 2 * topo.cornerInstance[halfedge]; };
@@ -219,7 +168,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   // Boundary (and feature) edges on iso-lines: the coordinate across the edge is a
   // constant integer, chosen by which axis of the combed frame the edge follows.
   auto alignEdge = [&](OpenMesh::SmartHalfedgeHandle hh) {
-    const FaceElement& el = elements[hh.face().idx()];
+    const MapElement& el = elements[hh.face().idx()];
     const FaceFrame& fr = geometry.frames[hh.face().idx()];
     Vec3 E = mesh.point(hh.to()) - mesh.point(hh.from());
     Eigen::Vector2d d(dot(E, fr.e1), dot(E, fr.e2));
@@ -288,7 +237,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     std::vector<Eigen::Triplet<double>> triplets;
     triplets.reserve(18 * mesh.n_faces());
     for (auto f : mesh.faces()) {
-      const FaceElement& el = elements[f.idx()];
+      const MapElement& el = elements[f.idx()];
       if (el.area <= 0) continue;
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
@@ -305,7 +254,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       return int(std::lower_bound(inner + outer[col], inner + outer[col + 1], row) - inner);
     };
     for (auto f : mesh.faces()) {
-      const FaceElement& el = elements[f.idx()];
+      const MapElement& el = elements[f.idx()];
       if (el.area <= 0) continue;
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
@@ -322,7 +271,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     std::fill(values, values + problem.A.nonZeros(), 0.0);
     problem.b = Eigen::VectorXd::Zero(n);
     for (auto f : mesh.faces()) {
-      const FaceElement& el = elements[f.idx()];
+      const MapElement& el = elements[f.idx()];
       if (el.area <= 0) continue;
       const double wa = weight[f.idx()] * el.area;
       const std::array<int, 18>& at = entryPosition[f.idx()];
@@ -343,7 +292,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     for (auto hh : mesh.halfedges())
       if (!hh.is_boundary()) result.map.cornerUv[hh.idx()] = {x[uVar(hh.idx())], x[uVar(hh.idx()) + 1]};
   };
-  auto faceUv = [&](const FaceElement& el) {
+  auto faceUv = [&](const MapElement& el) {
     std::array<Eigen::Vector2d, 3> uv;
     for (int i = 0; i < 3; ++i) uv[i] = {result.map.cornerUv[el.corner[i]][0], result.map.cornerUv[el.corner[i]][1]};
     return uv;
@@ -365,7 +314,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   auto unitEnergy = [&]() {
     double energy = 0;
     for (auto f : mesh.faces()) {
-      const FaceElement& el = elements[f.idx()];
+      const MapElement& el = elements[f.idx()];
       if (el.area <= 0) continue;
       auto uv = faceUv(el);
       Eigen::Vector2d gu(0, 0), gv(0, 0);
@@ -384,7 +333,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   auto stiffen = [&]() {
     std::vector<double> distortion(mesh.n_faces(), 0.0);
     for (auto f : mesh.faces()) {
-      const FaceElement& el = elements[f.idx()];
+      const MapElement& el = elements[f.idx()];
       if (el.area <= 0) {
         distortion[f.idx()] = 10.0;
         continue;
@@ -436,7 +385,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
         if (at.depth == rings) continue;
         for (int corner : instanceCorners[at.instance]) {
           auto hh = OpenMesh::make_smart(mesh.halfedge_handle(corner), mesh);
-          const FaceElement& el = elements[hh.face().idx()];
+          const MapElement& el = elements[hh.face().idx()];
           const int self = int(std::find(el.corner.begin(), el.corner.end(), corner) - el.corner.begin());
           for (int i = 0; i < 3; ++i) {
             const int next = topo.cornerInstance[el.corner[i]];
