@@ -169,9 +169,10 @@ struct SampleCase {
   // threshold below 0.5 is claimed for them.
   double angleDegrees, translation, singularity;
   // A clean cage (pure quads, every irregular vertex at a cone) is asserted where it
-  // holds; elsewhere the folds left next to adjacent cone pairs (dipoles the schedule
-  // created one mesh edge apart: both on the grid means a collapsed or folded edge) and
-  // the non-quads there are bounded and printed.
+  // holds; elsewhere the folds left and the non-quads there are bounded and printed.
+  // (Spot, kitten and fandisk used to leave folds next to adjacent cone pairs the
+  // schedule creates one mesh edge apart; the finish now cancels opposite pairs and
+  // separates same-sign ones.)
   bool clean;
   int maxFolds, maxNonQuads, maxHoles;
 };
@@ -199,7 +200,16 @@ TEST_P(SmoothSample, ScheduleThenFinishGivesAnExactMapAndAManifoldCage) {
             << f.translationRounding << " cone " << f.coneRounding << ", max uv change " << f.maxUvChange << ", folded "
             << f.flippedBeforeStiffening << " -> " << f.flippedBeforeRepair << " (stiffening) -> " << f.flipped
             << " (repair), " << stage.secondsFinish << " s\n";
+  std::cout << "[ cones ] " << c.file << ": " << f.conesBeforeCancellation << " before dipole cancellation (index sum "
+            << f.indexSum4Before << "), " << f.cancelledDipoles << " dipoles cancelled, " << f.singularVertices.size()
+            << " after (index sum " << f.indexSum4 << "), " << f.separatedConePairs << " pairs separated\n";
   expectMonotoneAndFlipFree(r, c.file);
+  // Cancelling a dipole removes two cones and keeps the index sum; on these closed
+  // samples it is 4 chi (Poincare-Hopf) before and after.
+  EXPECT_EQ(static_cast<int>(f.singularVertices.size()), f.conesBeforeCancellation - 2 * f.cancelledDipoles) << c.file;
+  const int chi4 = 4 * (static_cast<int>(mesh.n_vertices()) - static_cast<int>(mesh.n_edges()) + static_cast<int>(mesh.n_faces()));
+  EXPECT_EQ(f.indexSum4Before, chi4) << c.file;
+  EXPECT_EQ(f.indexSum4, chi4) << c.file;
   EXPECT_LE(r.residuals.maxAngleDegrees, c.angleDegrees) << c.file;
   EXPECT_LE(r.residuals.maxTranslation, c.translation) << c.file;
   EXPECT_LE(r.residuals.maxSingularity, c.singularity) << c.file;
@@ -223,8 +233,11 @@ TEST_P(SmoothSample, ScheduleThenFinishGivesAnExactMapAndAManifoldCage) {
 
 INSTANTIATE_TEST_SUITE_P(Samples, SmoothSample,
                          ::testing::Values(SampleCase{"torus.obj", 1000, 0.05, 0.005, 0.5, true, 0, 0, 0},
-                                           SampleCase{"spot.obj", 3000, 1.0, 0.2, 0.5, false, 6, 6, 2},
-                                           SampleCase{"kitten.obj", 3000, 0.2, 0.01, 0.5, false, 4, 4, 2}),
+                                           SampleCase{"spot.obj", 3000, 1.0, 0.2, 0.5, true, 0, 0, 0},
+                                           SampleCase{"kitten.obj", 3000, 0.2, 0.01, 0.5, true, 0, 0, 0},
+                                           // Sharp features the schedule does not align to: seams
+                                           // 7.8 degrees and 0.46 cells off before the finish.
+                                           SampleCase{"fandisk.obj", 3000, 10.0, 0.5, 0.5, true, 0, 0, 0}),
                          [](const auto& info) {
                            std::string name = info.param.file;
                            return name.substr(0, name.find('.'));

@@ -4,7 +4,7 @@
 //   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot, fandisk
 //                                                  with CHOLMOD and with Eigen's SimplicialLLT
 //   bench_smooth --report [--faces N] [--eigen] [--csv file] [--stage name,it,sd,angle,length,transl,sing,dir]...
-//                [--ramp w0] [--field w] [--finish] [--miq] a.obj ...
+//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] a.obj ...
 //                                                  a whole schedule, per stage and per phase; --finish: then
 //                                                  the exact finish (nearest and greedy rounding), extraction
 //                                                  and the quad quality report; --miq: the MIQ path's report
@@ -44,6 +44,8 @@ double rampStart = 0;  // > 0: seamless weights from rampStart up by x sqrt(10) 
 double fieldWeight = 0;
 bool eigenSolver = false;
 bool runFinish = false, runMiq = false;
+const char* saveMapPath = nullptr;
+const char* loadMapPath = nullptr;
 
 // One row of the side-by-side quality comparison.
 void printQuality(const char* label, const QuadMeshQuality& q, const QuadExtractionStage& quads, int flippedBefore,
@@ -83,7 +85,7 @@ int report(const std::vector<std::string>& files, int faces) {
     SmoothParametrizer p(mesh, options);
     SmoothResiduals before = p.residuals();
     int lastStage = -1;
-    while (p.step())
+    while (!loadMapPath && p.step())
       if (p.stage() != lastStage) {
         lastStage = p.stage();
         SmoothResiduals rs = p.residuals();
@@ -91,6 +93,20 @@ int report(const std::vector<std::string>& files, int faces) {
                     rs.singularVertices, rs.maxAngleDegrees);
       }
     SmoothResult r = p.result();
+    // --save-map / --load-map: the schedule's corner uv, one "u v" line per halfedge, so
+    // that the finish can be iterated on without re-running the schedule.
+    if (loadMapPath) {
+      FILE* in = std::fopen(loadMapPath, "r");
+      if (!in) return 2;
+      for (auto& uv : r.map.cornerUv)
+        if (std::fscanf(in, "%lf %lf", &uv[0], &uv[1]) != 2) return 2;
+      std::fclose(in);
+    }
+    if (saveMapPath) {
+      FILE* out = std::fopen(saveMapPath, "w");
+      for (const auto& uv : r.map.cornerUv) std::fprintf(out, "%.17g %.17g\n", uv[0], uv[1]);
+      std::fclose(out);
+    }
     std::printf("%s: V %zu F %zu, target %d quads, h %.4g, instances %d (%d variables), cut edges %d\n", file.c_str(),
                 mesh.n_vertices(), mesh.n_faces(), faces, r.edgeLength, r.instances, 2 * r.instances, r.cutEdges);
     double sa = 0, sf = 0, ss = 0, sl = 0;
@@ -148,6 +164,10 @@ int report(const std::vector<std::string>& files, int faces) {
                     rounding == FinishRounding::Nearest ? "nearest" : "greedy", f.singularVertices.size(), f.seamSegments,
                     f.freeIntegers, f.translationRounding, f.coneRounding, f.maxUvChange, f.seamlessResidual,
                     f.integerResidual, f.energy, f.seconds);
+        std::printf("  cones %d before dipole cancellation (index sum %d), %d dipoles cancelled, %zu cones after (index sum "
+                    "%d), %d pairs separated in %d passes\n",
+                    f.conesBeforeCancellation, f.indexSum4Before, f.cancelledDipoles, f.singularVertices.size(),
+                    f.indexSum4, f.separatedConePairs, f.separationPasses);
         {
           // Where the folds are: at cones, and cones adjacent to cones (dipoles).
           std::vector<char> cone(mesh.n_vertices(), 0);
@@ -244,6 +264,8 @@ int main(int argc, char** argv) {
       else if (std::strcmp(argv[i], "--finish") == 0) runFinish = true;
       else if (std::strcmp(argv[i], "--miq") == 0) runMiq = true;
       else if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csvPath = argv[++i];
+      else if (std::strcmp(argv[i], "--save-map") == 0 && i + 1 < argc) saveMapPath = argv[++i];
+      else if (std::strcmp(argv[i], "--load-map") == 0 && i + 1 < argc) loadMapPath = argv[++i];
       else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {
         SmoothStage st;
         char name[64];

@@ -10,6 +10,7 @@
 
 #include "mesh/UnionFind.h"
 #include "param/Combing.h"
+#include "param/SingularSeparation.h"
 
 namespace quadcage {
 
@@ -405,67 +406,24 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   assemble();
   result.seconds.assembly = since(t1);
 
-  // Two singular vertices close to each other can round onto the same grid point when
-  // the grid is about as coarse as the mesh (fertility at 3000 quads: an edge of 4.2
-  // units at a grid spacing of 4.5; spot at 500: pairs three rings apart); the faces
-  // between them then collapse or fold, and no stiffening undoes an integer coincidence.
-  // Such a pair gets a separation constraint, uv_b - uv_a = the nearest non-zero integer
-  // step to the frame's image of a -> b, and the map is solved again (a few passes at
-  // most). Pairs are searched within a few rings in the cut mesh (no cut edge crossed),
-  // where all corners are in one chart and compare directly.
-  std::vector<std::vector<int>> instanceCorners(topo.instances);
-  for (auto hh : mesh.halfedges())
-    if (!hh.is_boundary()) instanceCorners[topo.cornerInstance[hh.idx()]].push_back(hh.idx());
-  // Vertices whose offsets the separations already fix: a cluster of three on one point
-  // gets a chain, not a triangle of steps that need not add up.
+  // Nearby singular vertices that rounded onto one grid point get a separation
+  // constraint (param/SingularSeparation.h; fertility at 3000 quads: an edge of 4.2
+  // units at a grid spacing of 4.5; spot at 500: pairs three rings apart), with the
+  // frame's image of a -> b as the step, and the map is solved again (a few passes).
   UnionFind separatedGroup(mesh.n_vertices());
   auto collapsedSingularPairs = [&]() {
-    constexpr int rings = 3;
-    std::vector<LinearConstraint> separations;
-    std::vector<int> seenBy(topo.instances, -1);
-    for (int start = 0; start < topo.instances; ++start) {
-      if (instanceCorners[start].empty()) continue;
-      const int a = mesh.to_vertex_handle(mesh.halfedge_handle(instanceCorners[start][0])).idx();
-      if (!singularVertex[a]) continue;
-      const Uv ua = result.map.cornerUv[instanceCorners[start][0]];
-      struct Step { int instance; Eigen::Vector2d image; int depth; };
-      std::vector<Step> queue{{start, Eigen::Vector2d::Zero(), 0}};
-      seenBy[start] = start;
-      for (size_t q = 0; q < queue.size(); ++q) {
-        const Step at = queue[q];
-        if (at.depth == rings) continue;
-        for (int corner : instanceCorners[at.instance]) {
-          auto hh = OpenMesh::make_smart(mesh.halfedge_handle(corner), mesh);
-          const FaceElement& el = elements[hh.face().idx()];
-          const int self = int(std::find(el.corner.begin(), el.corner.end(), corner) - el.corner.begin());
-          for (int i = 0; i < 3; ++i) {
-            const int next = topo.cornerInstance[el.corner[i]];
-            if (seenBy[next] == start) continue;
-            seenBy[next] = start;
-            const Eigen::Vector2d d = el.x[i] - el.x[self];
-            const Step reached{next, at.image + s * Eigen::Vector2d(d.dot(el.a), d.dot(el.b)), at.depth + 1};
-            queue.push_back(reached);
-            const int b = mesh.to_vertex_handle(mesh.halfedge_handle(el.corner[i])).idx();
-            if (!singularVertex[b] || b == a) continue;
-            const Uv ub = result.map.cornerUv[el.corner[i]];
-            if (std::fabs(ub[0] - ua[0]) + std::fabs(ub[1] - ua[1]) > 0.5) continue;
-            if (!separatedGroup.unite(size_t(a), size_t(b))) continue;
-            // At least one cell along the dominant axis; across it as the frame says,
-            // except at the boundary, where a and b may share an iso-line that fixes it.
-            const Eigen::Vector2d& image = reached.image;
-            const int axis = std::fabs(image[0]) >= std::fabs(image[1]) ? 0 : 1;
-            Eigen::Vector2d step(0, 0);
-            step[axis] = (image[axis] >= 0 ? 1.0 : -1.0) * std::max(1.0, std::round(std::fabs(image[axis])));
-            const bool onBoundary = mesh.is_boundary(mesh.vertex_handle(a)) || mesh.is_boundary(mesh.vertex_handle(b));
-            if (!onBoundary) step[1 - axis] = std::round(image[1 - axis]);
-            for (int c = 0; c < 2; ++c)
-              separations.push_back(
-                  LinearConstraint{{{2 * next + c, 1.0}, {2 * start + c, -1.0}}, -step[c]});
-          }
-        }
-      }
-    }
-    return separations;
+    SingularSeparationInput input;
+    input.mesh = &mesh;
+    input.topology = &topo;
+    input.singular = &singularVertex;
+    input.map = &result.map;
+    input.image = [&](int from, int to) -> Eigen::Vector2d {
+      const FaceElement& el = elements[mesh.face_handle(mesh.halfedge_handle(from)).idx()];
+      auto local = [&](int corner) { return el.x[std::find(el.corner.begin(), el.corner.end(), corner) - el.corner.begin()]; };
+      const Eigen::Vector2d d = local(to) - local(from);
+      return s * Eigen::Vector2d(d.dot(el.a), d.dot(el.b));
+    };
+    return collapsedSingularPairSeparations(input, separatedGroup);
   };
 
   auto t2 = Clock::now();

@@ -2,7 +2,11 @@
 
 #include <Eigen/SparseCore>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+
+#include "mesh/UnionFind.h"
+#include "param/SingularSeparation.h"
 
 namespace quadcage {
 
@@ -36,7 +40,8 @@ struct SmoothTransition {
   Eigen::Vector2d translationFrom{0, 0}, translationTo{0, 0};  // at from(h), to(h)
 };
 
-SmoothTransition smoothTransition(const IntegerGridMap& map, OpenMesh::SmartHalfedgeHandle h) {
+// rotation >= 0: that quarter turn instead of the nearest one (a cancelled dipole's path).
+SmoothTransition smoothTransition(const IntegerGridMap& map, OpenMesh::SmartHalfedgeHandle h, int rotation = -1) {
   auto o = h.opp();
   Eigen::Vector2d l0 = vec(map.cornerUv[h.prev().idx()]), l1 = vec(map.cornerUv[h.idx()]);
   Eigen::Vector2d r0 = vec(map.cornerUv[o.idx()]), r1 = vec(map.cornerUv[o.prev().idx()]);
@@ -44,7 +49,7 @@ SmoothTransition smoothTransition(const IntegerGridMap& map, OpenMesh::SmartHalf
   SmoothTransition t;
   const double angle = std::atan2(el[0] * er[1] - el[1] * er[0], el.dot(er));
   const long k = std::lround(angle / (kPi / 2));
-  t.rotation = mod4(static_cast<int>(k));
+  t.rotation = rotation >= 0 ? mod4(rotation) : mod4(static_cast<int>(k));
   t.angleDeviation = std::fabs(angle - k * (kPi / 2));
   const Eigen::Matrix2d R = quarterTurns(t.rotation);
   t.translationFrom = r0 - R * l0;
@@ -54,6 +59,88 @@ SmoothTransition smoothTransition(const IntegerGridMap& map, OpenMesh::SmartHalf
 
 double distanceToGrid(const Eigen::Vector2d& p) {
   return std::max(std::fabs(p[0] - std::round(p[0])), std::fabs(p[1] - std::round(p[1])));
+}
+
+// round(defect / (pi/2)) of interior vertex v in `map` (defect = 2 pi - its uv corner angles).
+int uvIndex4(const TriMesh& mesh, const IntegerGridMap& map, OpenMesh::SmartVertexHandle v) {
+  double angleSum = 0;
+  for (auto hh : v.incoming_halfedges()) {
+    if (hh.is_boundary()) continue;
+    const Eigen::Vector2d c = vec(map.cornerUv[hh.idx()]);
+    const Eigen::Vector2d a = vec(map.cornerUv[hh.next().idx()]) - c;
+    const Eigen::Vector2d p = vec(map.cornerUv[hh.prev().idx()]) - c;
+    angleSum += std::atan2(std::fabs(a[0] * p[1] - a[1] * p[0]), a.dot(p));
+  }
+  (void)mesh;
+  return static_cast<int>(std::lround((2 * kPi - angleSum) / (kPi / 2)));
+}
+
+// Dipole cancellation: opposite cones (holonomies h and -h mod 4) joined by a short
+// path of interior cut edges. Adding d to the quarter turn of every path edge (walked
+// from a to b; -d on the opposite halfedge) changes the holonomy of a by +d and of b by
+// -d and leaves the inner vertices' unchanged (each has one path edge in, one out), so
+// d = -h removes both and the index sum is unchanged. Shortest paths first, each cone
+// in one pair at most. Returns the number of pairs cancelled.
+int cancelDipoles(const TriMesh& mesh, const CutGraph& cut, std::vector<int>& rotation, int maxCutEdges,
+                  std::vector<char>* changedEdge) {
+  if (maxCutEdges <= 0) return 0;
+  auto holonomy = [&](OpenMesh::SmartVertexHandle v) {
+    int h = 0;
+    for (auto out : v.outgoing_halfedges()) h += rotation[out.idx()];
+    return mod4(h);
+  };
+  std::vector<int> hol(mesh.n_vertices(), 0);
+  std::vector<int> cones;
+  for (auto v : mesh.vertices())
+    if (!v.is_boundary() && (hol[v.idx()] = holonomy(v)) != 0) cones.push_back(v.idx());
+  struct Candidate {
+    int length, a, b;
+    std::vector<int> path;  // halfedges from a to b
+  };
+  std::vector<Candidate> candidates;
+  std::vector<int> depth(mesh.n_vertices(), -1), via(mesh.n_vertices(), -1);
+  for (int a : cones) {
+    std::vector<int> queue{a}, seen{a};
+    depth[a] = 0;
+    for (size_t q = 0; q < queue.size(); ++q) {
+      auto v = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(queue[q])), mesh);
+      const int b = v.idx();
+      if (b != a && !v.is_boundary() && hol[b] != 0 && mod4(hol[a] + hol[b]) == 0 && a < b) {
+        Candidate c{depth[b], a, b, {}};
+        for (int x = b; x != a; x = mesh.from_vertex_handle(mesh.halfedge_handle(via[x])).idx()) c.path.push_back(via[x]);
+        std::reverse(c.path.begin(), c.path.end());
+        candidates.push_back(std::move(c));
+      }
+      if (depth[b] == maxCutEdges || (b != a && v.is_boundary())) continue;
+      for (auto out : v.outgoing_halfedges()) {
+        if (!cut.isCut(out.edge().idx()) || out.edge().is_boundary()) continue;
+        const int w = out.to().idx();
+        if (depth[w] >= 0) continue;
+        depth[w] = depth[b] + 1;
+        via[w] = out.idx();
+        queue.push_back(w);
+        seen.push_back(w);
+      }
+    }
+    for (int w : seen) depth[w] = -1;
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.length < y.length; });
+  std::vector<char> used(mesh.n_vertices(), 0);
+  int cancelled = 0;
+  for (const Candidate& c : candidates) {
+    if (used[c.a] || used[c.b]) continue;
+    const int d = mod4(-hol[c.a]);
+    for (int h : c.path) {
+      auto hh = OpenMesh::make_smart(mesh.halfedge_handle(static_cast<unsigned>(h)), mesh);
+      rotation[h] = mod4(rotation[h] + d);
+      rotation[hh.opp().idx()] = mod4(rotation[hh.opp().idx()] - d);
+      if (changedEdge) (*changedEdge)[hh.edge().idx()] = 1;
+    }
+    used[c.a] = used[c.b] = 1;
+    ++cancelled;
+  }
+  return cancelled;
 }
 
 // A cut edge of a seam segment, walked along `along` (left side face(along)).
@@ -93,7 +180,22 @@ SmoothFinishResult finishSmoothMap(const TriMesh& mesh, const CutGraph& cut, con
     rotation[e.h1().idx()] = mod4(-t.rotation);
     result.maxAngleDegrees = std::max(result.maxAngleDegrees, t.angleDeviation * 180 / kPi);
   }
-  // 2. Cones: interior vertices whose holonomy (the quarter turns crossed going once
+  // 2a. The smooth map's cones (holonomy of the nearest quarter turns), then the
+  // cancellation of close opposite pairs: the schedule leaves dipoles one mesh edge
+  // apart (spot, kitten, fandisk at 3000 quads), and both ends on integer points fold
+  // or collapse the edge between them.
+  for (auto v : mesh.vertices()) {
+    if (v.is_boundary()) continue;
+    int holonomy = 0;
+    for (auto out : v.outgoing_halfedges()) holonomy += rotation[out.idx()];
+    if (mod4(holonomy) != 0) {
+      ++result.conesBeforeCancellation;
+      result.indexSum4Before += uvIndex4(mesh, smoothMap, v);
+    }
+  }
+  std::vector<char> changedEdge(mesh.n_edges(), 0);
+  result.cancelledDipoles = cancelDipoles(mesh, cut, rotation, options.dipoleMaxCutEdges, &changedEdge);
+  // 2b. Cones: interior vertices whose holonomy (the quarter turns crossed going once
   // around, each outgoing spoke crossed from its left face to its right) is not zero.
   std::vector<char> singular(mesh.n_vertices(), 0);
   for (auto v : mesh.vertices()) {
@@ -152,25 +254,31 @@ SmoothFinishResult finishSmoothMap(const TriMesh& mesh, const CutGraph& cut, con
   source.head(uvVariables) = smoothX;
   std::vector<Eigen::Vector2d> segmentSum(result.seamSegments, Eigen::Vector2d::Zero());
   std::vector<int> segmentCount(result.seamSegments, 0);
+  // Segments on a cancelled dipole's path: the smooth map is a quarter turn off its new
+  // rotation there, so their translations say nothing about the rounding.
+  std::vector<char> segmentChanged(result.seamSegments, 0);
   std::vector<SmoothTransition> seamTransition;
   seamTransition.reserve(seams.size());
   for (const SeamEdge& seam : seams) {
     auto hp = OpenMesh::make_smart(mesh.halfedge_handle(seam.along), mesh);
-    seamTransition.push_back(smoothTransition(smoothMap, hp));
+    seamTransition.push_back(smoothTransition(smoothMap, hp, rotation[hp.idx()]));
     segmentSum[seam.segment] += seamTransition.back().translationFrom + seamTransition.back().translationTo;
     segmentCount[seam.segment] += 2;
+    if (changedEdge[hp.edge().idx()]) segmentChanged[seam.segment] = 1;
   }
   for (int s = 0; s < result.seamSegments; ++s) {
     const int tu = uvVariables + 2 * s;
     markInteger(tu);
     markInteger(tu + 1);
     source.segment<2>(tu) = segmentSum[s] / std::max(1, segmentCount[s]);
-    result.translationRounding = std::max(result.translationRounding, distanceToGrid(source.segment<2>(tu)));
+    if (!segmentChanged[s])
+      result.translationRounding = std::max(result.translationRounding, distanceToGrid(source.segment<2>(tu)));
   }
   for (size_t i = 0; i < seams.size(); ++i) {
     const SeamEdge& seam = seams[i];
     const Eigen::Vector2d mean = source.segment<2>(uvVariables + 2 * seam.segment);
-    result.translationSpread = std::max({result.translationSpread, (seamTransition[i].translationFrom - mean).lpNorm<Eigen::Infinity>(),
+    if (!segmentChanged[seam.segment])
+      result.translationSpread = std::max({result.translationSpread, (seamTransition[i].translationFrom - mean).lpNorm<Eigen::Infinity>(),
                                          (seamTransition[i].translationTo - mean).lpNorm<Eigen::Infinity>()});
     auto hp = OpenMesh::make_smart(mesh.halfedge_handle(seam.along), mesh);
     auto ho = hp.opp();
@@ -299,19 +407,50 @@ SmoothFinishResult finishSmoothMap(const TriMesh& mesh, const CutGraph& cut, con
   // the relaxed solution), then the continuous variables exactly. While the result
   // folds, stiffening rounds raise the weight of distorted faces and re-solve with the
   // integers kept (one factorisation each), as the MIQ map does.
-  assemble();
-  MixedIntegerSolver solver(n, constraints, integers, options.mixedInteger);
-  result.solver = options.rounding == FinishRounding::Nearest ? solver.solveWithFixedIntegers(A, b, source)
-                                                              : solver.solve(A, b);
-  if (!result.solver.success) {
-    result.message = "finish solve failed: " + result.solver.message;
-    return result;
-  }
-  Eigen::VectorXd X = result.solver.x;
-  {
+  // Cones that still round onto one grid point (same-sign pairs, and opposite pairs no
+  // short cut path joins) get separation constraints from the smooth map's offsets
+  // (param/SingularSeparation.h, as the MIQ map), and the map is solved again.
+  UnionFind separatedGroup(mesh.n_vertices());
+  auto mapOf = [&](const Eigen::VectorXd& X) {
+    IntegerGridMap m;
+    m.scale = smoothMap.scale;
+    m.cornerUv.assign(mesh.n_halfedges(), Uv{0.0, 0.0});
+    for (auto hh : mesh.halfedges())
+      if (!hh.is_boundary()) m.cornerUv[hh.idx()] = {X[uVar(hh.idx())], X[uVar(hh.idx()) + 1]};
+    return m;
+  };
+  Eigen::VectorXd X;
+  struct Kept {
+    Eigen::VectorXd X;
+    MixedIntegerResult solver;
+    int flippedBeforeStiffening = 0, stiffeningRoundsUsed = 0, separatedPairs = 0;
+  } previous;
+  for (int pass = 0;; ++pass) {
+    std::fill(weight.begin(), weight.end(), 1.0);
+    assemble();
+    MixedIntegerSolver solver(n, constraints, integers, options.mixedInteger);
+    MixedIntegerResult solved = options.rounding == FinishRounding::Nearest ? solver.solveWithFixedIntegers(A, b, source)
+                                                                             : solver.solve(A, b);
+    const bool worse = pass > 0 && (!solved.success || solved.inconsistentConstraints > previous.solver.inconsistentConstraints);
+    if (worse) {  // a separation that contradicts the other constraints: not kept
+      X = previous.X;
+      result.solver = previous.solver;
+      result.flippedBeforeStiffening = previous.flippedBeforeStiffening;
+      result.stiffeningRoundsUsed = previous.stiffeningRoundsUsed;
+      --result.separationPasses;
+      result.separatedConePairs = previous.separatedPairs;
+      break;
+    }
+    if (!solved.success) {
+      result.message = "finish solve failed: " + solved.message;
+      return result;
+    }
+    result.solver = solved;
+    X = solved.x;
     std::vector<double> distortion(mesh.n_faces(), 0.0);
     int flipped = faceState(X, &distortion);
     result.flippedBeforeStiffening = flipped;
+    result.stiffeningRoundsUsed = 0;
     for (int round = 0; round < options.stiffeningRounds && flipped > 0; ++round) {
       for (size_t f = 0; f < weight.size(); ++f)
         weight[f] += std::min(options.stiffeningRate * distortion[f], options.stiffeningMax);
@@ -328,6 +467,22 @@ SmoothFinishResult finishSmoothMap(const TriMesh& mesh, const CutGraph& cut, con
       }
       distortion = d;
     }
+    if (pass >= options.separationPasses) break;
+    const IntegerGridMap rounded = mapOf(X);
+    SingularSeparationInput input;
+    input.mesh = &mesh;
+    input.topology = &topo;
+    input.singular = &singular;
+    input.map = &rounded;
+    input.image = [&](int from, int to) -> Eigen::Vector2d {
+      return smoothX.segment<2>(uVar(to)) - smoothX.segment<2>(uVar(from));
+    };
+    std::vector<LinearConstraint> separations = collapsedSingularPairSeparations(input, separatedGroup);
+    if (separations.empty()) break;
+    previous = Kept{X, result.solver, result.flippedBeforeStiffening, result.stiffeningRoundsUsed, result.separatedConePairs};
+    ++result.separationPasses;
+    result.separatedConePairs += static_cast<int>(separations.size()) / 2;
+    for (auto& row : separations) constraints.push_back(std::move(row));
   }
   result.freeIntegers = result.solver.freeIntegers;
   result.map.cornerUv.assign(mesh.n_halfedges(), Uv{0.0, 0.0});
@@ -359,16 +514,10 @@ SmoothFinishResult finishSmoothMap(const TriMesh& mesh, const CutGraph& cut, con
          (vec(result.map.cornerUv[ho.prev().idx()]) - R * vec(result.map.cornerUv[hp.idx()]) - t).lpNorm<Eigen::Infinity>()});
   }
   for (int v : result.singularVertices) {
-    double angleSum = 0;
-    for (auto hh : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).incoming_halfedges()) {
-      if (hh.is_boundary()) continue;
-      result.integerResidual = std::max(result.integerResidual, distanceToGrid(vec(result.map.cornerUv[hh.idx()])));
-      const Eigen::Vector2d c = vec(result.map.cornerUv[hh.idx()]);
-      const Eigen::Vector2d a = vec(result.map.cornerUv[hh.next().idx()]) - c;
-      const Eigen::Vector2d p = vec(result.map.cornerUv[hh.prev().idx()]) - c;
-      angleSum += std::atan2(std::fabs(a[0] * p[1] - a[1] * p[0]), a.dot(p));
-    }
-    result.singularIndex4.push_back(static_cast<int>(std::lround((2 * kPi - angleSum) / (kPi / 2))));
+    auto vh = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh);
+    for (auto hh : vh.incoming_halfedges())
+      if (!hh.is_boundary())
+        result.integerResidual = std::max(result.integerResidual, distanceToGrid(vec(result.map.cornerUv[hh.idx()])));
   }
   for (auto f : mesh.faces())
     if (mesh.calc_face_area(f) > 0 && uvSignedArea(mesh, result.map, f) <= 0) ++result.flippedBeforeRepair;
@@ -376,6 +525,11 @@ SmoothFinishResult finishSmoothMap(const TriMesh& mesh, const CutGraph& cut, con
   if (result.flipped > 0 && options.repairFoldovers) {
     result.repair = repairFoldovers(mesh, result.map, result.singularVertices, options.repair);
     result.flipped = result.repair.flippedAfter;
+  }
+  // Indices from the repaired map's corner angles (a fold next to a cone miscounts them).
+  for (int v : result.singularVertices) {
+    result.singularIndex4.push_back(uvIndex4(mesh, result.map, OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh)));
+    result.indexSum4 += result.singularIndex4.back();
   }
   result.success = true;
   result.seconds = since(t0);

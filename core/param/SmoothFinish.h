@@ -5,7 +5,7 @@
 // cut edge's quarter turn, one integer translation per seam segment (a chain of cut
 // edges between nodes), the cones to integer points - and the map is re-solved as a
 // small constrained least-squares problem that stays close to the smooth map's
-// Jacobians:
+// Jacobians (after close opposite cone pairs are cancelled, see dipoleMaxCutEdges):
 //   min sum_t A_t (|grad u - grad u~|^2 + |grad v - grad v~|^2) + anchor
 //   s.t. uv_right = R^r uv_left + t_s on every cut edge, t_s in Z^2, cones in Z^2,
 // (u~, v~: the smooth map), solved by the project's mixed-integer solver (constraint
@@ -48,6 +48,14 @@ struct SmoothFinishOptions {
   int stiffeningRounds = 5;
   double stiffeningRate = 1.0;
   double stiffeningMax = 5.0;
+  // Opposite cones (holonomies h, -h) joined by at most this many interior cut edges
+  // are cancelled before the solve by changing the quarter turns along that path (0:
+  // off). The schedule leaves such dipoles one mesh edge apart; with both ends on
+  // integer points the edge between them folds or collapses.
+  int dipoleMaxCutEdges = 3;
+  // Passes of separation constraints for cones that still round onto one grid point
+  // (param/SingularSeparation.h), each followed by a re-solve (0: off).
+  int separationPasses = 3;
   bool repairFoldovers = true;
   FoldoverRepairOptions repair;
   // Few integers with global influence, as the MIQ map: exact updates.
@@ -58,6 +66,14 @@ struct SmoothFinishResult {
   IntegerGridMap map;                 // exactly seamless, cones integral
   std::vector<int> singularVertices;  // interior vertices with a non-identity holonomy
   std::vector<int> singularIndex4;    // per singular vertex: round(defect / (pi/2)) of the finished map
+  int indexSum4 = 0;                  // their sum (Poincare-Hopf: 4 chi on a closed surface)
+  // The smooth map's cones (non-zero holonomy of its nearest quarter turns) and the sum
+  // of their uv indices, before dipole cancellation; pairs cancelled; cones separated.
+  int conesBeforeCancellation = 0;
+  int indexSum4Before = 0;
+  int cancelledDipoles = 0;
+  int separatedConePairs = 0;
+  int separationPasses = 0;           // re-solves with separation constraints kept
   int cutEdges = 0;
   int seamSegments = 0;               // one integer translation pair each
   int integerVariables = 0;

@@ -1,0 +1,45 @@
+#pragma once
+// Separation of nearby singular vertices that a rounded map put onto one grid point
+// (shared by the MIQ map and the smooth path's exact finish). When the grid is about as
+// coarse as the mesh, two cones a few edges apart can round onto the same integer
+// point; the faces between them then collapse or fold, and no stiffening undoes an
+// integer coincidence. Each such pair gets a separation constraint
+//   uv_b - uv_a = the nearest non-zero integer step to the target's image of a -> b
+// for the caller to add and re-solve. Pairs are searched within a few rings in the cut
+// mesh (no cut edge crossed), where all corners are in one chart and compare directly.
+#include <Eigen/Core>
+#include <functional>
+#include <vector>
+
+#include "cut/CutGraph.h"
+#include "mesh/MeshTypes.h"
+#include "mesh/UnionFind.h"
+#include "param/IntegerGridMap.h"
+#include "solve/MixedIntegerSolver.h"
+
+namespace quadcage {
+
+struct SingularSeparationOptions {
+  int rings = 3;              // search depth in the cut mesh
+  double coincidence = 0.5;   // |uv_b - uv_a|_1 at most this: "on one grid point"
+};
+
+// The target map's uv offset from corner `from` to corner `to`, two corners (halfedges,
+// the corner at to(h)) of one face.
+using CornerImage = std::function<Eigen::Vector2d(int from, int to)>;
+
+struct SingularSeparationInput {
+  const TriMesh* mesh = nullptr;
+  const CutMeshTopology* topology = nullptr;  // uv variables: 2 * instance + c
+  const std::vector<char>* singular = nullptr;  // per vertex
+  const IntegerGridMap* map = nullptr;          // the rounded map to inspect
+  CornerImage image;
+};
+
+// Constraint rows (two per separated pair) for pairs not yet in one group of `groups`
+// (per vertex; united here, so a cluster of three on one point gets a chain, not a
+// triangle of steps that need not add up).
+std::vector<LinearConstraint> collapsedSingularPairSeparations(const SingularSeparationInput& input, UnionFind& groups,
+                                                               const SingularSeparationOptions& options = {});
+
+}  // namespace quadcage
