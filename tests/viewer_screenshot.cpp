@@ -341,6 +341,77 @@ TEST_F(ViewerScreenshot, ParamUsageErrorsExitTwoAndPolygonMeshesExitOne) {
   EXPECT_FALSE(fileExists(out));
 }
 
+// Mesh pixels in the checkerboard's cool tone (kParamCheckerB: blue above red, which
+// the warm clay of the plain mesh and the warm tone never are) and in a warm one.
+std::pair<size_t, size_t> checkerTones(const Png& png) {
+  size_t cool = 0, warm = 0;
+  for (int y = 0; y < png.height; ++y)
+    for (int x = 0; x < png.width; ++x) {
+      const auto p = png.at(x, y);
+      if (isBackground(p)) continue;
+      cool += p[2] - p[0] > 12 ? 1 : 0;
+      warm += p[0] - p[2] > 12 ? 1 : 0;
+    }
+  return {cool, warm};
+}
+
+TEST_F(ViewerScreenshot, SmoothMapCheckerboardAfterKIterationsAndAfterTheFinish) {
+  namespace style = quadcage::viewer::style;
+  const std::string plain = dir_ + "/plain.png";
+  const std::string early = dir_ + "/early.png";
+  const std::string exact = dir_ + "/exact.png";
+  std::string log;
+  const std::string spot = quoted(samplePath("spot.obj")) + " --size 480x360";
+  ASSERT_EQ(runViewer(spot + " --screenshot " + quoted(plain), &log), 0) << log;
+  // The smooth optimizer's iterate on spot after 25 Newton steps: the checkerboard by
+  // default, every iterate flip-free.
+  ASSERT_EQ(runViewer(spot + " --smooth 1000 --smooth-iterations 25 --screenshot " + quoted(early), &log), 0) << log;
+  EXPECT_NE(log.find("after 25 iterations"), std::string::npos) << log;
+  EXPECT_NE(log.find(": 0 flipped (max over iterates 0)"), std::string::npos) << log;
+  // The whole schedule and the exact finish on the torus at 1000 quads (the sample
+  // test's case): no cone, nothing folded.
+  ASSERT_EQ(runViewer(quoted(samplePath("torus.obj")) + " --size 480x360 --smooth 1000 --smooth-finish --screenshot " +
+                          quoted(exact),
+                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("schedule done"), std::string::npos) << log;
+  EXPECT_NE(log.find("exact finish: 0 cones"), std::string::npos) << log;
+  EXPECT_NE(log.find(": 0 flipped"), std::string::npos) << log;
+  expectMeshScreenshot(early, 480, 360);
+  for (const std::string& path : {early, exact}) {
+    const Png png = readPng(path);
+    ASSERT_EQ(png.width, 480) << path;
+    ASSERT_EQ(png.height, 360) << path;
+    EXPECT_TRUE(isBackground(png.at(0, 0))) << path;
+    const double mesh = meshFraction(png) * png.width * png.height;
+    EXPECT_GT(mesh, 0.05 * png.width * png.height) << path;
+    const auto [cool, warm] = checkerTones(png);
+    EXPECT_GT(cool, 0.2 * mesh) << path << ": no checkerboard (cool cells)";
+    EXPECT_GT(warm, 0.2 * mesh) << path;
+    EXPECT_EQ(countColourRuns(png, style::kParamFlippedRGB8, 24), 0u) << path;
+    EXPECT_EQ(countColourRuns(png, style::kParamDegenerateRGB8, 24), 0u) << path;
+  }
+  EXPECT_LT(checkerTones(readPng(plain)).first, 100u) << "the plain mesh has no cool tone";
+}
+
+TEST_F(ViewerScreenshot, SmoothUsageErrorsExitTwoAndPolygonMeshesExitOne) {
+  const std::string out = dir_ + "/out.png";
+  const std::string torus = quoted(samplePath("torus.obj"));
+  std::string log;
+  EXPECT_EQ(runViewer(torus + " --smooth 0 --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --smooth-iterations 5 --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --smooth-finish --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --smooth --param --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_EQ(runViewer(torus + " --smooth --subdiv 1 --screenshot " + quoted(out), &log), 2) << log;
+  EXPECT_FALSE(fileExists(out));
+  const std::string cube = writeQuadCube(dir_);
+  EXPECT_EQ(runViewer(quoted(cube) + " --smooth --smooth-iterations 1 --size 320x240 --screenshot " + quoted(out), &log), 1)
+      << log;
+  EXPECT_NE(log.find("triangle"), std::string::npos) << log;
+  EXPECT_FALSE(fileExists(out));
+}
+
 TEST_F(ViewerScreenshot, RemeshDrawsTheCageAloneAndOverTheTorus) {
   namespace style = quadcage::viewer::style;
   const std::string plain = dir_ + "/plain.png";

@@ -4,7 +4,7 @@
 //   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot, fandisk
 //                                                  with CHOLMOD and with Eigen's SimplicialLLT
 //   bench_smooth --report [--faces N] [--eigen] [--csv file] [--stage name,it,sd,angle,length,transl,sing,dir]...
-//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] a.obj ...
+//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] [--parallel-min N] a.obj ...
 //                                                  a whole schedule, per stage and per phase; --finish: then
 //                                                  the exact finish (nearest and greedy rounding), extraction
 //                                                  and the quad quality report; --miq: the MIQ path's report
@@ -44,6 +44,7 @@ double rampStart = 0;  // > 0: seamless weights from rampStart up by x sqrt(10) 
 double fieldWeight = 0;
 bool eigenSolver = false;
 bool runFinish = false, runMiq = false;
+int parallelMin = -1;  // --parallel-min N: SmoothOptions::parallelMinElements
 const char* saveMapPath = nullptr;
 const char* loadMapPath = nullptr;
 
@@ -65,6 +66,7 @@ int report(const std::vector<std::string>& files, int faces) {
     SmoothOptions options;
     options.targetFaces = faces;
     if (eigenSolver) options.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
+    if (parallelMin >= 0) options.parallelMinElements = parallelMin;
     if (fieldWeight > 0) {
       FieldStage field = runFieldStage(mesh, {});
       options.directionAngle = field.field.field.theta;
@@ -265,6 +267,7 @@ int main(int argc, char** argv) {
       else if (std::strcmp(argv[i], "--miq") == 0) runMiq = true;
       else if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csvPath = argv[++i];
       else if (std::strcmp(argv[i], "--save-map") == 0 && i + 1 < argc) saveMapPath = argv[++i];
+      else if (std::strcmp(argv[i], "--parallel-min") == 0 && i + 1 < argc) parallelMin = std::atoi(argv[++i]);
       else if (std::strcmp(argv[i], "--load-map") == 0 && i + 1 < argc) loadMapPath = argv[++i];
       else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {
         SmoothStage st;

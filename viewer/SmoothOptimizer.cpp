@@ -94,7 +94,7 @@ void SmoothOptimizer::loop() {
   // The parametrizer lives on this thread only; the main thread talks through the
   // flags above.
   std::unique_ptr<SmoothParametrizer> p;
-  std::vector<SmoothStage> stages = defaultSmoothSchedule();
+  std::vector<SmoothStage> stages = smoothPanelOptions(1).stages;
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     wake_.wait(lock, [&] {
@@ -109,12 +109,7 @@ void SmoothOptimizer::loop() {
       std::optional<SmoothSnapshot> snapshot;
       std::string error;
       try {
-        SmoothOptions options;
-        options.targetFaces = std::max(1, s.targetFaces);
-        options.edgeLength = s.edgeLength;
-        options.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
-        options.stages = stages;
-        p = std::make_unique<SmoothParametrizer>(*mesh_, options);
+        p = std::make_unique<SmoothParametrizer>(*mesh_, smoothPanelOptions(s.targetFaces, s.edgeLength));
         snapshot = makeSmoothSnapshot(*mesh_, *p, stages);
       } catch (const std::exception& e) {
         p.reset();
@@ -134,13 +129,7 @@ void SmoothOptimizer::loop() {
       std::string error;
       SmoothFinishResult f = finishSmoothParametrizer(*mesh_, *p);
       if (f.success) {
-        snapshot->draw = makeParamDrawData(*mesh_, f.map);
-        snapshot->flipped = snapshot->draw.flipped;
-        snapshot->exact = true;
-        snapshot->exactCones = static_cast<int>(f.singularVertices.size());
-        snapshot->exactFlippedBeforeRepair = f.flippedBeforeRepair;
-        snapshot->exactSeamless = f.seamlessResidual;
-        snapshot->exactInteger = f.integerResidual;
+        showExactFinish(*mesh_, f, *snapshot);
       } else {
         error = f.message;
       }

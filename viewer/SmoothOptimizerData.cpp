@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace quadcage::viewer {
 
@@ -51,6 +52,39 @@ SmoothSnapshot makeSmoothSnapshot(const TriMesh& mesh, const SmoothParametrizer&
     s.msLineSearch = 1e3 * it.secondsLineSearch;
   }
   return s;
+}
+
+void showExactFinish(const TriMesh& mesh, const SmoothFinishResult& f, SmoothSnapshot& snapshot) {
+  snapshot.draw = makeParamDrawData(mesh, f.map);
+  snapshot.flipped = snapshot.draw.flipped;
+  snapshot.exact = true;
+  snapshot.exactCones = static_cast<int>(f.singularVertices.size());
+  snapshot.exactFlippedBeforeRepair = f.flippedBeforeRepair;
+  snapshot.exactSeamless = f.seamlessResidual;
+  snapshot.exactInteger = f.integerResidual;
+}
+
+SmoothOptions smoothPanelOptions(int targetFaces, double edgeLength) {
+  SmoothOptions options;
+  options.targetFaces = std::max(1, targetFaces);
+  options.edgeLength = edgeLength;
+  options.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
+  options.stages = defaultSmoothSchedule();
+  return options;
+}
+
+SmoothSnapshot computeSmoothView(const TriMesh& mesh, const SmoothViewSettings& settings) {
+  const SmoothOptions options = smoothPanelOptions(settings.targetFaces);
+  SmoothParametrizer p(mesh, options);
+  for (int i = 0; (settings.iterations < 0 || i < settings.iterations) && p.step(); ++i) {
+  }
+  SmoothSnapshot snapshot = makeSmoothSnapshot(mesh, p, options.stages);
+  if (settings.finish) {
+    SmoothFinishResult f = finishSmoothMap(mesh, p.cut(), p.map());
+    if (!f.success) throw std::runtime_error("smooth finish: " + f.message);
+    showExactFinish(mesh, f, snapshot);
+  }
+  return snapshot;
 }
 
 }  // namespace quadcage::viewer

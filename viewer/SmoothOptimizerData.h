@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ParamData.h"
+#include "param/SmoothFinish.h"
 #include "param/SmoothParametrizer.h"
 
 namespace quadcage::viewer {
@@ -46,5 +47,20 @@ struct SmoothSnapshot {
 // Pure (no GL): the snapshot of the parametrizer's current state.
 SmoothSnapshot makeSmoothSnapshot(const TriMesh& mesh, const SmoothParametrizer& parametrizer,
                                   const std::vector<SmoothStage>& stages);
+
+// The exact finish's map drawn instead of the iterate (the panel's "Finish" button).
+void showExactFinish(const TriMesh& mesh, const SmoothFinishResult& finish, SmoothSnapshot& snapshot);
+
+// The parametrizer options the panel uses (default schedule, Eigen's simplicial LL^T).
+SmoothOptions smoothPanelOptions(int targetFaces, double edgeLength = 0.0);
+
+// What --smooth shows: the panel's optimizer after `iterations` Newton steps (< 0: the
+// whole schedule), then optionally the exact finish. Synchronous, no GL.
+struct SmoothViewSettings {
+  int targetFaces = 2000;
+  int iterations = -1;
+  bool finish = false;
+};
+SmoothSnapshot computeSmoothView(const TriMesh& mesh, const SmoothViewSettings& settings);
 
 }  // namespace quadcage::viewer

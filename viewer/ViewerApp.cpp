@@ -92,6 +92,25 @@ std::string paramSummary(const std::string& path, const ParamOutput& p) {
   return text + paramTimings(p);
 }
 
+// One line for the terminal after a --smooth screenshot.
+std::string smoothSummary(const std::string& path, const SmoothSnapshot& sm) {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "%s: smooth map after %d iterations (stage %d/%d %s%s), edge length %.4g: %d flipped (max over "
+                "iterates %d), min det J %.3g, seam angle %.3g deg, translation %.3g, %d cones off grid %.3g",
+                baseName(path).c_str(), sm.iterations, std::min(sm.stage + 1, sm.stageCount), sm.stageCount, sm.stageName.c_str(),
+                sm.finished ? ", schedule done" : "", sm.edgeLength, sm.flipped, sm.maxFlippedIterate, sm.minDet,
+                sm.residuals.maxAngleDegrees, sm.residuals.maxTranslation, sm.residuals.singularVertices,
+                sm.residuals.maxSingularity);
+  std::string line = text;
+  if (sm.exact) {
+    std::snprintf(text, sizeof text, "; exact finish: %d cones, seamless %.2g, integral %.2g, %d folded before repair",
+                  sm.exactCones, sm.exactSeamless, sm.exactInteger, sm.exactFlippedBeforeRepair);
+    line += text;
+  }
+  return line;
+}
+
 // ---------------------------------------------------------------------------------
 // Screenshot mode
 // ---------------------------------------------------------------------------------
@@ -122,6 +141,21 @@ int runScreenshot(const ViewerOptions& options) {
     }
     if (options.field) field = param->field;  // the overlay of the field under the map
     std::cout << paramSummary(options.meshPath, *param) << "\n";
+  }
+  std::optional<SmoothSnapshot> smooth;
+  if (options.smooth) {
+    if (!mesh->tri) {
+      std::cerr << "cannot compute a smooth map of " << options.meshPath
+                << ": it has polygons; maps are computed on triangle meshes only\n";
+      return kExitBadInput;
+    }
+    try {
+      smooth = computeSmoothView(*mesh->tri, options.smoothSettings);
+    } catch (const std::exception& e) {
+      std::cerr << "cannot compute the smooth map of " << options.meshPath << ": " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    std::cout << smoothSummary(options.meshPath, *smooth) << "\n";
   }
   if (options.field && !param) {
     if (!mesh->tri) {
@@ -181,9 +215,9 @@ int runScreenshot(const ViewerOptions& options) {
       fieldRenderer->upload(field->draw);
     }
     std::optional<ParamRenderer> paramRenderer;
-    if (param) {
+    if (param || smooth) {
       paramRenderer.emplace();
-      paramRenderer->upload(param->draw);
+      paramRenderer->upload(param ? param->draw : smooth->draw);
     }
     std::optional<CageRenderer> cageRenderer;
     if (remesh) {
@@ -368,6 +402,17 @@ class App {
       } else if (options.field) {
         requestField();
       }
+      // --smooth: the Smooth optimizer panel started and stepped K times (or run
+      // through the schedule), the finish asked for once the steps are done.
+      if (options.smooth && smooth_) {
+        smoothFacesUi_ = options.smoothSettings.targetFaces;
+        smooth_->restart({smoothFacesUi_, 0.0});
+        smoothShown_ = true;
+        smoothPanelOpen_ = true;
+        if (options.smoothSettings.iterations < 0) smooth_->run();
+        for (int i = 0; i < options.smoothSettings.iterations; ++i) smooth_->step();
+        smoothFinishPending_ = options.smoothSettings.finish;
+      }
     }
   }
 
@@ -383,6 +428,10 @@ class App {
       }
       if (param_ && param_->poll()) uploadParam();
       if (smooth_ && smooth_->poll()) uploadSmooth();
+      if (smoothFinishPending_ && smooth_ && !smooth_->busy()) {
+        smooth_->finish();
+        smoothFinishPending_ = false;
+      }
       if (remesh_ && remesh_->poll()) uploadRemesh();
       if (cagePreview_ && cagePreview_->poll()) refreshCageUpload();
       ImGui_ImplOpenGL3_NewFrame();
@@ -1024,6 +1073,7 @@ class App {
   // Issue 6 item 6: the smooth direct parametrization, steered live.
   void panelSmooth() {
     if (!mesh_) return;
+    if (smoothPanelOpen_) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
     if (!ImGui::CollapsingHeader("Smooth optimizer")) return;
     if (!smooth_) {
       ImGui::TextColored(kGrey, "polygon mesh: maps are computed on triangle meshes only");
@@ -1058,7 +1108,7 @@ class App {
       ImGui::PopID();
       return;
     }
-    ImGui::Text("stage %d / %d %s, %d iterations%s", snap->stage + 1, snap->stageCount, snap->stageName.c_str(),
+    ImGui::Text("stage %d / %d %s, %d iterations%s", std::min(snap->stage + 1, snap->stageCount), snap->stageCount, snap->stageName.c_str(),
                 snap->iterations, snap->finished ? " (schedule done)" : "");
     // The sliders show the weights in effect; an edit is sent to the worker and takes
     // effect at its next iteration (a stage change brings the schedule's weights).
@@ -1331,6 +1381,8 @@ class App {
   SmoothWeights smoothWeightsUi_;
   int smoothWeightsStage_ = -1;
   bool smoothWeightsEdited_ = false;
+  bool smoothPanelOpen_ = false;      // --smooth: the panel starts expanded
+  bool smoothFinishPending_ = false;  // --smooth-finish: once the requested steps are done
   std::unique_ptr<CageRenderer> cageRenderer_;
   std::unique_ptr<RemeshPreview> remesh_;          // null for polygon meshes
   std::unique_ptr<SubdivisionPreview> cagePreview_;  // of the last cage, null before one arrives

@@ -13,6 +13,7 @@
 #include "FieldData.h"
 #include "MeshRenderer.h"
 #include "ParamData.h"
+#include "SmoothOptimizerData.h"
 
 namespace quadcage::viewer {
 
@@ -51,6 +52,10 @@ struct ViewerOptions {
   bool remesh = false;
   ParamSettings remeshSettings;
   CageMode cageMode = CageMode::Over;
+  // The smooth optimizer's map (issue 6) after some iterations, drawn like the MIQ map;
+  // interactive: the Smooth optimizer panel opened and stepped that far.
+  bool smooth = false;
+  SmoothViewSettings smoothSettings;
 };
 
 // Runs the viewer; returns one of the exit codes. Messages go to stderr.

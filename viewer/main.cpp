@@ -5,6 +5,7 @@
 //                 [--orbit YAW,PITCH] [--target X,Y,Z] [--zoom FACTOR]
 //                 [--param [N]] [--param-edge-length L] [--param-features]
 //                 [--param-style lines|checker|both] [--remesh [N]] [--cage over|alone]
+//                 [--smooth [N]] [--smooth-iterations K] [--smooth-finish]
 //
 // Exit codes: 0 ok, 1 bad input (mesh cannot be loaded, subdivided or get a field, map or
 // cage, PNG cannot be written), 2 bad usage, 3 no window / OpenGL failure (run under `xvfb-run -a`).
@@ -133,8 +134,7 @@ int main(int argc, char** argv) {
       app.add_flag("--param-features", paramFeatures, "map (and cage): sharp feature edges on iso-lines too");
   app.add_option("--param-style", paramStyle, "map: integer grid lines (default), checkerboard or both")
       ->check(CLI::IsMember({"lines", "checker", "both"}))
-      ->type_name("lines|checker|both")
-      ->needs(param);
+      ->type_name("lines|checker|both");
   CLI::Option* remesh =
       app.add_option("--remesh", remeshFaces,
                      "compute and show core's quad cage at about N quads (default 2000): field, map, extraction and "
@@ -142,6 +142,22 @@ int main(int argc, char** argv) {
                      "triangle meshes only")
           ->expected(0, 1)
           ->type_name("[N]");
+  std::string smoothFaces;
+  CLI::Option* smooth =
+      app.add_option("--smooth", smoothFaces,
+                     "compute and show the smooth optimizer's map (issue 6) at about N quads (default 2000) as a "
+                     "checkerboard (--param-style changes it); interactive: the Smooth optimizer panel, started; "
+                     "triangle meshes only")
+          ->expected(0, 1)
+          ->type_name("[N]");
+  app.add_option("--smooth-iterations", options.smoothSettings.iterations,
+                 "smooth map: stop after K Newton iterations (default: the whole schedule)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("K")
+      ->needs(smooth);
+  app.add_flag("--smooth-finish", options.smoothSettings.finish,
+               "smooth map: then the exact integer-grid finish, shown instead of the iterate")
+      ->needs(smooth);
   app.add_option("--cage", cageMode, "cage: edges over the surface (default) or the cage alone, shaded flat")
       ->check(CLI::IsMember({"over", "alone"}))
       ->type_name("over|alone")
@@ -201,6 +217,25 @@ int main(int argc, char** argv) {
     options.paramStyle = paramStyle == "checker" ? quadcage::viewer::ParamStyle::Checker
                          : paramStyle == "both"  ? quadcage::viewer::ParamStyle::Both
                                                  : quadcage::viewer::ParamStyle::Lines;
+  }
+  CLI::Option* paramStyleOption = app.get_option("--param-style");
+  if (paramStyleOption->count() > 0 && param->count() == 0 && smooth->count() == 0)
+    return usageError(app, "--param-style needs --param or --smooth");
+  if (smooth->count() > 0) {
+    if (param->count() > 0 || wantRemesh) return usageError(app, "--smooth excludes --param and --remesh");
+    if (options.subdivLevel > 0 || options.limit)
+      return usageError(app, "--smooth is drawn on the triangle mesh: it excludes --subdiv and --limit");
+    options.smooth = true;
+    if (!smoothFaces.empty()) {
+      if (!std::regex_match(smoothFaces, positiveCount) || std::stoi(smoothFaces) <= 0)
+        return usageError(app, "--smooth takes a positive number of target quads, got '" + smoothFaces +
+                                   "' (put --smooth after MESH)");
+      options.smoothSettings.targetFaces = std::stoi(smoothFaces);
+    }
+    options.paramStyle = paramStyle == "lines" ? quadcage::viewer::ParamStyle::Lines
+                         : paramStyle == "both" ? quadcage::viewer::ParamStyle::Both
+                                                : quadcage::viewer::ParamStyle::Checker;
+    if (paramStyleOption->count() == 0) options.paramStyle = quadcage::viewer::ParamStyle::Checker;
   }
   if (wantRemesh) {
     options.remesh = true;

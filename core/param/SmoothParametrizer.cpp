@@ -191,6 +191,18 @@ struct SmoothParametrizer::Impl {
   // Fixed sparsity pattern (lower triangle, dof level) and the factorization.
   Eigen::SparseMatrix<double> H;
   std::vector<int> diagonalSlot;
+  // The element Hessians and gradients (reused every iteration) and, per Hessian slot
+  // and per variable, where its contributions are (offsets into the flat fh|sh and fg|sg
+  // arrays, in face-then-seam order): the sum is gathered per slot, so assembly runs in
+  // parallel without races and adds in the same order as a serial scatter would.
+  std::vector<Matrix6d> fh;
+  std::vector<Matrix8d> sh;
+  std::vector<Vector6d> fg;
+  std::vector<Vector8d> sg;
+  std::vector<int> slotStart, slotSource, varStart, varSource;
+  // energyOf(x, current) after the last step, while nothing changed it since.
+  bool energyCached = false;
+  double cachedEnergy = 0;
   SparseCholesky cholesky;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> simplicial;
   bool analyzed = false;
@@ -279,6 +291,7 @@ struct SmoothParametrizer::Impl {
   }
 
   void setDirections(const std::vector<double>& angles) {
+    energyCached = false;
     options.directionAngle = angles;
     const double nan = std::numeric_limits<double>::quiet_NaN();
     direction.assign(mesh.n_faces(), Eigen::Vector2d(nan, nan));
@@ -322,6 +335,39 @@ struct SmoothParametrizer::Impl {
     for (SeamData& sd : seams) fill(sd.instance.data(), 4, sd.slot.data());
     diagonalSlot.resize(n);
     for (int i = 0; i < n; ++i) diagonalSlot[i] = slotOf(i, i);
+    // Gather lists (counting sort by slot / variable; faces first, then seams).
+    const int nf = static_cast<int>(faces.size()), ns = static_cast<int>(seams.size());
+    const int seamHessianBase = 36 * nf, seamGradientBase = 6 * nf;
+    auto buildGather = [](int targets, const std::vector<std::pair<int, int>>& pairs, std::vector<int>& start,
+                          std::vector<int>& source) {
+      start.assign(targets + 1, 0);
+      for (const auto& [target, src] : pairs) ++start[target + 1];
+      for (int t = 0; t < targets; ++t) start[t + 1] += start[t];
+      source.resize(pairs.size());
+      std::vector<int> fillAt(start.begin(), start.end() - 1);
+      for (const auto& [target, src] : pairs) source[fillAt[target]++] = src;
+    };
+    std::vector<std::pair<int, int>> hs, gs;  // (slot or variable, flat source)
+    hs.reserve(21 * nf + 36 * ns);
+    gs.reserve(6 * nf + 8 * ns);
+    for (int f = 0; f < nf; ++f)
+      for (int a = 0; a < 6; ++a) {
+        gs.push_back({2 * faces[f].instance[a / 2] + a % 2, 6 * f + a});
+        for (int b = 0; b < 6; ++b)
+          if (faces[f].slot[a * 6 + b] >= 0) hs.push_back({faces[f].slot[a * 6 + b], 36 * f + a + 6 * b});
+      }
+    for (int k = 0; k < ns; ++k)
+      for (int a = 0; a < 8; ++a) {
+        gs.push_back({2 * seams[k].instance[a / 2] + a % 2, seamGradientBase + 8 * k + a});
+        for (int b = 0; b < 8; ++b)
+          if (seams[k].slot[a * 8 + b] >= 0) hs.push_back({seams[k].slot[a * 8 + b], seamHessianBase + 64 * k + a + 8 * b});
+      }
+    buildGather(static_cast<int>(H.nonZeros()), hs, slotStart, slotSource);
+    buildGather(n, gs, varStart, varSource);
+    fh.assign(nf, Matrix6d::Zero());
+    fg.assign(nf, Vector6d::Zero());
+    sh.assign(ns, Matrix8d::Zero());
+    sg.assign(ns, Vector8d::Zero());
     analyzed = false;
   }
 
@@ -384,6 +430,7 @@ struct SmoothParametrizer::Impl {
   }
 
   void setVariables(const std::vector<Uv>& cornerUv) {
+    energyCached = false;
     x = Eigen::VectorXd::Zero(n);
     std::vector<char> set(topo.instances, 0);
     for (auto hh : mesh.halfedges()) {
@@ -435,6 +482,7 @@ struct SmoothParametrizer::Impl {
   }
 
   void freeze() {
+    energyCached = false;
     for (SeamData& sd : seams) {
       Vector8d xv = seamVars(sd, x);
       sd.rotation = smooth::nearestQuarterTurn(xv.segment<2>(2) - xv.segment<2>(0), xv.segment<2>(6) - xv.segment<2>(4));
@@ -519,10 +567,6 @@ struct SmoothParametrizer::Impl {
     std::fill(values, values + H.nonZeros(), 0.0);
     const int nf = static_cast<int>(faces.size());
     const int ns = static_cast<int>(seams.size());
-    std::vector<Vector6d> fg(nf);
-    std::vector<Matrix6d> fh(nf);
-    std::vector<Vector8d> sg(ns);
-    std::vector<Matrix8d> sh(ns);
     const bool useDir = w.direction != 0;
 #pragma omp parallel for schedule(static) if (nf >= options.parallelMinElements)
     for (int f = 0; f < nf; ++f) {
@@ -565,24 +609,32 @@ struct SmoothParametrizer::Impl {
         sh[k] += w.translation * e.hessian;
       }
     }
-    // Scatter (serial: fixed slots, no races).
-    for (int f = 0; f < nf; ++f) {
-      const FaceData& fd = faces[f];
-      for (int a = 0; a < 6; ++a) {
-        g[2 * fd.instance[a / 2] + a % 2] += fg[f][a];
-        for (int b = 0; b < 6; ++b)
-          if (fd.slot[a * 6 + b] >= 0) values[fd.slot[a * 6 + b]] += fh[f](a, b);
+    // Gather per slot and per variable (zero seam blocks when no seam term is on add
+    // nothing: x + 0 = x).
+    const double* hFlat = fh.empty() ? nullptr : fh[0].data();
+    const double* shFlat = sh.empty() ? nullptr : sh[0].data();
+    const double* gFlat = fg.empty() ? nullptr : fg[0].data();
+    const double* sgFlat = sg.empty() ? nullptr : sg[0].data();
+    const int hBase = 36 * nf, gBase = 6 * nf;
+    const int nnz = static_cast<int>(H.nonZeros());
+#pragma omp parallel for schedule(static) if (nf >= options.parallelMinElements)
+    for (int k = 0; k < nnz; ++k) {
+      double sum = 0;
+      for (int i = slotStart[k]; i < slotStart[k + 1]; ++i) {
+        const int src = slotSource[i];
+        sum += src < hBase ? hFlat[src] : shFlat[src - hBase];
       }
+      values[k] = sum;
     }
-    if (any)
-      for (int k = 0; k < ns; ++k) {
-        const SeamData& sd = seams[k];
-        for (int a = 0; a < 8; ++a) {
-          g[2 * sd.instance[a / 2] + a % 2] += sg[k][a];
-          for (int b = 0; b < 8; ++b)
-            if (sd.slot[a * 8 + b] >= 0) values[sd.slot[a * 8 + b]] += sh[k](a, b);
-        }
+#pragma omp parallel for schedule(static) if (nf >= options.parallelMinElements)
+    for (int v = 0; v < n; ++v) {
+      double sum = 0;
+      for (int i = varStart[v]; i < varStart[v + 1]; ++i) {
+        const int src = varSource[i];
+        sum += src < gBase ? gFlat[src] : sgFlat[src - gBase];
       }
+      g[v] = sum;
+    }
     if (w.singularity != 0)
       for (const SingularInstance& si : singular) {
         auto e = smooth::integerPointPenalty(at(x, si.instance), HessianMode::Projected);
@@ -679,7 +731,7 @@ struct SmoothParametrizer::Impl {
     it.iteration = iterationInStage + 1;
     it.summary = static_cast<int>(summaries.size()) - 1;
 
-    const double E = energyOf(x, w);
+    const double E = energyCached ? cachedEnergy : energyOf(x, w);
     auto t0 = Clock::now();
     Eigen::VectorXd g;
     assemble(w, g);
@@ -757,6 +809,8 @@ struct SmoothParametrizer::Impl {
     ++iterationInStage;
     SmoothTerms raw;
     it.energy = energyOf(x, w, &raw);
+    cachedEnergy = it.energy;
+    energyCached = true;
     it.terms = weighted(raw, w);
     auto [minDet, flipped] = detStats(x);
     it.minDet = minDet;
@@ -856,12 +910,14 @@ void SmoothParametrizer::setWeights(const SmoothWeights& w) {
   if (impl_->finished()) return;
   impl_->options.stages[impl_->stageIndex].weights = w;
   if (impl_->stageStarted) impl_->current = w;
+  impl_->energyCached = false;
 }
 
 void SmoothParametrizer::setStage(int stage) {
   if (impl_->stageStarted && !impl_->finished()) impl_->summaries.pop_back();
   impl_->stageIndex = std::clamp(stage, 0, static_cast<int>(impl_->options.stages.size()));
   impl_->stageStarted = false;
+  impl_->energyCached = false;
 }
 
 void SmoothParametrizer::refreeze() { impl_->freeze(); }
