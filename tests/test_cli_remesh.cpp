@@ -70,6 +70,11 @@ TEST(CliRemesh, SmoothMethodWritesAPureQuadCageAndItsReport) {
   EXPECT_EQ(j["map"]["max_flipped_iterate"], 0);
   EXPECT_LE(j["map"]["seamless_residual"].get<double>(), 1e-9);
   EXPECT_LE(j["map"]["integer_residual"].get<double>(), 1e-9);
+  // The finish's cone bookkeeping: a torus needs none, and its index sum is 4 chi = 0.
+  EXPECT_EQ(j["map"]["finish"]["cones"], 0);
+  EXPECT_EQ(j["map"]["finish"]["index_sum4"], 0);
+  EXPECT_EQ(j["map"]["finish"]["cones_before_cancellation"].get<int>() - 2 * j["map"]["finish"]["cancelled_dipoles"].get<int>(),
+            j["map"]["finish"]["cones"].get<int>());
   for (const char* stage : {"load", "smooth", "finish", "map", "extract", "quality"})
     EXPECT_TRUE(j["seconds"].contains(stage)) << stage;
   quadcage::PolyMeshLoad load = quadcage::loadPolyMesh(cage);

@@ -146,7 +146,12 @@ int runRemesh(const RemeshOptions& o) {
                  {"cone_rounding", f.coneRounding},
                  {"max_uv_change", f.maxUvChange},
                  {"seamless_residual", f.seamlessResidual},
-                 {"integer_residual", f.integerResidual}}},
+                 {"integer_residual", f.integerResidual},
+                 {"cones_before_cancellation", f.conesBeforeCancellation},
+                 {"cancelled_dipoles", f.cancelledDipoles},
+                 {"cones", f.singularVertices.size()},
+                 {"index_sum4", f.indexSum4},
+                 {"separated_cone_pairs", f.separatedConePairs}}},
                {"seconds_newton",
                 {{"assembly", assembly}, {"factorization", factorization}, {"solve", solve}, {"line_search", lineSearch}}}};
     secondsJson = {{"load", secondsLoad}, {"smooth", stage.secondsSmooth}, {"finish", stage.secondsFinish}, {"map", secondsMap}};

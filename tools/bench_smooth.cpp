@@ -4,7 +4,7 @@
 //   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot, fandisk
 //                                                  with CHOLMOD and with Eigen's SimplicialLLT
 //   bench_smooth --report [--faces N] [--eigen] [--csv file] [--stage name,it,sd,angle,length,transl,sing,dir]...
-//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] [--parallel-min N] a.obj ...
+//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] [--parallel-min N] [--dipole-max N] a.obj ...
 //                                                  a whole schedule, per stage and per phase; --finish: then
 //                                                  the exact finish (nearest and greedy rounding), extraction
 //                                                  and the quad quality report; --miq: the MIQ path's report
@@ -45,6 +45,7 @@ double fieldWeight = 0;
 bool eigenSolver = false;
 bool runFinish = false, runMiq = false;
 int parallelMin = -1;  // --parallel-min N: SmoothOptions::parallelMinElements
+int dipoleMax = -1;    // --dipole-max N: SmoothFinishOptions::dipoleMaxCutEdges
 const char* saveMapPath = nullptr;
 const char* loadMapPath = nullptr;
 
@@ -156,6 +157,7 @@ int report(const std::vector<std::string>& files, int faces) {
       for (FinishRounding rounding : {FinishRounding::Nearest, FinishRounding::Greedy}) {
         SmoothFinishOptions fo;
         fo.rounding = rounding;
+        if (dipoleMax >= 0) fo.dipoleMaxCutEdges = dipoleMax;
         SmoothFinishResult f = finishSmoothMap(mesh, p.cut(), r.map, fo);
         if (!f.success) {
           std::printf("  finish failed: %s\n", f.message.c_str());
@@ -268,6 +270,7 @@ int main(int argc, char** argv) {
       else if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csvPath = argv[++i];
       else if (std::strcmp(argv[i], "--save-map") == 0 && i + 1 < argc) saveMapPath = argv[++i];
       else if (std::strcmp(argv[i], "--parallel-min") == 0 && i + 1 < argc) parallelMin = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--dipole-max") == 0 && i + 1 < argc) dipoleMax = std::atoi(argv[++i]);
       else if (std::strcmp(argv[i], "--load-map") == 0 && i + 1 < argc) loadMapPath = argv[++i];
       else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {
         SmoothStage st;

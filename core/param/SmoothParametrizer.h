@@ -25,9 +25,9 @@
 // meshes with surplus cones stay off instead).
 //
 // The exact integer-grid finish is param/SmoothFinish.h (session/SmoothMapStage.h chains
-// both; `quadcage remesh --method smooth`, the viewer's Smooth optimizer panel). Not here
-// yet: boundary alignment in the continuous energy, removal of the adjacent cone pairs
-// the schedule creates (after the finish they leave a few folds: spot, kitten, fandisk).
+// both; `quadcage remesh --method smooth`, the viewer's Smooth optimizer panel); it
+// cancels the close opposite cone pairs the schedule creates and separates same-sign
+// ones. Not here yet: boundary alignment in the continuous energy.
 #include <memory>
 #include <string>
 #include <vector>
@@ -91,7 +91,11 @@ struct SmoothOptions {
   double regularization = 1e-9;
   // OpenMP over elements once a loop has at least this many (below it the fork/join,
   // and on a loaded machine descheduled threads, cost more than the work; 768
-  // triangles with 4 threads on a busy 2-core machine: 61 s instead of 5 s).
+  // triangles with 4 threads on a busy 2-core machine: 61 s instead of 5 s). The Hessian
+  // and gradient are gathered per slot in a fixed order, so the iterates do not depend
+  // on it. On an oversubscribed machine libgomp's spinning barriers dominate: fandisk
+  // with all loops parallel, load 6 on 2 cores, 298 ms per iteration, with
+  // OMP_WAIT_POLICY=passive 147 ms, serial 174 ms.
   int parallelMinElements = 20000;
   // Sparse Cholesky: CHOLMOD supernodal through SparseCholesky (the project default), or
   // Eigen's SimplicialLLT (AMD), faster on these 2D-mesh systems of a few 10k unknowns.
