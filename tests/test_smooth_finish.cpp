@@ -233,6 +233,9 @@ TEST_P(SmoothSample, ScheduleThenFinishGivesAnExactMapAndAManifoldCage) {
 
 INSTANTIATE_TEST_SUITE_P(Samples, SmoothSample,
                          ::testing::Values(SampleCase{"torus.obj", 1000, 0.05, 0.005, 0.5, true, 0, 0, 0},
+                                           // Coarse: the schedule leaves one dipole 4-8 cut edges
+                                           // apart (cancelled by the wider retry); seams 7.8 deg off.
+                                           SampleCase{"torus.obj", 500, 10.0, 0.2, 0.5, true, 0, 0, 0},
                                            SampleCase{"spot.obj", 3000, 1.0, 0.2, 0.5, true, 0, 0, 0},
                                            SampleCase{"kitten.obj", 3000, 0.2, 0.01, 0.5, true, 0, 0, 0},
                                            // Sharp features the schedule does not align to: seams
@@ -240,5 +243,7 @@ INSTANTIATE_TEST_SUITE_P(Samples, SmoothSample,
                                            SampleCase{"fandisk.obj", 3000, 10.0, 0.5, 0.5, true, 0, 0, 0}),
                          [](const auto& info) {
                            std::string name = info.param.file;
-                           return name.substr(0, name.find('.'));
+                           name = name.substr(0, name.find('.'));
+                           // Two torus cases: the coarse one is named by its face count.
+                           return info.param.faces == 500 ? name + "_500" : name;
                          });

@@ -157,7 +157,7 @@ int report(const std::vector<std::string>& files, int faces) {
       for (FinishRounding rounding : {FinishRounding::Nearest, FinishRounding::Greedy}) {
         SmoothFinishOptions fo;
         fo.rounding = rounding;
-        if (dipoleMax >= 0) fo.dipoleMaxCutEdges = dipoleMax;
+        if (dipoleMax >= 0) fo.dipoleMaxCutEdges = fo.dipoleRetryMaxCutEdges = dipoleMax;
         SmoothFinishResult f = finishSmoothMap(mesh, p.cut(), r.map, fo);
         if (!f.success) {
           std::printf("  finish failed: %s\n", f.message.c_str());

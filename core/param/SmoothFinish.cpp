@@ -151,8 +151,9 @@ struct SeamEdge {
 
 }  // namespace
 
-SmoothFinishResult finishSmoothMap(const TriMesh& mesh, const CutGraph& cut, const IntegerGridMap& smoothMap,
-                                   const SmoothFinishOptions& options) {
+namespace {
+SmoothFinishResult finishOnce(const TriMesh& mesh, const CutGraph& cut, const IntegerGridMap& smoothMap,
+                              const SmoothFinishOptions& options) {
   auto t0 = Clock::now();
   SmoothFinishResult result;
   result.map.scale = smoothMap.scale;
@@ -533,6 +534,27 @@ SmoothFinishResult finishSmoothMap(const TriMesh& mesh, const CutGraph& cut, con
   }
   result.success = true;
   result.seconds = since(t0);
+  return result;
+}
+}  // namespace
+
+SmoothFinishResult finishSmoothMap(const TriMesh& mesh, const CutGraph& cut, const IntegerGridMap& smoothMap,
+                                   const SmoothFinishOptions& options) {
+  SmoothFinishResult result = finishOnce(mesh, cut, smoothMap, options);
+  // Folds left: the dipoles the short radius did not reach (torus at 500 quads: one
+  // pair 4-8 cut edges apart) may be what folds. Once more with the wider radius, kept
+  // only if it folds less (a wider radius everywhere costs distortion: spot, kitten
+  // and fandisk are clean at 3 and lose angle quality at 8).
+  if (result.success && result.flipped > 0 && options.dipoleRetryMaxCutEdges > options.dipoleMaxCutEdges) {
+    SmoothFinishOptions wider = options;
+    wider.dipoleMaxCutEdges = options.dipoleRetryMaxCutEdges;
+    SmoothFinishResult retry = finishOnce(mesh, cut, smoothMap, wider);
+    retry.seconds += result.seconds;
+    retry.dipoleRetried = true;
+    if (retry.success && retry.flipped < result.flipped) return retry;
+    result.seconds = retry.seconds;
+    result.dipoleRetried = true;
+  }
   return result;
 }
 

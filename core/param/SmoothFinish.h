@@ -53,6 +53,8 @@ struct SmoothFinishOptions {
   // off). The schedule leaves such dipoles one mesh edge apart; with both ends on
   // integer points the edge between them folds or collapses.
   int dipoleMaxCutEdges = 3;
+  // When the result still folds: once more with this radius, kept if it folds less.
+  int dipoleRetryMaxCutEdges = 8;
   // Passes of separation constraints for cones that still round onto one grid point
   // (param/SingularSeparation.h), each followed by a re-solve (0: off).
   int separationPasses = 3;
@@ -74,6 +76,7 @@ struct SmoothFinishResult {
   int cancelledDipoles = 0;
   int separatedConePairs = 0;
   int separationPasses = 0;           // re-solves with separation constraints kept
+  bool dipoleRetried = false;         // the wider radius was tried (dipoleRetryMaxCutEdges)
   int cutEdges = 0;
   int seamSegments = 0;               // one integer translation pair each
   int integerVariables = 0;
