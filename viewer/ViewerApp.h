@@ -56,6 +56,10 @@ struct ViewerOptions {
   // interactive: the Smooth optimizer panel opened and stepped that far.
   bool smooth = false;
   SmoothViewSettings smoothSettings;
+  // A folder written by `quadcage bake`: its cage.obj is the mesh, textured with the map
+  // named bakeMap (empty: the first in maps.json).
+  std::string bakeFolder;
+  std::string bakeMap;
 };
 
 // Runs the viewer; returns one of the exit codes. Messages go to stderr.

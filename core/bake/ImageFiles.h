@@ -14,6 +14,9 @@ struct FloatImage {
   int width = 0, height = 0;
   std::vector<std::string> channels;
   std::vector<float> pixels;  // width * height * channels.size()
+  // OpenEXR compression when written: zip (lossless, small for piecewise-constant maps)
+  // or rle (lossless, ~5x faster; as small as zip for smooth float data).
+  std::string compression = "zip";
 
   float at(int x, int y, int channel) const {
     return pixels[(static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * channels.size() +
@@ -27,6 +30,9 @@ struct FloatImage {
 void writeExr(const std::string& path, const FloatImage& image);
 // 8-bit RGB PNG, rgb.size() == 3 * width * height. Atomic. Throws std::runtime_error.
 void writePngRgb8(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
+// The bytes of an 8-bit RGB PNG (for data: URIs), through a temporary file that is
+// removed again. Throws std::runtime_error.
+std::string encodePngRgb8(int width, int height, const std::vector<uint8_t>& rgb);
 // Any format OpenImageIO reads, converted to float; channel names as stored.
 FloatImage readImage(const std::string& path);
 
