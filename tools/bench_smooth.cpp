@@ -4,7 +4,7 @@
 //   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot, fandisk
 //                                                  with CHOLMOD and with Eigen's SimplicialLLT
 //   bench_smooth --report [--faces N] [--eigen] [--csv file] [--stage name,it,sd,angle,length,transl,sing,dir]...
-//                [--ramp w0] [--field w] [--finish] [--miq] a.obj ...
+//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] [--parallel-min N] [--dipole-max N] a.obj ...
 //                                                  a whole schedule, per stage and per phase; --finish: then
 //                                                  the exact finish (nearest and greedy rounding), extraction
 //                                                  and the quad quality report; --miq: the MIQ path's report
@@ -44,6 +44,10 @@ double rampStart = 0;  // > 0: seamless weights from rampStart up by x sqrt(10) 
 double fieldWeight = 0;
 bool eigenSolver = false;
 bool runFinish = false, runMiq = false;
+int parallelMin = -1;  // --parallel-min N: SmoothOptions::parallelMinElements
+int dipoleMax = -1;    // --dipole-max N: SmoothFinishOptions::dipoleMaxCutEdges
+const char* saveMapPath = nullptr;
+const char* loadMapPath = nullptr;
 
 // One row of the side-by-side quality comparison.
 void printQuality(const char* label, const QuadMeshQuality& q, const QuadExtractionStage& quads, int flippedBefore,
@@ -63,6 +67,7 @@ int report(const std::vector<std::string>& files, int faces) {
     SmoothOptions options;
     options.targetFaces = faces;
     if (eigenSolver) options.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
+    if (parallelMin >= 0) options.parallelMinElements = parallelMin;
     if (fieldWeight > 0) {
       FieldStage field = runFieldStage(mesh, {});
       options.directionAngle = field.field.field.theta;
@@ -83,7 +88,7 @@ int report(const std::vector<std::string>& files, int faces) {
     SmoothParametrizer p(mesh, options);
     SmoothResiduals before = p.residuals();
     int lastStage = -1;
-    while (p.step())
+    while (!loadMapPath && p.step())
       if (p.stage() != lastStage) {
         lastStage = p.stage();
         SmoothResiduals rs = p.residuals();
@@ -91,6 +96,20 @@ int report(const std::vector<std::string>& files, int faces) {
                     rs.singularVertices, rs.maxAngleDegrees);
       }
     SmoothResult r = p.result();
+    // --save-map / --load-map: the schedule's corner uv, one "u v" line per halfedge, so
+    // that the finish can be iterated on without re-running the schedule.
+    if (loadMapPath) {
+      FILE* in = std::fopen(loadMapPath, "r");
+      if (!in) return 2;
+      for (auto& uv : r.map.cornerUv)
+        if (std::fscanf(in, "%lf %lf", &uv[0], &uv[1]) != 2) return 2;
+      std::fclose(in);
+    }
+    if (saveMapPath) {
+      FILE* out = std::fopen(saveMapPath, "w");
+      for (const auto& uv : r.map.cornerUv) std::fprintf(out, "%.17g %.17g\n", uv[0], uv[1]);
+      std::fclose(out);
+    }
     std::printf("%s: V %zu F %zu, target %d quads, h %.4g, instances %d (%d variables), cut edges %d\n", file.c_str(),
                 mesh.n_vertices(), mesh.n_faces(), faces, r.edgeLength, r.instances, 2 * r.instances, r.cutEdges);
     double sa = 0, sf = 0, ss = 0, sl = 0;
@@ -138,6 +157,7 @@ int report(const std::vector<std::string>& files, int faces) {
       for (FinishRounding rounding : {FinishRounding::Nearest, FinishRounding::Greedy}) {
         SmoothFinishOptions fo;
         fo.rounding = rounding;
+        if (dipoleMax >= 0) fo.dipoleMaxCutEdges = fo.dipoleRetryMaxCutEdges = dipoleMax;
         SmoothFinishResult f = finishSmoothMap(mesh, p.cut(), r.map, fo);
         if (!f.success) {
           std::printf("  finish failed: %s\n", f.message.c_str());
@@ -148,6 +168,10 @@ int report(const std::vector<std::string>& files, int faces) {
                     rounding == FinishRounding::Nearest ? "nearest" : "greedy", f.singularVertices.size(), f.seamSegments,
                     f.freeIntegers, f.translationRounding, f.coneRounding, f.maxUvChange, f.seamlessResidual,
                     f.integerResidual, f.energy, f.seconds);
+        std::printf("  cones %d before dipole cancellation (index sum %d), %d dipoles cancelled, %zu cones after (index sum "
+                    "%d), %d pairs separated in %d passes\n",
+                    f.conesBeforeCancellation, f.indexSum4Before, f.cancelledDipoles, f.singularVertices.size(),
+                    f.indexSum4, f.separatedConePairs, f.separationPasses);
         {
           // Where the folds are: at cones, and cones adjacent to cones (dipoles).
           std::vector<char> cone(mesh.n_vertices(), 0);
@@ -244,6 +268,10 @@ int main(int argc, char** argv) {
       else if (std::strcmp(argv[i], "--finish") == 0) runFinish = true;
       else if (std::strcmp(argv[i], "--miq") == 0) runMiq = true;
       else if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csvPath = argv[++i];
+      else if (std::strcmp(argv[i], "--save-map") == 0 && i + 1 < argc) saveMapPath = argv[++i];
+      else if (std::strcmp(argv[i], "--parallel-min") == 0 && i + 1 < argc) parallelMin = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--dipole-max") == 0 && i + 1 < argc) dipoleMax = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--load-map") == 0 && i + 1 < argc) loadMapPath = argv[++i];
       else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {
         SmoothStage st;
         char name[64];
