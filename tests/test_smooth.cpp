@@ -209,7 +209,7 @@ TEST(SmoothEnergy, SeamPenaltiesVanishAtGridAutomorphisms) {
   for (int trial = 0; trial < kTrials; ++trial) {
     Vector8d x = r.edgePair();
     const int k = trial % 4;
-    const Eigen::Matrix2d R = quarterTurn(k);
+    const Eigen::Matrix2d R = quarterTurns(k);
     Eigen::Vector2d t(std::round(r.uniform(-5, 5)), std::round(r.uniform(-5, 5)));
     x.segment<2>(4) = R * x.segment<2>(0) + t;
     x.segment<2>(6) = R * x.segment<2>(2) + t;
@@ -253,7 +253,7 @@ TEST(SmoothEnergy, DirectionPenaltyVanishesWhenTheTargetMapsToAGridAxis) {
     Vector6d x = r.mappedCorners();
     Eigen::Matrix2d J = triangleJacobian(rest, x);
     // d = J^-1 * (grid axis k) normalized.
-    Eigen::Vector2d axis = quarterTurn(trial % 4).col(0);
+    Eigen::Vector2d axis = quarterTurns(trial % 4).col(0);
     Eigen::Vector2d d = (J.inverse() * axis).normalized();
     EXPECT_NEAR(directionPenalty(rest, d, x, HessianMode::None).value, 0.0, 1e-10);
     Eigen::Vector2d diagonal = (J.inverse() * Eigen::Vector2d(1, 1)).normalized();

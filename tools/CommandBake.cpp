@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "CagePipeline.h"
 #include "Commands.h"
 #include "bake/BakeOutput.h"
 #include "bake/ImageFiles.h"
@@ -21,9 +22,7 @@ namespace quadcage::cli {
 namespace {
 struct BakeCliOptions {
   std::string input, output, maps = "distortion,flip,deviation";
-  int faces = 2000;
-  double edgeLength = 0;
-  bool features = false;
+  CageScale scale;
   int texelDensity = 0, size = 0, gutter = 2, threads = 0;
   bool json = false, quiet = false;
 };
@@ -49,30 +48,12 @@ int runBake(const BakeCliOptions& o) {
   const double secondsLoad = since(t);
   progress("load (mesh, OpenImageIO)", secondsLoad);
 
-  FieldStageOptions fieldOptions;
-  fieldOptions.constraints.alignToFeatures = true;
-  FieldStage stage = runFieldStage(load.mesh, fieldOptions);
-  const double secondsField = stage.secondsGeometry + stage.secondsConstraints + stage.secondsField;
-  progress("field + cut (" + std::to_string(stage.singularVertices.size()) + " singularities)",
-           secondsField + stage.secondsCut);
-
-  MiqOptions miq;
-  miq.targetFaces = o.faces;
-  miq.edgeLength = o.edgeLength;
-  t = Clock::now();
-  MapStage mapStage = runMapStage(load.mesh, stage, miq, o.features);
-  const MiqResult& map = mapStage.miq;
-  MapQuality mapQuality = measureMapQuality(load.mesh, map.map, stage.singularVertices);
-  const double secondsMap = since(t);
-  progress("map (" + std::to_string(mapQuality.flipped) + " flipped)", secondsMap);
-
-  t = Clock::now();
-  QuadExtractionStage quads = runQuadExtraction(load.mesh, map.map);
-  const double secondsExtract = since(t);
-  progress("extract (" + std::to_string(quads.quads.n_faces()) + " faces)", secondsExtract);
-  if (quads.quads.n_faces() == 0)
-    throw std::runtime_error(o.input + ": extraction produced no faces (" +
-                             std::to_string(quads.report.defectTriangles.size()) + " defect triangles)");
+  MiqCage cage = runMiqCage(o.input, load.mesh, o.scale, progress);
+  const FieldStage& stage = cage.field;
+  const MiqResult& map = cage.map.miq;
+  const MapQuality& mapQuality = cage.mapQuality;
+  const QuadExtractionStage& quads = cage.quads;
+  const double secondsField = cage.secondsField - cage.field.secondsCut, secondsMap = cage.secondsMap, secondsExtract = cage.secondsExtract;
 
   BakeResult baked = bakeMaps(load.mesh, map.map, quads.quads, bake);
   progress("bake setup (AABB tree, limit tables)", baked.secondsSetup);
@@ -83,7 +64,7 @@ int runBake(const BakeCliOptions& o) {
 
   t = Clock::now();
   nlohmann::json extra = {{"input", o.input},
-                          {"target_faces", o.edgeLength > 0 ? 0 : o.faces},
+                          {"target_faces", o.scale.edgeLength > 0 ? 0 : o.scale.faces},
                           {"edge_length", map.edgeLength},
                           {"map_flipped_triangles", mapQuality.flipped},
                           {"map_degenerate_triangles", mapQuality.degenerate},
@@ -121,11 +102,7 @@ void addBakeCommand(CLI::App& app, RunFunction& run) {
   CLI::App* cmd = app.add_subcommand("bake", "Remesh, then bake distortion, flip and deviation maps onto the cage's texture atlas");
   cmd->add_option("mesh", o->input, "Triangle mesh")->required();
   cmd->add_option("-o,--output", o->output, "Output folder (cage.obj, *.exr, *.png, maps.json)")->required();
-  auto faces = cmd->add_option("--faces", o->faces, "Target number of quads (default 2000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--edge-length", o->edgeLength, "Target quad edge length in mesh units")
-      ->check(CLI::PositiveNumber)
-      ->excludes(faces);
-  cmd->add_flag("--features", o->features, "Sharp feature edges become edge loops");
+  addCageScaleOptions(*cmd, o->scale, "Sharp feature edges become edge loops");
   cmd->add_option("--maps", o->maps, "Maps to bake: any of distortion,flip,deviation (default all)");
   auto density = cmd->add_option("--texel-density", o->texelDensity, "Texels per quad edge (tile size)")
                      ->check(CLI::Range(1, 4096));

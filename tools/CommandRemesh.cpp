@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "CagePipeline.h"
 #include "Commands.h"
 #include "io/AtomicFile.h"
 #include "mesh/MeshIO.h"
@@ -24,9 +25,7 @@ namespace {
 struct RemeshOptions {
   std::string input, output, report;
   std::string session;  // --save-session
-  int faces = 2000;
-  double edgeLength = 0;
-  bool features = false;
+  CageScale scale;
   bool json = false;
   bool quiet = false;
   std::string method = "miq";
@@ -111,10 +110,10 @@ int runRemesh(const RemeshOptions& o) {
   size_t singularities = 0;
   double secondsMap = 0;
   if (o.method == "smooth") {
-    if (o.features) std::cerr << "note: --features is not used by --method smooth (no feature alignment yet)\n";
+    if (o.scale.features) std::cerr << "note: --features is not used by --method smooth (no feature alignment yet)\n";
     SmoothMapStageOptions smooth;
-    smooth.smooth.targetFaces = o.faces;
-    smooth.smooth.edgeLength = o.edgeLength;
+    smooth.smooth.targetFaces = o.scale.faces;
+    smooth.smooth.edgeLength = o.scale.edgeLength;
     if (o.eigenSolver) smooth.smooth.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
     t = Clock::now();
     SmoothMapStage stage = runSmoothMapStage(load.mesh, smooth);
@@ -170,21 +169,12 @@ int runRemesh(const RemeshOptions& o) {
                 {{"assembly", assembly}, {"factorization", factorization}, {"solve", solve}, {"line_search", lineSearch}}}};
     secondsJson = {{"load", secondsLoad}, {"smooth", stage.secondsSmooth}, {"finish", stage.secondsFinish}, {"map", secondsMap}};
   } else {
-    FieldStageOptions fieldOptions;
-    fieldOptions.constraints.alignToFeatures = true;
-    FieldStage stage = runFieldStage(load.mesh, fieldOptions);
-    progress("field + cut (" + std::to_string(stage.singularVertices.size()) + " singularities)",
-             stage.secondsGeometry + stage.secondsConstraints + stage.secondsField + stage.secondsCut);
-
-    MiqOptions miq;
-    miq.targetFaces = o.faces;
-    miq.edgeLength = o.edgeLength;
-    t = Clock::now();
-    MapStage mapStage = runMapStage(load.mesh, stage, miq, o.features);
+    MiqCage cage = runMiqMap(load.mesh, o.scale, progress);
+    FieldStage& stage = cage.field;
+    MapStage& mapStage = cage.map;
     const MiqResult& map = mapStage.miq;
-    MapQuality mapQuality = measureMapQuality(load.mesh, map.map, stage.singularVertices);
-    secondsMap = since(t);
-    progress("map (" + std::to_string(mapQuality.flipped) + " flipped)", secondsMap);
+    const MapQuality& mapQuality = cage.mapQuality;
+    secondsMap = cage.secondsMap;
     gridMap = map.map;
     edgeLength = map.edgeLength;
     singularities = stage.singularVertices.size();
@@ -226,7 +216,7 @@ int runRemesh(const RemeshOptions& o) {
   nlohmann::json j = {{"file", o.input},
                       {"output", o.output},
                       {"method", o.method},
-                      {"target_faces", o.edgeLength > 0 ? 0 : o.faces},
+                      {"target_faces", o.scale.edgeLength > 0 ? 0 : o.scale.faces},
                       {"edge_length", edgeLength},
                       {"singularities", singularities},
                       {"map", mapJson},
@@ -236,9 +226,9 @@ int runRemesh(const RemeshOptions& o) {
   if (!o.session.empty()) {
     t = Clock::now();
     SessionSettings settings;
-    settings.targetFaces = o.faces;
-    settings.edgeLength = o.edgeLength;
-    settings.features = o.features;
+    settings.targetFaces = o.scale.faces;
+    settings.edgeLength = o.scale.edgeLength;
+    settings.features = o.scale.features;
     Session session = sessionFromStages(std::move(sessionPoints), std::move(sessionTriangles), load.mesh, settings,
                                         *sessionField, *sessionMap, quads);
     saveSession(session, o.session);
@@ -270,11 +260,7 @@ void addRemeshCommand(CLI::App& app, RunFunction& run) {
   CLI::App* cmd = app.add_subcommand("remesh", "Triangle mesh -> pure-quad cage (MIQ or smooth map + extraction)");
   cmd->add_option("mesh", o->input, "Triangle mesh")->required();
   cmd->add_option("-o,--output", o->output, "Quad mesh to write (.obj, .ply, .off)")->required();
-  auto faces = cmd->add_option("--faces", o->faces, "Target number of quads (default 2000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--edge-length", o->edgeLength, "Target quad edge length in mesh units")
-      ->check(CLI::PositiveNumber)
-      ->excludes(faces);
-  cmd->add_flag("--features", o->features, "Sharp feature edges become edge loops (miq)");
+  addCageScaleOptions(*cmd, o->scale, "Sharp feature edges become edge loops (miq)");
   cmd->add_option("--method", o->method, "Map: miq (cross field + mixed-integer map, default) or smooth "
                                          "(Newton schedule of seed 000 + exact integer-grid finish)")
       ->check(CLI::IsMember({"miq", "smooth"}));

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "CagePipeline.h"
 #include "Commands.h"
 #include "bake/ImageFiles.h"
 #include "bake/MapBaker.h"
@@ -25,9 +26,7 @@ namespace fs = std::filesystem;
 
 struct ReportCliOptions {
   std::string input, output, maps = "distortion,flip,deviation";
-  int faces = 2000;
-  double edgeLength = 0;
-  bool features = false;
+  CageScale scale;
   int size = 1024, viewSize = 400, threads = 0;
   bool quiet = false;
 };
@@ -69,29 +68,12 @@ int runReport(const ReportCliOptions& o) {
   const double secondsLoad = since(t);
   progress("load (mesh, OpenImageIO)", secondsLoad);
 
-  FieldStageOptions fieldOptions;
-  fieldOptions.constraints.alignToFeatures = true;
-  FieldStage stage = runFieldStage(load.mesh, fieldOptions);
-  const double secondsField = stage.secondsGeometry + stage.secondsConstraints + stage.secondsField + stage.secondsCut;
-  progress("field + cut (" + std::to_string(stage.singularVertices.size()) + " singularities)", secondsField);
-
-  MiqOptions miq;
-  miq.targetFaces = o.faces;
-  miq.edgeLength = o.edgeLength;
-  t = Clock::now();
-  MapStage mapStage = runMapStage(load.mesh, stage, miq, o.features);
-  const MiqResult& map = mapStage.miq;
-  MapQuality mapQuality = measureMapQuality(load.mesh, map.map, stage.singularVertices);
-  const double secondsMap = since(t);
-  progress("map (" + std::to_string(mapQuality.flipped) + " flipped)", secondsMap);
-
-  t = Clock::now();
-  QuadExtractionStage quads = runQuadExtraction(load.mesh, map.map);
-  const double secondsExtract = since(t);
-  progress("extract (" + std::to_string(quads.quads.n_faces()) + " faces)", secondsExtract);
-  if (quads.quads.n_faces() == 0)
-    throw std::runtime_error(o.input + ": extraction produced no faces (" +
-                             std::to_string(quads.report.defectTriangles.size()) + " defect triangles)");
+  MiqCage cage = runMiqCage(o.input, load.mesh, o.scale, progress);
+  const FieldStage& stage = cage.field;
+  const MiqResult& map = cage.map.miq;
+  const MapQuality& mapQuality = cage.mapQuality;
+  const QuadExtractionStage& quads = cage.quads;
+  const double secondsField = cage.secondsField, secondsMap = cage.secondsMap, secondsExtract = cage.secondsExtract;
 
   t = Clock::now();
   QuadMeshQuality quality = measureQuadMeshQuality(quads.quads, &load.mesh, {});
@@ -104,12 +86,12 @@ int runReport(const ReportCliOptions& o) {
 
   ReviewReportOptions ro;
   ro.title = "quadcage review: " + fs::path(o.input).filename().string();
-  ro.subtitle = o.input + " → " + std::to_string(quads.quads.n_faces()) + " quads" + (o.features ? ", features kept" : "");
+  ro.subtitle = o.input + " → " + std::to_string(quads.quads.n_faces()) + " quads" + (o.scale.features ? ", features kept" : "");
   ro.viewSize = o.viewSize;
   ro.summary = {{"input", o.input, "", false},
                 {"input triangles / vertices",
                  std::to_string(load.mesh.n_faces()) + " / " + std::to_string(load.mesh.n_vertices()), "", false},
-                {"target", o.edgeLength > 0 ? "edge length " + fmt(o.edgeLength) : std::to_string(o.faces) + " quads", "", false},
+                {"target", o.scale.edgeLength > 0 ? "edge length " + fmt(o.scale.edgeLength) : std::to_string(o.scale.faces) + " quads", "", false},
                 {"edge length h used by the map", fmt(map.edgeLength, "%.4g"), "", false},
                 {"singularities of the field", std::to_string(stage.singularVertices.size()), "", false},
                 {"map: flipped / degenerate triangles",
@@ -154,11 +136,7 @@ void addReportCommand(CLI::App& app, RunFunction& run) {
       "URIs). Takes a triangle mesh; session files are not supported yet.");
   cmd->add_option("mesh", o->input, "Triangle mesh (.obj, .ply, .off, .stl); sessions are not accepted yet")->required();
   cmd->add_option("-o,--output", o->output, "HTML page to write (.html)")->required();
-  auto faces = cmd->add_option("--faces", o->faces, "Target number of quads (default 2000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--edge-length", o->edgeLength, "Target quad edge length in mesh units")
-      ->check(CLI::PositiveNumber)
-      ->excludes(faces);
-  cmd->add_flag("--features", o->features, "Sharp feature edges become edge loops");
+  addCageScaleOptions(*cmd, o->scale, "Sharp feature edges become edge loops");
   cmd->add_option("--maps", o->maps, "Maps to bake: any of distortion,flip,deviation (default all)");
   cmd->add_option("--size", o->size, "Atlas width = height of the baked maps (default 1024)")->check(CLI::Range(8, 8192));
   cmd->add_option("--view-size", o->viewSize, "Pixels of each render (default 400)")->check(CLI::Range(64, 2048));

@@ -4,7 +4,7 @@
 //   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot, fandisk
 //                                                  with CHOLMOD and with Eigen's SimplicialLLT
 //   bench_smooth --report [--faces N] [--eigen] [--csv file] [--stage name,it,sd,angle,length,transl,sing,dir]...
-//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] [--parallel-min N] [--dipole-max N] a.obj ...
+//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] [--parallel-min N] [--dipole-max N] [--lagged N] a.obj ...
 //                                                  a whole schedule, per stage and per phase; --finish: then
 //                                                  the exact finish (nearest and greedy rounding), extraction
 //                                                  and the quad quality report; --miq: the MIQ path's report
@@ -45,6 +45,7 @@ double fieldWeight = 0;
 bool eigenSolver = false;
 bool runFinish = false, runMiq = false;
 int parallelMin = -1;  // --parallel-min N: SmoothOptions::parallelMinElements
+int laggedMax = -1;    // --lagged N: SmoothOptions::maxLaggedIterations (0: exact Newton)
 int dipoleMax = -1;    // --dipole-max N: SmoothFinishOptions::dipoleMaxCutEdges
 const char* saveMapPath = nullptr;
 const char* loadMapPath = nullptr;
@@ -68,6 +69,7 @@ int report(const std::vector<std::string>& files, int faces) {
     options.targetFaces = faces;
     if (eigenSolver) options.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
     if (parallelMin >= 0) options.parallelMinElements = parallelMin;
+    if (laggedMax >= 0) options.maxLaggedIterations = laggedMax;
     if (fieldWeight > 0) {
       FieldStage field = runFieldStage(mesh, {});
       options.directionAngle = field.field.field.theta;
@@ -113,8 +115,10 @@ int report(const std::vector<std::string>& files, int faces) {
     std::printf("%s: V %zu F %zu, target %d quads, h %.4g, instances %d (%d variables), cut edges %d\n", file.c_str(),
                 mesh.n_vertices(), mesh.n_faces(), faces, r.edgeLength, r.instances, 2 * r.instances, r.cutEdges);
     double sa = 0, sf = 0, ss = 0, sl = 0;
-    int steps = 0;
+    int steps = 0, factorizations = 0, pcgIterations = 0;
     for (const auto& it : r.history) {
+      factorizations += it.refactored ? 1 : 0;
+      pcgIterations += it.pcgIterations;
       sa += it.secondsAssembly;
       sf += it.secondsFactorization;
       ss += it.secondsSolve;
@@ -147,6 +151,9 @@ int report(const std::vector<std::string>& files, int faces) {
       std::fclose(out);
     }
     std::printf("  max flipped over all iterates %d, min det J %.3g\n", r.maxFlipped, r.minDet);
+    std::printf("  %d factorizations in %d iterations, %d lagged-factor CG iterations (%.2f per lagged iteration)\n",
+                factorizations, steps, pcgIterations,
+                static_cast<double>(pcgIterations) / std::max(1, steps - factorizations));
     // Iterations per stage on one line, and the per-iteration split in milliseconds.
     std::printf("  iterations per stage:");
     for (const auto& st : r.stages) std::printf(" %d", st.iterations);
@@ -270,6 +277,7 @@ int main(int argc, char** argv) {
       else if (std::strcmp(argv[i], "--csv") == 0 && i + 1 < argc) csvPath = argv[++i];
       else if (std::strcmp(argv[i], "--save-map") == 0 && i + 1 < argc) saveMapPath = argv[++i];
       else if (std::strcmp(argv[i], "--parallel-min") == 0 && i + 1 < argc) parallelMin = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--lagged") == 0 && i + 1 < argc) laggedMax = std::atoi(argv[++i]);
       else if (std::strcmp(argv[i], "--dipole-max") == 0 && i + 1 < argc) dipoleMax = std::atoi(argv[++i]);
       else if (std::strcmp(argv[i], "--load-map") == 0 && i + 1 < argc) loadMapPath = argv[++i];
       else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {

@@ -177,18 +177,6 @@ ElementEval<8> lengthPenalty(const Vector8d& x, HessianMode mode) {
   return liftEdgePair(s * s, g, H, mode);
 }
 
-Eigen::Matrix2d quarterTurn(int k) {
-  k = ((k % 4) + 4) % 4;
-  Eigen::Matrix2d r;
-  switch (k) {
-    case 0: r << 1, 0, 0, 1; break;
-    case 1: r << 0, -1, 1, 0; break;
-    case 2: r << -1, 0, 0, -1; break;
-    default: r << 0, 1, -1, 0; break;
-  }
-  return r;
-}
-
 int nearestQuarterTurn(const Eigen::Vector2d& ei, const Eigen::Vector2d& ej) {
   // arg(e_j conj(e_i)) = theta_j - theta_i.
   std::complex<double> w = std::complex<double>(ej[0], ej[1]) * std::conj(std::complex<double>(ei[0], ei[1]));
@@ -198,7 +186,7 @@ int nearestQuarterTurn(const Eigen::Vector2d& ei, const Eigen::Vector2d& ej) {
 }
 
 ElementEval<8> translationPenalty(const Vector8d& x, int k, HessianMode mode) {
-  const Eigen::Matrix2d R = quarterTurn(k);
+  const Eigen::Matrix2d R = quarterTurns(k);
   // t = T x: t_a = a_j - R a_i, t_b = b_j - R b_i.
   Eigen::Matrix<double, 4, 8> T = Eigen::Matrix<double, 4, 8>::Zero();
   T.block<2, 2>(0, 0) = -R;

@@ -14,6 +14,8 @@
 #include <Eigen/Dense>
 #include <array>
 
+#include "param/MapElement.h"  // quarterTurns
+
 namespace quadcage::smooth {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
@@ -74,7 +76,6 @@ ElementEval<8> anglePenalty(const Vector8d& x, HessianMode mode);
 ElementEval<8> lengthPenalty(const Vector8d& x, HessianMode mode);
 // Nearest quarter turn k (0..3) with e_j ~ R^k e_i.
 int nearestQuarterTurn(const Eigen::Vector2d& ei, const Eigen::Vector2d& ej);
-Eigen::Matrix2d quarterTurn(int k);
 // With t_a = a_j - R^k a_i and t_b = b_j - R^k b_i (k frozen):
 // 1/2 sum over {a, b} of sum over {u, v} of (sin(2 pi t_c - pi/2) + 1) = 1 - cos 2 pi t_c.
 ElementEval<8> translationPenalty(const Vector8d& x, int k, HessianMode mode);

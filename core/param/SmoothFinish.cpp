@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "mesh/UnionFind.h"
+#include "param/MapElement.h"  // quarterTurns
 #include "param/SingularSeparation.h"
 
 namespace quadcage {
@@ -17,18 +18,6 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 constexpr double kPi = 3.14159265358979323846;
 
 int mod4(int k) { return ((k % 4) + 4) % 4; }
-
-// R^k: k quarter turns counter-clockwise.
-Eigen::Matrix2d quarterTurns(int k) {
-  Eigen::Matrix2d r;
-  switch (mod4(k)) {
-    case 0: r << 1, 0, 0, 1; break;
-    case 1: r << 0, -1, 1, 0; break;
-    case 2: r << -1, 0, 0, -1; break;
-    default: r << 0, 1, -1, 0; break;
-  }
-  return r;
-}
 
 Eigen::Vector2d vec(const Uv& p) { return {p[0], p[1]}; }
 

@@ -206,6 +206,11 @@ struct SmoothParametrizer::Impl {
   SparseCholesky cholesky;
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> simplicial;
   bool analyzed = false;
+  // The factor of an earlier iteration, kept as a CG preconditioner (SmoothOptions::
+  // maxLaggedIterations): valid, its shift, and how many iterations have reused it.
+  bool factorValid = false;
+  double factorShift = 0;
+  int laggedIterations = 0;
 
   // Stepping state.
   int stageIndex = 0;
@@ -695,6 +700,7 @@ struct SmoothParametrizer::Impl {
 
   void startStage() {
     current = options.stages[stageIndex].weights;
+    factorValid = false;  // new weights: the old factor would be a poor preconditioner
     freeze();
     halfShiftGauge(current);
     SmoothStageSummary summary;
@@ -721,6 +727,35 @@ struct SmoothParametrizer::Impl {
     stageStarted = false;
   }
 
+  // Preconditioned CG on H d = -g (H shifted as it will be factored), the preconditioner
+  // being the last factor. True when the relative residual reached the tolerance.
+  template <class Preconditioner>
+  bool laggedSolve(const Eigen::VectorXd& g, const Preconditioner& precondition, Eigen::VectorXd& d,
+                   int& iterations) const {
+    const double gNorm = g.norm();
+    d = Eigen::VectorXd::Zero(n);
+    if (!(gNorm > 0)) return false;
+    Eigen::VectorXd r = -g;
+    Eigen::VectorXd z = precondition(r);
+    Eigen::VectorXd p = z;
+    double rz = r.dot(z);
+    for (iterations = 1; iterations <= options.maxPcgIterations; ++iterations) {
+      Eigen::VectorXd Hp = H.selfadjointView<Eigen::Lower>() * p;
+      const double pHp = p.dot(Hp);
+      if (!(pHp > 0) || !(rz > 0)) return false;
+      const double a = rz / pHp;
+      d += a * p;
+      r -= a * Hp;
+      if (r.norm() <= options.pcgRelativeTolerance * gNorm) return d.allFinite();
+      z = precondition(r);
+      const double rzNext = r.dot(z);
+      p = z + (rzNext / rz) * p;
+      rz = rzNext;
+    }
+    iterations = options.maxPcgIterations;
+    return false;
+  }
+
   bool step() {
     if (finished()) return false;
     auto tStart = Clock::now();
@@ -743,37 +778,60 @@ struct SmoothParametrizer::Impl {
     if (it.gradientNorm <= options.gradientTolerance) {
       converged = true;
     } else {
-      auto t1 = Clock::now();
       const bool useCholmod = options.linearSolver == SmoothOptions::LinearSolver::Cholmod;
-      if (!analyzed) {
-        if (useCholmod) cholesky.analyze(H);
-        else simplicial.analyzePattern(H);
-        analyzed = true;
-      }
+      auto factorSolve = [&](const Eigen::VectorXd& rhs) -> Eigen::VectorXd {
+        return useCholmod ? cholesky.solve(rhs) : Eigen::VectorXd(simplicial.solve(rhs));
+      };
       double meanDiag = 0;
       for (int i = 0; i < n; ++i) meanDiag += H.valuePtr()[diagonalSlot[i]];
       meanDiag = n ? meanDiag / n : 1.0;
       if (!(meanDiag > 0)) meanDiag = 1.0;
-      double mu = options.regularization * meanDiag;
       bool ok = false;
-      std::vector<double> diag(n);
-      for (int i = 0; i < n; ++i) diag[i] = H.valuePtr()[diagonalSlot[i]];
-      for (int attempt = 0; attempt < 12 && !ok; ++attempt) {
-        for (int i = 0; i < n; ++i) H.valuePtr()[diagonalSlot[i]] = diag[i] + mu;
-        if (useCholmod) {
-          ok = cholesky.factorize(H);
+      if (factorValid && laggedIterations < options.maxLaggedIterations) {
+        auto t2 = Clock::now();
+        for (int i = 0; i < n; ++i) H.valuePtr()[diagonalSlot[i]] += factorShift;
+        int iterations = 0;
+        ok = laggedSolve(g, factorSolve, d, iterations);
+        it.pcgIterations = iterations;
+        it.regularization = factorShift;
+        it.secondsSolve = since(t2);
+        if (ok) {
+          ++laggedIterations;
         } else {
-          simplicial.factorize(H);
-          ok = simplicial.info() == Eigen::Success;
+          for (int i = 0; i < n; ++i) H.valuePtr()[diagonalSlot[i]] -= factorShift;
         }
-        if (!ok) mu = std::max(mu * 10, 1e-12);
       }
-      it.regularization = mu;
-      it.secondsFactorization = since(t1);
-      auto t2 = Clock::now();
-      if (ok) d = useCholmod ? cholesky.solve(Eigen::VectorXd(-g)) : Eigen::VectorXd(simplicial.solve(Eigen::VectorXd(-g)));
+      if (!ok) {
+        auto t1 = Clock::now();
+        if (!analyzed) {
+          if (useCholmod) cholesky.analyze(H);
+          else simplicial.analyzePattern(H);
+          analyzed = true;
+        }
+        double mu = options.regularization * meanDiag;
+        std::vector<double> diag(n);
+        for (int i = 0; i < n; ++i) diag[i] = H.valuePtr()[diagonalSlot[i]];
+        for (int attempt = 0; attempt < 12 && !ok; ++attempt) {
+          for (int i = 0; i < n; ++i) H.valuePtr()[diagonalSlot[i]] = diag[i] + mu;
+          if (useCholmod) {
+            ok = cholesky.factorize(H);
+          } else {
+            simplicial.factorize(H);
+            ok = simplicial.info() == Eigen::Success;
+          }
+          if (!ok) mu = std::max(mu * 10, 1e-12);
+        }
+        it.refactored = true;
+        it.regularization = mu;
+        factorValid = ok;
+        factorShift = mu;
+        laggedIterations = 0;
+        it.secondsFactorization = since(t1);
+        auto t2 = Clock::now();
+        if (ok) d = factorSolve(Eigen::VectorXd(-g));
+        it.secondsSolve += since(t2);
+      }
       if (!ok || !d.allFinite() || g.dot(d) >= 0) d = -g / meanDiag;  // gradient fallback
-      it.secondsSolve = since(t2);
       it.decrement = -0.5 * g.dot(d);
       if (it.decrement <= options.decrementTolerance * std::fabs(E)) converged = true;
     }
@@ -834,7 +892,7 @@ struct SmoothParametrizer::Impl {
       double di = std::atan2(ei[1], ei[0]), dj = std::atan2(ej[1], ej[0]);
       r.maxAngleDegrees = std::max(r.maxAngleDegrees, std::fabs(wrapPi(dj - di - k * 0.5 * kPi)) * 180 / kPi);
       if (ei.norm() > 0) r.maxLengthRatio = std::max(r.maxLengthRatio, std::fabs(ej.norm() / ei.norm() - 1));
-      Eigen::Matrix2d R = smooth::quarterTurn(k);
+      Eigen::Matrix2d R = quarterTurns(k);
       for (int e = 0; e < 2; ++e) {
         Eigen::Vector2d t = xs.segment<2>(4 + 2 * e) - R * xs.segment<2>(2 * e);
         r.maxTranslation = std::max({r.maxTranslation, distanceToInteger(t[0]), distanceToInteger(t[1])});
@@ -911,6 +969,7 @@ void SmoothParametrizer::setWeights(const SmoothWeights& w) {
   impl_->options.stages[impl_->stageIndex].weights = w;
   if (impl_->stageStarted) impl_->current = w;
   impl_->energyCached = false;
+  impl_->factorValid = false;
 }
 
 void SmoothParametrizer::setStage(int stage) {

@@ -100,6 +100,17 @@ struct SmoothOptions {
   // Sparse Cholesky: CHOLMOD supernodal through SparseCholesky (the project default), or
   // Eigen's SimplicialLLT (AMD), faster on these 2D-mesh systems of a few 10k unknowns.
   enum class LinearSolver { Cholmod, EigenSimplicial } linearSolver = LinearSolver::Cholmod;
+  // Inexact Newton with a lagged factor: the numeric factorisation is ~80% of an
+  // iteration, and the PSD-projected Hessian changes slowly between iterations, so
+  // after a factorisation up to maxLaggedIterations further iterations solve H d = -g
+  // by conjugate gradients preconditioned with that (older) factor, accepted when
+  // |H d + g| <= pcgRelativeTolerance |g| within maxPcgIterations; otherwise the
+  // iteration refactors. CG from zero on an SPD system always gives a descent
+  // direction, and the flip-free line search is unchanged. 0 = exact Newton (factor
+  // every iteration).
+  int maxLaggedIterations = 6;
+  int maxPcgIterations = 12;
+  double pcgRelativeTolerance = 1e-3;
   int seedFace = -1;  // root of the dual spanning tree; -1: face nearest the centroid
 };
 
@@ -126,6 +137,8 @@ struct SmoothIteration {
   int flipped = 0;                    // triangles with det J <= 0 after the step (must be 0)
   double regularization = 0;          // shift used
   double secondsAssembly = 0, secondsFactorization = 0, secondsSolve = 0, secondsLineSearch = 0;
+  bool refactored = false;            // a numeric factorisation was done in this iteration
+  int pcgIterations = 0;              // CG iterations with a lagged factor (0: direct solve)
   bool converged = false;             // this step ended the stage
 };
 

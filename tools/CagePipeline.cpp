@@ -1,0 +1,54 @@
+#include "CagePipeline.h"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace quadcage::cli {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+void addCageScaleOptions(CLI::App& cmd, CageScale& scale, const std::string& featuresHelp) {
+  auto faces = cmd.add_option("--faces", scale.faces, "Target number of quads (default 2000)")->check(CLI::PositiveNumber);
+  cmd.add_option("--edge-length", scale.edgeLength, "Target quad edge length in mesh units")
+      ->check(CLI::PositiveNumber)
+      ->excludes(faces);
+  cmd.add_flag("--features", scale.features, featuresHelp);
+}
+
+MiqCage runMiqMap(const TriMesh& mesh, const CageScale& scale, const ProgressFunction& progress) {
+  MiqCage cage;
+  FieldStageOptions fieldOptions;
+  fieldOptions.constraints.alignToFeatures = true;
+  cage.field = runFieldStage(mesh, fieldOptions);
+  const FieldStage& field = cage.field;
+  cage.secondsField = field.secondsGeometry + field.secondsConstraints + field.secondsField + field.secondsCut;
+  progress("field + cut (" + std::to_string(field.singularVertices.size()) + " singularities)", cage.secondsField);
+
+  MiqOptions miq;
+  miq.targetFaces = scale.faces;
+  miq.edgeLength = scale.edgeLength;
+  auto t = Clock::now();
+  cage.map = runMapStage(mesh, field, miq, scale.features);
+  cage.mapQuality = measureMapQuality(mesh, cage.map.miq.map, field.singularVertices);
+  cage.secondsMap = since(t);
+  progress("map (" + std::to_string(cage.mapQuality.flipped) + " flipped)", cage.secondsMap);
+  return cage;
+}
+
+MiqCage runMiqCage(const std::string& input, const TriMesh& mesh, const CageScale& scale,
+                   const ProgressFunction& progress) {
+  MiqCage cage = runMiqMap(mesh, scale, progress);
+  auto t = Clock::now();
+  cage.quads = runQuadExtraction(mesh, cage.map.miq.map);
+  cage.secondsExtract = since(t);
+  progress("extract (" + std::to_string(cage.quads.quads.n_faces()) + " faces)", cage.secondsExtract);
+  if (cage.quads.quads.n_faces() == 0)
+    throw std::runtime_error(input + ": extraction produced no faces (" +
+                             std::to_string(cage.quads.report.defectTriangles.size()) + " defect triangles)");
+  return cage;
+}
+
+}  // namespace quadcage::cli

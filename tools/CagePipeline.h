@@ -1,0 +1,43 @@
+#pragma once
+// The MIQ cage pipeline the commands share (remesh, bake, report): field + cut ->
+// map -> extract, with per-stage progress lines, and the scale options that choose it.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "mesh/MeshTypes.h"
+#include "quality/MapQuality.h"
+#include "session/Pipeline.h"
+#include "session/QuadExtractionStage.h"
+
+namespace quadcage::cli {
+
+struct CageScale {
+  int faces = 2000;
+  double edgeLength = 0;  // > 0 wins over faces
+  bool features = false;
+};
+
+// --faces N | --edge-length L, --features on `cmd`.
+void addCageScaleOptions(CLI::App& cmd, CageScale& scale, const std::string& featuresHelp);
+
+struct MiqCage {
+  FieldStage field;
+  MapStage map;
+  MapQuality mapQuality;
+  QuadExtractionStage quads;
+  double secondsField = 0;  // geometry + constraints + field + cut
+  double secondsMap = 0;
+  double secondsExtract = 0;
+};
+
+using ProgressFunction = std::function<void(const std::string& stage, double seconds)>;
+
+// Field + cut -> map (quads left empty).
+MiqCage runMiqMap(const TriMesh& mesh, const CageScale& scale, const ProgressFunction& progress);
+// runMiqMap, then the extraction. Throws std::runtime_error naming `input` when it
+// produced no faces.
+MiqCage runMiqCage(const std::string& input, const TriMesh& mesh, const CageScale& scale,
+                   const ProgressFunction& progress);
+
+}  // namespace quadcage::cli
