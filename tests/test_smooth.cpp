@@ -176,6 +176,18 @@ TEST(SmoothEnergy, DirectionPenaltyMatchesFiniteDifferences) {
   }
 }
 
+TEST(SmoothEnergy, EdgeAlignmentPenaltyMatchesFiniteDifferences) {
+  Random r;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Vector6d x = r.mappedCorners();
+    const int from = trial % 3, to = (from + 1 + trial / 3 % 2) % 3;
+    FdError err = finiteDifferenceError<6>(
+        [&](const Vector6d& v, HessianMode m) { return edgeAlignmentPenalty(from, to, v, m); }, x);
+    EXPECT_LE(err.gradient, kFdTolerance) << "trial " << trial;
+    EXPECT_LE(err.hessian, kFdTolerance) << "trial " << trial;
+  }
+}
+
 // ---------------------------------------------------------------------------------
 // Invariances: the minima the seed names.
 
@@ -258,6 +270,26 @@ TEST(SmoothEnergy, DirectionPenaltyVanishesWhenTheTargetMapsToAGridAxis) {
     EXPECT_NEAR(directionPenalty(rest, d, x, HessianMode::None).value, 0.0, 1e-10);
     Eigen::Vector2d diagonal = (J.inverse() * Eigen::Vector2d(1, 1)).normalized();
     EXPECT_NEAR(directionPenalty(rest, diagonal, x, HessianMode::None).value, 2.0 * rest.area, 1e-10);
+  }
+}
+
+TEST(SmoothEnergy, EdgeAlignmentPenaltyVanishesOnGridAxesAndIsTwoOnDiagonals) {
+  Random r;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    Vector6d x = r.mappedCorners();
+    const double length = r.uniform(0.1, 3.0);
+    const Eigen::Vector2d axis = quarterTurns(trial % 4).col(0);
+    x.segment<2>(4) = x.segment<2>(2) + length * axis;  // corner 1 -> 2 along a grid axis
+    EXPECT_NEAR(edgeAlignmentPenalty(1, 2, x, HessianMode::None).value, 0.0, 1e-12);
+    EXPECT_NEAR(edgeAlignmentPenalty(2, 1, x, HessianMode::None).value, 0.0, 1e-12);  // either orientation
+    EXPECT_LE(edgeAlignmentPenalty(1, 2, x, HessianMode::Exact).gradient.norm(), 1e-9);
+    x.segment<2>(4) = x.segment<2>(2) + length * Eigen::Vector2d(1, 1).normalized();
+    EXPECT_NEAR(edgeAlignmentPenalty(1, 2, x, HessianMode::None).value, 2.0, 1e-12);
+    // Scale free: the same at any length.
+    x.segment<2>(4) = x.segment<2>(2) + 7 * length * Eigen::Vector2d(1, 1).normalized();
+    EXPECT_NEAR(edgeAlignmentPenalty(1, 2, x, HessianMode::None).value, 2.0, 1e-12);
+    auto projected = edgeAlignmentPenalty(0, 2, r.mappedCorners(), HessianMode::Projected);
+    EXPECT_GE(minEigenvalue<6>(projected.hessian), -1e-10 * (1 + projected.hessian.norm()));
   }
 }
 
@@ -459,6 +491,51 @@ TEST_P(SmoothDisk, NewtonReachesTheIsometryMonotonicallyWithoutFlips) {
   EXPECT_LE(worst, 1e-6);
   std::cout << "[ smooth ] disk: E/4A " << start / (4 * area) << " -> " << r.stages[0].endEnergy / (4 * area) << " in "
             << r.stages[0].iterations << " Newton iterations\n";
+}
+
+TEST(SmoothParametrizer, BoundaryAlignmentTurnsARotatedSquareOntoTheAxes) {
+  // The grid patch mapped isometrically but turned by 30 degrees: SD alone is at its
+  // minimum (a rigid motion), the boundary term (1 - cos 120 deg per unit of length) is
+  // not; Newton with the term on turns the map back. With the lagged factor (default)
+  // and with exact Newton the same optimum is reached.
+  const int n = 8;
+  TriMesh mesh = quadcage::test::makeGridPatch(n, 1.0);
+  const double h = 1.0 / n, phi = kPi / 6;
+  std::vector<Uv> cornerUv(mesh.n_halfedges(), Uv{0, 0});
+  for (auto hh : mesh.halfedges()) {
+    if (hh.is_boundary()) continue;
+    const Vec3 p = mesh.point(hh.to()) / h;
+    cornerUv[hh.idx()] = {std::cos(phi) * p[0] - std::sin(phi) * p[1], std::sin(phi) * p[0] + std::cos(phi) * p[1]};
+  }
+  CutGraph none;
+  none.edgeKind.assign(mesh.n_edges(), CutKind::None);
+  double perimeter = 0;
+  for (auto e : mesh.edges())
+    if (e.is_boundary()) perimeter += mesh.calc_edge_length(e) / h;
+  std::vector<double> endEnergy;
+  for (int lagged : {6, 0}) {
+    SmoothOptions options;
+    options.edgeLength = h;
+    options.alignBoundary = true;
+    options.maxLaggedIterations = lagged;
+    options.decrementTolerance = 1e-14;
+    options.stages = {SmoothStage{"aligned", SmoothWeights{1, 1, 0, 0, 0, 0}, 200}};
+    SmoothParametrizer p(mesh, none, cornerUv, options);
+    EXPECT_NEAR(p.rawTerms().alignment, perimeter * (1 - std::cos(4 * phi)), 1e-9 * perimeter);
+    SmoothResult r = p.run();
+    expectMonotoneAndFlipFree(r);
+    EXPECT_TRUE(r.stages[0].converged);
+    EXPECT_LE(p.rawTerms().alignment, 1e-10);
+    EXPECT_NEAR(p.rawTerms().dirichlet / (4 * totalGridArea(mesh, h)), 1.0, 1e-8);
+    int cg = 0;
+    for (const SmoothIteration& it : r.history) cg += it.pcgIterations;
+    if (lagged > 0) EXPECT_GT(cg, 0) << "the lagged factor was never used";
+    else EXPECT_EQ(cg, 0);
+    endEnergy.push_back(r.stages[0].endEnergy);
+    std::cout << "[ smooth ] aligned square, lagged " << lagged << ": " << r.totalIterations << " iterations, " << cg
+              << " CG iterations\n";
+  }
+  EXPECT_NEAR(endEnergy[0], endEnergy[1], 1e-9 * endEnergy[1]);
 }
 
 namespace quadcage {

@@ -110,7 +110,9 @@ int runRemesh(const RemeshOptions& o) {
   size_t singularities = 0;
   double secondsMap = 0;
   if (o.method == "smooth") {
-    if (o.scale.features) std::cerr << "note: --features is not used by --method smooth (no feature alignment yet)\n";
+    // Feature alignment in the smooth schedule is measured worse than none (see
+    // SmoothOptions::alignBoundary), so --features stays MIQ's.
+    if (o.scale.features) std::cerr << "note: --features is not used by --method smooth (feature alignment does not pay yet)\n";
     SmoothMapStageOptions smooth;
     smooth.smooth.targetFaces = o.scale.faces;
     smooth.smooth.edgeLength = o.scale.edgeLength;

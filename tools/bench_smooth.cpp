@@ -4,7 +4,7 @@
 //   bench_smooth                                   Google Benchmark: one Newton step on kitten, spot, fandisk
 //                                                  with CHOLMOD and with Eigen's SimplicialLLT
 //   bench_smooth --report [--faces N] [--eigen] [--csv file] [--stage name,it,sd,angle,length,transl,sing,dir]...
-//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] [--parallel-min N] [--dipole-max N] [--lagged N] a.obj ...
+//                [--ramp w0] [--field w] [--finish] [--miq] [--save-map f | --load-map f] [--parallel-min N] [--dipole-max N] [--lagged N] [--align W] [--features] a.obj ...
 //                                                  a whole schedule, per stage and per phase; --finish: then
 //                                                  the exact finish (nearest and greedy rounding), extraction
 //                                                  and the quad quality report; --miq: the MIQ path's report
@@ -35,8 +35,8 @@ std::string samplePath(const std::string& name) {
 }
 
 void printTerms(const char* label, const SmoothTerms& t) {
-  std::printf("    %-6s total %.6g  sd %.6g  angle %.4g  length %.4g  transl %.4g  sing %.4g  dir %.4g\n", label,
-              t.total(), t.dirichlet, t.angle, t.length, t.translation, t.singularity, t.direction);
+  std::printf("    %-6s total %.6g  sd %.6g  angle %.4g  length %.4g  transl %.4g  sing %.4g  dir %.4g  align %.4g\n",
+              label, t.total(), t.dirichlet, t.angle, t.length, t.translation, t.singularity, t.direction, t.alignment);
 }
 
 const char* csvPath = nullptr;
@@ -45,6 +45,8 @@ double fieldWeight = 0;
 bool eigenSolver = false;
 bool runFinish = false, runMiq = false;
 int parallelMin = -1;  // --parallel-min N: SmoothOptions::parallelMinElements
+double alignWeight = -1;  // --align W: SmoothOptions::alignmentWeight
+bool features = false;    // --features: sharp edges aligned and iso-lines in the finish
 int laggedMax = -1;    // --lagged N: SmoothOptions::maxLaggedIterations (0: exact Newton)
 int dipoleMax = -1;    // --dipole-max N: SmoothFinishOptions::dipoleMaxCutEdges
 const char* saveMapPath = nullptr;
@@ -70,6 +72,8 @@ int report(const std::vector<std::string>& files, int faces) {
     if (eigenSolver) options.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
     if (parallelMin >= 0) options.parallelMinElements = parallelMin;
     if (laggedMax >= 0) options.maxLaggedIterations = laggedMax;
+    if (alignWeight >= 0) options.alignmentWeight = alignWeight;
+    if (features) options.featureEdges = detectFeatureEdges(mesh, computeSurfaceGeometry(mesh), {});
     if (fieldWeight > 0) {
       FieldStage field = runFieldStage(mesh, {});
       options.directionAngle = field.field.field.theta;
@@ -164,6 +168,7 @@ int report(const std::vector<std::string>& files, int faces) {
       for (FinishRounding rounding : {FinishRounding::Nearest, FinishRounding::Greedy}) {
         SmoothFinishOptions fo;
         fo.rounding = rounding;
+        fo.featureEdges = options.featureEdges;
         if (dipoleMax >= 0) fo.dipoleMaxCutEdges = fo.dipoleRetryMaxCutEdges = dipoleMax;
         SmoothFinishResult f = finishSmoothMap(mesh, p.cut(), r.map, fo);
         if (!f.success) {
@@ -278,6 +283,8 @@ int main(int argc, char** argv) {
       else if (std::strcmp(argv[i], "--save-map") == 0 && i + 1 < argc) saveMapPath = argv[++i];
       else if (std::strcmp(argv[i], "--parallel-min") == 0 && i + 1 < argc) parallelMin = std::atoi(argv[++i]);
       else if (std::strcmp(argv[i], "--lagged") == 0 && i + 1 < argc) laggedMax = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--align") == 0 && i + 1 < argc) alignWeight = std::atof(argv[++i]);
+      else if (std::strcmp(argv[i], "--features") == 0) features = true;
       else if (std::strcmp(argv[i], "--dipole-max") == 0 && i + 1 < argc) dipoleMax = std::atoi(argv[++i]);
       else if (std::strcmp(argv[i], "--load-map") == 0 && i + 1 < argc) loadMapPath = argv[++i];
       else if (std::strcmp(argv[i], "--stage") == 0 && i + 1 < argc) {

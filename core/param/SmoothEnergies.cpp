@@ -222,28 +222,45 @@ ElementEval<2> integerPointPenalty(const Eigen::Vector2d& x, HessianMode mode) {
   return out;
 }
 
-ElementEval<6> directionPenalty(const TriangleRest& rest, const Eigen::Vector2d& d, const Vector6d& x, HessianMode mode) {
+namespace {
+// weight * (1 - cos 4 theta(e)) of the linear image e = M x: zero when e is parallel to
+// a grid axis (the comb's direction term and the boundary / feature alignment).
+ElementEval<6> axisPenaltyOfLinear(const Eigen::Matrix<double, 2, 6>& M, double weight, const Vector6d& x,
+                                   HessianMode mode) {
   ElementEval<6> out;
-  if (!(rest.area > 0)) return out;
+  const Eigen::Vector2d e = M * x;
+  if (e.squaredNorm() == 0) return out;
+  std::complex<double> z = unitPower4(std::complex<double>(e[0], e[1]));
+  const double c4 = z.real(), s4 = z.imag();
+  const Eigen::Vector2d gt = angleGradient(e);
+  out.value = weight * (1 - c4);
+  out.gradient = weight * 4 * s4 * M.transpose() * gt;
+  if (mode != HessianMode::None) {
+    Eigen::Matrix2d H = weight * (16 * c4 * gt * gt.transpose() + 4 * s4 * angleHessian(e));
+    if (mode == HessianMode::Projected) H = projectPsd<2>(H);
+    out.hessian = M.transpose() * H * M;
+  }
+  return out;
+}
+}  // namespace
+
+ElementEval<6> directionPenalty(const TriangleRest& rest, const Eigen::Vector2d& d, const Vector6d& x, HessianMode mode) {
+  if (!(rest.area > 0)) return {};
   // e = J d = M x.
   Eigen::Matrix<double, 2, 6> M = Eigen::Matrix<double, 2, 6>::Zero();
   for (int i = 0; i < 3; ++i) {
     M(0, 2 * i) = rest.grad[i].dot(d);
     M(1, 2 * i + 1) = rest.grad[i].dot(d);
   }
-  const Eigen::Vector2d e = M * x;
-  if (e.squaredNorm() == 0) return out;
-  std::complex<double> z = unitPower4(std::complex<double>(e[0], e[1]));
-  const double c4 = z.real(), s4 = z.imag();
-  const Eigen::Vector2d gt = angleGradient(e);
-  out.value = rest.area * (1 - c4);
-  out.gradient = rest.area * 4 * s4 * M.transpose() * gt;
-  if (mode != HessianMode::None) {
-    Eigen::Matrix2d H = rest.area * (16 * c4 * gt * gt.transpose() + 4 * s4 * angleHessian(e));
-    if (mode == HessianMode::Projected) H = projectPsd<2>(H);
-    out.hessian = M.transpose() * H * M;
-  }
-  return out;
+  return axisPenaltyOfLinear(M, rest.area, x, mode);
+}
+
+ElementEval<6> edgeAlignmentPenalty(int from, int to, const Vector6d& x, HessianMode mode) {
+  // e = x_to - x_from.
+  Eigen::Matrix<double, 2, 6> M = Eigen::Matrix<double, 2, 6>::Zero();
+  M.block<2, 2>(0, 2 * from) = -Eigen::Matrix2d::Identity();
+  M.block<2, 2>(0, 2 * to) += Eigen::Matrix2d::Identity();
+  return axisPenaltyOfLinear(M, 1.0, x, mode);
 }
 
 double flipFreeStep(const Eigen::Matrix2d& X, const Eigen::Matrix2d& D) {

@@ -87,6 +87,9 @@ ElementEval<2> integerPointPenalty(const Eigen::Vector2d& x, HessianMode mode);
 // Direction term for the comb: A * (1 - cos 4 theta(J d)), d a unit direction in the
 // triangle's rest frame; zero when the image of d is parallel to a grid axis.
 ElementEval<6> directionPenalty(const TriangleRest& rest, const Eigen::Vector2d& d, const Vector6d& x, HessianMode mode);
+// Boundary / feature alignment of one triangle edge: 1 - cos 4 theta(x_to - x_from)
+// (corners 0..2 of x), zero when the edge's image runs along u or v.
+ElementEval<6> edgeAlignmentPenalty(int from, int to, const Vector6d& x, HessianMode mode);
 
 // ---------------------------------------------------------------------------------
 // Largest t such that det(X + s D) > 0 on [0, t): the smallest positive root of the

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "mesh/UnionFind.h"
 #include "param/MapElement.h"  // quarterTurns
@@ -286,9 +287,16 @@ SmoothFinishResult finishOnce(const TriMesh& mesh, const CutGraph& cut, const In
         constraints.push_back(std::move(row));
       }
   }
-  if (options.boundaryIsoLines)
+  if (!options.featureEdges.empty() && options.featureEdges.size() != mesh.n_edges())
+    throw std::invalid_argument("smooth finish: one feature flag per edge expected");
+  auto onIsoLine = [&](OpenMesh::SmartHalfedgeHandle hh) {
+    if (hh.is_boundary()) return false;
+    if (hh.opp().is_boundary()) return options.boundaryIsoLines;
+    return !options.featureEdges.empty() && options.featureEdges[hh.edge().idx()] != 0;
+  };
+  if (options.boundaryIsoLines || !options.featureEdges.empty())
     for (auto hh : mesh.halfedges()) {
-      if (hh.is_boundary() || !hh.opp().is_boundary()) continue;
+      if (!onIsoLine(hh)) continue;
       const Eigen::Vector2d d = vec(smoothMap.cornerUv[hh.idx()]) - vec(smoothMap.cornerUv[hh.prev().idx()]);
       const int across = std::fabs(d[0]) >= std::fabs(d[1]) ? 1 : 0;  // along u: v is constant
       const int from = uVar(hh.prev().idx()) + across, to = uVar(hh.idx()) + across;

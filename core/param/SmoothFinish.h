@@ -38,6 +38,8 @@ struct SmoothFinishOptions {
   // Boundary edges on iso-lines (the coordinate the smooth map varies least along the
   // edge is held at a shared integer).
   bool boundaryIsoLines = true;
+  // Per edge: sharp features on iso-lines the same way (empty: none).
+  std::vector<char> featureEdges;
   // Weight of sum_i |uv_i - uv~_i|^2 relative to the mean diagonal of the Jacobian
   // term: fixes the translation null space near the smooth map's absolute position
   // (where its cones are near integers) without measurably changing the optimum.

@@ -32,6 +32,9 @@ struct FaceData {
   std::array<int, 3> corner;     // halfedge whose to-corner is p0, p1, p2
   smooth::TriangleRest rest;     // in grid units
   std::array<int, 36> slot;      // CSC value index per local (r, c), -1 for the upper triangle
+  // Alignment weight of local edge k (corner k -> corner k+1): boundary / feature edges.
+  std::array<double, 3> alignWeight{0.0, 0.0, 0.0};
+  bool aligned() const { return alignWeight[0] > 0 || alignWeight[1] > 0 || alignWeight[2] > 0; }
 };
 
 struct SeamData {
@@ -258,6 +261,8 @@ struct SmoothParametrizer::Impl {
   }
 
   void setupTopology(const CutGraph& c) {
+    if (!options.featureEdges.empty() && options.featureEdges.size() != mesh.n_edges())
+      throw std::invalid_argument("smooth parametrization: one feature flag per edge expected");
     cut = c;
     topo = cutMeshTopology(mesh, cut);
     n = 2 * topo.instances;
@@ -269,6 +274,16 @@ struct SmoothParametrizer::Impl {
       for (int i = 0; i < 3; ++i) fd.instance[i] = topo.cornerInstance[fd.corner[i]];
       auto rc = restCorners(f);
       fd.rest = smooth::makeTriangleRest(rc[0], rc[1], rc[2]);
+      // Local edge k runs corner k -> k+1: halfedges hh, next(hh), prev(hh).
+      const OpenMesh::SmartHalfedgeHandle sides[3] = {hh, hh.next(), hh.prev()};
+      for (int k = 0; k < 3; ++k) {
+        auto e = sides[k].edge();
+        const bool boundary = e.is_boundary() && options.alignBoundary;
+        const bool feature = static_cast<size_t>(e.idx()) < options.featureEdges.size() && options.featureEdges[e.idx()];
+        if (!boundary && !feature) continue;
+        const double l = s * (mesh.point(sides[k].to()) - mesh.point(sides[k].from())).norm();
+        fd.alignWeight[k] = options.alignmentWeight * l / (e.is_boundary() ? 1.0 : 2.0);
+      }
     }
     seams.clear();
     for (auto e : mesh.edges()) {
@@ -512,11 +527,12 @@ struct SmoothParametrizer::Impl {
   // Energy (weighted) of v; +inf when a triangle is not positive. Per-term sums
   // (unweighted) in raw when given.
   double energyOf(const Eigen::VectorXd& v, const SmoothWeights& w, SmoothTerms* raw = nullptr) const {
-    double sd = 0, dir = 0, ang = 0, len = 0, tra = 0, sing = 0;
+    double sd = 0, dir = 0, ang = 0, len = 0, tra = 0, sing = 0, aln = 0;
     bool bad = false;
     const int nf = static_cast<int>(faces.size());
     const bool useDir = w.direction != 0;
-#pragma omp parallel for reduction(+ : sd, dir) reduction(|| : bad) schedule(static) if (nf >= options.parallelMinElements)
+    const bool useAlign = w.angle != 0 || raw;
+#pragma omp parallel for reduction(+ : sd, dir, aln) reduction(|| : bad) schedule(static) if (nf >= options.parallelMinElements)
     for (int f = 0; f < nf; ++f) {
       const FaceData& fd = faces[f];
       if (!(fd.rest.area > 0)) continue;
@@ -528,6 +544,10 @@ struct SmoothParametrizer::Impl {
       sd += smooth::symmetricDirichlet(fd.rest, xf, HessianMode::None).value;
       if (useDir && std::isfinite(direction[f][0]))
         dir += smooth::directionPenalty(fd.rest, direction[f], xf, HessianMode::None).value;
+      if (useAlign && fd.aligned())
+        for (int k = 0; k < 3; ++k)
+          if (fd.alignWeight[k] > 0)
+            aln += fd.alignWeight[k] * smooth::edgeAlignmentPenalty(k, (k + 1) % 3, xf, HessianMode::None).value;
     }
     if (bad) return kInf;
     const int ns = static_cast<int>(seams.size());
@@ -545,12 +565,13 @@ struct SmoothParametrizer::Impl {
     if (raw) {
       raw->dirichlet = sd;
       raw->direction = dir;
+      raw->alignment = aln;
       raw->angle = ang;
       raw->length = len;
       raw->translation = tra;
       raw->singularity = sing;
     }
-    return w.dirichlet * sd + w.direction * dir + w.angle * ang + w.length * len + w.translation * tra +
+    return w.dirichlet * sd + w.direction * dir + w.angle * (ang + aln) + w.length * len + w.translation * tra +
            w.singularity * sing;
   }
 
@@ -562,6 +583,7 @@ struct SmoothParametrizer::Impl {
     t.translation = w.translation * raw.translation;
     t.singularity = w.singularity * raw.singularity;
     t.direction = w.direction * raw.direction;
+    t.alignment = w.angle * raw.alignment;
     return t;
   }
 
@@ -590,6 +612,13 @@ struct SmoothParametrizer::Impl {
         fg[f] += w.direction * e.gradient;
         fh[f] += w.direction * e.hessian;
       }
+      if (w.angle != 0 && fd.aligned())
+        for (int k = 0; k < 3; ++k) {
+          if (!(fd.alignWeight[k] > 0)) continue;
+          auto e = smooth::edgeAlignmentPenalty(k, (k + 1) % 3, xf, HessianMode::Projected);
+          fg[f] += w.angle * fd.alignWeight[k] * e.gradient;
+          fh[f] += w.angle * fd.alignWeight[k] * e.hessian;
+        }
     }
     const bool any = w.angle != 0 || w.length != 0 || w.translation != 0;
 #pragma omp parallel for schedule(static) if (ns >= options.parallelMinElements)

@@ -27,7 +27,8 @@
 // The exact integer-grid finish is param/SmoothFinish.h (session/SmoothMapStage.h chains
 // both; `quadcage remesh --method smooth`, the viewer's Smooth optimizer panel); it
 // cancels the close opposite cone pairs the schedule creates and separates same-sign
-// ones. Not here yet: boundary alignment in the continuous energy.
+// ones. Boundary and feature alignment exists as a term (SmoothOptions::alignBoundary /
+// featureEdges) but is off: see there.
 #include <memory>
 #include <string>
 #include <vector>
@@ -112,6 +113,18 @@ struct SmoothOptions {
   int maxPcgIterations = 12;
   double pcgRelativeTolerance = 1e-3;
   int seedFace = -1;  // root of the dual spanning tree; -1: face nearest the centroid
+  // Boundary and feature alignment (the smooth counterpart of MIQ's boundary / feature
+  // iso-lines): per side of each such edge (l / sides) (1 - cos 4 theta(uv edge)), l the
+  // edge length in grid units, times the stage's angle weight and alignmentWeight.
+  // Off by default: measured (bench_smooth --features --align W) it does not pay yet.
+  // The schedule's cones are not where the features need them, so aligning fights the
+  // seams: fandisk at 3000 quads, sharp edges aligned and iso-lines in the finish, gives
+  // 13-26 non-quads for W in 0.01..0.1 (with or without the cross field as direction
+  // targets) where the unaligned map gives 0; camelhead's boundary at 1000: 8 non-quads
+  // instead of 4.
+  bool alignBoundary = false;
+  std::vector<char> featureEdges;  // per edge: a sharp feature to align (empty: none)
+  double alignmentWeight = 1.0;
 };
 
 // Plain map -> seamless weights raised from 0.01 to 100 by sqrt(10) per stage -> translation ->
@@ -120,7 +133,8 @@ std::vector<SmoothStage> defaultSmoothSchedule();
 
 struct SmoothTerms {
   double dirichlet = 0, angle = 0, length = 0, translation = 0, singularity = 0, direction = 0;
-  double total() const { return dirichlet + angle + length + translation + singularity + direction; }
+  double alignment = 0;  // boundary / feature edges (raw: already times alignmentWeight; weighted by angle)
+  double total() const { return dirichlet + angle + length + translation + singularity + direction + alignment; }
 };
 
 struct SmoothIteration {
