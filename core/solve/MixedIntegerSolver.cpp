@@ -1,6 +1,7 @@
 #include "solve/MixedIntegerSolver.h"
 
 #include "solve/ConstraintElimination.h"
+#include "solve/ThreadPolicy.h"
 #include "solve/SparseCholesky.h"
 
 #include <Eigen/Cholesky>
@@ -718,6 +719,7 @@ void roundAndFinish(const ConstraintElimination& elimination, WorkingSystem& sys
 }  // namespace
 
 MixedIntegerResult solveMixedInteger(const MixedIntegerProblem& problem, const MixedIntegerOptions& options) {
+  applyDenseThreadPolicy();
   const auto start = Clock::now();
   MixedIntegerResult result;
   result.message = validate(problem.A, problem.b);
@@ -824,6 +826,7 @@ struct MixedIntegerSolver::Impl {
 MixedIntegerSolver::MixedIntegerSolver(int variableCount, std::vector<LinearConstraint> constraints,
                                        std::vector<int> integerVariables, const MixedIntegerOptions& options)
     : impl_(std::make_unique<Impl>()) {
+  applyDenseThreadPolicy();
   const auto start = Clock::now();
   impl_->variableCount = variableCount;
   impl_->constraints = std::move(constraints);

@@ -1,0 +1,47 @@
+#include "solve/ThreadPolicy.h"
+
+#include <dlfcn.h>
+#include <omp.h>
+
+#include <Eigen/Core>
+#include <cstdlib>
+#include <mutex>
+
+namespace quadcage {
+
+namespace {
+int positiveEnv(const char* name) {
+  const char* value = std::getenv(name);
+  if (!value) return 0;
+  const int n = std::atoi(value);
+  return n > 0 ? n : 0;
+}
+}  // namespace
+
+DenseThreads applyDenseThreadPolicy() {
+  static DenseThreads applied;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    // OpenBLAS is reached through libblas.so.3 (Debian's alternatives), so look the
+    // setter up at run time instead of linking it: another BLAS simply has none.
+    if (!std::getenv("OPENBLAS_NUM_THREADS")) {
+      using SetThreads = void (*)(int);
+      if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) {
+        set(1);
+        applied.blas = 1;
+      }
+    }
+    // CHOLMOD's supernodal loops ask OpenMP for 4 threads (CHOLMOD_OMP_NUM_THREADS,
+    // fixed at its build) whatever the machine has. Dynamic teams let libgomp shrink
+    // every team to the cores not already busy (it reads the load average), which also
+    // covers our own parallel loops.
+    if (!std::getenv("OMP_DYNAMIC")) omp_set_dynamic(1);
+    applied.dynamicTeams = omp_get_dynamic() != 0;
+    const int eigen = positiveEnv("QUADCAGE_DENSE_THREADS");
+    Eigen::setNbThreads(eigen > 0 ? eigen : 1);
+    applied.eigen = Eigen::nbThreads();
+  });
+  return applied;
+}
+
+}  // namespace quadcage

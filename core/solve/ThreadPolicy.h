@@ -1,0 +1,22 @@
+#pragma once
+// How many threads the dense kernels under the solvers use: CHOLMOD's supernodal
+// factorisation calls BLAS (Debian's OpenBLAS, pthreads) and Eigen's dense products
+// follow OpenMP. On the 2D-mesh systems here the supernodes are small, and both
+// thread pools busy-wait: on a loaded 2-core machine camelhead's map took 7.2 s (4.6 s
+// of it system time) with the defaults and 3.3 s with one thread for each. So both
+// run on one thread unless the user sets OPENBLAS_NUM_THREADS (BLAS) or
+// QUADCAGE_DENSE_THREADS (Eigen) explicitly, and OpenMP teams (CHOLMOD's own and
+// ours) are dynamic unless OMP_DYNAMIC is set.
+namespace quadcage {
+
+struct DenseThreads {
+  int blas = 0;   // threads OpenBLAS was set to (0: no OpenBLAS found, or left to the user)
+  int eigen = 0;  // Eigen::nbThreads() after the policy
+  bool dynamicTeams = false;  // OpenMP teams shrink to the idle cores (OMP_DYNAMIC unless the user set it)
+};
+
+// Applies the policy once per process (later calls return the first result); called by
+// SparseCholesky and the mixed-integer solver before they work.
+DenseThreads applyDenseThreadPolicy();
+
+}  // namespace quadcage
