@@ -1,6 +1,6 @@
 # quadcage_core: every pipeline stage. One folder per stage; sources are collected
 # per folder so a new stage file needs no edit here.
-set(QUADCAGE_CORE_STAGES mesh io solve field cut param local comb subdiv quality session bake render report)
+set(QUADCAGE_CORE_STAGES mesh io solve field cut param local comb edit subdiv quality session bake render report)
 set(QUADCAGE_CORE_SOURCES "")
 foreach(stage ${QUADCAGE_CORE_STAGES})
   file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp)

@@ -20,5 +20,6 @@ void addRemeshCommand(CLI::App& app, RunFunction& run);
 void addBakeCommand(CLI::App& app, RunFunction& run);
 void addReportCommand(CLI::App& app, RunFunction& run);
 void addCombCommand(CLI::App& app, RunFunction& run);
+void addEditCommand(CLI::App& app, RunFunction& run);
 
 }  // namespace quadcage::cli

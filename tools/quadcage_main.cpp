@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   addBakeCommand(app, run);
   addReportCommand(app, run);
   addCombCommand(app, run);
+  addEditCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -4,9 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
+#include <sstream>
 #include <stdexcept>
 
+#include "mesh/UnionFind.h"
 #include "solve/SparseCholesky.h"
 
 namespace quadcage {
@@ -117,6 +120,121 @@ void combAlongForest(const TriMesh& mesh, const SurfaceGeometry& geometry, const
   principalMatching(mesh, geometry, field);
 }
 
+// How the MIQ solve treats each edge's period jump.
+enum class JumpKind : char { MeshBoundary, FixedPair, Forest, Free };
+struct EdgeJumps {
+  std::vector<JumpKind> kind;  // per edge
+  std::vector<int> fixed;      // per edge: the jump of FixedPair edges (0 otherwise)
+};
+
+EdgeJumps classifyJumps(const TriMesh& mesh, const SurfaceGeometry& geometry, const FieldSetup& setup,
+                        const CrossField* current) {
+  EdgeJumps j;
+  j.kind.assign(mesh.n_edges(), JumpKind::MeshBoundary);
+  j.fixed.assign(mesh.n_edges(), 0);
+  std::vector<char> isForest(mesh.n_edges(), 0);
+  for (int e : setup.parentEdge)
+    if (e >= 0) isForest[e] = 1;
+  for (auto e : mesh.edges()) {
+    if (e.is_boundary()) continue;
+    int f = e.h0().face().idx(), g = e.h1().face().idx();
+    if (isFixed(setup.fixedTheta[f]) && isFixed(setup.fixedTheta[g])) {
+      j.kind[e.idx()] = JumpKind::FixedPair;
+      j.fixed[e.idx()] = fixedPairJump(geometry, setup, current, e.idx(), f, g);
+    } else {
+      j.kind[e.idx()] = isForest[e.idx()] ? JumpKind::Forest : JumpKind::Free;
+    }
+  }
+  return j;
+}
+
+bool canChange(JumpKind k) { return k == JumpKind::Forest || k == JumpKind::Free; }
+
+IndexTargetCheck checkTargets(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                              const std::vector<IndexTarget>& targets, const EdgeJumps& jumps) {
+  IndexTargetCheck check;
+  auto refuse = [&](const std::string& why) {
+    check.feasible = false;
+    check.message = why;
+    return check;
+  };
+  const int nv = static_cast<int>(mesh.n_vertices());
+  for (size_t i = 0; i < targets.size(); ++i) {
+    const IndexTarget& t = targets[i];
+    if (t.vertex < 0 || t.vertex >= nv)
+      return refuse("index target at vertex " + std::to_string(t.vertex) + ": not a vertex of the mesh");
+    if (i > 0 && targets[i - 1].vertex >= t.vertex)
+      return refuse("index targets must be sorted by vertex, one per vertex (vertex " + std::to_string(t.vertex) + ")");
+    if (geometry.boundaryVertex[t.vertex])
+      return refuse("index target at vertex " + std::to_string(t.vertex) +
+                    ": a mesh-boundary vertex (its index follows the boundary alignment; only interior vertices take targets)");
+  }
+  if (targets.empty()) return check;
+  // Free areas: vertices joined by edges whose jump the solve may change.
+  UnionFind areas(nv);
+  std::vector<char> changeable(nv, 0);
+  for (auto e : mesh.edges()) {
+    if (!canChange(jumps.kind[e.idx()])) continue;
+    const int a = e.v0().idx(), b = e.v1().idx();
+    changeable[a] = changeable[b] = 1;
+    areas.unite(a, b);
+  }
+  // 4 I(v) = 4 I0(v) - sum p; the free jumps cancel in an area's sum (both ends inside).
+  auto fixedPart4 = [&](int v) {
+    int sum = 0;
+    for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).outgoing_halfedges())
+      if (jumps.kind[h.edge().idx()] == JumpKind::FixedPair) sum += acrossSign(h) * jumps.fixed[h.edge().idx()];
+    return geometry.baseIndex4[v] - sum;
+  };
+  struct Area {
+    int vertices = 0, targeted = 0, targetSum4 = 0, total4 = 0;
+    bool meshBoundary = false;
+    std::vector<int> singularTargets;
+  };
+  std::map<int, Area> byRoot;
+  for (int v = 0; v < nv; ++v) {
+    if (!changeable[v]) continue;
+    Area& a = byRoot[areas.find(v)];
+    ++a.vertices;
+    if (geometry.boundaryVertex[v]) a.meshBoundary = true;
+    else a.total4 += fixedPart4(v);
+  }
+  for (const IndexTarget& t : targets) {
+    if (!changeable[t.vertex]) {
+      const int fixed4 = fixedPart4(t.vertex);
+      if (fixed4 != t.index4)
+        return refuse("index target " + quarterIndexString(t.index4) + " at vertex " + std::to_string(t.vertex) +
+                      ": its index cannot change in this solve (every face around it is fixed) and is " +
+                      quarterIndexString(fixed4));
+      ++check.alreadyMet;
+      continue;
+    }
+    ++check.enforced;
+    Area& a = byRoot[areas.find(t.vertex)];
+    ++a.targeted;
+    a.targetSum4 += t.index4;
+    if (t.index4 != 0) a.singularTargets.push_back(t.vertex);
+  }
+  for (const auto& [root, a] : byRoot) {
+    if (a.meshBoundary || a.targeted < a.vertices) continue;
+    ++check.closedAreas;
+    if (a.targetSum4 == a.total4) continue;
+    std::ostringstream why;
+    why << "index targets violate Poincare-Hopf: every one of the " << a.vertices
+        << " vertices whose index can change in this area (around vertex " << root << ") has a target, the targets sum to "
+        << quarterIndexString(a.targetSum4) << " but the area's index sum is fixed at " << quarterIndexString(a.total4)
+        << " (chi minus the fixed indices); non-zero targets at";
+    if (a.singularTargets.empty()) why << " no vertex";
+    for (size_t i = 0; i < a.singularTargets.size() && i < 12; ++i) {
+      const int v = a.singularTargets[i];
+      why << (i ? ", " : " ") << "vertex " << v << " (" << quarterIndexString(findIndexTarget(targets, v)->index4) << ")";
+    }
+    if (a.singularTargets.size() > 12) why << ", ...";
+    return refuse(why.str());
+  }
+  return check;
+}
+
 struct Triplets {
   std::vector<Eigen::Triplet<double>> entries;
   void add(int i, int j, double v) { entries.emplace_back(i, j, v); }
@@ -198,27 +316,28 @@ CrossField solveComplex(const TriMesh& mesh, const SurfaceGeometry& geometry, co
 }
 
 CrossField solveMiq(const TriMesh& mesh, const SurfaceGeometry& geometry, const FieldSetup& setup,
-                    const CrossField* current, const CrossFieldOptions& options, const CrossField* warm,
-                    CrossFieldResult& result) {
+                    const EdgeJumps& jumps, const std::vector<IndexTarget>& targets, const CrossFieldOptions& options,
+                    const CrossField* warm, CrossFieldResult& result) {
   const size_t nf = mesh.n_faces(), ne = mesh.n_edges();
   std::vector<int> thetaVar(nf, -1), jumpVar(ne, -1);
   std::vector<int> jumpValue(ne, 0);
-  std::vector<char> isForest(ne, 0);
-  for (size_t f = 0; f < nf; ++f)
-    if (setup.parentEdge[f] >= 0) isForest[setup.parentEdge[f]] = 1;
+  // Jumps around a targeted vertex are left to the solve (not taken from the warm start).
+  std::vector<char> nearTarget(ne, 0);
+  for (const IndexTarget& t : targets)
+    for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(t.vertex)), mesh).outgoing_halfedges())
+      nearTarget[h.edge().idx()] = 1;
   int n = 0;
   for (size_t f = 0; f < nf; ++f)
     if (!isFixed(setup.fixedTheta[f])) thetaVar[f] = n++;
   result.realVariables = n;
   std::vector<int> integers;
   for (auto e : mesh.edges()) {
-    if (e.is_boundary()) continue;
-    int f = e.h0().face().idx(), g = e.h1().face().idx();
-    if (isFixed(setup.fixedTheta[f]) && isFixed(setup.fixedTheta[g])) {
-      jumpValue[e.idx()] = fixedPairJump(geometry, setup, current, e.idx(), f, g);
-    } else if (isForest[e.idx()]) {
-      jumpValue[e.idx()] = 0;
-    } else if (warm && std::fabs(matchingResidual(geometry, *warm, e.idx(), mesh)) < options.warmStartTolerance) {
+    const JumpKind kind = jumps.kind[e.idx()];
+    if (kind == JumpKind::MeshBoundary || kind == JumpKind::Forest) continue;
+    if (kind == JumpKind::FixedPair) {
+      jumpValue[e.idx()] = jumps.fixed[e.idx()];
+    } else if (warm && !nearTarget[e.idx()] &&
+               std::fabs(matchingResidual(geometry, *warm, e.idx(), mesh)) < options.warmStartTolerance) {
       jumpValue[e.idx()] = warm->periodJump[e.idx()];
     } else {
       jumpVar[e.idx()] = n;
@@ -226,6 +345,22 @@ CrossField solveMiq(const TriMesh& mesh, const SurfaceGeometry& geometry, const 
     }
   }
   result.integerVariables = static_cast<int>(integers.size());
+
+  // One row per enforced target: sum_fan sign * p = 4 I0 - target4 (ALGORITHMS.md 1.4).
+  std::vector<LinearConstraint> rows;
+  for (const IndexTarget& t : targets) {
+    LinearConstraint row;
+    row.constant = -(geometry.baseIndex4[t.vertex] - t.index4);
+    bool changes = false;
+    for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(t.vertex)), mesh).outgoing_halfedges()) {
+      const int e = h.edge().idx();
+      changes = changes || canChange(jumps.kind[e]);
+      if (jumpVar[e] >= 0) row.terms.push_back({jumpVar[e], static_cast<double>(acrossSign(h))});
+      else row.constant += acrossSign(h) * jumpValue[e];
+    }
+    if (changes) rows.push_back(std::move(row));
+  }
+  result.indexConstraints = static_cast<int>(rows.size());
 
   // One residual row per interior edge: theta_f + kappa + pi/2 p - theta_g.
   // E = sum r^2 = x^T (B^T B) x + 2 c^T B x + c^T c  ->  A = 2 B^T B, b = -2 B^T c.
@@ -259,8 +394,13 @@ CrossField solveMiq(const TriMesh& mesh, const SurfaceGeometry& geometry, const 
   problem.A.setFromTriplets(t.entries.begin(), t.entries.end());
   problem.b = b;
   problem.integerVariables = integers;
+  problem.constraints = std::move(rows);
   result.solver = solveMixedInteger(problem, options.mixedInteger);
   if (!result.solver.success) throw std::runtime_error("cross field: mixed-integer solve failed: " + result.solver.message);
+  if (result.solver.inconsistentConstraints > 0)
+    throw IndexTargetError("index targets inconsistent with the fixed period jumps: the solver had to drop " +
+                           std::to_string(result.solver.inconsistentConstraints) + " of " +
+                           std::to_string(result.indexConstraints) + " index constraints");
   const Eigen::VectorXd& x = result.solver.x;
   for (size_t f = 0; f < nf; ++f)
     if (thetaVar[f] >= 0) field.theta[f] = x[thetaVar[f]];
@@ -269,7 +409,27 @@ CrossField solveMiq(const TriMesh& mesh, const SurfaceGeometry& geometry, const 
   return field;
 }
 
+std::vector<IndexTarget> sortedTargets(std::vector<IndexTarget> targets) {
+  std::stable_sort(targets.begin(), targets.end(), [](const IndexTarget& a, const IndexTarget& b) { return a.vertex < b.vertex; });
+  return targets;
+}
+
 }  // namespace
+
+std::string quarterIndexString(int q) {
+  if (q % 4 == 0) return std::to_string(q / 4);
+  const int g = q % 2 == 0 ? 2 : 1;
+  return std::to_string(q / g) + "/" + std::to_string(4 / g);
+}
+
+IndexTargetCheck checkIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                   const FieldConstraints& constraints, const FieldScope& scope,
+                                   const CrossField* current) {
+  if (constraints.indexTargets.empty()) return {};
+  FieldSetup setup = prepare(mesh, geometry, constraints, scope, current);
+  return checkTargets(mesh, geometry, sortedTargets(constraints.indexTargets),
+                      classifyJumps(mesh, geometry, setup, current));
+}
 
 CrossFieldResult computeCrossField(const TriMesh& mesh, const SurfaceGeometry& geometry,
                                    const FieldConstraints& constraints, const CrossFieldOptions& options,
@@ -288,18 +448,30 @@ CrossFieldResult computeCrossField(const TriMesh& mesh, const SurfaceGeometry& g
     }
   };
   if (options.solver == FieldSolverKind::Complex) {
+    if (!constraints.indexTargets.empty())
+      throw IndexTargetError("the complex (Knoppel) field solver cannot honour index targets (" +
+                             std::to_string(constraints.indexTargets.size()) +
+                             " given): it has no period jumps to constrain; use the MIQ solver");
     result.field = solveComplex(mesh, geometry, setup);
     combAlongForest(mesh, geometry, setup, result.field);
     keepOutsideJumps(result.field);
   } else {
+    const EdgeJumps jumps = classifyJumps(mesh, geometry, setup, current);
+    const std::vector<IndexTarget> targets = sortedTargets(constraints.indexTargets);
+    const IndexTargetCheck check = checkTargets(mesh, geometry, targets, jumps);
+    if (!check.feasible) throw IndexTargetError(check.message);
     CrossField warm;
     if (options.warmStart) {
       warm = solveComplex(mesh, geometry, setup);
       combAlongForest(mesh, geometry, setup, warm);
     }
-    result.field = solveMiq(mesh, geometry, setup, current, options, options.warmStart ? &warm : nullptr, result);
+    result.field = solveMiq(mesh, geometry, setup, jumps, targets, options, options.warmStart ? &warm : nullptr, result);
   }
   result.indices = computeFieldIndices(mesh, geometry, result.field);
+  for (const IndexTarget& t : constraints.indexTargets)
+    if (result.indices.index4[t.vertex] != t.index4)
+      throw IndexTargetError("index target " + quarterIndexString(t.index4) + " at vertex " + std::to_string(t.vertex) +
+                             " missed: the field has " + quarterIndexString(result.indices.index4[t.vertex]) + " there");
   result.energy = fieldEnergy(mesh, geometry, result.field);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -22,6 +22,28 @@ int FieldConstraints::count(ConstraintSource source) const {
                                         [&](const FaceDirection& d) { return d.source == source; }));
 }
 
+std::vector<IndexTarget> mergeIndexTargets(const std::vector<IndexTarget>& base,
+                                           const std::vector<IndexTarget>& changes) {
+  std::vector<IndexTarget> out = changes;
+  auto byVertex = [](const IndexTarget& a, const IndexTarget& b) { return a.vertex < b.vertex; };
+  // Later entries of `changes` win over earlier ones on one vertex.
+  std::reverse(out.begin(), out.end());
+  std::stable_sort(out.begin(), out.end(), byVertex);
+  out.erase(std::unique(out.begin(), out.end(), [](const IndexTarget& a, const IndexTarget& b) { return a.vertex == b.vertex; }),
+            out.end());
+  const std::vector<IndexTarget> changed = out;
+  for (const IndexTarget& t : base)
+    if (!findIndexTarget(changed, t.vertex)) out.push_back(t);
+  std::stable_sort(out.begin(), out.end(), byVertex);
+  return out;
+}
+
+const IndexTarget* findIndexTarget(const std::vector<IndexTarget>& targets, int vertex) {
+  auto it = std::lower_bound(targets.begin(), targets.end(), vertex,
+                             [](const IndexTarget& t, int v) { return t.vertex < v; });
+  return it != targets.end() && it->vertex == vertex ? &*it : nullptr;
+}
+
 namespace {
 
 Eigen::Vector3d toEigen(const Vec3& v) { return {v[0], v[1], v[2]}; }

@@ -39,11 +39,26 @@ struct FieldConstraintOptions {
   std::vector<UserDirection> user;
 };
 
+// A prescribed cross-field index at an interior vertex (thesis ch. 3, "index
+// constraints"): 4 * I(v) = target4, i.e. the period jumps around v sum to
+// 4 I0(v) - target4 (ALGORITHMS.md 1.4). A target of 0 forbids a singularity there.
+struct IndexTarget {
+  int vertex;
+  int index4;  // target index in quarter units
+};
+
 struct FieldConstraints {
   std::vector<FaceDirection> directions;  // at most one per face (priority: user, boundary, feature, curvature)
   std::vector<char> featureEdge;          // per edge: sharp feature
+  std::vector<IndexTarget> indexTargets;  // sorted by vertex, at most one per vertex (MIQ solver only)
   int count(ConstraintSource source) const;
 };
+
+// `base` with the targets of `changes` replacing any on the same vertex; sorted.
+std::vector<IndexTarget> mergeIndexTargets(const std::vector<IndexTarget>& base,
+                                           const std::vector<IndexTarget>& changes);
+// The target of v, or nullptr (targets sorted by vertex).
+const IndexTarget* findIndexTarget(const std::vector<IndexTarget>& targets, int vertex);
 
 FieldConstraints collectFieldConstraints(const TriMesh& mesh, const SurfaceGeometry& geometry,
                                          const FieldConstraintOptions& options);

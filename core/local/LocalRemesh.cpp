@@ -20,6 +20,7 @@ FieldConstraints changedConstraints(const FieldConstraints& current, const Regio
                                     const LocalRemeshOptions& options) {
   FieldConstraints next;
   next.featureEdge = current.featureEdge;
+  next.indexTargets = options.replaceStoredIndexTargets ? options.storedIndexTargets : current.indexTargets;
   std::vector<char> replaced(region.faceRole.size(), 0);
   for (const FaceDirection& d : options.directions)
     if (d.face >= 0 && d.face < static_cast<int>(replaced.size())) replaced[d.face] = 1;
@@ -35,6 +36,26 @@ FieldConstraints changedConstraints(const FieldConstraints& current, const Regio
   return next;
 }
 
+FieldConstraints constraintsForSolve(const TriMesh& mesh, const SurfaceGeometry& geometry, const Region& region,
+                                     const FieldConstraints& stored, const LocalState& state,
+                                     const LocalRemeshOptions& options) {
+  if (options.indexTargets.empty() && !options.keepOtherIndices) return stored;
+  FieldConstraints c = stored;
+  std::vector<IndexTarget> changes;
+  if (options.keepOtherIndices) {
+    for (int v : region.vertices) {
+      if (geometry.boundaryVertex[v] || findIndexTarget(stored.indexTargets, v)) continue;
+      int sum = 0;
+      for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).outgoing_halfedges())
+        sum += acrossSign(h) * state.field.periodJump[h.edge().idx()];
+      changes.push_back({v, geometry.baseIndex4[v] - sum});
+    }
+  }
+  changes.insert(changes.end(), options.indexTargets.begin(), options.indexTargets.end());
+  c.indexTargets = mergeIndexTargets(stored.indexTargets, changes);
+  return c;
+}
+
 LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
                               const LocalRemeshOptions& options) {
   LocalRemeshResult result;
@@ -44,6 +65,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
   std::vector<std::string>& failures = result.failures;
   int firstRegionSingularities = -1;
+  bool targetsRefused = false;
   for (int attempt = 0; attempt <= std::max(0, options.maxGrowRounds); ++attempt) {
     LocalRemeshTimings t;
     auto t0 = Clock::now();
@@ -51,6 +73,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
     Region region = makeRegion(mesh, faces);
     result.grown = attempt;
     result.regionFaces = static_cast<int>(faces.size());
+    result.innerFaces = faces;
     t.region = since(t0);
     LocalState next;
     LocalValidation& check = result.validation;
@@ -59,7 +82,8 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       // Field.
       auto t1 = Clock::now();
       next.constraints = changedConstraints(state.constraints, region, options);
-      result.field = computeLocalCrossField(mesh, geometry, region, next.constraints, state.field, options.field);
+      const FieldConstraints solveConstraints = constraintsForSolve(mesh, geometry, region, next.constraints, state, options);
+      result.field = computeLocalCrossField(mesh, geometry, region, solveConstraints, state.field, options.field);
       next.field = result.field.solve.field;
       next.singularVertices = result.field.singularVertices;
       if (attempt == 0) firstRegionSingularities = result.field.regionSingularitiesBefore;
@@ -143,6 +167,10 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       }
       check.failure = why.str();
       check.valid = check.failure.empty();
+    } catch (const IndexTargetError& e) {
+      check.valid = false;
+      check.failure = std::string(e.what()) + "; ";
+      targetsRefused = true;
     } catch (const std::exception& e) {
       check.valid = false;
       check.failure = e.what();
@@ -166,12 +194,16 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       return result;
     }
     failures.push_back(check.failure);
+    // Every vertex a grown region adds keeps its index: growing cannot fix the targets.
+    if (targetsRefused && options.keepOtherIndices) break;
   }
   // Every attempt failed: the state was never written. Say why.
   result.rolledBack = true;
   std::ostringstream msg;
   const bool constraintsChanged = !options.directions.empty() || options.clearInnerConstraints;
-  if (firstRegionSingularities == 1 && constraintsChanged)
+  if (targetsRefused)
+    msg << "index targets refused: ";
+  else if (firstRegionSingularities == 1 && constraintsChanged)
     msg << "a region with a single singularity cannot move it (Peng et al. 2011): ";
   else if (firstRegionSingularities == 2 && result.field.regionSingularitiesAfter < 2)
     msg << "a region with only two singularities cannot cancel them (Peng et al. 2011): ";

@@ -25,6 +25,16 @@ struct LocalRemeshOptions {
   // clearInnerConstraints, the state's constraints on inner faces are dropped first.
   std::vector<FaceDirection> directions;
   bool clearInnerConstraints = false;
+  // Index targets. The state's targets (constraints.indexTargets, e.g. pinned
+  // singularities) bind every operation. `indexTargets` replace them on the same
+  // vertices for this solve only; with keepOtherIndices every other interior region
+  // vertex (of each attempt's region) keeps its current index, so the operation changes
+  // exactly the given indices. The state's targets after success: `storedIndexTargets`
+  // when replaceStoredIndexTargets, else the state's own.
+  std::vector<IndexTarget> indexTargets;
+  bool keepOtherIndices = false;
+  bool replaceStoredIndexTargets = false;
+  std::vector<IndexTarget> storedIndexTargets;
   int maxGrowRounds = 3;    // retries on a grown region
   int ringWidth = 2;        // face rings added per retry
   LocalFieldOptions field;
@@ -57,6 +67,7 @@ struct LocalRemeshResult {
   bool rolledBack = false;
   int grown = 0;            // grow rounds used (0: the requested region worked)
   int regionFaces = 0;      // inner faces of the last attempt
+  std::vector<int> innerFaces;  // ... themselves, ascending
   std::string message;
   LocalValidation validation;   // of the last attempt
   LocalFieldResult field;       // of the last attempt
@@ -71,6 +82,12 @@ struct LocalRemeshResult {
 // `state` is replaced on success and untouched otherwise.
 LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
                               const LocalRemeshOptions& options);
+
+// The constraints the field solve of one attempt honours: `stored` (the state's after
+// the change) with the operation's index targets (see LocalRemeshOptions).
+FieldConstraints constraintsForSolve(const TriMesh& mesh, const SurfaceGeometry& geometry, const Region& region,
+                                     const FieldConstraints& stored, const LocalState& state,
+                                     const LocalRemeshOptions& options);
 
 // The constraints after the change of `options` (inner faces of `region`).
 FieldConstraints changedConstraints(const FieldConstraints& current, const Region& region,

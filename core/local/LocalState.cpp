@@ -22,6 +22,10 @@ namespace {
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool sameConstraints(const FieldConstraints& a, const FieldConstraints& b) {
   if (a.directions.size() != b.directions.size() || a.featureEdge != b.featureEdge) return false;
+  if (a.indexTargets.size() != b.indexTargets.size()) return false;
+  for (size_t i = 0; i < a.indexTargets.size(); ++i)
+    if (a.indexTargets[i].vertex != b.indexTargets[i].vertex || a.indexTargets[i].index4 != b.indexTargets[i].index4)
+      return false;
   for (size_t i = 0; i < a.directions.size(); ++i)
     if (a.directions[i].face != b.directions[i].face || !sameBits(a.directions[i].theta, b.directions[i].theta) ||
         a.directions[i].source != b.directions[i].source)

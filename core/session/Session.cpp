@@ -86,19 +86,69 @@ Session createSession(const TriMesh& input, const SessionSettings& settings) {
                            std::move(quads));
 }
 
+const char* toString(EditKind kind) {
+  switch (kind) {
+    case EditKind::Comb: return "comb";
+    case EditKind::Erase: return "erase";
+    case EditKind::Reparameterize: return "reparameterize";
+    case EditKind::MoveSingularity: return "move-singularity";
+    case EditKind::MergeSingularities: return "merge";
+    case EditKind::SplitSingularity: return "split";
+    case EditKind::DeletePair: return "delete-pair";
+    case EditKind::PinSingularities: return "pin";
+    case EditKind::UnpinSingularities: return "unpin";
+  }
+  return "?";
+}
+
+EditKind editKindOf(BrushKind kind) {
+  return kind == BrushKind::Erase ? EditKind::Erase : kind == BrushKind::Reparameterize ? EditKind::Reparameterize : EditKind::Comb;
+}
+
+EditKind editKindOf(SingularityEditKind kind) {
+  switch (kind) {
+    case SingularityEditKind::Move: return EditKind::MoveSingularity;
+    case SingularityEditKind::Merge: return EditKind::MergeSingularities;
+    case SingularityEditKind::Split: return EditKind::SplitSingularity;
+    case SingularityEditKind::DeletePair: return EditKind::DeletePair;
+    case SingularityEditKind::Pin: return EditKind::PinSingularities;
+    case SingularityEditKind::Unpin: return EditKind::UnpinSingularities;
+  }
+  return EditKind::MoveSingularity;
+}
+
+void recordSessionEdit(Session& s, EditKind kind, const LocalState& before, PolyMesh* quads) {
+  SessionEdit edit;
+  edit.kind = kind;
+  edit.delta = makeStateDelta(before, s.state);
+  if (quads) {
+    edit.quads = std::move(s.quads);
+    s.quads = std::move(*quads);
+  } else {
+    edit.quads = s.quads;
+  }
+  s.undo.push_back(std::move(edit));
+  s.redo.clear();
+}
+
 BrushResult applyBrush(Session& s, const std::vector<SurfaceSample>& samples, BrushOptions options) {
   options.remesh.param.miq = sessionMiqOptions(s);
   options.remesh.extract = true;  // the session's quad mesh follows every operation
   const LocalState before = s.state;
   BrushResult r = applyBrush(s.mesh, s.geometry, s.state, samples, options);
   if (!r.remesh.success) return r;
-  SessionEdit edit;
-  edit.kind = options.kind;
-  edit.delta = makeStateDelta(before, s.state);
-  edit.quads = std::move(s.quads);
-  s.quads = std::move(r.remesh.quads.quads);
-  s.undo.push_back(std::move(edit));
-  s.redo.clear();
+  recordSessionEdit(s, editKindOf(options.kind), before, &r.remesh.quads.quads);
+  return r;
+}
+
+SingularityEditResult editSingularities(Session& s, SingularityEditOptions options) {
+  options.remesh.param.miq = sessionMiqOptions(s);
+  options.remesh.extract = true;
+  const LocalState before = s.state;
+  SingularityEditResult r = editSingularities(s.mesh, s.geometry, s.state, options);
+  if (!r.remesh.success) return r;
+  const bool remeshed = options.kind != SingularityEditKind::Pin && options.kind != SingularityEditKind::Unpin;
+  recordSessionEdit(s, editKindOf(options.kind), before, remeshed ? &r.remesh.quads.quads : nullptr);
   return r;
 }
 

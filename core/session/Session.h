@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "comb/CombTool.h"
+#include "edit/SingularityEdit.h"
 #include "session/Pipeline.h"
 #include "session/QuadExtractionStage.h"
 #include "session/StateDelta.h"
@@ -22,8 +23,15 @@ struct SessionSettings {
   bool boundaryIsoLines = true;
 };
 
+// What an entry of the undo stack did (for the history display and replay logs).
+enum class EditKind { Comb, Erase, Reparameterize, MoveSingularity, MergeSingularities, SplitSingularity,
+                      DeletePair, PinSingularities, UnpinSingularities };
+const char* toString(EditKind kind);
+EditKind editKindOf(BrushKind kind);
+EditKind editKindOf(SingularityEditKind kind);
+
 struct SessionEdit {
-  BrushKind kind = BrushKind::Comb;
+  EditKind kind = EditKind::Comb;
   StateDelta delta;
   PolyMesh quads;  // the quad mesh of the other side (before on the undo stack, after on redo)
 };
@@ -63,6 +71,16 @@ MiqOptions sessionMiqOptions(const Session& session);
 // Applies a brush; on success the change goes on the undo stack (redo is cleared) and
 // the quad mesh is replaced. `options.remesh.param.miq` is set from the session.
 BrushResult applyBrush(Session& session, const std::vector<SurfaceSample>& samples, BrushOptions options);
+
+// Applies a singularity operation (edit/SingularityEdit.h), recorded as applyBrush does.
+// Throws std::invalid_argument as editSingularities.
+SingularityEditResult editSingularities(Session& session, SingularityEditOptions options);
+
+// Puts one successful operation on the undo stack (redo is cleared): `before` is the
+// state before it (session.state is the state after); `quads`, when given, replaces the
+// session's quad mesh (nullptr: the quad mesh did not change). For every operation
+// that changes session.state (brushes, singularity operations, feature lines).
+void recordSessionEdit(Session& session, EditKind kind, const LocalState& before, PolyMesh* quads);
 
 bool undo(Session& session);  // false: nothing to undo
 bool redo(Session& session);

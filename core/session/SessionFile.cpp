@@ -75,6 +75,8 @@ void putConstraints(Writer& w, const FieldConstraints& c) {
     w.put<uint8_t>(static_cast<uint8_t>(d.source));
   }
   w.vec(c.featureEdge);
+  w.put<uint64_t>(c.indexTargets.size());
+  for (const IndexTarget& t : c.indexTargets) w.put<int32_t>(t.vertex), w.put<int32_t>(t.index4);
 }
 }  // namespace
 
@@ -173,6 +175,14 @@ Session deserializeSession(const std::string& bytes, const std::string& name) {
   }
   st.constraints.featureEdge = r.vec<char>("feature edge");
   if (!st.constraints.featureEdge.empty()) expect(st.constraints.featureEdge.size(), ne, "feature flags");
+  st.constraints.indexTargets.resize(r.count(8, "index target"));
+  for (size_t i = 0; i < st.constraints.indexTargets.size(); ++i) {
+    IndexTarget& t = st.constraints.indexTargets[i];
+    t.vertex = r.get<int32_t>();
+    t.index4 = r.get<int32_t>();
+    if (t.vertex < 0 || static_cast<size_t>(t.vertex) >= nv || (i > 0 && st.constraints.indexTargets[i - 1].vertex >= t.vertex))
+      r.fail("damaged session file: index target " + std::to_string(i) + " out of range or out of order");
+  }
   st.field.theta = r.vec<double>("angle");
   expect(st.field.theta.size(), nf, "angles");
   st.field.periodJump = r.vec<int>("period jump");

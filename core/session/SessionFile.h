@@ -14,7 +14,8 @@
 
 namespace quadcage {
 
-constexpr unsigned kSessionFormatVersion = 1;
+// Version 2: the constraints hold the index targets (issue 9).
+constexpr unsigned kSessionFormatVersion = 2;
 
 // Throws std::runtime_error when the file cannot be written (nothing is left behind).
 void saveSession(const Session& session, const std::string& path);
