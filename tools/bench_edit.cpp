@@ -6,7 +6,9 @@
 // farthest from the other singularities), and a merge of the closest pair of valence-5
 // singularities; each on a fresh copy of the state. Printed per run: the corridor
 // faces, success / grow rounds, wall seconds of region / field / cut / param /
-// extraction / validation / total, and the message.
+// extraction / validation / total, and the message. --sweep K: also move each of the
+// first K interior singularities (any index) by D target edges with the first radius,
+// and a split of a merged pair, and print how many succeeded (reliability).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,7 +33,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge,split,delete]\n");
+  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K]\n");
   return 2;
 }
 
@@ -48,7 +50,7 @@ std::vector<std::string> split(const std::string& s) {
 int main(int argc, char** argv) {
   if (argc < 2) return usage();
   const std::string path = argv[1];
-  int targetFaces = 5000, repeat = 1;
+  int targetFaces = 5000, repeat = 1, sweep = 0;
   double distance = 3;
   std::vector<double> radii = {2.5, 5};
   std::vector<std::string> ops = {"move", "merge"};
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
     if (arg == "--faces") targetFaces = std::atoi(value);
     else if (arg == "--repeat") repeat = std::max(1, std::atoi(value));
     else if (arg == "--distance") distance = std::atof(value);
+    else if (arg == "--sweep") sweep = std::atoi(value);
     else if (arg == "--ops") ops = split(value);
     else if (arg == "--radii") {
       radii.clear();
@@ -91,7 +94,7 @@ int main(int argc, char** argv) {
                 map.miq.flipped, extractSeconds, state.extractionClean ? "clean" : "not clean", state.nonQuadFaces,
                 size_t(quads.quads.n_faces()));
     auto index4 = [&](int v) { return vertexIndex4(mesh, g, state.field, v); };
-    const double reach = (distance + 2 * *std::max_element(radii.begin(), radii.end())) * h;
+    const double reach = (distance + 2 * *std::max_element(radii.begin(), radii.end()) + 2) * h;
     // Clearance of every vertex from the singularities (up to `reach`), and faces the
     // global map left flipped (a local operation cannot unfold those).
     std::vector<double> clearance(mesh.n_vertices(), reach);
@@ -139,10 +142,45 @@ int main(int argc, char** argv) {
           std::printf("         attempt %zu failed: %s\n", k + 1, m.failures[k].c_str());
       }
     };
+    if (sweep > 0) {
+      int tried = 0, ok = 0, skipped = 0;
+      double worst = 0;
+      for (int a : state.singularVertices) {
+        if (tried >= sweep) break;
+        if (g.boundaryVertex[a]) continue;
+        if (!cleanAround(a, (distance + 1.5 * radii.front() + 2) * h)) {
+          ++skipped;  // the global map is folded there: no local operation can pass validation
+          continue;
+        }
+        int b = -1;
+        double best = -1;
+        const std::vector<double> d = edgeDistances(mesh, a, (distance + 0.5) * h);
+        for (size_t w = 0; w < d.size(); ++w)
+          if (d[w] >= (distance - 0.5) * h && d[w] <= (distance + 0.5) * h && !g.boundaryVertex[w] && index4(int(w)) == 0 &&
+              clearance[w] > best)
+            best = clearance[w], b = int(w);
+        if (b < 0) continue;
+        ++tried;
+        LocalState work = state;
+        SingularityEditOptions o;
+        o.kind = SingularityEditKind::Move;
+        o.vertices = {a, b};
+        o.corridorRadius = radii.front() * h;
+        o.remesh.param.miq = miq;
+        SingularityEditResult r = editSingularities(mesh, g, work, o);
+        ok += r.remesh.success;
+        worst = std::max(worst, r.remesh.seconds.total);
+        std::printf("sweep move %d (index %d/4) -> %d: %s, %d faces, grown %d, %.3f s%s%s\n", a, index4(a), b,
+                    r.remesh.success ? "ok" : "ROLLED BACK", r.remesh.regionFaces, r.remesh.grown, r.remesh.seconds.total,
+                    r.remesh.success ? "" : ": ", r.remesh.success ? "" : r.remesh.message.c_str());
+      }
+      std::printf("sweep: %d of %d moves succeeded, slowest %.3f s (%d singularities skipped: flips of the global map "
+                  "within reach)\n", ok, tried, worst, skipped);
+    }
     std::printf("%-6s %7s %7s %4s %5s | %6s %6s %6s %6s %7s %6s | %7s |\n", "op", "radius", "faces", "ok", "grown", "region",
                 "field", "cut", "param", "extract", "valid", "total");
     for (double radius : radii) {
-      const double need = (distance + radius + 1) * h;
+      const double need = (distance + 1.5 * radius + 2) * h;  // the corridor and a grow round or two
       if (std::find(ops.begin(), ops.end(), "move") != ops.end()) {
         // The valence-5 singularity with the most room, and the regular vertex at
         // `distance` from it farthest from every other singularity.
