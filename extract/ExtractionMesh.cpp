@@ -82,6 +82,12 @@ ExtractionMesh buildExtractionMesh(const ExtractionInput& input, const Extractio
         if (!std::isfinite(x)) throw std::invalid_argument("extraction: the map has a non-finite coordinate");
         largest = std::max(largest, std::fabs(x));
       }
+  stats.largestCoordinate = largest;
+  if (options.coordinateBound > 0) {
+    if (options.coordinateBound < largest)
+      throw std::invalid_argument("extraction: coordinateBound is below the map's largest coordinate");
+    largest = options.coordinateBound;
+  }
   ExtractionMesh mesh;
   buildConnectivity(input, mesh);
   buildFans(mesh, warnings);

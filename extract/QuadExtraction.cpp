@@ -242,6 +242,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
     result.vertexElement.push_back(gv.element);
     result.vertexDirections.push_back(static_cast<int>(gv.edges.size()));
     result.vertexOnInputBoundary.push_back(onInputBoundary(mesh, gv) ? 1 : 0);
+    result.vertexGridUv.push_back({gv.uv.u / mesh.unit, gv.uv.v / mesh.unit});
   }
   std::vector<int> gridOf(out.n_vertices(), -1);
   for (int q = 0; q < n; ++q)
@@ -258,6 +259,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
     result.vertexElement.push_back(result.vertexElement[from]);
     result.vertexDirections.push_back(result.vertexDirections[from]);
     result.vertexOnInputBoundary.push_back(result.vertexOnInputBoundary[from]);
+    result.vertexGridUv.push_back(result.vertexGridUv[from]);
   }
   // Boundary loops of the output that follow no input boundary are holes.
   std::vector<char> seen(out.n_halfedges(), 0);

@@ -21,6 +21,10 @@ struct ExtractionOptions {
   int maxTraceSteps = 100000;   // triangles one unit iso-segment may cross
   int maxFaceSize = 64;         // longer cycles are not faces
   long long maxGridPointsPerTriangle = 1 << 20;
+  // > 0: the fixed-point unit is chosen for this coordinate bound instead of the input's
+  // largest coordinate (must not be smaller). A patch of a map extracted with the whole
+  // map's bound gets the same fixed-point corners, hence bit-identical grid points.
+  double coordinateBound = 0;
 };
 
 enum class GridVertexKind { Face, Edge, Vertex };
@@ -46,6 +50,7 @@ struct ExtractionStats {
   int removedDigons = 0;          // 2-gons between duplicate grid points (fold-overs): one edge dropped
   int dissolvedVertices = 0;      // grid points left with two edges by that, merged into their iso-line
   int splitVertices = 0;          // non-manifold output vertices split into one per fan
+  double largestCoordinate = 1;   // max(1, largest |uv| of the input): see coordinateBound
   double secondsPrepare = 0, secondsGridVertices = 0, secondsTrace = 0, secondsFaces = 0;
 };
 
@@ -56,6 +61,8 @@ struct QuadExtractionResult {
   std::vector<int> vertexElement;            // triangle, halfedge (3 t + corner) or vertex index
   std::vector<int> vertexDirections;         // iso-line directions at the point (4 = regular)
   std::vector<char> vertexOnInputBoundary;
+  std::vector<std::array<long long, 2>> vertexGridUv;  // the integer point in its owner chart
+                                                       // (vertexElement's triangle; a vertex: fan[0]'s)
   std::vector<int> defectTriangles;          // where traces failed or faces could not be built
   ExtractionStats stats;
   std::vector<std::string> warnings;

@@ -127,7 +127,27 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       // Extraction (global; the map outside is unchanged, so its defects are too).
       if (why.str().empty() && options.extract) {
         auto t5 = Clock::now();
-        result.quads = runQuadExtraction(mesh, next.map, options.extraction);
+        if (options.cage) {
+          StitchOptions stitch = options.stitch;
+          stitch.extraction = options.extraction;
+          result.cagePatch = computeCagePatch(mesh, state.map, next.map,
+                                              changedTriangles(mesh, state.map, next.map, region.innerFaces),
+                                              *options.cage, stitch);
+          result.quads = QuadExtractionStage{};
+          if (result.cagePatch.global) {
+            result.quads.report = result.cagePatch.globalExtraction;
+            result.quads.report.positions.clear();
+            result.quads.report.faces.clear();
+          } else {
+            result.quads.report.stats = options.cage->stats;
+            result.quads.report.stats.faces = options.cage->aliveFaces -
+                                              static_cast<int>(result.cagePatch.removedFaces.size()) +
+                                              static_cast<int>(result.cagePatch.newFaces.size());
+            result.quads.report.defectTriangles = options.cage->defectTriangles;
+          }
+        } else {
+          result.quads = runQuadExtraction(mesh, next.map, options.extraction);
+        }
         const auto& report = result.quads.report;
         check.nonQuads = report.stats.nonQuads;
         check.extractionClean = report.clean();

@@ -15,6 +15,7 @@
 #include "local/LocalField.h"
 #include "local/LocalParametrization.h"
 #include "local/LocalState.h"
+#include "session/CageStitching.h"
 #include "session/QuadExtractionStage.h"
 
 namespace quadcage {
@@ -31,6 +32,10 @@ struct LocalRemeshOptions {
   LocalParamOptions param;  // param.miq must be the global map's options (scale, iso-lines, features)
   bool extract = true;      // re-extract the quad mesh (globally) and validate it
   extract::ExtractionOptions extraction;
+  // The current quad cage (of state.map): when given, the extraction is local and
+  // stitched into it (session/CageStitching.h) instead of global.
+  const StitchableCage* cage = nullptr;
+  StitchOptions stitch;  // its extraction options are `extraction`
   double seamlessTolerance = 1e-9;
   double integerTolerance = 1e-9;
 };
@@ -62,7 +67,10 @@ struct LocalRemeshResult {
   LocalFieldResult field;       // of the last attempt
   LocalCutResult cut;
   LocalParamResult param;
-  QuadExtractionStage quads;    // the new quad mesh on success (when extracted)
+  QuadExtractionStage quads;    // the new quad mesh on success (when extracted); with
+                                // options.cage only the report: the mesh is the cage after
+                                // applyCagePatch(cagePatch)
+  CagePatch cagePatch;          // with options.cage: the change of the cage
   std::vector<LocalRemeshTimings> attempts;  // per attempt
   std::vector<std::string> failures;         // why each failed attempt failed
   LocalRemeshTimings seconds;   // summed over the attempts

@@ -13,6 +13,12 @@ struct QuadExtractionStage {
 };
 
 extract::ExtractionInput makeExtractionInput(const TriMesh& mesh, const IntegerGridMap& map);
+// The triangles `faces` (ascending keeps the extractor's fan order) with their vertices
+// renumbered in order of appearance (patchVertices: patch -> mesh vertex). vertexIndex
+// is scratch (per mesh vertex, all -1 before and after).
+extract::ExtractionInput makePatchExtractionInput(const TriMesh& mesh, const IntegerGridMap& map,
+                                                  const std::vector<int>& faces, std::vector<int>& patchVertices,
+                                                  std::vector<int>& vertexIndex);
 QuadExtractionStage runQuadExtraction(const TriMesh& mesh, const IntegerGridMap& map,
                                       const extract::ExtractionOptions& options = {});
 

@@ -64,6 +64,7 @@ Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 
   s.state = makeLocalState(field, map);
   s.state.nonQuadFaces = quads.report.stats.nonQuads;
   s.state.extractionClean = quads.report.clean();
+  s.cage = makeStitchableCage(s.mesh, s.state.map, quads);
   s.quads = std::move(quads.quads);
   return s;
 }
@@ -89,6 +90,7 @@ Session createSession(const TriMesh& input, const SessionSettings& settings) {
 BrushResult applyBrush(Session& s, const std::vector<SurfaceSample>& samples, BrushOptions options) {
   options.remesh.param.miq = sessionMiqOptions(s);
   options.remesh.extract = true;  // the session's quad mesh follows every operation
+  options.remesh.cage = s.stitch && s.cage.valid() ? &s.cage : nullptr;
   const LocalState before = s.state;
   BrushResult r = applyBrush(s.mesh, s.geometry, s.state, samples, options);
   if (!r.remesh.success) return r;
@@ -96,7 +98,13 @@ BrushResult applyBrush(Session& s, const std::vector<SurfaceSample>& samples, Br
   edit.kind = options.kind;
   edit.delta = makeStateDelta(before, s.state);
   edit.quads = std::move(s.quads);
-  s.quads = std::move(r.remesh.quads.quads);
+  if (options.remesh.cage) {
+    applyCagePatch(s.mesh, s.state.map, r.remesh.cagePatch, s.cage);
+    s.quads = cagePolyMesh(s.cage);
+  } else {
+    if (s.stitch) s.cage = makeStitchableCage(s.mesh, s.state.map, r.remesh.quads);
+    s.quads = std::move(r.remesh.quads.quads);
+  }
   s.undo.push_back(std::move(edit));
   s.redo.clear();
   return r;
@@ -108,6 +116,7 @@ bool undo(Session& s) {
   s.undo.pop_back();
   applyStateDelta(s.state, edit.delta, false);
   std::swap(s.quads, edit.quads);
+  s.cage = StitchableCage{};  // rebuilt by the next brush
   s.redo.push_back(std::move(edit));
   return true;
 }
@@ -118,6 +127,7 @@ bool redo(Session& s) {
   s.redo.pop_back();
   applyStateDelta(s.state, edit.delta, true);
   std::swap(s.quads, edit.quads);
+  s.cage = StitchableCage{};
   s.undo.push_back(std::move(edit));
   return true;
 }

@@ -11,6 +11,7 @@
 #include "comb/CombTool.h"
 #include "session/Pipeline.h"
 #include "session/QuadExtractionStage.h"
+#include "session/StitchableCage.h"
 #include "session/StateDelta.h"
 
 namespace quadcage {
@@ -36,6 +37,10 @@ struct Session {
   SessionSettings settings;
   LocalState state;
   PolyMesh quads;
+  // quads with what local re-extraction stitches into (not saved; rebuilt by the next
+  // global extraction when missing: after loading, undo or redo).
+  StitchableCage cage;
+  bool stitch = true;           // false: every brush extracts globally
   std::vector<SessionEdit> undo, redo;  // back() is the next to undo / redo
 };
 

@@ -1,0 +1,429 @@
+#include "session/CageStitching.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "session/QuadExtractionStage.h"
+
+namespace quadcage {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The extractor's fixed-point exponent for a coordinate bound (ExtractionMesh.cpp).
+int fixedPointExponent(double largest) { return 40 - static_cast<int>(std::ceil(std::log2(4 * largest + 4))); }
+
+double largestCornerCoordinate(const TriMesh& mesh, const IntegerGridMap& map, const std::vector<int>& faces) {
+  double largest = 1;
+  for (int f : faces)
+    for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges())
+      largest = std::max({largest, std::fabs(map.cornerUv[h.idx()][0]), std::fabs(map.cornerUv[h.idx()][1])});
+  return largest;
+}
+
+double largestCornerCoordinate(const TriMesh& mesh, const IntegerGridMap& map) {
+  double largest = 1;
+  for (auto h : mesh.halfedges())
+    if (!h.is_boundary()) largest = std::max({largest, std::fabs(map.cornerUv[h.idx()][0]), std::fabs(map.cornerUv[h.idx()][1])});
+  return largest;
+}
+
+using EdgeKey = std::pair<long long, long long>;
+struct EdgeKeyHash {
+  size_t operator()(const EdgeKey& e) const { return std::hash<long long>()(e.first * 1000003LL ^ e.second); }
+};
+
+}  // namespace
+
+std::vector<int> changedTriangles(const TriMesh& mesh, const IntegerGridMap& before, const IntegerGridMap& after,
+                                  const std::vector<int>& candidates) {
+  std::vector<int> changed;
+  for (int f : candidates)
+    for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+      const Uv &a = before.cornerUv[h.idx()], &b = after.cornerUv[h.idx()];
+      if (std::memcmp(&a, &b, sizeof a) != 0) {
+        changed.push_back(f);
+        break;
+      }
+    }
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  return changed;
+}
+
+CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, const IntegerGridMap& newMap,
+                           const std::vector<int>& changed, const StitchableCage& cage, const StitchOptions& options) {
+  CagePatch patch;
+  const int triangles = static_cast<int>(mesh.n_faces());
+  auto global = [&](std::string why) {
+    auto t = Clock::now();
+    CagePatch diagnostics = std::move(patch);
+    patch = CagePatch{};
+    patch.changedTriangles = diagnostics.changedTriangles;
+    patch.dirtyTriangles = diagnostics.dirtyTriangles;
+    patch.patchTriangles = diagnostics.patchTriangles;
+    patch.rings = diagnostics.rings;
+    patch.rounds = diagnostics.rounds;
+    patch.global = true;
+    patch.fallbackReason = std::move(why);
+    patch.globalExtraction = extract::extractQuads(makeExtractionInput(mesh, newMap), options.extraction);
+    patch.largestCoordinate = patch.globalExtraction.stats.largestCoordinate;
+    patch.secondsGlobal = since(t);
+    return patch;
+  };
+  if (options.forceGlobal) return global("global extraction forced");
+  if (!cage.valid() || static_cast<int>(cage.ballsOnTriangle.size()) != triangles)
+    return global("no stitchable cage of this mesh");
+  patch.largestCoordinate = cage.largestCoordinate;
+  patch.changedTriangles = static_cast<int>(changed.size());
+  if (changed.empty()) return patch;
+  auto t0 = Clock::now();
+
+  // The fixed-point unit must stay (else every grid point moves by round-off). The
+  // largest coordinate is the cage's unless a changed triangle held or exceeds it.
+  double largest = cage.largestCoordinate;
+  if (largestCornerCoordinate(mesh, newMap, changed) > largest ||
+      !(largestCornerCoordinate(mesh, oldMap, changed) < largest))
+    largest = largestCornerCoordinate(mesh, newMap);
+  if (fixedPointExponent(largest) != fixedPointExponent(cage.largestCoordinate))
+    return global("the map's coordinate range changed the fixed-point unit");
+  patch.largestCoordinate = largest;
+
+  // D: the triangles sharing a vertex with a changed one.
+  std::vector<char> dirty(triangles, 0);
+  std::vector<int> dirtyList;
+  for (int f : changed)
+    for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices())
+      for (auto g : v.faces())
+        if (!dirty[g.idx()]) {
+          dirty[g.idx()] = 1;
+          dirtyList.push_back(g.idx());
+        }
+  patch.dirtyTriangles = static_cast<int>(dirtyList.size());
+
+  // Old quads with a corner ball meeting D.
+  std::unordered_set<int> touchedOld;
+  for (int f : dirtyList)
+    for (int v : cage.ballsOnTriangle[f]) touchedOld.insert(v);
+  std::unordered_set<int> removedFaces;
+  for (int v : touchedOld)
+    for (int f : cage.vertexFaces[v]) removedFaces.insert(f);
+  for (int f : removedFaces)
+    if (cage.faces[f].size() != 4) return global("the old cage has a non-quad near the change");
+  // Vertices of removed faces, by key; the seam ones also have a kept face.
+  std::unordered_map<CageVertexKey, int, CageVertexKeyHash> oldByKey;
+  std::vector<int> seam, keptSeamFaces;
+  {
+    std::unordered_set<int> keptSet;
+    for (int f : removedFaces)
+      for (int v : cage.faces[f]) {
+        if (!oldByKey.emplace(cage.key[v], v).second) continue;
+        bool kept = false;
+        for (int g : cage.vertexFaces[v])
+          if (!removedFaces.count(g)) {
+            kept = true;
+            keptSet.insert(g);
+          }
+        if (kept) seam.push_back(v);
+      }
+    keptSeamFaces.assign(keptSet.begin(), keptSet.end());
+  }
+  std::unordered_set<int> seamSet(seam.begin(), seam.end());
+
+  // Patch rings from the mean uv edge length in D.
+  double edgeSum = 0;
+  int edgeCount = 0;
+  for (int f : dirtyList)
+    for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+      const Uv &a = newMap.cornerUv[h.prev().idx()], &b = newMap.cornerUv[h.idx()];
+      edgeSum += std::hypot(b[0] - a[0], b[1] - a[1]);
+      ++edgeCount;
+    }
+  const double meanEdge = std::max(edgeSum / std::max(1, edgeCount), 1e-6);
+  int rings = static_cast<int>(std::ceil(options.marginGridUnits / meanEdge)) + 2;
+  std::vector<char> inPatch(triangles, 0), exact(triangles, 0);
+  std::vector<int> patchList, vertexScratch, patchVertices;
+  std::string lastProblem;
+  patch.secondsPatch += since(t0);
+
+  for (int round = 0; round <= options.maxGrowRounds; ++round) {
+    auto t1 = Clock::now();
+    patch.rounds = round + 1;
+    patch.rings = rings;
+    // P: D grown by vertex rings.
+    for (int f : patchList) inPatch[f] = exact[f] = 0;
+    patchList = dirtyList;
+    for (int f : patchList) inPatch[f] = 1;
+    std::vector<int> frontier = dirtyList;
+    for (int r = 0; r < rings && !frontier.empty(); ++r) {
+      std::vector<int> next;
+      for (int f : frontier)
+        for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices())
+          for (auto g : v.faces())
+            if (!inPatch[g.idx()]) {
+              inPatch[g.idx()] = 1;
+              next.push_back(g.idx());
+            }
+      patchList.insert(patchList.end(), next.begin(), next.end());
+      frontier.swap(next);
+    }
+    if (patchList.size() > options.maxPatchFraction * triangles) return global("the patch would be most of the mesh");
+    std::sort(patchList.begin(), patchList.end());
+    for (int f : cage.defectTriangles)
+      if (f >= 0 && f < triangles && inPatch[f]) return global("the old cage has extraction defects near the change");
+    // E: patch triangles whose three vertices have their whole fan in the patch.
+    int exactCount = 0;
+    for (int f : patchList) {
+      bool all = true;
+      for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices()) {
+        for (auto g : v.faces()) all = all && inPatch[g.idx()];
+        if (!all) break;
+      }
+      exact[f] = all;
+      exactCount += all;
+    }
+    patch.patchTriangles = static_cast<int>(patchList.size());
+    patch.exactTriangles = exactCount;
+    patch.secondsPatch += since(t1);
+
+    auto t2 = Clock::now();
+    extract::ExtractionOptions xo = options.extraction;
+    xo.coordinateBound = largest;
+    const extract::QuadExtractionResult x =
+        extract::extractQuads(makePatchExtractionInput(mesh, newMap, patchList, patchVertices, vertexScratch), xo);
+    patch.secondsExtraction += since(t2);
+
+    auto t3 = Clock::now();
+    // The patch's own defects (traces and faces cut by its border) are not looked at: a
+    // real defect near D shows as a vertex meeting D without all its faces (below).
+    const int nv = static_cast<int>(x.positions.size());
+    std::vector<CageVertexKey> keys(nv);
+    for (int v = 0; v < nv; ++v) {
+      int e = x.vertexElement[v];
+      switch (x.vertexKind[v]) {
+        case extract::GridVertexKind::Face: e = patchList[e]; break;
+        case extract::GridVertexKind::Edge: e = 3 * patchList[e / 3] + e % 3; break;
+        case extract::GridVertexKind::Vertex: e = patchVertices[e]; break;
+      }
+      keys[v] = {x.vertexKind[v], e, x.vertexGridUv[v][0], x.vertexGridUv[v][1]};
+    }
+    // Balls of the patch vertices on the new map, computed when a face asks.
+    std::vector<GridPointBall> balls(nv);
+    std::vector<char> ballDone(nv, 0);
+    auto ballOf = [&](int v) -> const GridPointBall& {
+      if (!ballDone[v]) {
+        ballDone[v] = 1;
+        balls[v] = gridPointBall(mesh, newMap, keys[v], &exact, &dirty);
+      }
+      return balls[v];
+    };
+    // Candidate faces: a corner ball meets D.
+    std::vector<int> candidates;
+    std::vector<int> candidateCount(nv, 0);
+    std::string problem;
+    for (int f = 0; f < static_cast<int>(x.faces.size()) && problem.empty(); ++f) {
+      bool touches = false;
+      for (int v : x.faces[f]) touches = touches || ballOf(v).touches;
+      if (!touches) continue;
+      if (x.faces[f].size() != 4) return global("the new map gives a non-quad near the change");
+      for (int v : x.faces[f])
+        if (!ballOf(v).inside) problem = "a new quad reaches the patch border";
+      candidates.push_back(f);
+      for (int v : x.faces[f]) ++candidateCount[v];
+    }
+    // Every vertex meeting D gets all its faces.
+    for (int v = 0; v < nv && problem.empty(); ++v)
+      if (ballDone[v] && balls[v].touches) {
+        if (!balls[v].inside) problem = "a vertex near the change reaches the patch border";
+        else if (candidateCount[v] != x.vertexDirections[v] - (x.vertexOnInputBoundary[v] ? 1 : 0))
+          problem = "a vertex near the change misses faces";
+      }
+    // Every dirty triangle covered by a ball of a vertex meeting D.
+    if (problem.empty()) {
+      std::unordered_set<int> covered;
+      for (int f : candidates)
+        for (int v : x.faces[f])
+          if (balls[v].touches)
+            for (int t : balls[v].triangles)
+              if (dirty[t]) covered.insert(t);
+      if (covered.size() != dirtyList.size()) problem = "a changed triangle is covered by no new quad";
+    }
+    // Resolve the new faces' corners against the old vertices and check the seam.
+    std::vector<long long> ref(nv, 0);
+    std::vector<int> newIndex(nv, -1);
+    std::vector<CagePatch::NewVertex> newVertices;
+    std::unordered_set<int> reused;
+    int seamMatched = 0;
+    if (problem.empty()) {
+      for (int f : candidates)
+        for (int v : x.faces[f]) {
+          if (newIndex[v] >= 0 || ref[v] != 0) continue;
+          auto it = oldByKey.find(keys[v]);
+          if (it != oldByKey.end() && seamSet.count(it->second)) {
+            ref[v] = it->second + 1;  // > 0: old id + 1
+            ++seamMatched;
+            continue;
+          }
+          CagePatch::NewVertex nvx;
+          nvx.key = keys[v];
+          nvx.position = x.positions[v];
+          nvx.directions = x.vertexDirections[v];
+          nvx.onBoundary = x.vertexOnInputBoundary[v];
+          nvx.ball = ballOf(v).triangles;
+          if (it != oldByKey.end()) {
+            nvx.reuse = it->second;
+            reused.insert(it->second);
+          }
+          newIndex[v] = static_cast<int>(newVertices.size());
+          ref[v] = -1 - newIndex[v];
+          newVertices.push_back(std::move(nvx));
+        }
+      auto id = [&](long long r) { return r > 0 ? r - 1 : r; };  // old id >= 0, new < 0
+      std::unordered_map<EdgeKey, int, EdgeKeyHash> newEdges, keptEdges;
+      for (int f : candidates) {
+        const auto& face = x.faces[f];
+        for (size_t k = 0; k < face.size(); ++k) {
+          EdgeKey e{id(ref[face[k]]), id(ref[face[(k + 1) % face.size()]])};
+          if (!newEdges.emplace(e, f).second) problem = "two new faces share a directed edge";
+        }
+      }
+      for (int g : keptSeamFaces) {
+        const auto& face = cage.faces[g];
+        for (size_t k = 0; k < face.size(); ++k) keptEdges.emplace(EdgeKey{face[k], face[(k + 1) % face.size()]}, g);
+      }
+      std::unordered_set<EdgeKey, EdgeKeyHash> patchEdges;  // of every patch face, in patch numbering
+      for (const auto& face : x.faces)
+        for (size_t k = 0; k < face.size(); ++k) patchEdges.insert({face[k], face[(k + 1) % face.size()]});
+      for (int f : candidates) {
+        const auto& face = x.faces[f];
+        for (size_t k = 0; k < face.size() && problem.empty(); ++k) {
+          const int a = face[k], b = face[(k + 1) % face.size()];
+          const EdgeKey back{id(ref[b]), id(ref[a])};
+          if (newEdges.count(back) || keptEdges.count(back)) continue;
+          // Unmatched: only along the input boundary, with no patch face beyond.
+          if (!(x.vertexOnInputBoundary[a] && x.vertexOnInputBoundary[b]) || patchEdges.count({b, a}))
+            problem = "the new quads do not close up with the kept ones";
+        }
+      }
+      // Every edge a kept face shared with a removed face is shared with a new one.
+      for (int f : removedFaces) {
+        const auto& face = cage.faces[f];
+        for (size_t k = 0; k < face.size() && problem.empty(); ++k) {
+          const EdgeKey e{face[k], face[(k + 1) % face.size()]};
+          if (keptEdges.count({e.second, e.first}) && !newEdges.count(e))
+            problem = "a kept quad lost its neighbour";
+        }
+      }
+      // A kept quad's edge may not be claimed by a new quad in its own direction.
+      for (const auto& [e, g] : keptEdges)
+        if (problem.empty() && newEdges.count(e)) problem = "a new quad overlaps a kept one";
+    }
+    patch.secondsBalls += since(t3);
+    if (problem.empty()) {
+      patch.removedFaces.assign(removedFaces.begin(), removedFaces.end());
+      std::sort(patch.removedFaces.begin(), patch.removedFaces.end());
+      for (const auto& [k, v] : oldByKey)
+        if (!seamSet.count(v) && !reused.count(v)) patch.removedVertices.push_back(v);
+      std::sort(patch.removedVertices.begin(), patch.removedVertices.end());
+      patch.newVertices = std::move(newVertices);
+      for (int f : candidates) {
+        std::vector<int> face;
+        for (int v : x.faces[f]) face.push_back(static_cast<int>(ref[v] > 0 ? ref[v] - 1 : ref[v]));
+        patch.newFaces.push_back(std::move(face));
+      }
+      patch.seamVertices = seamMatched;
+      return patch;
+    }
+    lastProblem = problem;
+    rings = static_cast<int>(std::ceil(rings * options.growFactor));
+  }
+  return global("no consistent patch after " + std::to_string(options.maxGrowRounds + 1) + " rounds (" + lastProblem + ")");
+}
+
+namespace {
+void eraseValue(std::vector<int>& list, int value) {
+  auto it = std::find(list.begin(), list.end(), value);
+  if (it != list.end()) {
+    *it = list.back();
+    list.pop_back();
+  }
+}
+}  // namespace
+
+void applyCagePatch(const TriMesh& mesh, const IntegerGridMap& newMap, const CagePatch& patch, StitchableCage& cage) {
+  if (patch.global) {
+    cage = makeStitchableCage(mesh, newMap, patch.globalExtraction);
+    return;
+  }
+  for (int f : patch.removedFaces) {
+    for (int v : cage.faces[f]) eraseValue(cage.vertexFaces[v], f);
+    cage.faces[f].clear();
+    cage.freeFaces.push_back(f);
+    --cage.aliveFaces;
+  }
+  auto dropBall = [&](int v) {
+    for (int t : cage.ball[v]) eraseValue(cage.ballsOnTriangle[t], v);
+    cage.ball[v].clear();
+  };
+  for (int v : patch.removedVertices) {
+    dropBall(v);
+    cage.alive[v] = 0;
+    cage.vertexFaces[v].clear();
+    cage.freeVertices.push_back(v);
+  }
+  // Lowest free slots first, so that the order of the cage stays close to what it was.
+  std::sort(cage.freeVertices.begin(), cage.freeVertices.end(), std::greater<int>());
+  std::sort(cage.freeFaces.begin(), cage.freeFaces.end(), std::greater<int>());
+  std::vector<int> newId(patch.newVertices.size());
+  for (size_t k = 0; k < patch.newVertices.size(); ++k) {
+    const auto& n = patch.newVertices[k];
+    int v = n.reuse;
+    if (v >= 0) {
+      dropBall(v);
+    } else if (!cage.freeVertices.empty()) {
+      v = cage.freeVertices.back();
+      cage.freeVertices.pop_back();
+    } else {
+      v = static_cast<int>(cage.key.size());
+      cage.key.emplace_back();
+      cage.position.emplace_back();
+      cage.directions.push_back(0);
+      cage.onBoundary.push_back(0);
+      cage.alive.push_back(0);
+      cage.ball.emplace_back();
+      cage.vertexFaces.emplace_back();
+    }
+    cage.key[v] = n.key;
+    cage.position[v] = n.position;
+    cage.directions[v] = n.directions;
+    cage.onBoundary[v] = n.onBoundary;
+    cage.alive[v] = 1;
+    cage.ball[v] = n.ball;
+    for (int t : n.ball) cage.ballsOnTriangle[t].push_back(v);
+    newId[k] = v;
+  }
+  for (const auto& face : patch.newFaces) {
+    int f;
+    if (!cage.freeFaces.empty()) {
+      f = cage.freeFaces.back();
+      cage.freeFaces.pop_back();
+    } else {
+      f = static_cast<int>(cage.faces.size());
+      cage.faces.emplace_back();
+    }
+    auto& slot = cage.faces[f];
+    for (int r : face) slot.push_back(r >= 0 ? r : newId[-1 - r]);
+    for (int v : slot) cage.vertexFaces[v].push_back(f);
+    ++cage.aliveFaces;
+  }
+  cage.largestCoordinate = patch.largestCoordinate;
+  cage.stats.faces = cage.aliveFaces;
+}
+
+}  // namespace quadcage

@@ -1,0 +1,222 @@
+// Local re-extraction and stitching (session/CageStitching.h). What must hold: after a
+// local operation the stitched cage is exactly the cage a global extraction of the new
+// map gives (the same quads: vertex positions to round-off, the same connectivity, the
+// same defect accounting), the old quads outside the patch are kept as they were, and
+// the forced global fallback gives the same. Several samples and regions: random
+// disks, a region at a singularity, a region touching the mesh boundary, and chains of
+// operations (each stitch builds on the last).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <random>
+#include <set>
+
+#include "TestPaths.h"
+#include "local/LocalRemesh.h"
+#include "mesh/MeshIO.h"
+#include "session/CageStitching.h"
+
+using namespace quadcage;
+
+namespace {
+
+struct Fixture {
+  TriMesh mesh;
+  FieldStage stage;
+  MiqOptions miq;
+  LocalState state;
+  StitchableCage cage;
+};
+
+Fixture setup(const char* name, int targetFaces) {
+  Fixture s;
+  s.mesh = loadTriMesh(quadcage::test::samplePath(name)).mesh;
+  s.stage = runFieldStage(s.mesh, {});
+  s.miq.targetFaces = targetFaces;
+  MapStage map = runMapStage(s.mesh, s.stage, s.miq, false);
+  s.state = makeLocalState(s.stage, map);
+  QuadExtractionStage quads = runQuadExtraction(s.mesh, s.state.map);
+  s.state.nonQuadFaces = quads.report.stats.nonQuads;
+  s.state.extractionClean = quads.report.clean();
+  s.cage = makeStitchableCage(s.mesh, s.state.map, quads);
+  return s;
+}
+
+double scaleOf(const PolyMesh& m) {
+  double extent = 0;
+  for (auto v : m.vertices())
+    for (int c = 0; c < 3; ++c) extent = std::max(extent, std::fabs(m.point(v)[c]));
+  return std::max(extent, 1.0);
+}
+
+// The two quad meshes hold the same faces: every vertex of `a` has one of `b` at the
+// same position (1e-12 relative), and the faces map to the same cycles.
+void expectSameQuads(const PolyMesh& a, const PolyMesh& b, const std::string& what) {
+  ASSERT_EQ(a.n_vertices(), b.n_vertices()) << what;
+  ASSERT_EQ(a.n_faces(), b.n_faces()) << what;
+  const double tolerance = 1e-12 * scaleOf(b);
+  std::map<std::array<double, 3>, int> byPosition;
+  for (auto v : b.vertices()) byPosition[{b.point(v)[0], b.point(v)[1], b.point(v)[2]}] = v.idx();
+  std::vector<int> toB(a.n_vertices(), -1);
+  int inexact = 0;
+  for (auto v : a.vertices()) {
+    const Vec3& p = a.point(v);
+    auto it = byPosition.find({p[0], p[1], p[2]});
+    if (it != byPosition.end()) {
+      toB[v.idx()] = it->second;
+      continue;
+    }
+    ++inexact;
+    for (auto w : b.vertices())
+      if ((b.point(w) - p).norm() <= tolerance) toB[v.idx()] = w.idx();
+    ASSERT_GE(toB[v.idx()], 0) << what << ": vertex " << v.idx() << " of the stitched cage is not in the global one";
+  }
+  std::set<int> distinct(toB.begin(), toB.end());
+  EXPECT_EQ(distinct.size(), a.n_vertices()) << what << ": two vertices at one position";
+  auto canonical = [](std::vector<int> cycle) {
+    auto smallest = std::min_element(cycle.begin(), cycle.end());
+    std::rotate(cycle.begin(), smallest, cycle.end());
+    return cycle;
+  };
+  std::set<std::vector<int>> facesB;
+  for (auto f : b.faces()) {
+    std::vector<int> c;
+    for (auto v : f.vertices()) c.push_back(v.idx());
+    facesB.insert(canonical(c));
+  }
+  int missing = 0;
+  for (auto f : a.faces()) {
+    std::vector<int> c;
+    for (auto v : f.vertices()) c.push_back(toB[v.idx()]);
+    missing += !facesB.count(canonical(c));
+  }
+  EXPECT_EQ(missing, 0) << what << ": stitched faces that the global extraction does not have";
+  if (inexact) std::cout << "[ stitch ] " << what << ": " << inexact << " vertices equal to round-off only\n";
+}
+
+bool manifoldQuads(const PolyMesh& m) {
+  for (auto v : m.vertices())
+    if (!m.is_manifold(v)) return false;
+  for (auto f : m.faces())
+    if (m.valence(f) != 4) return false;
+  return true;
+}
+
+// One local operation with the cage; the patch applied; compared with the global
+// extraction of the new map. Returns whether it stitched (false: the fallback ran).
+bool operateAndCompare(Fixture& s, const std::vector<int>& faces, const std::vector<FaceDirection>& directions,
+                       const std::string& what, bool forceGlobal = false) {
+  LocalRemeshOptions o;
+  o.innerFaces = faces;
+  o.param.miq = s.miq;
+  o.directions = directions;
+  o.cage = &s.cage;
+  o.stitch.forceGlobal = forceGlobal;
+  LocalState state = s.state;
+  LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, o);
+  if (!r.success) {
+    std::cout << "[ stitch ] " << what << ": operation rolled back (" << r.message << ")\n";
+    return false;
+  }
+  const CagePatch& p = r.cagePatch;
+  std::cout << "[ stitch ] " << what << ": " << (p.global ? "global (" + p.fallbackReason + ")" : "stitched")
+            << ", changed " << p.changedTriangles << ", dirty " << p.dirtyTriangles << ", patch " << p.patchTriangles
+            << " (" << p.rings << " rings, " << p.rounds << " rounds), -" << p.removedFaces.size() << " +"
+            << p.newFaces.size() << " quads, " << p.seamVertices << " seam vertices\n";
+  const StitchableCage before = s.cage;
+  applyCagePatch(s.mesh, state.map, p, s.cage);
+  QuadExtractionStage global = runQuadExtraction(s.mesh, state.map);
+  PolyMesh stitched = cagePolyMesh(s.cage);
+  expectSameQuads(stitched, global.quads, what);
+  EXPECT_EQ(s.cage.clean, global.report.clean()) << what;
+  EXPECT_EQ(r.quads.report.clean(), global.report.clean()) << what;
+  EXPECT_EQ(r.quads.report.stats.nonQuads, global.report.stats.nonQuads) << what;
+  EXPECT_EQ(r.quads.report.stats.faces, global.report.stats.faces) << what;
+  EXPECT_EQ(r.quads.report.defectTriangles, global.report.defectTriangles) << what;
+  if (global.report.clean()) EXPECT_TRUE(manifoldQuads(stitched)) << what;
+  if (!p.global) {
+    // Outside the patch the old quads are kept: same slots, same vertices, same positions.
+    std::set<int> removed(p.removedFaces.begin(), p.removedFaces.end());
+    int changedKept = 0;
+    for (size_t f = 0; f < before.faces.size(); ++f) {
+      if (before.faces[f].empty() || removed.count(static_cast<int>(f))) continue;
+      changedKept += s.cage.faces[f] != before.faces[f];
+      for (int v : before.faces[f]) changedKept += s.cage.position[v] != before.position[v];
+    }
+    EXPECT_EQ(changedKept, 0) << what << ": kept quads moved";
+    // And the stitched cage's index is what a fresh global one gives.
+    StitchableCage fresh = makeStitchableCage(s.mesh, state.map, global);
+    EXPECT_EQ(fresh.aliveFaces, s.cage.aliveFaces) << what;
+  }
+  s.state = std::move(state);
+  return !p.global;
+}
+
+std::vector<FaceDirection> turned(const Fixture& s, int center, int rings, double angle) {
+  std::vector<FaceDirection> d;
+  for (int f : growFaces(s.mesh, {center}, rings)) d.push_back({f, s.state.field.theta[f] + angle, ConstraintSource::User});
+  return d;
+}
+
+void randomOperations(const char* name, int targetFaces, int operations, unsigned seed) {
+  Fixture s = setup(name, targetFaces);
+  ASSERT_TRUE(s.cage.valid());
+  std::mt19937 random(seed);
+  int stitched = 0;
+  for (int k = 0; k < operations; ++k) {
+    const int center = std::uniform_int_distribution<int>(0, static_cast<int>(s.mesh.n_faces()) - 1)(random);
+    const int rings = std::uniform_int_distribution<int>(4, 10)(random);
+    const double angle = std::uniform_real_distribution<double>(-0.6, 0.6)(random);
+    stitched += operateAndCompare(s, growFaces(s.mesh, {center}, rings), k % 3 == 2 ? std::vector<FaceDirection>{}
+                                                                                     : turned(s, center, 2, angle),
+                                  std::string(name) + " op " + std::to_string(k));
+  }
+  EXPECT_GT(stitched, 0) << name << ": no operation was stitched";
+}
+
+}  // namespace
+
+TEST(Stitch, RandomRegionsSpotEqualGlobal) { randomOperations("spot.obj", 1200, 4, 7); }
+TEST(Stitch, RandomRegionsKittenEqualGlobal) { randomOperations("kitten.obj", 1200, 3, 11); }
+TEST(Stitch, RandomRegionsFertilityEqualGlobal) { randomOperations("fertility.obj", 1500, 3, 5); }
+
+TEST(Stitch, RegionAroundASingularityEqualsGlobal) {
+  Fixture s = setup("kitten.obj", 1200);
+  ASSERT_FALSE(s.state.singularVertices.empty());
+  int done = 0;
+  for (size_t k = 0; k < s.state.singularVertices.size() && done < 2; k += 3) {
+    auto v = s.mesh.vertex_handle(s.state.singularVertices[k]);
+    int face = -1;
+    for (auto f : OpenMesh::make_smart(v, s.mesh).faces()) face = f.idx();
+    // Reparameterize (a singularity at an integer point inside the region), then turn.
+    operateAndCompare(s, growFaces(s.mesh, {face}, 8), {}, "kitten singularity reparameterize");
+    operateAndCompare(s, growFaces(s.mesh, {face}, 8), turned(s, face, 3, 0.4), "kitten singularity turn");
+    ++done;
+  }
+}
+
+TEST(Stitch, RegionTouchingTheMeshBoundaryEqualsGlobal) {
+  Fixture s = setup("camelhead.obj", 1200);
+  int boundaryFace = -1;
+  for (auto f : s.mesh.faces())
+    if (s.mesh.is_boundary(f)) boundaryFace = f.idx();
+  ASSERT_GE(boundaryFace, 0);
+  std::vector<int> faces = growFaces(s.mesh, {boundaryFace}, 8);
+  ASSERT_TRUE(makeRegion(s.mesh, faces).touchesMeshBoundary);
+  int inner = growFaces(s.mesh, {boundaryFace}, 4).back();
+  std::vector<FaceDirection> d;
+  for (const FaceDirection& x : turned(s, inner, 1, 0.3))
+    if (!s.mesh.is_boundary(s.mesh.face_handle(x.face))) d.push_back(x);
+  operateAndCompare(s, faces, {}, "camelhead boundary reparameterize");
+  operateAndCompare(s, faces, d, "camelhead boundary turn");
+}
+
+TEST(Stitch, ForcedFallbackEqualsGlobal) {
+  Fixture s = setup("spot.obj", 1200);
+  const int center = static_cast<int>(s.mesh.n_faces()) / 3;
+  EXPECT_FALSE(operateAndCompare(s, growFaces(s.mesh, {center}, 8), turned(s, center, 2, 0.5), "spot forced", true));
+  // After the fallback the cage is rebuilt and stitching works again.
+  EXPECT_TRUE(operateAndCompare(s, growFaces(s.mesh, {center}, 8), turned(s, center, 2, -0.4), "spot after fallback"));
+}
