@@ -13,6 +13,7 @@
 #include <random>
 #include <set>
 
+#include "TestMeshes.h"
 #include "TestPaths.h"
 #include "local/LocalRemesh.h"
 #include "mesh/MeshIO.h"
@@ -30,9 +31,9 @@ struct Fixture {
   StitchableCage cage;
 };
 
-Fixture setup(const char* name, int targetFaces) {
+Fixture setup(TriMesh mesh, int targetFaces) {
   Fixture s;
-  s.mesh = loadTriMesh(quadcage::test::samplePath(name)).mesh;
+  s.mesh = std::move(mesh);
   s.stage = runFieldStage(s.mesh, {});
   s.miq.targetFaces = targetFaces;
   MapStage map = runMapStage(s.mesh, s.stage, s.miq, false);
@@ -42,6 +43,9 @@ Fixture setup(const char* name, int targetFaces) {
   s.state.extractionClean = quads.report.clean();
   s.cage = makeStitchableCage(s.mesh, s.state.map, quads);
   return s;
+}
+Fixture setup(const char* name, int targetFaces) {
+  return setup(loadTriMesh(quadcage::test::samplePath(name)).mesh, targetFaces);
 }
 
 double scaleOf(const PolyMesh& m) {
@@ -124,7 +128,9 @@ bool operateAndCompare(Fixture& s, const std::vector<int>& faces, const std::vec
   std::cout << "[ stitch ] " << what << ": " << (p.global ? "global (" + p.fallbackReason + ")" : "stitched")
             << ", changed " << p.changedTriangles << ", dirty " << p.dirtyTriangles << ", patch " << p.patchTriangles
             << " (" << p.rings << " rings, " << p.rounds << " rounds), -" << p.removedFaces.size() << " +"
-            << p.newFaces.size() << " quads, " << p.seamVertices << " seam vertices\n";
+            << p.newFaces.size() << " quads, " << p.seamVertices << " seam vertices";
+  for (const auto& why : p.retries) std::cout << "; grown: " << why;
+  std::cout << "\n";
   const StitchableCage before = s.cage;
   applyCagePatch(s.mesh, state.map, p, s.cage);
   QuadExtractionStage global = runQuadExtraction(s.mesh, state.map);
@@ -198,19 +204,30 @@ TEST(Stitch, RegionAroundASingularityEqualsGlobal) {
 }
 
 TEST(Stitch, RegionTouchingTheMeshBoundaryEqualsGlobal) {
+  // A square patch (camelhead's global cage has defects all along its boundary, and
+  // stitching falls back to the global extraction near old defects).
+  Fixture s = setup(quadcage::test::makeGridPatch(40, 1.0), 150);
+  ASSERT_TRUE(s.state.extractionClean);
+  int stitched = 0;
+  for (int corner : {0, 40 * 20 * 2 + 1}) {  // a face at the patch's corner, one at the middle of an edge
+    std::vector<int> faces = growFaces(s.mesh, {corner}, 8);
+    ASSERT_TRUE(makeRegion(s.mesh, faces).touchesMeshBoundary);
+    std::vector<FaceDirection> d;
+    for (const FaceDirection& x : turned(s, growFaces(s.mesh, {corner}, 4).back(), 1, 0.3))
+      if (!s.mesh.is_boundary(s.mesh.face_handle(x.face))) d.push_back(x);
+    stitched += operateAndCompare(s, faces, {}, "grid boundary reparameterize");
+    stitched += operateAndCompare(s, faces, d, "grid boundary turn");
+  }
+  EXPECT_GT(stitched, 0) << "no boundary operation was stitched";
+}
+
+TEST(Stitch, NearOldDefectsFallsBackToTheGlobalResult) {
   Fixture s = setup("camelhead.obj", 1200);
+  ASSERT_FALSE(s.cage.clean);
   int boundaryFace = -1;
   for (auto f : s.mesh.faces())
     if (s.mesh.is_boundary(f)) boundaryFace = f.idx();
-  ASSERT_GE(boundaryFace, 0);
-  std::vector<int> faces = growFaces(s.mesh, {boundaryFace}, 8);
-  ASSERT_TRUE(makeRegion(s.mesh, faces).touchesMeshBoundary);
-  int inner = growFaces(s.mesh, {boundaryFace}, 4).back();
-  std::vector<FaceDirection> d;
-  for (const FaceDirection& x : turned(s, inner, 1, 0.3))
-    if (!s.mesh.is_boundary(s.mesh.face_handle(x.face))) d.push_back(x);
-  operateAndCompare(s, faces, {}, "camelhead boundary reparameterize");
-  operateAndCompare(s, faces, d, "camelhead boundary turn");
+  operateAndCompare(s, growFaces(s.mesh, {boundaryFace}, 8), {}, "camelhead boundary reparameterize");
 }
 
 TEST(Stitch, ForcedFallbackEqualsGlobal) {

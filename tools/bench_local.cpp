@@ -1,12 +1,14 @@
 // Per-stage timing of a local remeshing operation (thesis table 4.2) against the region
 // size: bench_local MESH [--faces N] [--regions 2800,5500,11000,22000] [--repeat K]
 //                        [--turn ANGLE] [--no-extract] [--complex | --warm] [--grow R]
+//                        [--global-extraction]
 // The global pipeline runs once (field with the default constraints, MIQ map for N
 // quads, extraction). Then per region size: a disk of faces grown ring by ring around
 // one centre face until it holds at least that many faces, and one local operation on
 // it: without constraint changes (a reparameterization, as the thesis' tables), or with
 // the directions of the centre's 2-ring turned by ANGLE radians (--turn). Printed per
-// run: the region, success / grow rounds, wall seconds of field / cut / param (combing,
+// run: the region, success / grow rounds, the extraction (stitched into the cage of the
+// global extraction, session/CageStitching.h, unless --global-extraction), wall seconds of field / cut / param (combing,
 // assembly, solve, repair) / extraction / validation / total, flips, residuals.
 #include <algorithm>
 #include <chrono>
@@ -45,7 +47,7 @@ int main(int argc, char** argv) {
   const std::string path = argv[1];
   int targetFaces = 10000, repeat = 1;
   double turn = 0;
-  bool extract = true, complexField = false, warmStart = false;
+  bool extract = true, complexField = false, warmStart = false, stitch = true;
   int growRounds = 3;
   std::vector<int> sizes = {2800, 5500, 11000, 22000};
   for (int k = 2; k < argc; ++k) {
@@ -57,6 +59,7 @@ int main(int argc, char** argv) {
     else if (arg == "--turn" && (value = next())) turn = std::atof(value);
     else if (arg == "--no-extract") extract = false;
     else if (arg == "--complex") complexField = true;
+    else if (arg == "--global-extraction") stitch = false;
     else if (arg == "--warm") warmStart = true;
     else if (arg == "--grow" && (value = next())) growRounds = std::atoi(value);
     else if (arg == "--regions" && (value = next())) {
@@ -83,6 +86,9 @@ int main(int argc, char** argv) {
     const double extractSeconds = since(t);
     state.nonQuadFaces = quads.report.stats.nonQuads;
     state.extractionClean = quads.report.clean();
+    t = Clock::now();
+    const StitchableCage cage = makeStitchableCage(mesh, state.map, quads);
+    std::printf("cage index (uv balls of %zu vertices): %.3f s\n", cage.key.size(), since(t));
     std::printf("%s: %zu faces, %zu singularities; global: field stage %.3f s, map %.3f s (%d flipped), extraction "
                 "%.3f s (%s, %d non-quads)\n",
                 path.c_str(), size_t(mesh.n_faces()), stage.singularVertices.size(), fieldSeconds, mapSeconds,
@@ -135,6 +141,7 @@ int main(int argc, char** argv) {
         options.param.miq = miq;
         options.extract = extract;
         options.maxGrowRounds = growRounds;
+        if (stitch) options.cage = &cage;
         if (complexField) options.field.field.solver = FieldSolverKind::Complex;
         options.field.field.warmStart = warmStart;
         if (turn != 0)
@@ -157,6 +164,14 @@ int main(int argc, char** argv) {
                       result.field.solve.integerVariables, result.field.solve.realVariables, result.param.variables,
                       result.param.integerVariables, result.param.solver.freeIntegers, result.param.constraints,
                       result.param.solver.seconds);
+        }
+        if (stitch && result.success) {
+          const CagePatch& c = result.cagePatch;
+          std::printf("  extraction: %s%s, changed %d, dirty %d, patch %d triangles (%d rings, %d rounds), -%zu +%zu "
+                      "quads; s: patch %.4f, patch extraction %.4f, balls+seam %.4f, global %.4f\n",
+                      c.global ? "global: " : "stitched", c.fallbackReason.c_str(), c.changedTriangles,
+                      c.dirtyTriangles, c.patchTriangles, c.rings, c.rounds, c.removedFaces.size(), c.newFaces.size(),
+                      c.secondsPatch, c.secondsExtraction, c.secondsBalls, c.secondsGlobal);
         }
         for (size_t k = 0; k < result.failures.size(); ++k)
           std::printf("  attempt %zu failed: %s\n", k + 1, result.failures[k].c_str());

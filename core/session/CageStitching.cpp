@@ -70,6 +70,7 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     patch.patchTriangles = diagnostics.patchTriangles;
     patch.rings = diagnostics.rings;
     patch.rounds = diagnostics.rounds;
+    patch.retries = diagnostics.retries;
     patch.global = true;
     patch.fallbackReason = std::move(why);
     patch.globalExtraction = extract::extractQuads(makeExtractionInput(mesh, newMap), options.extraction);
@@ -173,6 +174,26 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
       patchList.insert(patchList.end(), next.begin(), next.end());
       frontier.swap(next);
     }
+    // The patch must be a manifold mesh: a vertex it meets in more than one fan
+    // (pinched between two arms of the patch) gets all its faces.
+    for (size_t k = 0; k < patchList.size(); ++k)
+      for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(patchList[k])), mesh).vertices()) {
+        int entries = 0;
+        bool previous = false, first = true, firstIn = false;
+        for (auto h : v.outgoing_halfedges()) {
+          const bool in = !h.is_boundary() && inPatch[h.face().idx()];
+          if (first) firstIn = in, first = false;
+          else if (in && !previous) ++entries;
+          previous = in;
+        }
+        if (firstIn && !previous) ++entries;  // the cyclic step from the last to the first
+        if (entries <= 1) continue;
+        for (auto g : v.faces())
+          if (!inPatch[g.idx()]) {
+            inPatch[g.idx()] = 1;
+            patchList.push_back(g.idx());
+          }
+      }
     if (patchList.size() > options.maxPatchFraction * triangles) return global("the patch would be most of the mesh");
     std::sort(patchList.begin(), patchList.end());
     for (int f : cage.defectTriangles)
@@ -195,8 +216,12 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     auto t2 = Clock::now();
     extract::ExtractionOptions xo = options.extraction;
     xo.coordinateBound = largest;
-    const extract::QuadExtractionResult x =
-        extract::extractQuads(makePatchExtractionInput(mesh, newMap, patchList, patchVertices, vertexScratch), xo);
+    extract::QuadExtractionResult x;
+    try {
+      x = extract::extractQuads(makePatchExtractionInput(mesh, newMap, patchList, patchVertices, vertexScratch), xo);
+    } catch (const std::exception& e) {
+      return global(std::string("the patch could not be extracted: ") + e.what());
+    }
     patch.secondsExtraction += since(t2);
 
     auto t3 = Clock::now();
@@ -341,6 +366,7 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
       return patch;
     }
     lastProblem = problem;
+    patch.retries.push_back(problem);
     rings = static_cast<int>(std::ceil(rings * options.growFactor));
   }
   return global("no consistent patch after " + std::to_string(options.maxGrowRounds + 1) + " rounds (" + lastProblem + ")");

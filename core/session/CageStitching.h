@@ -29,7 +29,7 @@ namespace quadcage {
 struct StitchOptions {
   extract::ExtractionOptions extraction;
   bool forceGlobal = false;
-  double marginGridUnits = 2.5;   // patch rings: this many grid units beyond D (mean uv edge length)
+  double marginGridUnits = 3.5;   // patch rings: this many grid units beyond D (mean uv edge length)
   int maxGrowRounds = 3;          // patch growths before the global fallback
   double growFactor = 1.6;
   double maxPatchFraction = 0.6;  // a larger patch extracts globally
@@ -57,6 +57,7 @@ struct CagePatch {
   // Diagnostics.
   int changedTriangles = 0, dirtyTriangles = 0, patchTriangles = 0, exactTriangles = 0, rings = 0, rounds = 0;
   int seamVertices = 0;
+  std::vector<std::string> retries;    // why each grown round was needed
   double secondsPatch = 0, secondsExtraction = 0, secondsBalls = 0, secondsStitch = 0, secondsGlobal = 0;
 };
 
