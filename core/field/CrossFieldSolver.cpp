@@ -53,13 +53,22 @@ FieldSetup prepare(const TriMesh& mesh, const SurfaceGeometry& geometry, const F
   std::vector<double> distance(nf, std::numeric_limits<double>::infinity());
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  // Only fixed faces next to a free one can root a forest edge; the others (most of
+  // the mesh for a local scope) are done at once instead of passing the queue, which
+  // pops equal distances by face index, so the forest is the same.
+  std::vector<char> done(nf, 0);
   for (size_t f = 0; f < nf; ++f)
     if (isFixed(s.fixedTheta[f])) {
-      distance[f] = 0;
-      queue.push({0.0, static_cast<int>(f)});
       ++s.fixedFaces;
+      bool freeNeighbour = false;
+      for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+        auto g = h.opp().face();
+        freeNeighbour = freeNeighbour || (g.is_valid() && !isFixed(s.fixedTheta[g.idx()]));
+      }
+      distance[f] = 0;
+      if (freeNeighbour) queue.push({0.0, static_cast<int>(f)});
+      else done[f] = 1;
     }
-  std::vector<char> done(nf, 0);
   size_t nextSeed = 0;
   while (true) {
     while (!queue.empty()) {
