@@ -64,6 +64,7 @@ Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 
   s.state = makeLocalState(field, map);
   s.state.nonQuadFaces = quads.report.stats.nonQuads;
   s.state.extractionClean = quads.report.clean();
+  s.cage = makeStitchableCage(s.mesh, s.state.map, quads);
   s.quads = std::move(quads.quads);
   return s;
 }
@@ -117,15 +118,20 @@ EditKind editKindOf(SingularityEditKind kind) {
   return EditKind::MoveSingularity;
 }
 
-void recordSessionEdit(Session& s, EditKind kind, const LocalState& before, PolyMesh* quads) {
+void recordSessionEdit(Session& s, EditKind kind, const LocalState& before, LocalRemeshResult* remesh, bool stitched) {
   SessionEdit edit;
   edit.kind = kind;
   edit.delta = makeStateDelta(before, s.state);
-  if (quads) {
-    edit.quads = std::move(s.quads);
-    s.quads = std::move(*quads);
-  } else {
+  if (!remesh) {
     edit.quads = s.quads;
+  } else if (stitched) {
+    edit.quads = std::move(s.quads);
+    applyCagePatch(s.mesh, s.state.map, remesh->cagePatch, s.cage);
+    s.quads = cagePolyMesh(s.cage);
+  } else {
+    edit.quads = std::move(s.quads);
+    if (s.stitch) s.cage = makeStitchableCage(s.mesh, s.state.map, remesh->quads);
+    s.quads = std::move(remesh->quads.quads);
   }
   s.undo.push_back(std::move(edit));
   s.redo.clear();
@@ -134,21 +140,23 @@ void recordSessionEdit(Session& s, EditKind kind, const LocalState& before, Poly
 BrushResult applyBrush(Session& s, const std::vector<SurfaceSample>& samples, BrushOptions options) {
   options.remesh.param.miq = sessionMiqOptions(s);
   options.remesh.extract = true;  // the session's quad mesh follows every operation
+  options.remesh.cage = s.stitch && s.cage.valid() ? &s.cage : nullptr;
   const LocalState before = s.state;
   BrushResult r = applyBrush(s.mesh, s.geometry, s.state, samples, options);
   if (!r.remesh.success) return r;
-  recordSessionEdit(s, editKindOf(options.kind), before, &r.remesh.quads.quads);
+  recordSessionEdit(s, editKindOf(options.kind), before, &r.remesh, options.remesh.cage != nullptr);
   return r;
 }
 
 SingularityEditResult editSingularities(Session& s, SingularityEditOptions options) {
   options.remesh.param.miq = sessionMiqOptions(s);
   options.remesh.extract = true;
+  options.remesh.cage = s.stitch && s.cage.valid() ? &s.cage : nullptr;
   const LocalState before = s.state;
   SingularityEditResult r = editSingularities(s.mesh, s.geometry, s.state, options);
   if (!r.remesh.success) return r;
   const bool remeshed = options.kind != SingularityEditKind::Pin && options.kind != SingularityEditKind::Unpin;
-  recordSessionEdit(s, editKindOf(options.kind), before, remeshed ? &r.remesh.quads.quads : nullptr);
+  recordSessionEdit(s, editKindOf(options.kind), before, remeshed ? &r.remesh : nullptr, options.remesh.cage != nullptr);
   return r;
 }
 
@@ -158,6 +166,7 @@ bool undo(Session& s) {
   s.undo.pop_back();
   applyStateDelta(s.state, edit.delta, false);
   std::swap(s.quads, edit.quads);
+  s.cage = StitchableCage{};  // rebuilt by the next brush
   s.redo.push_back(std::move(edit));
   return true;
 }
@@ -168,6 +177,7 @@ bool redo(Session& s) {
   s.redo.pop_back();
   applyStateDelta(s.state, edit.delta, true);
   std::swap(s.quads, edit.quads);
+  s.cage = StitchableCage{};
   s.undo.push_back(std::move(edit));
   return true;
 }

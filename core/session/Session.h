@@ -12,6 +12,7 @@
 #include "edit/SingularityEdit.h"
 #include "session/Pipeline.h"
 #include "session/QuadExtractionStage.h"
+#include "session/StitchableCage.h"
 #include "session/StateDelta.h"
 
 namespace quadcage {
@@ -44,6 +45,10 @@ struct Session {
   SessionSettings settings;
   LocalState state;
   PolyMesh quads;
+  // quads with what local re-extraction stitches into (not saved; rebuilt by the next
+  // global extraction when missing: after loading, undo or redo).
+  StitchableCage cage;
+  bool stitch = true;           // false: every brush extracts globally
   std::vector<SessionEdit> undo, redo;  // back() is the next to undo / redo
 };
 
@@ -77,10 +82,13 @@ BrushResult applyBrush(Session& session, const std::vector<SurfaceSample>& sampl
 SingularityEditResult editSingularities(Session& session, SingularityEditOptions options);
 
 // Puts one successful operation on the undo stack (redo is cleared): `before` is the
-// state before it (session.state is the state after); `quads`, when given, replaces the
-// session's quad mesh (nullptr: the quad mesh did not change). For every operation
-// that changes session.state (brushes, singularity operations, feature lines).
-void recordSessionEdit(Session& session, EditKind kind, const LocalState& before, PolyMesh* quads);
+// state before it (session.state is the state after); `remesh`, when given, brings the
+// new quad mesh: its cage patch stitched into session.cage when `stitched` (the
+// operation ran with options.remesh.cage = &session.cage), else its global extraction
+// (nullptr: the quad mesh did not change). For every operation that changes
+// session.state (brushes, singularity operations, feature lines).
+void recordSessionEdit(Session& session, EditKind kind, const LocalState& before, LocalRemeshResult* remesh,
+                       bool stitched);
 
 bool undo(Session& session);  // false: nothing to undo
 bool redo(Session& session);
