@@ -30,7 +30,8 @@ const std::array<float, 3>& crossColour(ConstraintSource source) {
     case ConstraintSource::Boundary: return style::kCrossBoundary;
     case ConstraintSource::Feature: return style::kCrossFeature;
     case ConstraintSource::Curvature: return style::kCrossCurvature;
-    case ConstraintSource::User: return style::kCrossUser;
+    case ConstraintSource::User:
+    case ConstraintSource::FeatureLine: return style::kCrossUser;
   }
   return style::kCrossFree;
 }

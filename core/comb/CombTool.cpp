@@ -10,12 +10,15 @@ const char* toString(BrushKind kind) {
     case BrushKind::Comb: return "comb";
     case BrushKind::Erase: return "erase";
     case BrushKind::Reparameterize: return "reparameterize";
+    case BrushKind::FeatureLine: return "feature-line";
   }
   return "?";
 }
 
 BrushResult applyBrush(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
                        const std::vector<SurfaceSample>& samples, const BrushOptions& options) {
+  if (options.kind == BrushKind::FeatureLine)
+    throw std::invalid_argument("a feature line is not a brush (comb/FeatureLine.h: applyFeatureLine)");
   if (samples.empty()) throw std::invalid_argument("the stroke has no sample on the surface");
   BrushResult result;
   result.radius = options.radius > 0 ? options.radius : defaultStrokeRadius(1.0 / state.map.scale);
@@ -29,6 +32,15 @@ BrushResult applyBrush(const TriMesh& mesh, const SurfaceGeometry& geometry, Loc
     result.directions = strokeConstraints(geometry, result.sampleDirections);
     if (result.directions.empty())
       throw std::invalid_argument("the stroke gives no direction (all its samples project onto one point)");
+    // The faces along a hard feature line keep the line's direction (its iso-line needs it).
+    if (!state.constraints.lineEdge.empty()) {
+      const std::vector<char> hard = hardLineFaces(mesh, state.constraints);
+      result.directions.erase(std::remove_if(result.directions.begin(), result.directions.end(),
+                                             [&](const FaceDirection& d) { return hard[d.face] != 0; }),
+                              result.directions.end());
+      if (result.directions.empty())
+        throw std::invalid_argument("the stroke runs only over faces held by a hard feature line");
+    }
     remesh.directions = result.directions;
   }
   const bool clear = options.kind == BrushKind::Erase || (options.kind == BrushKind::Comb && !options.keepConstraints);
@@ -36,17 +48,10 @@ BrushResult applyBrush(const TriMesh& mesh, const SurfaceGeometry& geometry, Loc
     result.remesh = localRemesh(mesh, geometry, state, remesh);
     return result;
   }
-  // Clearing User constraints only: done on a copy, so a rolled-back operation leaves
-  // `state` (constraints included) exactly as it was.
-  std::vector<char> inRegion(mesh.n_faces(), 0);
-  for (int f : result.region.faces) inRegion[f] = 1;
+  // Clearing User (and soft feature line) constraints only: done on a copy, so a
+  // rolled-back operation leaves `state` (constraints included) exactly as it was.
   LocalState next = state;
-  auto& d = next.constraints.directions;
-  const size_t before = d.size();
-  d.erase(std::remove_if(d.begin(), d.end(),
-                         [&](const FaceDirection& c) { return c.source == ConstraintSource::User && inRegion[c.face]; }),
-          d.end());
-  result.clearedConstraints = static_cast<int>(before - d.size());
+  result.clearedConstraints = clearBrushConstraints(mesh, next.constraints, result.region.faces);
   result.remesh = localRemesh(mesh, geometry, next, remesh);
   if (result.remesh.success) state = std::move(next);
   return result;

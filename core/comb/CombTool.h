@@ -5,8 +5,10 @@
 //   earlier User constraints are kept (and replaced only on the same face) or cleared;
 // - erase: the region's User constraints are cleared;
 // - reparameterize: the region is recomputed without changing any constraint.
-// Only User constraints are ever cleared: boundary, feature and curvature constraints
-// come from the geometry and would be asked for again by the next global run.
+// Only User (and soft FeatureLine) constraints are ever cleared: boundary, feature and
+// curvature constraints come from the geometry and would be asked for again by the
+// next global run; the faces along a hard feature line keep their direction (a comb
+// over them does not replace it either).
 #include <string>
 #include <vector>
 
@@ -17,7 +19,8 @@
 
 namespace quadcage {
 
-enum class BrushKind { Comb, Erase, Reparameterize };
+// FeatureLine is no brush: it names the session edit of comb/FeatureLine.h.
+enum class BrushKind { Comb, Erase, Reparameterize, FeatureLine };
 const char* toString(BrushKind kind);
 
 struct BrushOptions {

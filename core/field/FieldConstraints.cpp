@@ -13,6 +13,7 @@ const char* toString(ConstraintSource source) {
     case ConstraintSource::Feature: return "feature";
     case ConstraintSource::Curvature: return "curvature";
     case ConstraintSource::User: return "user";
+    case ConstraintSource::FeatureLine: return "feature-line";
   }
   return "unknown";
 }
@@ -20,6 +21,44 @@ const char* toString(ConstraintSource source) {
 int FieldConstraints::count(ConstraintSource source) const {
   return static_cast<int>(std::count_if(directions.begin(), directions.end(),
                                         [&](const FaceDirection& d) { return d.source == source; }));
+}
+
+int FieldConstraints::lineEdges() const { return static_cast<int>(std::count(lineEdge.begin(), lineEdge.end(), 1)); }
+
+std::vector<char> hardLineFaces(const TriMesh& mesh, const FieldConstraints& constraints) {
+  std::vector<char> faces(mesh.n_faces(), 0);
+  if (constraints.lineEdge.size() != mesh.n_edges()) return faces;
+  for (auto e : mesh.edges()) {
+    if (!constraints.lineEdge[e.idx()]) continue;
+    for (auto h : {e.h0(), e.h1()})
+      if (!h.is_boundary()) faces[h.face().idx()] = 1;
+  }
+  return faces;
+}
+
+int clearBrushConstraints(const TriMesh& mesh, FieldConstraints& constraints, const std::vector<int>& faces) {
+  std::vector<char> clear(mesh.n_faces(), 0);
+  for (int f : faces)
+    if (f >= 0 && f < static_cast<int>(clear.size())) clear[f] = 1;
+  const std::vector<char> hard = hardLineFaces(mesh, constraints);
+  auto& d = constraints.directions;
+  const size_t before = d.size();
+  d.erase(std::remove_if(d.begin(), d.end(),
+                         [&](const FaceDirection& c) {
+                           return clear[c.face] && (c.source == ConstraintSource::User ||
+                                                    (c.source == ConstraintSource::FeatureLine && !hard[c.face]));
+                         }),
+          d.end());
+  return static_cast<int>(before - d.size());
+}
+
+std::vector<char> withLineEdges(const std::vector<char>& base, const FieldConstraints& constraints) {
+  if (constraints.lineEdge.empty() || std::find(constraints.lineEdge.begin(), constraints.lineEdge.end(), 1) == constraints.lineEdge.end())
+    return base;
+  std::vector<char> edges = base;
+  edges.resize(constraints.lineEdge.size(), 0);
+  for (size_t e = 0; e < edges.size(); ++e) edges[e] = edges[e] || constraints.lineEdge[e];
+  return edges;
 }
 
 namespace {

@@ -10,7 +10,9 @@
 
 namespace quadcage {
 
-enum class ConstraintSource { Boundary, Feature, Curvature, User };
+// FeatureLine: a face next to a line the user drew (comb/FeatureLine.h), parallel to
+// the line's mesh edge; brushes clear it like User (not next to a hard line edge).
+enum class ConstraintSource { Boundary, Feature, Curvature, User, FeatureLine };
 const char* toString(ConstraintSource source);
 
 struct FaceDirection {
@@ -42,8 +44,23 @@ struct FieldConstraintOptions {
 struct FieldConstraints {
   std::vector<FaceDirection> directions;  // at most one per face (priority: user, boundary, feature, curvature)
   std::vector<char> featureEdge;          // per edge: sharp feature
+  // Per edge: on a hard feature line the user drew (empty: none). Unlike featureEdge
+  // (used only with the session's --features) always an iso-line of the map.
+  std::vector<char> lineEdge;
   int count(ConstraintSource source) const;
+  int lineEdges() const;
 };
+
+// Faces with an edge on a hard feature line (their directions hold the line's iso-line).
+std::vector<char> hardLineFaces(const TriMesh& mesh, const FieldConstraints& constraints);
+
+// Removes the User and FeatureLine directions of the given faces that a brush may clear
+// (not those next to a hard line); returns how many.
+int clearBrushConstraints(const TriMesh& mesh, FieldConstraints& constraints, const std::vector<int>& faces);
+
+// The flags `base` (per edge, or empty) or-ed with the hard line edges of `constraints`
+// (the edges a map must put on iso-lines).
+std::vector<char> withLineEdges(const std::vector<char>& base, const FieldConstraints& constraints);
 
 FieldConstraints collectFieldConstraints(const TriMesh& mesh, const SurfaceGeometry& geometry,
                                          const FieldConstraintOptions& options);

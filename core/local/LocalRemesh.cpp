@@ -20,6 +20,12 @@ FieldConstraints changedConstraints(const FieldConstraints& current, const Regio
                                     const LocalRemeshOptions& options) {
   FieldConstraints next;
   next.featureEdge = current.featureEdge;
+  next.lineEdge = current.lineEdge;
+  if (!options.lineEdges.empty()) {
+    next.lineEdge.resize(region.edgeRole.size(), 0);
+    for (int e : options.lineEdges)
+      if (e >= 0 && e < static_cast<int>(next.lineEdge.size())) next.lineEdge[e] = 1;
+  }
   std::vector<char> replaced(region.faceRole.size(), 0);
   for (const FaceDirection& d : options.directions)
     if (d.face >= 0 && d.face < static_cast<int>(replaced.size())) replaced[d.face] = 1;
@@ -83,8 +89,10 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       }
       // Map.
       auto t3 = Clock::now();
+      LocalParamOptions param = options.param;
+      param.miq.featureEdges = withLineEdges(param.miq.featureEdges, next.constraints);
       result.param = computeLocalParametrization(mesh, geometry, region, next.field, next.cut, next.singularVertices,
-                                                 state.combed, state.map, options.param);
+                                                 state.combed, state.map, param);
       next.combed = std::move(result.param.combed);
       next.map = std::move(result.param.map);
       t.param = since(t3);
@@ -112,6 +120,16 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
           if (!h.is_boundary() && region.faceRole[h.face().idx()] == RegionRole::Inner)
             check.integerResidual = std::max(check.integerResidual, gridDistance(next.map.cornerUv[h.idx()]));
       }
+      if (!next.constraints.lineEdge.empty())
+        for (int f : region.innerFaces)
+          for (auto hh : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+            if (!next.constraints.lineEdge[hh.edge().idx()]) continue;
+            const Uv& a = next.map.cornerUv[hh.prev().idx()];
+            const Uv& b = next.map.cornerUv[hh.idx()];
+            const double r = std::min(std::fabs(a[0] - b[0]) + std::fabs(a[0] - std::round(a[0])),
+                                      std::fabs(a[1] - b[1]) + std::fabs(a[1] - std::round(a[1])));
+            check.lineResidual = std::max(check.lineResidual, r);
+          }
       t.validation = since(t4);
       std::ostringstream why;
       if (!check.cutValid) why << "a singularity is off the cut; ";
@@ -124,6 +142,8 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
         why << "; ";
       }
       if (!(check.integerResidual <= options.integerTolerance)) why << "singularities off the grid by " << check.integerResidual << "; ";
+      if (!(check.lineResidual <= options.integerTolerance))
+        why << "hard feature line edges off their iso-line by " << check.lineResidual << "; ";
       // Extraction (global; the map outside is unchanged, so its defects are too).
       if (why.str().empty() && options.extract) {
         auto t5 = Clock::now();
@@ -170,7 +190,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
   // Every attempt failed: the state was never written. Say why.
   result.rolledBack = true;
   std::ostringstream msg;
-  const bool constraintsChanged = !options.directions.empty() || options.clearInnerConstraints;
+  const bool constraintsChanged = !options.directions.empty() || options.clearInnerConstraints || !options.lineEdges.empty();
   if (firstRegionSingularities == 1 && constraintsChanged)
     msg << "a region with a single singularity cannot move it (Peng et al. 2011): ";
   else if (firstRegionSingularities == 2 && result.field.regionSingularitiesAfter < 2)

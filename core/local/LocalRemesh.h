@@ -25,6 +25,10 @@ struct LocalRemeshOptions {
   // clearInnerConstraints, the state's constraints on inner faces are dropped first.
   std::vector<FaceDirection> directions;
   bool clearInnerConstraints = false;
+  // Edges that become hard feature-line edges (FieldConstraints::lineEdge). The
+  // state's line edges (old and new) are iso-lines of the map (added to
+  // param.miq.featureEdges).
+  std::vector<int> lineEdges;
   int maxGrowRounds = 3;    // retries on a grown region
   int ringWidth = 2;        // face rings added per retry
   LocalFieldOptions field;
@@ -41,6 +45,9 @@ struct LocalValidation {
   int flippedInner = 0;
   double seamlessResidual = 0;  // over inner and boundary edges
   double integerResidual = 0;   // singular vertices of the region
+  // Hard feature line edges of inner faces: how far from an integer iso-line (per edge
+  // and inner face, the better coordinate: |difference along the edge| + off the grid).
+  double lineResidual = 0;
   bool cutValid = true;         // singularities of the region on the cut
   int regionDefects = 0;        // extraction defect triangles in inner or outer faces
   int nonQuads = -1;            // of the whole extraction (-1: not extracted)

@@ -21,7 +21,8 @@ namespace {
 // Bitwise: -0.0 != 0.0 and NaN == NaN, as a memcmp sees them.
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool sameConstraints(const FieldConstraints& a, const FieldConstraints& b) {
-  if (a.directions.size() != b.directions.size() || a.featureEdge != b.featureEdge) return false;
+  if (a.directions.size() != b.directions.size() || a.featureEdge != b.featureEdge || a.lineEdge != b.lineEdge)
+    return false;
   for (size_t i = 0; i < a.directions.size(); ++i)
     if (a.directions[i].face != b.directions[i].face || !sameBits(a.directions[i].theta, b.directions[i].theta) ||
         a.directions[i].source != b.directions[i].source)

@@ -26,6 +26,7 @@ MiqOptions sessionMiqOptions(const Session& s) {
   miq.edgeLength = s.settings.edgeLength;
   miq.boundaryIsoLines = s.settings.boundaryIsoLines;
   if (s.settings.features) miq.featureEdges = s.state.constraints.featureEdge;
+  miq.featureEdges = withLineEdges(miq.featureEdges, s.state.constraints);  // the user's hard lines, always
   return miq;
 }
 

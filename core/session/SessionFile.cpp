@@ -75,6 +75,7 @@ void putConstraints(Writer& w, const FieldConstraints& c) {
     w.put<uint8_t>(static_cast<uint8_t>(d.source));
   }
   w.vec(c.featureEdge);
+  w.vec(c.lineEdge);
 }
 }  // namespace
 
@@ -166,13 +167,17 @@ Session deserializeSession(const std::string& bytes, const std::string& name) {
     d.face = r.get<int32_t>();
     d.theta = r.get<double>();
     const uint8_t source = r.get<uint8_t>();
-    if (d.face < 0 || static_cast<size_t>(d.face) >= nf || source > static_cast<uint8_t>(ConstraintSource::User))
+    if (d.face < 0 || static_cast<size_t>(d.face) >= nf || source > static_cast<uint8_t>(ConstraintSource::FeatureLine))
       r.fail("damaged session file: constraint " + std::to_string(i) + " out of range");
     d.source = static_cast<ConstraintSource>(source);
     st.constraints.directions.push_back(d);
   }
   st.constraints.featureEdge = r.vec<char>("feature edge");
   if (!st.constraints.featureEdge.empty()) expect(st.constraints.featureEdge.size(), ne, "feature flags");
+  st.constraints.lineEdge = r.vec<char>("feature line edge");
+  if (!st.constraints.lineEdge.empty()) expect(st.constraints.lineEdge.size(), ne, "feature line flags");
+  for (char c : st.constraints.lineEdge)
+    if (c != 0 && c != 1) r.fail("damaged session file: a feature line flag is neither 0 nor 1");
   st.field.theta = r.vec<double>("angle");
   expect(st.field.theta.size(), nf, "angles");
   st.field.periodJump = r.vec<int>("period jump");

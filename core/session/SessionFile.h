@@ -14,7 +14,8 @@
 
 namespace quadcage {
 
-constexpr unsigned kSessionFormatVersion = 1;
+// 2: hard feature line edges (FieldConstraints::lineEdge) after the feature flags.
+constexpr unsigned kSessionFormatVersion = 2;
 
 // Throws std::runtime_error when the file cannot be written (nothing is left behind).
 void saveSession(const Session& session, const std::string& path);
