@@ -7,7 +7,9 @@
 // copy of the global state (every run starts from it). Printed: samples, constrained
 // faces, region faces, success / grow rounds, wall seconds of projection / region /
 // field / cut / param / extraction (global re-extraction) / validation / total, and the
-// process CPU time of the operation.
+// process CPU time of the operation. With --lines, per radius also a soft and a hard
+// feature line (comb/FeatureLine.h) along the field through the same vertex, L h long
+// (project: projection and snapping to the edge path; cons: constrained faces).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "comb/CombTool.h"
+#include "comb/FeatureLine.h"
 #include "mesh/MeshIO.h"
 #include "session/Session.h"
 
@@ -28,7 +31,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_comb MESH [--faces N] [--radii A,B,...] [--length L] [--repeat K]\n");
+  std::fprintf(stderr, "usage: bench_comb MESH [--faces N] [--radii A,B,...] [--length L] [--repeat K] [--lines 1]\n");
   return 2;
 }
 }  // namespace
@@ -36,6 +39,7 @@ int usage() {
 int main(int argc, char** argv) {
   if (argc < 2) return usage();
   int targetFaces = 10000, repeat = 1;
+  bool lines = false;
   double length = 6;
   std::vector<double> radii = {4, 8, 12, 16};
   for (int k = 2; k < argc; ++k) {
@@ -46,6 +50,7 @@ int main(int argc, char** argv) {
     if (arg == "--faces") targetFaces = std::atoi(value);
     else if (arg == "--repeat") repeat = std::max(1, std::atoi(value));
     else if (arg == "--length") length = std::atof(value);
+    else if (arg == "--lines") lines = std::atoi(value) != 0;
     else if (arg == "--radii") {
       radii.clear();
       std::stringstream ss(value);
@@ -109,6 +114,33 @@ int main(int argc, char** argv) {
                   b.remesh.regionFaces, samples.size(), b.directions.size(),
                   b.remesh.success ? std::to_string(b.remesh.grown).c_str() : "fail", secondsProject, sec.region,
                   sec.field, sec.cut, sec.param, sec.extraction, sec.validation, total, cpu, b.remesh.message.c_str());
+    }
+    if (!lines) continue;
+    std::vector<Vec3> linePoints;  // along the field through the vertex, centred on it
+    for (int j = 0; j <= m; ++j) linePoints.push_back(s.mesh.point(vh) + a * (length * h * (j - 0.5 * m) / m) + n * (0.05 * h));
+    for (int hard = 0; hard < 2; ++hard) {
+      for (int rep = 0; rep < repeat; ++rep) {
+        LocalState state = s.state;
+        const std::clock_t cpuStart = std::clock();
+        auto t0 = Clock::now();
+        FeatureLineSnapOptions snap;
+        snap.closeDistance = h;
+        FeatureLinePath path = snapFeatureLine(s.mesh, projectFeatureLine(s.mesh, projector, linePoints, 4 * h), snap);
+        const double secondsSnap = since(t0);
+        FeatureLineOptions o;
+        o.hard = hard;
+        o.radius = r * h;
+        o.remesh.param.miq = miq;
+        FeatureLineResult b = applyFeatureLine(s.mesh, s.geometry, state, path, o);
+        const double total = since(t0);
+        const double cpu = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
+        const auto& sec = b.remesh.seconds;
+        std::printf("%6.1f %7d %5zu %5zu %5s | %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f %7.3f | %7.3f  %s line (%zu edges): %s\n", r,
+                    b.remesh.regionFaces, path.edges.size(), b.directions.size(),
+                    b.remesh.success ? std::to_string(b.remesh.grown).c_str() : "fail", secondsSnap, sec.region, sec.field,
+                    sec.cut, sec.param, sec.extraction, sec.validation, total, cpu, hard ? "hard" : "soft", path.edges.size(),
+                    b.remesh.message.c_str());
+      }
     }
   }
   return 0;
