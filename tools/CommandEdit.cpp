@@ -1,8 +1,8 @@
 // quadcage edit SESSION --move-singularity A B | --merge V1,V2,... [--at V] |
-// --split V [--to A,B] | --delete-pair A B | --pin | --unpin: one operation on the
-// singularities of a saved session (issue 9), each a local remeshing operation with
-// index targets (edit/SingularityEdit.h) that validates, grows and retries, or rolls
-// back. A vertex is an id or a point "x,y,z" snapped to the nearest mesh vertex (in a
+// --split V [--to A,B] | --delete-pair A B | --pin | --unpin | --feature-line LINE.json
+// [--hard]: one operation on a saved session (issue 9): on its singularities, each a
+// local remeshing operation with index targets (edit/SingularityEdit.h), or a drawn
+// feature line (comb/FeatureLine.h), that validates, grows and retries, or rolls back. A vertex is an id or a point "x,y,z" snapped to the nearest mesh vertex (in a
 // list, points are separated by ';'). Every input is read and checked before any
 // work; the session (in place, or -o) and the --export cage are written atomically and
 // only when the operation succeeded.
@@ -18,10 +18,13 @@
 #include <sstream>
 
 #include "Commands.h"
+#include "StrokeFile.h"
+#include "bake/SurfaceProjector.h"
 #include "edit/SurfacePaths.h"
 #include "field/CrossFieldSolver.h"
 #include "io/InputFileError.h"
 #include "mesh/MeshIO.h"
+#include "session/SessionFeatureLine.h"
 #include "session/SessionFile.h"
 
 namespace quadcage::cli {
@@ -32,6 +35,8 @@ struct EditOptions {
   std::vector<std::string> move, deletePair;
   std::string merge, at, split, to;
   bool pin = false, unpin = false;
+  std::string featureLine;
+  bool hard = false, clear = false;
   double radius = 0;
   bool json = false, quiet = false;
 };
@@ -120,6 +125,7 @@ struct Outcome {
   EditKind kind = EditKind::MoveSingularity;
   LocalRemeshResult remesh;
   nlohmann::json details = nlohmann::json::object();
+  double snapSeconds = -1;  // feature lines: snapping the points to an edge path
 };
 
 Outcome runSingularityEdit(Session& session, const EditOptions& o) {
@@ -169,13 +175,59 @@ Outcome runSingularityEdit(Session& session, const EditOptions& o) {
   return out;
 }
 
+// Snapping (projection: points farther than 4 target edges from the surface are a
+// mistake; nearest vertices; shortest edge paths; a loop when the ends are within one
+// target edge), then the line as a local operation.
+Outcome runFeatureLineEdit(Session& session, const EditOptions& o, const Stroke& line) {
+  auto t = Clock::now();
+  const double h = 1.0 / session.state.map.scale;
+  FeatureLinePath path;
+  try {
+    SurfaceProjector projector(session.mesh);
+    FeatureLineSnapOptions snap;
+    snap.closeDistance = h;
+    path = snapFeatureLine(session.mesh, projectFeatureLine(session.mesh, projector, line.points, 4 * h), snap);
+  } catch (const std::invalid_argument& e) {
+    throw InputFileError(o.featureLine, e.what());
+  }
+  const double secondsSnap = since(t);
+  FeatureLineOptions options;
+  options.hard = o.hard;
+  options.radius = o.radius > 0 ? o.radius : line.radius;
+  options.keepConstraints = !o.clear;
+  FeatureLineResult r = applyFeatureLine(session, path, options);
+  Outcome out;
+  out.kind = EditKind::FeatureLine;
+  out.details = {{"feature_line", o.featureLine},
+                 {"hard", o.hard},
+                 {"keep_constraints", options.keepConstraints},
+                 {"points", line.points.size()},
+                 {"path_edges", path.edges.size()},
+                 {"path_vertices", path.vertices.size()},
+                 {"closed", path.closed},
+                 {"radius", r.radius},
+                 {"constrained_faces", r.directions.size()},
+                 {"new_line_edges", r.newLineEdges},
+                 {"cleared_constraints", r.clearedConstraints},
+                 {"line_residual", r.remesh.validation.lineResidual},
+                 {"line_edges", session.state.constraints.lineEdges()},
+                 {"feature_line_constraints", session.state.constraints.count(ConstraintSource::FeatureLine)}};
+  out.snapSeconds = secondsSnap;
+  out.remesh = std::move(r.remesh);
+  return out;
+}
+
 int operationCount(const EditOptions& o) {
-  return !o.move.empty() + !o.merge.empty() + !o.split.empty() + !o.deletePair.empty() + o.pin + o.unpin;
+  return !o.move.empty() + !o.merge.empty() + !o.split.empty() + !o.deletePair.empty() + o.pin + o.unpin +
+         !o.featureLine.empty();
 }
 
 int runEdit(const EditOptions& o) {
   if (operationCount(o) != 1)
-    throw std::invalid_argument("give exactly one operation (--move-singularity, --merge, --split, --delete-pair, --pin, --unpin)");
+    throw std::invalid_argument(
+        "give exactly one operation (--move-singularity, --merge, --split, --delete-pair, --pin, --unpin, --feature-line)");
+  if (o.hard && o.featureLine.empty()) throw std::invalid_argument("--hard goes with --feature-line");
+  if (o.clear && o.featureLine.empty()) throw std::invalid_argument("--clear goes with --feature-line");
   if (!o.at.empty() && o.merge.empty()) throw std::invalid_argument("--at goes with --merge");
   if (!o.to.empty() && o.split.empty()) throw std::invalid_argument("--to goes with --split");
   if (!o.exportPath.empty() && !isSupportedMeshExtension(o.exportPath))
@@ -184,11 +236,17 @@ int runEdit(const EditOptions& o) {
     if (!o.quiet) std::cerr << "  " << stage << " " << seconds << " s\n";
   };
   auto t = Clock::now();
+  Stroke line;
+  if (!o.featureLine.empty()) line = readStroke(o.featureLine, "feature line");  // checked before the heavy load
   Session session = loadSession(o.session);
   const double secondsLoad = since(t);
   progress("load", secondsLoad);
 
-  Outcome out = runSingularityEdit(session, o);
+  Outcome out = o.featureLine.empty() ? runSingularityEdit(session, o) : runFeatureLineEdit(session, o, line);
+  if (out.snapSeconds >= 0)
+    progress("snap (" + std::to_string(out.details["path_edges"].get<size_t>()) + " edges" +
+                 (out.details["closed"].get<bool>() ? ", closed" : "") + ")",
+             out.snapSeconds);
   const LocalRemeshResult& m = out.remesh;
   progress(std::string(toString(out.kind)) + " (region " + std::to_string(m.regionFaces) + " faces, grown " +
                std::to_string(m.grown) + ")",
@@ -229,6 +287,7 @@ int runEdit(const EditOptions& o) {
                         {"remesh", m.seconds.total},
                         {"save", secondsSave}}}};
   j.update(out.details);
+  if (out.snapSeconds >= 0) j["seconds"]["snap"] = out.snapSeconds;
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else if (m.success) {
@@ -245,7 +304,8 @@ int runEdit(const EditOptions& o) {
 
 void addEditCommand(CLI::App& app, RunFunction& run) {
   auto o = std::make_shared<EditOptions>();
-  CLI::App* cmd = app.add_subcommand("edit", "Move, merge, split, delete or pin the singularities of a session");
+  CLI::App* cmd = app.add_subcommand(
+      "edit", "Move, merge, split, delete or pin the singularities of a session, or draw a feature line on it");
   cmd->add_option("session", o->session, "Session file (quadcage remesh --save-session)")->required();
   auto move = cmd->add_option("--move-singularity", o->move, "Move the singularity at vertex A to vertex B (id or x,y,z)")
                   ->expected(2);
@@ -257,11 +317,19 @@ void addEditCommand(CLI::App& app, RunFunction& run) {
                   ->expected(2);
   auto pin = cmd->add_flag("--pin", o->pin, "Pin every singularity (later strokes cannot move them)");
   auto unpin = cmd->add_flag("--unpin", o->unpin, "Clear every index target");
-  std::vector<CLI::Option*> ops = {move, merge, split, pair, pin, unpin};
+  auto line = cmd->add_option("--feature-line", o->featureLine,
+                              "Draw a feature line ({\"points\": [[x,y,z], ...]}, a loop when its ends meet): the "
+                              "field along it");
+  cmd->add_flag("--hard", o->hard, "--feature-line: its edges also on iso-lines of the map (a chain of cage edges)");
+  auto keep = cmd->add_flag("--keep", "--feature-line: keep the region's earlier stroke constraints (default)");
+  cmd->add_flag("--clear", o->clear, "--feature-line: clear the region's earlier stroke constraints first")->excludes(keep);
+  std::vector<CLI::Option*> ops = {move, merge, split, pair, pin, unpin, line};
   for (CLI::Option* a : ops)
     for (CLI::Option* b : ops)
       if (a != b) a->excludes(b);
-  cmd->add_option("--radius", o->radius, "Corridor radius around the path in mesh units (default: 2.5 target edge lengths)")
+  cmd->add_option("--radius", o->radius,
+                  "Region radius around the path in mesh units (default: 2.5 target edge lengths for singularity "
+                  "operations; for a feature line the file's radius, else 12)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("-o,--output", o->output, "Session to write (default: the input session, replaced atomically)");
   cmd->add_option("--export", o->exportPath, "Write the new quad cage (.obj, .ply, .off)");

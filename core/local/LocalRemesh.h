@@ -36,6 +36,10 @@ struct LocalRemeshOptions {
   bool keepOtherIndices = false;
   bool replaceStoredIndexTargets = false;
   std::vector<IndexTarget> storedIndexTargets;
+  // Edges that become hard feature-line edges (FieldConstraints::lineEdge). The
+  // state's line edges (old and new) are iso-lines of the map (added to
+  // param.miq.featureEdges).
+  std::vector<int> lineEdges;
   int maxGrowRounds = 3;    // retries on a grown region
   int ringWidth = 2;        // face rings added per retry
   LocalFieldOptions field;
@@ -56,6 +60,9 @@ struct LocalValidation {
   int flippedInner = 0;
   double seamlessResidual = 0;  // over inner and boundary edges
   double integerResidual = 0;   // singular vertices of the region
+  // Hard feature line edges of inner faces: how far from an integer iso-line (per edge
+  // and inner face, the better coordinate: |difference along the edge| + off the grid).
+  double lineResidual = 0;
   bool cutValid = true;         // singularities of the region on the cut
   int regionDefects = 0;        // extraction defect triangles in inner or outer faces
   int nonQuads = -1;            // of the whole extraction (-1: not extracted)

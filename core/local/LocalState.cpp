@@ -21,7 +21,8 @@ namespace {
 // Bitwise: -0.0 != 0.0 and NaN == NaN, as a memcmp sees them.
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool sameConstraints(const FieldConstraints& a, const FieldConstraints& b) {
-  if (a.directions.size() != b.directions.size() || a.featureEdge != b.featureEdge) return false;
+  if (a.directions.size() != b.directions.size() || a.featureEdge != b.featureEdge || a.lineEdge != b.lineEdge)
+    return false;
   if (a.indexTargets.size() != b.indexTargets.size()) return false;
   for (size_t i = 0; i < a.indexTargets.size(); ++i)
     if (a.indexTargets[i].vertex != b.indexTargets[i].vertex || a.indexTargets[i].index4 != b.indexTargets[i].index4)

@@ -26,6 +26,7 @@ MiqOptions sessionMiqOptions(const Session& s) {
   miq.edgeLength = s.settings.edgeLength;
   miq.boundaryIsoLines = s.settings.boundaryIsoLines;
   if (s.settings.features) miq.featureEdges = s.state.constraints.featureEdge;
+  miq.featureEdges = withLineEdges(miq.featureEdges, s.state.constraints);  // the user's hard lines, always
   return miq;
 }
 
@@ -98,6 +99,7 @@ const char* toString(EditKind kind) {
     case EditKind::DeletePair: return "delete-pair";
     case EditKind::PinSingularities: return "pin";
     case EditKind::UnpinSingularities: return "unpin";
+    case EditKind::FeatureLine: return "feature-line";
   }
   return "?";
 }

@@ -26,7 +26,7 @@ struct SessionSettings {
 
 // What an entry of the undo stack did (for the history display and replay logs).
 enum class EditKind { Comb, Erase, Reparameterize, MoveSingularity, MergeSingularities, SplitSingularity,
-                      DeletePair, PinSingularities, UnpinSingularities };
+                      DeletePair, PinSingularities, UnpinSingularities, FeatureLine };
 const char* toString(EditKind kind);
 EditKind editKindOf(BrushKind kind);
 EditKind editKindOf(SingularityEditKind kind);

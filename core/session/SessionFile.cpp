@@ -77,6 +77,7 @@ void putConstraints(Writer& w, const FieldConstraints& c) {
   w.vec(c.featureEdge);
   w.put<uint64_t>(c.indexTargets.size());
   for (const IndexTarget& t : c.indexTargets) w.put<int32_t>(t.vertex), w.put<int32_t>(t.index4);
+  w.vec(c.lineEdge);
 }
 }  // namespace
 
@@ -168,7 +169,7 @@ Session deserializeSession(const std::string& bytes, const std::string& name) {
     d.face = r.get<int32_t>();
     d.theta = r.get<double>();
     const uint8_t source = r.get<uint8_t>();
-    if (d.face < 0 || static_cast<size_t>(d.face) >= nf || source > static_cast<uint8_t>(ConstraintSource::User))
+    if (d.face < 0 || static_cast<size_t>(d.face) >= nf || source > static_cast<uint8_t>(ConstraintSource::FeatureLine))
       r.fail("damaged session file: constraint " + std::to_string(i) + " out of range");
     d.source = static_cast<ConstraintSource>(source);
     st.constraints.directions.push_back(d);
@@ -183,6 +184,10 @@ Session deserializeSession(const std::string& bytes, const std::string& name) {
     if (t.vertex < 0 || static_cast<size_t>(t.vertex) >= nv || (i > 0 && st.constraints.indexTargets[i - 1].vertex >= t.vertex))
       r.fail("damaged session file: index target " + std::to_string(i) + " out of range or out of order");
   }
+  st.constraints.lineEdge = r.vec<char>("feature line edge");
+  if (!st.constraints.lineEdge.empty()) expect(st.constraints.lineEdge.size(), ne, "feature line flags");
+  for (char c : st.constraints.lineEdge)
+    if (c != 0 && c != 1) r.fail("damaged session file: a feature line flag is neither 0 nor 1");
   st.field.theta = r.vec<double>("angle");
   expect(st.field.theta.size(), nf, "angles");
   st.field.periodJump = r.vec<int>("period jump");

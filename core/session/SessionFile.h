@@ -14,7 +14,8 @@
 
 namespace quadcage {
 
-// Version 2: the constraints hold the index targets (issue 9).
+// Version 2: the constraints hold the index targets (issue 9) and, after them, the hard
+// feature line edges (FieldConstraints::lineEdge).
 constexpr unsigned kSessionFormatVersion = 2;
 
 // Throws std::runtime_error when the file cannot be written (nothing is left behind).
