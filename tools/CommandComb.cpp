@@ -119,7 +119,6 @@ int runComb(const CombOptions& o) {
   }
   return kOk;
 }
-}
 }  // namespace
 
 void addCombCommand(CLI::App& app, RunFunction& run) {
