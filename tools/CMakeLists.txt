@@ -1,4 +1,4 @@
-add_executable(quadcage quadcage_main.cpp CommandInfo.cpp CommandSubdiv.cpp CommandField.cpp CommandParam.cpp CommandStats.cpp CommandRemesh.cpp CommandBake.cpp CommandReport.cpp CommandComb.cpp CommandEdit.cpp Report.cpp CagePipeline.cpp StrokeFile.cpp)
+add_executable(quadcage quadcage_main.cpp CommandInfo.cpp CommandSubdiv.cpp CommandField.cpp CommandParam.cpp CommandStats.cpp CommandRemesh.cpp CommandBake.cpp CommandReport.cpp CommandComb.cpp CommandEdit.cpp Report.cpp CagePipeline.cpp StrokeFile.cpp SessionOutcome.cpp)
 target_link_libraries(quadcage PRIVATE quadcage_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(QUADCAGE_BUILD_BENCHMARKS)

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "Commands.h"
+#include "SessionOutcome.h"
 #include "StrokeFile.h"
 #include "io/AtomicFile.h"
 #include "io/InputFileError.h"
@@ -67,46 +68,19 @@ int runComb(const CombOptions& o) {
                std::to_string(m.grown) + ")",
            m.seconds.total);
 
-  const std::string output = o.output.empty() ? o.session : o.output;
-  double secondsSave = 0;
-  if (m.success) {
-    t = Clock::now();
-    saveSession(session, output);
-    if (!o.exportPath.empty()) writeMesh(session.quads, o.exportPath);
-    secondsSave = since(t);
-  }
-  nlohmann::json failures = nlohmann::json::array();
-  for (const auto& f : m.failures) failures.push_back(f);
-  nlohmann::json j = {{"session", o.session},
-                      {"output", m.success ? nlohmann::json(output) : nlohmann::json(nullptr)},
-                      {"export", m.success && !o.exportPath.empty() ? nlohmann::json(o.exportPath) : nlohmann::json(nullptr)},
-                      {"brush", toString(brush.kind)},
-                      {"keep_constraints", brush.keepConstraints},
-                      {"samples", samples.size()},
-                      {"radius", r.radius},
-                      {"path_faces", r.region.pathFaces.size()},
-                      {"constrained_faces", r.directions.size()},
-                      {"cleared_constraints", r.clearedConstraints},
-                      {"region_faces", m.regionFaces},
-                      {"grown", m.grown},
-                      {"rolled_back", m.rolledBack},
-                      {"success", m.success},
-                      {"message", m.message},
-                      {"failures", failures},
-                      {"singularities", session.state.singularVertices.size()},
-                      {"user_constraints", session.state.constraints.count(ConstraintSource::User)},
-                      {"quads", {{"faces", session.quads.n_faces()}, {"non_quads", session.state.nonQuadFaces}}},
-                      {"seconds",
-                       {{"load", secondsLoad},
-                        {"project", secondsProject},
-                        {"region", m.seconds.region},
-                        {"field", m.seconds.field},
-                        {"cut", m.seconds.cut},
-                        {"param", m.seconds.param},
-                        {"extraction", m.seconds.extraction},
-                        {"validation", m.seconds.validation},
-                        {"remesh", m.seconds.total},
-                        {"save", secondsSave}}}};
+  const SessionOutcomePaths paths{o.session, o.output, o.exportPath};
+  const std::string output = paths.written();
+  const double secondsSave = writeSessionOutcome(session, m, paths);
+  nlohmann::json j = sessionOutcomeJson(session, m, paths, secondsLoad, secondsSave);
+  j.update({{"brush", toString(brush.kind)},
+            {"keep_constraints", brush.keepConstraints},
+            {"samples", samples.size()},
+            {"radius", r.radius},
+            {"path_faces", r.region.pathFaces.size()},
+            {"constrained_faces", r.directions.size()},
+            {"cleared_constraints", r.clearedConstraints},
+            {"user_constraints", session.state.constraints.count(ConstraintSource::User)}});
+  j["seconds"]["project"] = secondsProject;
   if (o.json) {
     std::cout << j.dump(2) << "\n";
   } else if (m.success) {

@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "Commands.h"
+#include "SessionOutcome.h"
 #include "StrokeFile.h"
 #include "bake/SurfaceProjector.h"
 #include "edit/SurfacePaths.h"
@@ -252,40 +253,12 @@ int runEdit(const EditOptions& o) {
                std::to_string(m.grown) + ")",
            m.seconds.total);
 
-  const std::string output = o.output.empty() ? o.session : o.output;
-  double secondsSave = 0;
-  if (m.success) {
-    t = Clock::now();
-    saveSession(session, output);
-    if (!o.exportPath.empty()) writeMesh(session.quads, o.exportPath);
-    secondsSave = since(t);
-  }
-  nlohmann::json failures = nlohmann::json::array();
-  for (const auto& f : m.failures) failures.push_back(f);
-  nlohmann::json j = {{"session", o.session},
-                      {"output", m.success ? nlohmann::json(output) : nlohmann::json(nullptr)},
-                      {"export", m.success && !o.exportPath.empty() ? nlohmann::json(o.exportPath) : nlohmann::json(nullptr)},
-                      {"operation", toString(out.kind)},
-                      {"region_faces", m.regionFaces},
-                      {"grown", m.grown},
-                      {"attempts", m.attempts.size()},
-                      {"rolled_back", m.rolledBack},
-                      {"success", m.success},
-                      {"message", m.message},
-                      {"failures", failures},
-                      {"singularities", session.state.singularVertices.size()},
-                      {"index_targets", session.state.constraints.indexTargets.size()},
-                      {"quads", {{"faces", session.quads.n_faces()}, {"non_quads", session.state.nonQuadFaces}}},
-                      {"seconds",
-                       {{"load", secondsLoad},
-                        {"region", m.seconds.region},
-                        {"field", m.seconds.field},
-                        {"cut", m.seconds.cut},
-                        {"param", m.seconds.param},
-                        {"extraction", m.seconds.extraction},
-                        {"validation", m.seconds.validation},
-                        {"remesh", m.seconds.total},
-                        {"save", secondsSave}}}};
+  const SessionOutcomePaths paths{o.session, o.output, o.exportPath};
+  const std::string output = paths.written();
+  const double secondsSave = writeSessionOutcome(session, m, paths);
+  nlohmann::json j = sessionOutcomeJson(session, m, paths, secondsLoad, secondsSave);
+  j["operation"] = toString(out.kind);
+  j["index_targets"] = session.state.constraints.indexTargets.size();
   j.update(out.details);
   if (out.snapSeconds >= 0) j["seconds"]["snap"] = out.snapSeconds;
   if (o.json) {
