@@ -247,3 +247,36 @@ INSTANTIATE_TEST_SUITE_P(Samples, SmoothSample,
                            // Two torus cases: the coarse one is named by its face count.
                            return info.param.faces == 500 ? name + "_500" : name;
                          });
+
+// The samples the full-schedule cases above leave out (open camelhead, genus-4
+// fertility, bob): the barrier holds at every
+// accepted iterate of every stage. The whole schedule on camelhead (22.7k faces) or
+// fertility takes minutes, so each of the default stages is cut to a few iterations:
+// the invariant is per step, and every stage's weights (seams, translations,
+// singularities, tightening) still get their turn.
+class SmoothIterates : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SmoothIterates, EveryStageOfTheScheduleStaysFlipFreeAndMonotone) {
+  TriMesh mesh = loadTriMesh(quadcage::test::samplePath(GetParam())).mesh;
+  SmoothOptions options;
+  options.targetFaces = 1000;
+  options.linearSolver = SmoothOptions::LinearSolver::EigenSimplicial;
+  options.stages = defaultSmoothSchedule();
+  for (SmoothStage& stage : options.stages) stage.maxIterations = 3;
+  SmoothParametrizer parametrizer(mesh, options);
+  SmoothResult r = parametrizer.run();
+  EXPECT_EQ(r.stages.size(), options.stages.size()) << GetParam();
+  EXPECT_GE(r.totalIterations, static_cast<int>(options.stages.size())) << GetParam();
+  expectMonotoneAndFlipFree(r, GetParam());
+  EXPECT_EQ(r.maxFlipped, 0) << GetParam();
+  EXPECT_GT(r.minDet, 0.0) << GetParam();
+  std::cout << "[ smooth ] " << GetParam() << ": " << r.totalIterations << " iterations over " << r.stages.size()
+            << " stages, min det J " << r.minDet << ", " << r.seconds << " s\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, SmoothIterates,
+                         ::testing::Values("camelhead.obj", "fertility.obj", "bob_small.obj"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           return name.substr(0, name.find('.'));
+                         });
