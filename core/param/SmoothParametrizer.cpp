@@ -214,6 +214,10 @@ struct SmoothParametrizer::Impl {
   bool factorValid = false;
   double factorShift = 0;
   int laggedIterations = 0;
+  // After a lagged solve missed its tolerance (the Hessian moves fast, e.g. early in a
+  // stage), the next `laggedPause` iterations factor directly; the pause doubles on
+  // every miss (at most 8) and ends with the next hit, so wasted CG runs stay rare.
+  int laggedPause = 0, laggedPauseLength = 1;
 
   // Stepping state.
   int stageIndex = 0;
@@ -816,7 +820,9 @@ struct SmoothParametrizer::Impl {
       meanDiag = n ? meanDiag / n : 1.0;
       if (!(meanDiag > 0)) meanDiag = 1.0;
       bool ok = false;
-      if (factorValid && laggedIterations < options.maxLaggedIterations) {
+      const bool tryLagged = factorValid && laggedIterations < options.maxLaggedIterations && laggedPause == 0;
+      if (laggedPause > 0) --laggedPause;
+      if (tryLagged) {
         auto t2 = Clock::now();
         for (int i = 0; i < n; ++i) H.valuePtr()[diagonalSlot[i]] += factorShift;
         int iterations = 0;
@@ -826,8 +832,11 @@ struct SmoothParametrizer::Impl {
         it.secondsSolve = since(t2);
         if (ok) {
           ++laggedIterations;
+          laggedPauseLength = 1;
         } else {
           for (int i = 0; i < n; ++i) H.valuePtr()[diagonalSlot[i]] -= factorShift;
+          laggedPause = laggedPauseLength;
+          laggedPauseLength = std::min(2 * laggedPauseLength, 8);
         }
       }
       if (!ok) {
