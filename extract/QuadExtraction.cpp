@@ -9,6 +9,7 @@
 #include "ExtractionMesh.h"
 #include "GridVertices.h"
 #include "IsoLineTracer.h"
+#include "PolygonRepair.h"
 #include "VertexSplitting.h"
 
 namespace quadcage::extract {
@@ -153,6 +154,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
       changed = true;
     }
   }
+
   std::vector<std::vector<char>> used(n);
   for (int q = 0; q < n; ++q) used[q].assign(link[q].size(), 0);
   std::vector<std::vector<int>> cycles;
@@ -188,6 +190,27 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
       }
       cycles.push_back(std::move(cycle));
     }
+
+  if (options.quadrangulateDefects) {
+    // Cycles a fold left as spurs or non-quads become quads (their triangles are listed
+    // as repaired: the quads there follow the extraction, not the map's singularities).
+    std::vector<int> touched;
+    for (const auto& cycle : cycles)
+      if (cycle.size() != 4 || std::set<int>(cycle.begin(), cycle.end()).size() != 4)
+        for (int v : cycle) touched.push_back(ownerFace(v));
+    if (!touched.empty()) {
+      std::vector<std::array<double, 3>> positions(n);
+      for (int q = 0; q < n; ++q) positions[q] = grid.vertices[q].position;
+      const PolygonRepairStats repair = quadrangulateCycles(cycles, positions);
+      stats.removedSpurs += repair.removedSpurs;
+      stats.mergedOddPolygons += repair.mergedOddPairs;
+      stats.splitDiagonals += repair.splitDiagonals;
+      std::sort(touched.begin(), touched.end());
+      touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+      for (int f : touched)
+        if (f >= 0) result.repairedTriangles.push_back(f);
+    }
+  }
 
   OutputMesh out;
   std::vector<OutputMesh::VertexHandle> handle(n);

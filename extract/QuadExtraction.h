@@ -21,6 +21,9 @@ struct ExtractionOptions {
   int maxTraceSteps = 100000;   // triangles one unit iso-segment may cross
   int maxFaceSize = 64;         // longer cycles are not faces
   long long maxGridPointsPerTriangle = 1 << 20;
+  // Face cycles a fold leaves as spurs (a-b-c-b) or non-quads are cut and merged into
+  // quads (PolygonRepair.h); off: they are kept (non-quads) or rejected (holes).
+  bool quadrangulateDefects = true;
 };
 
 enum class GridVertexKind { Face, Edge, Vertex };
@@ -46,6 +49,9 @@ struct ExtractionStats {
   int removedDigons = 0;          // 2-gons between duplicate grid points (fold-overs): one edge dropped
   int dissolvedVertices = 0;      // grid points left with two edges by that, merged into their iso-line
   int splitVertices = 0;          // non-manifold output vertices split into one per fan
+  int removedSpurs = 0;           // out-and-back steps cut off face cycles (folds, duplicate grid points)
+  int mergedOddPolygons = 0;      // pairs of odd polygons merged (across at most a few quads)
+  int splitDiagonals = 0;         // diagonals that split even polygons into quads
   double secondsPrepare = 0, secondsGridVertices = 0, secondsTrace = 0, secondsFaces = 0;
 };
 
@@ -57,6 +63,7 @@ struct QuadExtractionResult {
   std::vector<int> vertexDirections;         // iso-line directions at the point (4 = regular)
   std::vector<char> vertexOnInputBoundary;
   std::vector<int> defectTriangles;          // where traces failed or faces could not be built
+  std::vector<int> repairedTriangles;        // where spurs and non-quads were made quads
   ExtractionStats stats;
   std::vector<std::string> warnings;
   bool clean() const {

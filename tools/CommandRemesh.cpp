@@ -36,7 +36,7 @@ struct RemeshOptions {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTriangles) {
+nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTriangles, size_t repairedTriangles) {
   return {{"grid_vertices", s.gridVerticesInFaces + s.gridVerticesOnEdges + s.gridVerticesOnVertices},
           {"traced_edges", s.tracedEdges},
           {"failed_traces", s.failedTraces},
@@ -49,6 +49,10 @@ nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTr
           {"rejected_faces", s.rejectedFaces},
           {"unwanted_holes", s.unwantedHoles},
           {"split_vertices", s.splitVertices},
+          {"removed_spurs", s.removedSpurs},
+          {"merged_odd_polygons", s.mergedOddPolygons},
+          {"split_diagonals", s.splitDiagonals},
+          {"repaired_triangles", repairedTriangles},
           {"flipped_triangles", s.flippedTriangles},
           {"degenerate_triangles", s.degenerateTriangles},
           {"non_seamless_edges", s.nonSeamlessEdges},
@@ -230,7 +234,7 @@ int runRemesh(const RemeshOptions& o) {
                       {"edge_length", edgeLength},
                       {"singularities", singularities},
                       {"map", mapJson},
-                      {"extraction", extractionJson(rs, quads.report.defectTriangles.size())},
+                      {"extraction", extractionJson(rs, quads.report.defectTriangles.size(), quads.report.repairedTriangles.size())},
                       {"quality", qualityJson(quality)},
                       {"seconds", secondsJson}};
   if (!o.session.empty()) {
