@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "DegenerateEdges.h"
 #include "ExtractionMesh.h"
 #include "GridVertices.h"
 #include "IsoLineTracer.h"
@@ -49,10 +50,15 @@ bool onInputBoundary(const ExtractionMesh& mesh, const GridVertex& gv) {
 
 }  // namespace
 
-QuadExtractionResult extractQuads(const ExtractionInput& input, const ExtractionOptions& options) {
+QuadExtractionResult extractQuads(const ExtractionInput& original, const ExtractionOptions& options) {
   QuadExtractionResult result;
   ExtractionStats& stats = result.stats;
   auto t0 = Clock::now();
+  DegenerateEdgeCollapse collapse;
+  if (options.collapseDegenerateEdges) collapse = collapseDegenerateEdges(original);
+  const bool collapsed = collapse.collapsedEdges > 0;
+  const ExtractionInput& input = collapsed ? collapse.input : original;
+  stats.collapsedEdges = collapse.collapsedEdges;
   const ExtractionMesh mesh = buildExtractionMesh(input, options, stats, result.warnings);
   stats.secondsPrepare = since(t0);
 
@@ -298,6 +304,24 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
   }
   stats.secondsFaces = since(t3);
 
+  if (collapsed) {
+    // Back to the caller's triangle numbers; the collapsed triangles count as repaired.
+    auto toOriginal = [&](std::vector<int>& triangles) {
+      for (int& t : triangles)
+        if (t >= 0) t = collapse.originalTriangle[t];
+    };
+    toOriginal(defects);
+    toOriginal(result.repairedTriangles);
+    result.repairedTriangles.insert(result.repairedTriangles.end(), collapse.removedTriangles.begin(),
+                                    collapse.removedTriangles.end());
+    std::sort(result.repairedTriangles.begin(), result.repairedTriangles.end());
+    for (size_t k = 0; k < result.vertexElement.size(); ++k) {
+      int& e = result.vertexElement[k];
+      if (result.vertexKind[k] == GridVertexKind::Face) e = collapse.originalTriangle[e];
+      else if (result.vertexKind[k] == GridVertexKind::Edge) e = 3 * collapse.originalTriangle[e / 3] + e % 3;
+    }
+    stats.triangles = static_cast<int>(original.triangles.size());
+  }
   std::sort(defects.begin(), defects.end());
   defects.erase(std::unique(defects.begin(), defects.end()), defects.end());
   if (!defects.empty() && defects.front() < 0) defects.erase(defects.begin());

@@ -24,6 +24,8 @@ struct ExtractionOptions {
   // Face cycles a fold leaves as spurs (a-b-c-b) or non-quads are cut and merged into
   // quads (PolygonRepair.h); off: they are kept (non-quads) or rejected (holes).
   bool quadrangulateDefects = true;
+  // Edges whose corners have the same uv are collapsed first (DegenerateEdges.h).
+  bool collapseDegenerateEdges = true;
 };
 
 enum class GridVertexKind { Face, Edge, Vertex };
@@ -49,6 +51,7 @@ struct ExtractionStats {
   int removedDigons = 0;          // 2-gons between duplicate grid points (fold-overs): one edge dropped
   int dissolvedVertices = 0;      // grid points left with two edges by that, merged into their iso-line
   int splitVertices = 0;          // non-manifold output vertices split into one per fan
+  int collapsedEdges = 0;         // degenerate edges collapsed before extraction
   int removedSpurs = 0;           // out-and-back steps cut off face cycles (folds, duplicate grid points)
   int mergedOddPolygons = 0;      // pairs of odd polygons merged (across at most a few quads)
   int splitDiagonals = 0;         // diagonals that split even polygons into quads

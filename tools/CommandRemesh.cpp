@@ -49,6 +49,7 @@ nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTr
           {"rejected_faces", s.rejectedFaces},
           {"unwanted_holes", s.unwantedHoles},
           {"split_vertices", s.splitVertices},
+          {"collapsed_edges", s.collapsedEdges},
           {"removed_spurs", s.removedSpurs},
           {"merged_odd_polygons", s.mergedOddPolygons},
           {"split_diagonals", s.splitDiagonals},

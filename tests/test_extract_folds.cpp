@@ -1,0 +1,301 @@
+// Extraction where the map folds: the face cycles a fold leaves (spurs, odd and even
+// non-quads) become quads, hand-made maps with duplicate grid points and folds give a
+// pure-quad manifold mesh, and the samples whose maps keep folds give valid cages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "PolygonRepair.h"
+#include "QuadExtraction.h"
+#include "TestMeshes.h"
+#include "TestPaths.h"
+#include "mesh/MeshIO.h"
+#include "quality/MapQuality.h"
+#include "quality/QuadMeshQuality.h"
+#include "session/Pipeline.h"
+#include "session/QuadExtractionStage.h"
+
+using namespace quadcage;
+using extract::quadrangulateCycles;
+
+namespace {
+
+// V - E + F and whether every directed edge is used once (an oriented 2-manifold with boundary).
+struct CycleTopology {
+  int chi = 0;
+  bool manifold = true;
+  bool pureQuads = true;
+};
+CycleTopology cycleTopology(const std::vector<std::vector<int>>& cycles) {
+  CycleTopology t;
+  std::map<std::pair<int, int>, int> directed;
+  std::set<int> vertices;
+  for (const auto& c : cycles) {
+    t.pureQuads = t.pureQuads && c.size() == 4 && std::set<int>(c.begin(), c.end()).size() == 4;
+    for (size_t k = 0; k < c.size(); ++k) {
+      vertices.insert(c[k]);
+      if (++directed[{c[k], c[(k + 1) % c.size()]}] > 1) t.manifold = false;
+    }
+  }
+  std::set<std::pair<int, int>> undirected;
+  for (const auto& [e, n] : directed) undirected.insert({std::min(e.first, e.second), std::max(e.first, e.second)});
+  t.chi = static_cast<int>(vertices.size()) - static_cast<int>(undirected.size()) + static_cast<int>(cycles.size());
+  return t;
+}
+
+// Vertex id = 10 row + column on a flat 10 x 10 lattice.
+std::vector<std::array<double, 3>> lattice() {
+  std::vector<std::array<double, 3>> p(100);
+  for (int i = 0; i < 100; ++i) p[i] = {double(i % 10), double(i / 10), 0};
+  return p;
+}
+
+}  // namespace
+
+TEST(PolygonRepair, SpurIsCutOffAndItsTipLeft) {
+  // The quad 0-1-11-10 walked with an out-and-back step 1 -> 2 -> 1 (a grid point whose
+  // only edge is a dangling one): the tip goes, the quad stays.
+  std::vector<std::vector<int>> cycles = {{0, 1, 2, 1, 11, 10}};
+  auto stats = quadrangulateCycles(cycles, lattice());
+  EXPECT_EQ(stats.removedSpurs, 1);
+  ASSERT_EQ(cycles.size(), 1u);
+  EXPECT_EQ(cycles[0], (std::vector<int>{0, 1, 11, 10}));
+  // Two spurs, one across the cycle's wrap-around.
+  cycles = {{1, 11, 12, 11, 10, 0, 50, 0}};
+  stats = quadrangulateCycles(cycles, lattice());
+  EXPECT_EQ(stats.removedSpurs, 2);
+  ASSERT_EQ(cycles.size(), 1u);
+  EXPECT_TRUE(cycleTopology(cycles).pureQuads);
+}
+
+TEST(PolygonRepair, AdjacentPentagonsBecomeThreeQuads) {
+  // A 3 x 1 strip of quads (0 1 2 3 / 10 11 12 13) whose inner edges were traced as one
+  // slanted edge 1 - 12: two pentagons sharing it. Merged and split: three quads, the
+  // disk's Euler characteristic and boundary unchanged.
+  std::vector<std::vector<int>> cycles = {{0, 1, 12, 11, 10}, {1, 2, 3, 13, 12}};
+  const CycleTopology before = cycleTopology(cycles);
+  auto stats = quadrangulateCycles(cycles, lattice());
+  EXPECT_EQ(stats.mergedOddPairs, 1);
+  EXPECT_EQ(stats.splitDiagonals, 2);
+  EXPECT_EQ(cycles.size(), 3u);
+  const CycleTopology after = cycleTopology(cycles);
+  EXPECT_TRUE(after.pureQuads);
+  EXPECT_TRUE(after.manifold);
+  EXPECT_EQ(after.chi, before.chi);
+  // The shortest diagonals are the lattice's own edges 1-11 and 2-12.
+  std::set<std::set<int>> quads;
+  for (const auto& c : cycles) quads.insert(std::set<int>(c.begin(), c.end()));
+  EXPECT_TRUE(quads.count({0, 1, 11, 10}));
+  EXPECT_TRUE(quads.count({1, 2, 12, 11}));
+  EXPECT_TRUE(quads.count({2, 3, 13, 12}));
+}
+
+TEST(PolygonRepair, OddPolygonsArePairedAcrossAQuad) {
+  // Pentagon - quad - pentagon in a row: the three merge into one 10-gon, split into four quads.
+  std::vector<std::vector<int>> cycles = {{0, 1, 12, 11, 10}, {1, 2, 13, 12}, {2, 3, 4, 14, 13}};
+  const CycleTopology before = cycleTopology(cycles);
+  auto stats = quadrangulateCycles(cycles, lattice());
+  EXPECT_EQ(stats.mergedOddPairs, 1);
+  const CycleTopology after = cycleTopology(cycles);
+  EXPECT_TRUE(after.pureQuads);
+  EXPECT_TRUE(after.manifold);
+  EXPECT_EQ(after.chi, before.chi);
+  EXPECT_EQ(cycles.size(), 4u);
+}
+
+TEST(PolygonRepair, DiagonalThatIsAlreadyAnEdgeIsNeverAdded) {
+  // The hexagon 0 1 2 12 11 10: its shortest diagonal 1-11 is an edge of another face
+  // already (a second edge there would be non-manifold), so it is split by 0-12 or 2-10.
+  std::vector<std::vector<int>> cycles = {{0, 1, 2, 12, 11, 10}, {1, 11, 50, 51}};
+  auto stats = quadrangulateCycles(cycles, lattice());
+  EXPECT_EQ(stats.splitDiagonals, 1);
+  EXPECT_TRUE(cycleTopology(cycles).pureQuads);
+  EXPECT_TRUE(cycleTopology(cycles).manifold);
+  int uses = 0;
+  for (const auto& c : cycles)
+    for (size_t k = 0; k < c.size(); ++k) {
+      const int a = c[k], b = c[(k + 1) % c.size()];
+      uses += (a == 1 && b == 11) || (a == 11 && b == 1);
+    }
+  EXPECT_EQ(uses, 1);
+}
+
+TEST(PolygonRepair, QuadsAreLeftAlone) {
+  std::vector<std::vector<int>> cycles = {{0, 1, 11, 10}, {1, 2, 12, 11}};
+  const auto copy = cycles;
+  auto stats = quadrangulateCycles(cycles, lattice());
+  EXPECT_EQ(stats.removedSpurs + stats.mergedOddPairs + stats.splitDiagonals, 0);
+  EXPECT_EQ(cycles, copy);
+}
+
+namespace {
+
+// The 8 x 8 grid patch with uv = 4 (x, y); the vertex at `moved` (3D) gets uv `to`.
+IntegerGridMap gridMapWithMovedVertex(const TriMesh& mesh, std::array<double, 2> moved, std::array<double, 2> to) {
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    map.cornerUv[h.idx()] = {4 * p[0], 4 * p[1]};
+    if (std::fabs(p[0] - moved[0]) < 1e-9 && std::fabs(p[1] - moved[1]) < 1e-9) map.cornerUv[h.idx()] = {to[0], to[1]};
+  }
+  return map;
+}
+
+void expectUnitCells(const QuadExtractionStage& stage, const std::string& what) {
+  EXPECT_EQ(stage.quads.n_faces(), 16u) << what;
+  for (auto f : stage.quads.faces()) EXPECT_EQ(stage.quads.valence(f), 4u) << what;
+  const MeshTopology topology = measureTopology(stage.quads);
+  EXPECT_TRUE(topology.manifold) << what;
+  EXPECT_EQ(topology.genus, 0) << what;
+  EXPECT_EQ(topology.boundaryLoops, 1) << what;
+  int irregular = 0;
+  for (auto v : stage.quads.vertices())
+    if (!stage.quads.is_boundary(v) && stage.quads.valence(v) != 4) ++irregular;
+  EXPECT_EQ(irregular, 0) << what;
+  EXPECT_EQ(stage.report.stats.unwantedHoles, 0) << what;
+  // Every quad is a unit cell of the grid: side 1/4 in 3D.
+  for (auto h : stage.quads.halfedges()) EXPECT_NEAR(stage.quads.calc_edge_length(h), 0.25, 1e-9) << what;
+}
+
+}  // namespace
+
+TEST(QuadExtractionFolds, DuplicateGridPointOnADegenerateEdgeGivesTheUnitCells) {
+  // The vertex at (0.625, 0.5) is put onto the uv of its neighbour (0.5, 0.5), the grid
+  // point (2, 2): the edge between them has zero length, its two triangles zero area, and
+  // the surface carries the grid point twice. Traces end at the wrong copy and the walks
+  // around it do not close (before: 1 failed trace, 5 aborted faces, a hole); the edge
+  // is collapsed first (ALGORITHMS.md 5.1 step 2) and the extraction is exact again.
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  const IntegerGridMap map = gridMapWithMovedVertex(mesh, {0.625, 0.5}, {2, 2});
+  ASSERT_GT(measureMapQuality(mesh, map, {}).degenerate, 0);
+  extract::ExtractionOptions raw;
+  raw.quadrangulateDefects = false;
+  raw.collapseDegenerateEdges = false;
+  const QuadExtractionStage before = runQuadExtraction(mesh, map, raw);
+  EXPECT_FALSE(before.report.clean());
+  EXPECT_GT(before.report.stats.failedTraces + before.report.stats.abortedFaces, 0);
+  const QuadExtractionStage after = runQuadExtraction(mesh, map);
+  expectUnitCells(after, "duplicate grid point");
+  EXPECT_EQ(after.report.stats.collapsedEdges, 1);
+  EXPECT_EQ(after.report.repairedTriangles.size(), 2u);  // the two triangles of the edge
+  EXPECT_EQ(after.report.stats.failedTraces, 0);
+  EXPECT_TRUE(after.report.clean());
+}
+
+TEST(QuadExtractionFolds, VertexThrownOntoANeighbourGridPointGivesTheUnitCells) {
+  // A regular vertex (0.375, 0.5), uv (1.5, 2), moved exactly onto the grid point (2, 2)
+  // of its neighbour across one more edge: folded triangles and a grid point carried by
+  // two mesh vertices that no edge of zero length joins.
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  const IntegerGridMap map = gridMapWithMovedVertex(mesh, {0.375, 0.5}, {2.0, 2.0});
+  const QuadExtractionStage stage = runQuadExtraction(mesh, map);
+  const MeshTopology topology = measureTopology(stage.quads);
+  EXPECT_TRUE(topology.manifold);
+  for (auto f : stage.quads.faces()) EXPECT_EQ(stage.quads.valence(f), 4u);
+  EXPECT_EQ(topology.boundaryLoops, 1);
+  EXPECT_EQ(topology.genus, 0);
+  EXPECT_EQ(stage.report.stats.unwantedHoles, 0);
+  // Whatever is not a unit cell is reported where it is.
+  if (!stage.report.clean()) EXPECT_FALSE(stage.report.defectTriangles.empty());
+}
+
+// ---- the samples whose maps keep folds ----
+
+namespace {
+
+struct FoldedRun {
+  TriMesh mesh;
+  FieldStage field;
+  MapStage map;
+  QuadExtractionStage quads;
+  QuadMeshQuality quality;
+};
+
+FoldedRun remeshSample(const std::string& file, int faces) {
+  FoldedRun run;
+  run.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
+  FieldStageOptions fieldOptions;
+  fieldOptions.constraints.alignToFeatures = true;
+  run.field = runFieldStage(run.mesh, fieldOptions);
+  MiqOptions miq;
+  miq.targetFaces = faces;
+  run.map = runMapStage(run.mesh, run.field, miq, false);
+  run.quads = runQuadExtraction(run.mesh, run.map.miq.map);
+  run.quality = measureQuadMeshQuality(run.quads.quads, &run.mesh, {});
+  return run;
+}
+
+// Pure quads, a closed 2-manifold of the input's genus; every irregular vertex away from
+// the repaired triangles is at a field singularity with valence 4 - I, and every
+// singularity away from them is one.
+void expectValidCage(const FoldedRun& run, const std::string& what) {
+  const auto& q = run.quality;
+  const auto& report = run.quads.report;
+  EXPECT_EQ(q.nonQuads, 0) << what;
+  EXPECT_TRUE(q.topology.manifold) << what;
+  EXPECT_EQ(q.topology.genus, q.referenceTopology.genus) << what;
+  EXPECT_EQ(q.topology.boundaryLoops, q.referenceTopology.boundaryLoops) << what;
+  EXPECT_EQ(report.stats.unwantedHoles, 0) << what;
+  EXPECT_EQ(report.stats.rejectedFaces + report.stats.abortedFaces, 0) << what;
+  // Mesh vertices of the repaired triangles, grown by one ring.
+  std::set<int> repairedVertices;
+  for (int t : report.repairedTriangles)
+    for (auto v : run.mesh.fv_range(run.mesh.face_handle(t)))
+      for (auto w : run.mesh.vv_range(v)) repairedVertices.insert(w.idx()), repairedVertices.insert(v.idx());
+  auto nearRepair = [&](int outputVertex) {
+    const int element = report.vertexElement[outputVertex];
+    switch (report.vertexKind[outputVertex]) {
+      case extract::GridVertexKind::Vertex: return repairedVertices.count(element) > 0;
+      default: {  // in a triangle, or on an edge (halfedge 3 t + k of triangle t)
+        const int triangle = report.vertexKind[outputVertex] == extract::GridVertexKind::Edge ? element / 3 : element;
+        bool near = false;
+        for (auto v : run.mesh.fv_range(run.mesh.face_handle(triangle))) near = near || repairedVertices.count(v.idx());
+        return near;
+      }
+    }
+  };
+  std::map<int, int> singularIndex;
+  for (const auto& s : run.field.field.indices.singularities)
+    if (!s.boundary) singularIndex[s.vertex] = s.index4;
+  int irregularAway = 0, singularFound = 0;
+  for (auto v : run.quads.quads.vertices()) {
+    const int valence = static_cast<int>(run.quads.quads.valence(v));
+    const bool atVertex = report.vertexKind[v.idx()] == extract::GridVertexKind::Vertex;
+    auto it = atVertex ? singularIndex.find(report.vertexElement[v.idx()]) : singularIndex.end();
+    if (nearRepair(v.idx())) continue;
+    if (it != singularIndex.end()) {
+      EXPECT_EQ(valence, 4 - it->second) << what << ": singular vertex " << it->first;
+      ++singularFound;
+    } else if (valence != 4) {
+      ++irregularAway;
+    }
+  }
+  EXPECT_EQ(irregularAway, 0) << what << ": irregular vertices away from singularities and repairs";
+  int singularAway = 0;
+  for (const auto& [vertex, index] : singularIndex) singularAway += repairedVertices.count(vertex) == 0;
+  EXPECT_EQ(singularFound, singularAway) << what;
+}
+
+}  // namespace
+
+TEST(RemeshFolds, SpotAt500AndFertilityAt2000AreValidCagesDespiteFolds) {
+  // Before the cycle repair: spot @500 had 2 non-quads and 2 holes (3 flipped triangles
+  // around cones the map winds the wrong way), fertility @2000 2 non-quads (1 flip).
+  for (auto [file, faces] : {std::pair<const char*, int>{"spot.obj", 500}, {"fertility.obj", 2000}}) {
+    FoldedRun run = remeshSample(file, faces);
+    const std::string what = std::string(file) + " @" + std::to_string(faces);
+    EXPECT_GT(run.map.miq.flipped, 0) << what << ": the map no longer folds; pick another sample";
+    EXPECT_FALSE(run.quads.report.repairedTriangles.empty()) << what;
+    expectValidCage(run, what);
+    EXPECT_NEAR(run.quality.topology.faces, faces, 0.15 * faces) << what;
+    EXPECT_LT(run.quality.hausdorff, 0.03) << what;
+    std::printf("[ info ] %s: %d flipped, %d spurs cut, %d odd pairs merged, %d diagonals, %zu repaired triangles\n",
+                what.c_str(), run.map.miq.flipped, run.quads.report.stats.removedSpurs,
+                run.quads.report.stats.mergedOddPolygons, run.quads.report.stats.splitDiagonals,
+                run.quads.report.repairedTriangles.size());
+  }
+}
