@@ -407,9 +407,10 @@ TEST(Remesh, SpotAndFertilityAt3000Quads) {
 TEST(Remesh, FoldedMapsGiveManifoldQuadsAndReportTheRest) {
   // At 500 quads spot's 50 singularities are closer than the grid spacing allows and the
   // map keeps folds. The extractor traces through them (no trace stops at a fold, no face
-  // walk aborts); what remains are a few non-quads next to singular vertices inside folds
-  // and the holes where they could not be added. It must stay manifold and say where.
-  // (Before the fold handling: 15 traces stopped at folds, 22 faces aborted, 4 holes.)
+  // walk aborts); the cycles left next to the cones the fold winds around (spurs,
+  // pentagons) are made quads, so it is pure-quad and closed, and says where it repaired.
+  // (Before the fold handling: 15 traces stopped at folds, 22 faces aborted, 4 holes;
+  // before the cycle repair: 2 non-quads and 2 holes.)
   RemeshRun run = remesh("spot.obj", 500);
   const auto& report = run.quads.report;
   ASSERT_GT(run.map.miq.flipped, 0);
@@ -417,8 +418,10 @@ TEST(Remesh, FoldedMapsGiveManifoldQuadsAndReportTheRest) {
   EXPECT_EQ(report.stats.failedAtFold, 0);
   EXPECT_EQ(report.stats.failedTraces, 0);
   EXPECT_EQ(report.stats.abortedFaces, 0);
-  EXPECT_LE(report.stats.nonQuads, 8);
-  EXPECT_LE(report.stats.unwantedHoles, 4);
+  EXPECT_EQ(report.stats.nonQuads, 0);
+  EXPECT_EQ(report.stats.unwantedHoles, 0);
+  EXPECT_EQ(run.quality.topology.boundaryLoops, 0);
+  EXPECT_FALSE(report.repairedTriangles.empty());
   EXPECT_EQ(report.clean(), report.defectTriangles.empty());
   std::printf("[ known ] spot @500: %d flipped triangles, %d non-quads, %d rejected faces, %d holes\n",
               run.map.miq.flipped, report.stats.nonQuads, report.stats.rejectedFaces, report.stats.unwantedHoles);
