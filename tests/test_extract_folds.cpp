@@ -263,10 +263,10 @@ void expectValidCage(const FoldedRun& run, const std::string& what) {
     if (!s.boundary) singularIndex[s.vertex] = s.index4;
   int irregularAway = 0, singularFound = 0;
   for (auto v : run.quads.quads.vertices()) {
+    if (run.quads.quads.is_boundary(v) || nearRepair(v.idx())) continue;
     const int valence = static_cast<int>(run.quads.quads.valence(v));
     const bool atVertex = report.vertexKind[v.idx()] == extract::GridVertexKind::Vertex;
     auto it = atVertex ? singularIndex.find(report.vertexElement[v.idx()]) : singularIndex.end();
-    if (nearRepair(v.idx())) continue;
     if (it != singularIndex.end()) {
       EXPECT_EQ(valence, 4 - it->second) << what << ": singular vertex " << it->first;
       ++singularFound;
@@ -282,14 +282,22 @@ void expectValidCage(const FoldedRun& run, const std::string& what) {
 
 }  // namespace
 
-TEST(RemeshFolds, SpotAt500AndFertilityAt2000AreValidCagesDespiteFolds) {
+TEST(RemeshFolds, SamplesWithFoldedMapsGiveValidCages) {
   // Before the cycle repair: spot @500 had 2 non-quads and 2 holes (3 flipped triangles
   // around cones the map winds the wrong way), fertility @2000 2 non-quads (1 flip).
-  for (auto [file, faces] : {std::pair<const char*, int>{"spot.obj", 500}, {"fertility.obj", 2000}}) {
+  // camelhead @2000 (an open surface): 4 non-quads (2 flips).
+  for (auto [file, faces] :
+       {std::pair<const char*, int>{"spot.obj", 500}, {"fertility.obj", 2000}, {"camelhead.obj", 2000}}) {
     FoldedRun run = remeshSample(file, faces);
     const std::string what = std::string(file) + " @" + std::to_string(faces);
     EXPECT_GT(run.map.miq.flipped, 0) << what << ": the map no longer folds; pick another sample";
     EXPECT_FALSE(run.quads.report.repairedTriangles.empty()) << what;
+    // The same map without the repairs is not a valid cage (so the repairs are what this checks).
+    extract::ExtractionOptions raw;
+    raw.quadrangulateDefects = false;
+    raw.collapseDegenerateEdges = false;
+    const QuadExtractionStage unrepaired = runQuadExtraction(run.mesh, run.map.miq.map, raw);
+    EXPECT_GT(unrepaired.report.stats.nonQuads + unrepaired.report.stats.unwantedHoles, 0) << what;
     expectValidCage(run, what);
     EXPECT_NEAR(run.quality.topology.faces, faces, 0.15 * faces) << what;
     EXPECT_LT(run.quality.hausdorff, 0.03) << what;
