@@ -39,20 +39,29 @@ bool simple(const std::vector<int>& cycle) {
   return distinct.size() == cycle.size() && cycle.size() >= 3;
 }
 
-// The cycle left by removing the edge a -> b of `first` and b -> a of `second`; empty if
-// the two share another vertex (the union would not be a simple polygon).
-std::vector<int> mergeAcross(const std::vector<int>& first, const std::vector<int>& second, int a, int b) {
-  auto rotatedFrom = [](const std::vector<int>& c, int start) {
-    auto it = std::find(c.begin(), c.end(), start);
-    std::vector<int> r(it, c.end());
-    r.insert(r.end(), c.begin(), it);
-    return r;
-  };
-  // first = b ... a (its edge a -> b closes it); second = a ... b.
-  std::vector<int> merged = rotatedFrom(first, b);
-  const std::vector<int> rest = rotatedFrom(second, a);
-  if (merged.back() != a || rest.back() != b) return {};
-  merged.insert(merged.end(), rest.begin() + 1, rest.end() - 1);
+// The boundary of the union of two cycles that share one run of edges (running one way
+// in `first`, the other in `second`): the run's inner vertices drop out (in a manifold
+// they lie in these two faces only). Empty if the cycles share no edge, more than one
+// run, or another vertex (the union would not be a simple polygon).
+std::vector<int> mergeAlongSharedRun(const std::vector<int>& first, const std::vector<int>& second) {
+  const int n = static_cast<int>(first.size()), m = static_cast<int>(second.size());
+  std::set<Edge> reversed;
+  for (int k = 0; k < m; ++k) reversed.insert({second[(k + 1) % m], second[k]});
+  std::vector<char> shared(n);
+  int count = 0, starts = 0, start = -1;
+  for (int i = 0; i < n; ++i) count += shared[i] = reversed.count({first[i], first[(i + 1) % n]}) > 0;
+  if (count == 0 || count >= n || count >= m) return {};
+  for (int i = 0; i < n; ++i)
+    if (shared[i] && !shared[(i + n - 1) % n]) {
+      ++starts;
+      start = i;
+    }
+  if (starts != 1) return {};
+  const int a = first[start], b = first[(start + count) % n];  // the run goes a -> ... -> b in first
+  std::vector<int> merged;
+  for (int k = 0; k <= n - count; ++k) merged.push_back(first[(start + count + k) % n]);  // b ... a
+  int j = static_cast<int>(std::find(second.begin(), second.end(), a) - second.begin());
+  for (int k = 1; second[(j + k) % m] != b && k < m; ++k) merged.push_back(second[(j + k) % m]);
   return simple(merged) ? merged : std::vector<int>{};
 }
 
@@ -92,9 +101,16 @@ double distance(const std::array<double, 3>& p, const std::array<double, 3>& q) 
 }  // namespace
 
 PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
-                                       const std::vector<std::array<double, 3>>& positions) {
+                                       const std::vector<std::array<double, 3>>& positions, int maxPath) {
   PolygonRepairStats stats;
-  for (auto& cycle : cycles) stats.removedSpurs += removeSpurs(cycle);
+  auto touch = [&](const std::vector<int>& cycle) {
+    stats.touchedVertices.insert(stats.touchedVertices.end(), cycle.begin(), cycle.end());
+  };
+  for (auto& cycle : cycles) {
+    const int spurs = removeSpurs(cycle);
+    if (spurs > 0) touch(cycle);
+    stats.removedSpurs += spurs;
+  }
   CycleSet set{cycles, {}};
   for (int c = 0; c < static_cast<int>(cycles.size()); ++c)
     if (simple(cycles[c])) set.index(c);
@@ -102,7 +118,6 @@ PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
 
   // Odd polygons in pairs: the nearest other odd polygon across at most a few quads
   // (breadth first over shared edges); the path's polygons merge into one even polygon.
-  const int maxPath = 4;
   for (int c = 0; c < static_cast<int>(cycles.size()); ++c) {
     if (!isOdd(c)) continue;
     std::map<int, std::pair<int, Edge>> parent;  // cycle -> (previous cycle, edge as it runs in the previous)
@@ -129,17 +144,19 @@ PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
     std::vector<int> path{found};
     while (path.back() != c) path.push_back(parent[path.back()].first);
     std::reverse(path.begin(), path.end());  // c ... found
-    // Merge along the path; the shared edge of consecutive cycles is still an edge of the
+    // Merge along the path; the edges shared by consecutive cycles are still edges of the
     // merged polygon, since every merge keeps the edges it does not remove.
     std::vector<int> merged = cycles[c];
     bool ok = true;
     for (size_t k = 1; k < path.size() && ok; ++k) {
-      const Edge e = parent[path[k]].second;
-      merged = mergeAcross(merged, cycles[path[k]], e.first, e.second);
+      merged = mergeAlongSharedRun(merged, cycles[path[k]]);
       ok = !merged.empty();
     }
     if (!ok) continue;
-    for (int x : path) set.unindex(x);
+    for (int x : path) {
+      touch(cycles[x]);
+      set.unindex(x);
+    }
     for (size_t k = 1; k < path.size(); ++k) cycles[path[k]].clear();
     cycles[c] = std::move(merged);
     set.index(c);
@@ -165,6 +182,7 @@ PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
         }
       }
       if (best < 0) break;
+      touch(cycle);
       std::vector<int> quad, rest;
       for (size_t k = 0; k <= 3; ++k) quad.push_back(cycle[(best + k) % n]);
       for (size_t k = 3; k <= n; ++k) rest.push_back(cycle[(best + k) % n]);
@@ -176,6 +194,9 @@ PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
       ++stats.splitDiagonals;
     }
   }
+  std::sort(stats.touchedVertices.begin(), stats.touchedVertices.end());
+  stats.touchedVertices.erase(std::unique(stats.touchedVertices.begin(), stats.touchedVertices.end()),
+                              stats.touchedVertices.end());
   cycles.erase(std::remove_if(cycles.begin(), cycles.end(), [](const std::vector<int>& c) { return c.empty(); }),
                cycles.end());
   return stats;

@@ -211,6 +211,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
       stats.removedSpurs += repair.removedSpurs;
       stats.mergedOddPolygons += repair.mergedOddPairs;
       stats.splitDiagonals += repair.splitDiagonals;
+      for (int v : repair.touchedVertices) touched.push_back(ownerFace(v));
       std::sort(touched.begin(), touched.end());
       touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
       for (int f : touched)

@@ -53,7 +53,7 @@ struct ExtractionStats {
   int splitVertices = 0;          // non-manifold output vertices split into one per fan
   int collapsedEdges = 0;         // degenerate edges collapsed before extraction
   int removedSpurs = 0;           // out-and-back steps cut off face cycles (folds, duplicate grid points)
-  int mergedOddPolygons = 0;      // pairs of odd polygons merged (across at most a few quads)
+  int mergedOddPolygons = 0;      // pairs of odd polygons merged (with the polygons on the path between them)
   int splitDiagonals = 0;         // diagonals that split even polygons into quads
   double secondsPrepare = 0, secondsGridVertices = 0, secondsTrace = 0, secondsFaces = 0;
 };

@@ -3,6 +3,7 @@
 // pure-quad manifold mesh, and the samples whose maps keep folds give valid cages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -103,6 +104,20 @@ TEST(PolygonRepair, OddPolygonsArePairedAcrossAQuad) {
   EXPECT_TRUE(after.manifold);
   EXPECT_EQ(after.chi, before.chi);
   EXPECT_EQ(cycles.size(), 4u);
+  // The quad on the path counts as changed.
+  for (int v : {1, 2, 12, 13}) EXPECT_TRUE(std::count(stats.touchedVertices.begin(), stats.touchedVertices.end(), v)) << v;
+}
+
+TEST(PolygonRepair, TriangleSharingTwoEdgesWithAPentagonLeavesAQuad) {
+  // The triangle 0 11 2 and the pentagon 2 11 0 20 22 share the run 0 - 11 - 2: merged,
+  // the run's inner vertex 11 drops out and the quad 2 0 20 22 is left.
+  std::vector<std::vector<int>> cycles = {{0, 11, 2}, {2, 11, 0, 20, 22}};
+  auto stats = quadrangulateCycles(cycles, lattice());
+  EXPECT_EQ(stats.mergedOddPairs, 1);
+  EXPECT_EQ(stats.splitDiagonals, 0);
+  ASSERT_EQ(cycles.size(), 1u);
+  EXPECT_EQ(std::set<int>(cycles[0].begin(), cycles[0].end()), (std::set<int>{0, 2, 20, 22}));
+  EXPECT_TRUE(cycleTopology(cycles).manifold);
 }
 
 TEST(PolygonRepair, DiagonalThatIsAlreadyAnEdgeIsNeverAdded) {
