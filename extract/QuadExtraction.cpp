@@ -6,9 +6,11 @@
 #include <map>
 #include <set>
 
+#include "DegenerateEdges.h"
 #include "ExtractionMesh.h"
 #include "GridVertices.h"
 #include "IsoLineTracer.h"
+#include "PolygonRepair.h"
 #include "VertexSplitting.h"
 
 namespace quadcage::extract {
@@ -48,10 +50,15 @@ bool onInputBoundary(const ExtractionMesh& mesh, const GridVertex& gv) {
 
 }  // namespace
 
-QuadExtractionResult extractQuads(const ExtractionInput& input, const ExtractionOptions& options) {
+QuadExtractionResult extractQuads(const ExtractionInput& original, const ExtractionOptions& options) {
   QuadExtractionResult result;
   ExtractionStats& stats = result.stats;
   auto t0 = Clock::now();
+  DegenerateEdgeCollapse collapse;
+  if (options.collapseDegenerateEdges) collapse = collapseDegenerateEdges(original);
+  const bool collapsed = collapse.collapsedEdges > 0;
+  const ExtractionInput& input = collapsed ? collapse.input : original;
+  stats.collapsedEdges = collapse.collapsedEdges;
   const ExtractionMesh mesh = buildExtractionMesh(input, options, stats, result.warnings);
   stats.secondsPrepare = since(t0);
 
@@ -153,6 +160,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
       changed = true;
     }
   }
+
   std::vector<std::vector<char>> used(n);
   for (int q = 0; q < n; ++q) used[q].assign(link[q].size(), 0);
   std::vector<std::vector<int>> cycles;
@@ -188,6 +196,28 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
       }
       cycles.push_back(std::move(cycle));
     }
+
+  if (options.quadrangulateDefects) {
+    // Cycles a fold left as spurs or non-quads become quads (their triangles are listed
+    // as repaired: the quads there follow the extraction, not the map's singularities).
+    std::vector<int> touched;
+    for (const auto& cycle : cycles)
+      if (cycle.size() != 4 || std::set<int>(cycle.begin(), cycle.end()).size() != 4)
+        for (int v : cycle) touched.push_back(ownerFace(v));
+    if (!touched.empty()) {
+      std::vector<std::array<double, 3>> positions(n);
+      for (int q = 0; q < n; ++q) positions[q] = grid.vertices[q].position;
+      const PolygonRepairStats repair = quadrangulateCycles(cycles, positions);
+      stats.removedSpurs += repair.removedSpurs;
+      stats.mergedOddPolygons += repair.mergedOddPairs;
+      stats.splitDiagonals += repair.splitDiagonals;
+      for (int v : repair.touchedVertices) touched.push_back(ownerFace(v));
+      std::sort(touched.begin(), touched.end());
+      touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+      for (int f : touched)
+        if (f >= 0) result.repairedTriangles.push_back(f);
+    }
+  }
 
   OutputMesh out;
   std::vector<OutputMesh::VertexHandle> handle(n);
@@ -277,6 +307,24 @@ QuadExtractionResult extractQuads(const ExtractionInput& input, const Extraction
   }
   stats.secondsFaces = since(t3);
 
+  if (collapsed) {
+    // Back to the caller's triangle numbers; the collapsed triangles count as repaired.
+    auto toOriginal = [&](std::vector<int>& triangles) {
+      for (int& t : triangles)
+        if (t >= 0) t = collapse.originalTriangle[t];
+    };
+    toOriginal(defects);
+    toOriginal(result.repairedTriangles);
+    result.repairedTriangles.insert(result.repairedTriangles.end(), collapse.removedTriangles.begin(),
+                                    collapse.removedTriangles.end());
+    std::sort(result.repairedTriangles.begin(), result.repairedTriangles.end());
+    for (size_t k = 0; k < result.vertexElement.size(); ++k) {
+      int& e = result.vertexElement[k];
+      if (result.vertexKind[k] == GridVertexKind::Face) e = collapse.originalTriangle[e];
+      else if (result.vertexKind[k] == GridVertexKind::Edge) e = 3 * collapse.originalTriangle[e / 3] + e % 3;
+    }
+    stats.triangles = static_cast<int>(original.triangles.size());
+  }
   std::sort(defects.begin(), defects.end());
   defects.erase(std::unique(defects.begin(), defects.end()), defects.end());
   if (!defects.empty() && defects.front() < 0) defects.erase(defects.begin());

@@ -25,6 +25,11 @@ struct ExtractionOptions {
   // largest coordinate (must not be smaller). A patch of a map extracted with the whole
   // map's bound gets the same fixed-point corners, hence bit-identical grid points.
   double coordinateBound = 0;
+  // Face cycles a fold leaves as spurs (a-b-c-b) or non-quads are cut and merged into
+  // quads (PolygonRepair.h); off: they are kept (non-quads) or rejected (holes).
+  bool quadrangulateDefects = true;
+  // Edges whose corners have the same uv are collapsed first (DegenerateEdges.h).
+  bool collapseDegenerateEdges = true;
 };
 
 enum class GridVertexKind { Face, Edge, Vertex };
@@ -51,6 +56,10 @@ struct ExtractionStats {
   int dissolvedVertices = 0;      // grid points left with two edges by that, merged into their iso-line
   int splitVertices = 0;          // non-manifold output vertices split into one per fan
   double largestCoordinate = 1;   // max(1, largest |uv| of the input): see coordinateBound
+  int collapsedEdges = 0;         // degenerate edges collapsed before extraction
+  int removedSpurs = 0;           // out-and-back steps cut off face cycles (folds, duplicate grid points)
+  int mergedOddPolygons = 0;      // pairs of odd polygons merged (with the polygons on the path between them)
+  int splitDiagonals = 0;         // diagonals that split even polygons into quads
   double secondsPrepare = 0, secondsGridVertices = 0, secondsTrace = 0, secondsFaces = 0;
 };
 
@@ -64,6 +73,7 @@ struct QuadExtractionResult {
   std::vector<std::array<long long, 2>> vertexGridUv;  // the integer point in its owner chart
                                                        // (vertexElement's triangle; a vertex: fan[0]'s)
   std::vector<int> defectTriangles;          // where traces failed or faces could not be built
+  std::vector<int> repairedTriangles;        // where spurs and non-quads were made quads
   ExtractionStats stats;
   std::vector<std::string> warnings;
   bool clean() const {
