@@ -198,6 +198,8 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     std::sort(patchList.begin(), patchList.end());
     for (int f : cage.defectTriangles)
       if (f >= 0 && f < triangles && inPatch[f]) return global("the old cage has extraction defects near the change");
+    for (int f : cage.repairedTriangles)
+      if (f >= 0 && f < triangles && inPatch[f]) return global("the old cage was repaired near the change");
     // E: patch triangles whose three vertices have their whole fan in the patch.
     int exactCount = 0;
     for (int f : patchList) {
@@ -216,6 +218,11 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     auto t2 = Clock::now();
     extract::ExtractionOptions xo = options.extraction;
     xo.coordinateBound = largest;
+    // Fold repairs (PolygonRepair, degenerate-edge collapse) look beyond a quad's own
+    // triangles, so a patch must not make them: a fold near the change then shows as a
+    // non-quad or a missing face below and the global extraction takes over.
+    xo.quadrangulateDefects = false;
+    xo.collapseDegenerateEdges = false;
     extract::QuadExtractionResult x;
     try {
       x = extract::extractQuads(makePatchExtractionInput(mesh, newMap, patchList, patchVertices, vertexScratch), xo);

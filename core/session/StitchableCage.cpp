@@ -144,6 +144,7 @@ StitchableCage makeStitchableCage(const TriMesh& mesh, const IntegerGridMap& map
   cage.largestCoordinate = x.stats.largestCoordinate;
   cage.stats = x.stats;
   cage.defectTriangles = x.defectTriangles;
+  cage.repairedTriangles = x.repairedTriangles;
   cage.clean = x.clean();
   return cage;
 }

@@ -65,6 +65,9 @@ struct StitchableCage {
   double largestCoordinate = 1;  // of the map it was extracted from (the fixed-point unit)
   extract::ExtractionStats stats;
   std::vector<int> defectTriangles;
+  // Where the extraction made fold leftovers into quads (their quads depend on more than
+  // the local map, so a patch touching them is extracted globally).
+  std::vector<int> repairedTriangles;
   bool clean = false;
   int aliveFaces = 0;
   bool valid() const { return !ballsOnTriangle.empty(); }
