@@ -28,7 +28,8 @@ add_executable(quadcage-viewer
   BakeData.cpp
   BakeRenderer.cpp
   BrushData.cpp
-  BrushRenderer.cpp)
+  BrushRenderer.cpp
+  EditData.cpp)
 target_compile_definitions(quadcage-viewer PRIVATE GL_GLEXT_PROTOTYPES)
 find_package(Threads REQUIRED)
 target_link_libraries(quadcage-viewer PRIVATE

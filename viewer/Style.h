@@ -63,6 +63,10 @@ inline constexpr std::array<uint8_t, 3> kCageDefectRGB8 = {255, 105, 20};
 inline constexpr std::array<uint8_t, 3> kBrushStrokeRGB8 = {255, 255, 255};
 inline constexpr std::array<float, 3> kBrushRegion = {0.20f, 0.55f, 1.00f};
 inline constexpr float kBrushRegionAlpha = 0.35f;
+// Edits (issue 9): the session's hard feature-line edges, and the edge path a dragged
+// singularity would move along; unlit thick lines, their centre exactly these colours.
+inline constexpr std::array<uint8_t, 3> kFeatureLineRGB8 = {255, 60, 200};
+inline constexpr std::array<uint8_t, 3> kMovePathRGB8 = {255, 235, 60};
 
 inline constexpr std::array<uint8_t, 3> singularityRGB8(int index4) {
   switch (index4) {

@@ -33,6 +33,7 @@
 #include "BrushData.h"
 #include "BrushRenderer.h"
 #include "CageRenderer.h"
+#include "EditData.h"
 #include "FieldPreview.h"
 #include "LoadedMesh.h"
 #include "Offscreen.h"
@@ -48,6 +49,9 @@
 #include "mesh/MeshIO.h"
 #include "mesh/PolygonSoup.h"
 #include "mesh/Validation.h"
+#include "comb/FeatureLine.h"
+#include "edit/SingularityEdit.h"
+#include "session/SessionFeatureLine.h"
 #include "session/SessionFile.h"
 
 namespace quadcage::viewer {
@@ -422,6 +426,7 @@ class App {
       : options_(options), window_(windowOptions(options)), imgui_(window_.handle()), replay_(std::move(replay)) {
     renderer_ = std::make_unique<MeshRenderer>();
     brushRenderer_ = std::make_unique<BrushRenderer>();
+    lineRenderer_ = std::make_unique<BrushRenderer>();
     if (bake && bakeTexture) {
       bake_ = std::move(bake);
       bakeRenderer_ = std::make_unique<BakeRenderer>();
@@ -534,8 +539,7 @@ class App {
       window_.framebufferSize(&width, &height);
       if (width > 0 && height > 0) {
         drawScene(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height, bakeShown());
-        brushRenderer_->draw(camera_.view(), camera_.projection(static_cast<float>(width) / static_cast<float>(height)),
-                             width, height);
+        drawEditOverlays(width, height);
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
         // The window as the user sees it, once ImGui has laid out its panel and any
         // subdivision or field asked for on the command line has arrived.
@@ -823,8 +827,8 @@ class App {
     window_.windowSize(&windowWidth, &windowHeight);
     if (!io.WantCaptureMouse) {
       const bool panButton = io.MouseDown[1] || io.MouseDown[2] || (io.MouseDown[0] && io.KeyShift);
-      if (brushing_)
-        ;  // the left drag draws a stroke (mouseButton / cursorMoved)
+      if (brushing_ || movingFrom_)
+        ;  // the left drag draws a stroke or moves a singularity (mouseButton / cursorMoved)
       else if (panButton)
         camera_.pan(io.MouseDelta.x, io.MouseDelta.y, static_cast<float>(windowHeight));
       else if (io.MouseDown[0])
@@ -1520,6 +1524,10 @@ class App {
     std::string error;                 // the job threw (nothing changed)
     std::optional<BrushResult> brush;  // a brush ran (success or rollback)
     BrushKind kind = BrushKind::Comb;  // ... this one
+    // What ran (a brush, a feature line, a singularity operation) and its local
+    // remeshing result (success or rollback); unset when nothing ran.
+    std::string label;
+    std::optional<LocalRemeshResult> remesh;
     std::string created;               // a session was created: its description
     CageDrawData draw;                 // of session->quads
     double seconds = 0;
@@ -1552,7 +1560,14 @@ class App {
     if (button != GLFW_MOUSE_BUTTON_LEFT) return;
     if (action == GLFW_PRESS) {
       const bool wanted = brushMode_ || (mods & GLFW_MOD_CONTROL);
-      if (!wanted || !canBrush() || ImGui::GetIO().WantCaptureMouse) return;
+      // Alt+drag moves a singularity whatever the tool; so does the brush gesture
+      // with the "move singularity" tool.
+      const bool moveWanted = (mods & GLFW_MOD_ALT) || (wanted && combToolUi_ == kToolMoveSingularity);
+      if (!(wanted || moveWanted) || !canBrush() || ImGui::GetIO().WantCaptureMouse) return;
+      if (moveWanted) {
+        beginSingularityDrag();
+        return;
+      }
       brushing_ = true;
       stroke_.clear();
       lastPixel_ = {static_cast<int>(std::floor(cursorX_)), static_cast<int>(std::floor(cursorY_))};
@@ -1560,13 +1575,22 @@ class App {
       refreshStrokePreview();
     } else if (action == GLFW_RELEASE && brushing_) {
       brushing_ = false;
-      runBrush();
+      if (combToolUi_ == kToolFeatureLine)
+        runFeatureLine();
+      else
+        runBrush();
+    } else if (action == GLFW_RELEASE && movingFrom_) {
+      endSingularityDrag();
     }
   }
 
   void cursorMoved(double x, double y) {
     cursorX_ = x;
     cursorY_ = y;
+    if (movingFrom_) {
+      updateMoveTarget();
+      return;
+    }
     if (!brushing_) return;
     const std::array<int, 2> pixel = {static_cast<int>(std::floor(x)), static_cast<int>(std::floor(y))};
     if (pixel == lastPixel_) return;
@@ -1579,11 +1603,17 @@ class App {
 
   void keyEvent(int key, int action, int mods) {
     if (action != GLFW_PRESS || ImGui::GetIO().WantTextInput) return;
-    // C / E / R pick the brush (comb, eraser, reparameterize) like the radio buttons.
+    // C / E / R / L / M pick the tool (comb, eraser, reparameterize, feature line, move
+    // singularity) like the radio buttons; H toggles hard feature lines; S splits the
+    // singularity under the cursor. (F is taken: fit.)
     if (!(mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT))) {
-      if (key == GLFW_KEY_C) combBrushUi_ = 0;
-      if (key == GLFW_KEY_E) combBrushUi_ = 1;
-      if (key == GLFW_KEY_R) combBrushUi_ = 2;
+      if (key == GLFW_KEY_C) combToolUi_ = kToolComb;
+      if (key == GLFW_KEY_E) combToolUi_ = kToolErase;
+      if (key == GLFW_KEY_R) combToolUi_ = kToolReparameterize;
+      if (key == GLFW_KEY_L) combToolUi_ = kToolFeatureLine;
+      if (key == GLFW_KEY_M) combToolUi_ = kToolMoveSingularity;
+      if (key == GLFW_KEY_H) featureHardUi_ = !featureHardUi_;
+      if (key == GLFW_KEY_S) splitSingularityUnderCursor();
       return;
     }
     if (!(mods & GLFW_MOD_CONTROL) || key != GLFW_KEY_Z) return;
@@ -1613,7 +1643,9 @@ class App {
   }
 
   BrushKind brushKind() const {
-    return combBrushUi_ == 1 ? BrushKind::Erase : combBrushUi_ == 2 ? BrushKind::Reparameterize : BrushKind::Comb;
+    return combToolUi_ == kToolErase           ? BrushKind::Erase
+           : combToolUi_ == kToolReparameterize ? BrushKind::Reparameterize
+                                                : BrushKind::Comb;
   }
 
   void runBrush() {
@@ -1633,9 +1665,11 @@ class App {
     startCombJob([s = std::move(*session_), samples = stroke_, brush]() mutable {
       CombJob job;
       job.kind = brush.kind;
+      job.label = toString(brush.kind);
       const auto t = std::chrono::steady_clock::now();
       try {
         job.brush = applyBrush(s, samples, brush);
+        job.remesh = job.brush->remesh;
         job.draw = makeCageDrawData(s.quads);
       } catch (const std::exception& e) {
         job.error = e.what();
@@ -1671,12 +1705,15 @@ class App {
       combFailed_ = true;
       return;
     }
-    lastBrush_ = job.brush;
-    const LocalRemeshResult& m = job.brush->remesh;
+    lastRemesh_ = job.remesh;
+    const LocalRemeshResult& m = *job.remesh;
     combFailed_ = !m.success;
-    combStatus_ = std::string(toString(job.kind)) + (m.success ? ": " : " rolled back: ") + m.message;
-    if (m.success) cageRenderer_->upload(job.draw, {});
-    std::cout << "comb: " << toString(job.kind) << " region " << m.regionFaces
+    combStatus_ = job.label + (m.success ? ": " : " rolled back: ") + m.message;
+    if (m.success) {
+      cageRenderer_->upload(job.draw, {});
+      uploadLineEdges();
+    }
+    std::cout << "comb: " << job.label << " region " << m.regionFaces
               << " faces, grown " << m.grown << ", " << (m.success ? "applied" : "rolled back") << ", "
               << m.seconds.total << " s (" << m.message << ")\n";
   }
@@ -1689,8 +1726,9 @@ class App {
     const double h = session.state.map.scale > 0 ? 1.0 / session.state.map.scale : 0;
     defaultRadius_ = defaultStrokeRadius(h);
     combRadiusUi_ = static_cast<float>(defaultRadius_);
+    edgeLength_ = h;
     session_ = std::move(session);
-    lastBrush_.reset();
+    lastRemesh_.reset();
     uploadSessionCage();
     combStatus_ = status;
     combFailed_ = false;
@@ -1700,6 +1738,7 @@ class App {
     cagePreview_.reset();
     cageUploaded_ = SubdivisionSettings{};
     cageRenderer_->upload(makeCageDrawData(session_->quads), {});
+    uploadLineEdges();
   }
 
   void dropSession() {
@@ -1709,8 +1748,10 @@ class App {
     combMesh_.reset();
     picker_.reset();
     brushing_ = false;
+    movingFrom_.reset();
     stroke_.clear();
     if (brushRenderer_) brushRenderer_->clear();
+    if (lineRenderer_) lineRenderer_->clear();
   }
 
   void startSession() {
@@ -1781,6 +1822,197 @@ class App {
     }
   }
 
+  // ---- Edits (issue 9): the feature-line pen and singularity operations ----
+
+  void drawEditOverlays(int width, int height) {
+    const Eigen::Matrix4f view = camera_.view();
+    const Eigen::Matrix4f projection = camera_.projection(static_cast<float>(width) / static_cast<float>(height));
+    if (showLineEdges_) lineRenderer_->draw(view, projection, width, height);
+    brushRenderer_->draw(view, projection, width, height);
+  }
+
+  // The session's hard line edges (FieldConstraints::lineEdge), over the cage.
+  void uploadLineEdges() {
+    if (!lineRenderer_ || !session_ || !combMesh_) return;
+    lineRenderer_->upload(lineEdgeSegments(*combMesh_, session_->state.constraints.lineEdge), {},
+                          static_cast<float>(0.05 * defaultRadius_ / 12.0));
+  }
+
+  // The stroke becomes a feature line: snapped to the shortest edge path through its
+  // samples (a loop when it ends within one target edge of its start, as the CLI does),
+  // then one local operation; undo / redo as for strokes.
+  void runFeatureLine() {
+    if (stroke_.size() < 2) {
+      combStatus_ = stroke_.empty() ? "the stroke missed the surface" : "a feature line needs two samples on the surface";
+      combFailed_ = true;
+      brushRenderer_->clear();
+      return;
+    }
+    FeatureLineOptions line;
+    line.hard = featureHardUi_;
+    line.radius = brushRadius();
+    line.keepConstraints = combKeepUi_;
+    FeatureLineSnapOptions snap;
+    snap.closeDistance = edgeLength_;
+    const std::string label = line.hard ? "hard feature line" : "soft feature line";
+    combStatus_ = label + ": " + std::to_string(stroke_.size()) + " samples ...";
+    combFailed_ = false;
+    startCombJob([s = std::move(*session_), samples = stroke_, line, snap, label]() mutable {
+      CombJob job;
+      job.label = label;
+      const auto t = std::chrono::steady_clock::now();
+      try {
+        const FeatureLinePath path = snapFeatureLine(s.mesh, samples, snap);
+        job.label += " (" + std::to_string(path.edges.size()) + " edges" + (path.closed ? ", closed" : "") + ")";
+        job.remesh = applyFeatureLine(s, path, line).remesh;
+        job.draw = makeCageDrawData(s.quads);
+      } catch (const std::exception& e) {
+        job.error = label + ": " + e.what();
+      }
+      job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+      job.session = std::move(s);
+      return job;
+    });
+    session_.reset();
+  }
+
+  // One singularity operation as a worker job (Pin / Unpin run there too: cheap, but
+  // the session is owned by one place at a time).
+  void runSingularityEdit(SingularityEditOptions edit, const std::string& label) {
+    if (!session_ || combBusy()) return;
+    combStatus_ = label + " ...";
+    combFailed_ = false;
+    startCombJob([s = std::move(*session_), edit, label]() mutable {
+      CombJob job;
+      job.label = label;
+      const auto t = std::chrono::steady_clock::now();
+      try {
+        job.remesh = editSingularities(s, edit).remesh;
+        job.draw = makeCageDrawData(s.quads);
+      } catch (const std::exception& e) {
+        job.error = label + ": " + e.what();  // a request that does not fit: nothing changed
+      }
+      job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+      job.session = std::move(s);
+      return job;
+    });
+    session_.reset();
+  }
+
+  // The interior singularity drawn nearest the cursor (within 14 px, not hidden).
+  std::optional<int> singularityUnderCursor() const {
+    if (!session_ || !combMesh_ || !picker_) return std::nullopt;
+    int width = 0, height = 0;
+    window_.windowSize(&width, &height);
+    if (width <= 0 || height <= 0) return std::nullopt;
+    std::vector<int> interior;
+    for (int v : session_->state.singularVertices)
+      if (!combMesh_->is_boundary(combMesh_->vertex_handle(static_cast<unsigned>(v)))) interior.push_back(v);
+    SingularityPickOptions pick;
+    pick.picker = picker_.get();
+    pick.visibleTolerance = 0.5 * edgeLength_;
+    const float aspect = static_cast<float>(width) / static_cast<float>(height);
+    return pickSingularity(*combMesh_, interior, camera_.view(), camera_.projection(aspect), width, height, cursorX_,
+                           cursorY_, pick);
+  }
+
+  void beginSingularityDrag() {
+    const std::optional<int> v = singularityUnderCursor();
+    if (!v) {
+      combStatus_ = "no singularity under the cursor";
+      combFailed_ = true;
+      return;
+    }
+    movingFrom_ = *v;
+    moveTarget_ = *v;
+    combStatus_ = "moving singularity " + std::to_string(*v);
+    combFailed_ = false;
+    brushRenderer_->clear();
+  }
+
+  // The mesh vertex nearest the surface point under the cursor (-1: off the surface),
+  // and the edge path the move's corridor follows, drawn as the preview.
+  void updateMoveTarget() {
+    int width = 0, height = 0;
+    window_.windowSize(&width, &height);
+    if (width <= 0 || height <= 0 || !combMesh_) return;
+    const Ray ray = screenRay(camera_.view(), camera_.projection(static_cast<float>(width) / static_cast<float>(height)),
+                              std::floor(cursorX_), std::floor(cursorY_), width, height);
+    const std::optional<PickHit> hit = picker_->pick(ray);
+    const int target = hit ? nearestVertex(*combMesh_, hit->sample) : -1;
+    if (target == moveTarget_) return;
+    moveTarget_ = target;
+    brushRenderer_->clear();
+    if (target < 0 || target == *movingFrom_) return;
+    const std::optional<SurfaceSample> a = sampleAtVertex(*combMesh_, *movingFrom_), b = sampleAtVertex(*combMesh_, target);
+    if (!a || !b) return;
+    try {
+      const FeatureLinePath path = snapFeatureLine(*combMesh_, {*a, *b});
+      brushRenderer_->upload(vertexPathSegments(*combMesh_, path.vertices, style::kMovePathRGB8), {},
+                             static_cast<float>(0.05 * defaultRadius_ / 12.0));
+    } catch (const std::invalid_argument&) {
+      // no path (another component): no preview; the operation will say why
+    }
+  }
+
+  void endSingularityDrag() {
+    updateMoveTarget();
+    const int from = *movingFrom_, to = moveTarget_;
+    movingFrom_.reset();
+    brushRenderer_->clear();
+    if (to < 0) {
+      combStatus_ = "released off the surface: the singularity stays";
+      combFailed_ = true;
+      return;
+    }
+    if (to == from) {
+      combStatus_ = "released on the singularity: it stays";
+      combFailed_ = false;
+      return;
+    }
+    SingularityEditOptions edit;
+    edit.kind = SingularityEditKind::Move;
+    edit.vertices = {from, to};
+    runSingularityEdit(edit, "move singularity " + std::to_string(from) + " -> " + std::to_string(to));
+  }
+
+  void splitSingularityUnderCursor() {
+    if (!canBrush()) return;
+    const std::optional<int> v = singularityUnderCursor();
+    if (!v) {
+      combStatus_ = "split: no singularity under the cursor";
+      combFailed_ = true;
+      return;
+    }
+    SingularityEditOptions edit;
+    edit.kind = SingularityEditKind::Split;
+    edit.vertices = {*v};
+    runSingularityEdit(edit, "split singularity " + std::to_string(*v));
+  }
+
+  void panelSingularities() {
+    if (!session_) return;
+    const FieldConstraints& c = session_->state.constraints;
+    ImGui::TextColored(kGrey, "%zu singularities, %zu pinned; %d hard line edges", session_->state.singularVertices.size(),
+                       c.indexTargets.size(), c.lineEdges());
+    ImGui::BeginDisabled(combBusy());
+    if (ImGui::Button("Pin all")) {
+      SingularityEditOptions edit;
+      edit.kind = SingularityEditKind::Pin;
+      runSingularityEdit(edit, "pin");
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Unpin all")) {
+      SingularityEditOptions edit;
+      edit.kind = SingularityEditKind::Unpin;
+      runSingularityEdit(edit, "unpin");
+    }
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::Checkbox("show lines", &showLineEdges_);
+    ImGui::TextColored(kGrey, "alt+drag a singularity to move it, S splits the one under the cursor");
+  }
+
   void panelComb() {
     if (!mesh_ || !mesh_->tri) return;
     ImGui::SetNextItemOpen(session_.has_value() || combBusy(), ImGuiCond_FirstUseEver);
@@ -1808,11 +2040,16 @@ class App {
       ImGui::PopID();
       return;
     }
-    ImGui::RadioButton("comb", &combBrushUi_, 0);
+    ImGui::RadioButton("comb", &combToolUi_, kToolComb);
     ImGui::SameLine();
-    ImGui::RadioButton("eraser", &combBrushUi_, 1);
+    ImGui::RadioButton("eraser", &combToolUi_, kToolErase);
     ImGui::SameLine();
-    ImGui::RadioButton("reparameterize", &combBrushUi_, 2);
+    ImGui::RadioButton("reparameterize", &combToolUi_, kToolReparameterize);
+    ImGui::RadioButton("feature line", &combToolUi_, kToolFeatureLine);
+    ImGui::SameLine();
+    ImGui::Checkbox("hard", &featureHardUi_);
+    ImGui::SameLine();
+    ImGui::RadioButton("move singularity", &combToolUi_, kToolMoveSingularity);
     ImGui::SetNextItemWidth(200);
     ImGui::SliderFloat("radius", &combRadiusUi_, static_cast<float>(defaultRadius_ / 6), static_cast<float>(defaultRadius_ * 4),
                        "%.4g");
@@ -1838,12 +2075,13 @@ class App {
       ImGui::TextColored(combFailed_ ? kRed : kGreen, "%s", combStatus_.c_str());
       ImGui::PopTextWrapPos();
     }
-    if (lastBrush_) {
-      const LocalRemeshResult& m = lastBrush_->remesh;
+    if (lastRemesh_) {
+      const LocalRemeshResult& m = *lastRemesh_;
       ImGui::TextColored(kGrey, "last: region %d faces, grown %d, %s s", m.regionFaces, m.grown,
                          formatDouble(m.seconds.total).c_str());
     }
     ImGui::TextColored(kGrey, "%s", brushMode_ ? "left drag strokes" : "ctrl+left drag strokes");
+    panelSingularities();
     ImGui::PopID();
   }
 
@@ -1902,8 +2140,7 @@ class App {
         Offscreen target(width, height);
         target.bindForDrawing();
         drawScene(*renderer_, fieldShown(), paramShown(), cageShown(), camera_, draw_, width, height, bakeShown());
-        brushRenderer_->draw(camera_.view(),
-                             camera_.projection(static_cast<float>(width) / static_cast<float>(height)), width, height);
+        drawEditOverlays(width, height);
         target.resolve();
         const Image image = readPixels(width, height);
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -1925,6 +2162,7 @@ class App {
     ImGui::BulletText("F: fit   W: wireframe   1-4: front/side/top/iso");
     ImGui::BulletText("drop a mesh file on the window to open it");
     ImGui::BulletText("Comb: ctrl+left drag (or Brush mode) strokes; C / E / R comb / eraser / reparameterize;");
+    ImGui::BulletText("L feature line (H: hard), M / alt+drag: move a singularity, S: split the one under the cursor;");
     ImGui::BulletText("ctrl+Z undo, ctrl+shift+Z redo");
     ImGui::TextColored(kGrey, "%s", glInfo_.c_str());
   }
@@ -1997,13 +2235,20 @@ class App {
   std::shared_ptr<const TriMesh> combMesh_;  // the session's mesh: picking and the region preview
   std::unique_ptr<TrianglePicker> picker_;
   std::unique_ptr<BrushRenderer> brushRenderer_;
-  std::optional<BrushResult> lastBrush_;
+  std::unique_ptr<BrushRenderer> lineRenderer_;  // the session's hard feature-line edges
+  std::optional<LocalRemeshResult> lastRemesh_;
   std::vector<SurfaceSample> stroke_;
   std::array<int, 2> lastPixel_{0, 0};
   double cursorX_ = 0, cursorY_ = 0;
   bool brushing_ = false;
   bool brushMode_ = false;
-  int combBrushUi_ = 0;
+  enum Tool : int { kToolComb, kToolErase, kToolReparameterize, kToolFeatureLine, kToolMoveSingularity };
+  int combToolUi_ = kToolComb;
+  bool featureHardUi_ = false;
+  bool showLineEdges_ = true;
+  double edgeLength_ = 0;             // the session's target edge length (1 / map scale)
+  std::optional<int> movingFrom_;      // the singularity being dragged
+  int moveTarget_ = -1;                // ... and the vertex under the cursor (-1: off the surface)
   float combRadiusUi_ = 0;
   double defaultRadius_ = 0;
   bool combKeepUi_ = true;
