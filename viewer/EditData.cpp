@@ -72,11 +72,14 @@ std::optional<int> pickSingularity(const TriMesh& mesh, const std::vector<int>& 
     const double d = std::hypot(w->x() - x, w->y() - y);
     if (d > bestDistance) continue;
     if (options.picker && options.visibleTolerance > 0) {
-      // The vertex lies on the surface: the first hit of the ray to it is the vertex
-      // itself unless another part of the surface is in front of it.
-      const std::optional<PickHit> hit = options.picker->pick(screenRay(view, projection, w->x(), w->y(), width, height));
-      if (!hit) continue;
-      if ((toEigen(samplePoint(mesh, hit->sample)) - p).norm() > options.visibleTolerance) continue;
+      // The vertex lies on the surface: hidden when the ray to it hits the surface
+      // farther than the tolerance in front of it. (A ray through a vertex may slip
+      // between its faces by rounding: a miss or a hit behind it counts as visible.)
+      const Ray ray = screenRay(view, projection, w->x(), w->y(), width, height);
+      const std::optional<PickHit> hit = options.picker->pick(ray);
+      const double length = ray.direction.norm();
+      const double tVertex = (p - ray.origin).dot(ray.direction) / (length * length);
+      if (hit && (tVertex - hit->t) * length > options.visibleTolerance) continue;
     }
     best = v;
     bestDistance = d;

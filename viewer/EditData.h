@@ -29,8 +29,8 @@ std::optional<Eigen::Vector2d> projectToWindow(const Eigen::Matrix4f& view, cons
 
 struct SingularityPickOptions {
   double maxPixels = 14;           // screen distance from the cursor to the projected vertex
-  // With a picker: the vertex counts only when the first surface hit along the ray
-  // to it lies within this distance of it (mesh units; hidden behind the surface
+  // With a picker: the vertex counts only when no surface hit along the ray to it lies
+  // more than this distance in front of it (mesh units; hidden behind the surface
   // otherwise). <= 0 or no picker: every vertex in the view counts.
   double visibleTolerance = 0;
   const TrianglePicker* picker = nullptr;

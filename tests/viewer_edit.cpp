@@ -1,0 +1,226 @@
+// The viewer's edit tools as a user uses them (issue 9): under `xvfb-run -a` a recorded
+// pen stroke with the feature-line tool (key L) and hard on (key H), and an alt+drag
+// of a singularity found in a screenshot by its valence colour; the sessions written
+// with --save-session are checked with core's loader. The session file holds no undo
+// stack: each replay undoes (ctrl+Z) and redoes (ctrl+shift+Z) its operation before
+// saving, so "redone" in the log says the operation went on the stack.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "../viewer/Style.h"
+#include "TestPaths.h"
+#include "edit/SingularityEdit.h"
+#include "session/SessionFile.h"
+
+namespace {
+
+using quadcage::test::fileExists;
+using quadcage::test::runCommand;
+using quadcage::test::samplePath;
+using quadcage::test::scratchDir;
+using quadcage::test::writeFile;
+namespace style = quadcage::viewer::style;
+
+std::string shq(const std::string& text) { return "'" + text + "'"; }
+
+int runViewer(const std::string& arguments, std::string* output) {
+  return runCommand("xvfb-run -a " + shq(QUADCAGE_VIEWER_PATH) + " " + arguments + " 2>&1", output);
+}
+
+struct Image {
+  int width = 0, height = 0, channels = 0;
+  std::vector<uint8_t> pixels;
+  std::array<uint8_t, 3> at(int x, int y) const {
+    const size_t i = (static_cast<size_t>(y) * width + x) * channels;
+    return {pixels[i], pixels[i + 1], pixels[i + 2]};
+  }
+};
+
+Image readPng(const std::string& path) {
+  Image png;
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) return png;
+  png.width = in->spec().width;
+  png.height = in->spec().height;
+  png.channels = in->spec().nchannels;
+  png.pixels.resize(static_cast<size_t>(png.width) * png.height * png.channels);
+  if (!in->read_image(0, 0, 0, png.channels, OIIO::TypeDesc::UINT8, png.pixels.data())) png = Image{};
+  in->close();
+  return png;
+}
+
+std::string key(const char* k, int mods = 0) {
+  return std::string(R"({"type": "key", "key": ")") + k + R"(", "mods": )" + std::to_string(mods) + "}";
+}
+
+// The drag of viewer_brush.cpp: ctrl+left from (530, 360) in 10 steps of (9, 9) over
+// spot's back in the 1024 x 768 iso view.
+constexpr int kX0 = 530, kY0 = 360, kSteps = 10, kStep = 9;
+const std::string kUndoRedo = ", " + key("Z", 2) + ", " + key("Z", 3);
+
+std::string ctrlDrag() {
+  std::string e = R"({"type": "move", "x": 530, "y": 360}, {"type": "press", "button": 0, "mods": 2})";
+  for (int i = 1; i <= kSteps; ++i)
+    e += R"(, {"type": "move", "x": )" + std::to_string(kX0 + kStep * i) + R"(, "y": )" + std::to_string(kY0 + kStep * i) +
+         "}";
+  return e + R"(, {"type": "release", "button": 0, "mods": 2}, {"type": "wait_idle"})";
+}
+
+class ViewerEdit : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (runCommand("command -v xvfb-run >/dev/null") != 0) GTEST_SKIP() << "xvfb-run not installed";
+    dir_ = scratchDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    session_ = dir_ + "/spot.qcs";
+    std::string log;
+    ASSERT_EQ(runCommand(shq(quadcage::test::cliPath()) + " remesh " + shq(samplePath("spot.obj")) +
+                             " --faces 2500 -q -o " + shq(dir_ + "/spot-quads.obj") + " --save-session " +
+                             shq(session_) + " 2>&1",
+                         &log),
+              0)
+        << log;
+  }
+  std::string replay(const std::string& name, const std::string& events) {
+    const std::string path = dir_ + "/" + name;
+    writeFile(path, events);
+    return path;
+  }
+  std::string common() const { return "--session " + shq(session_) + " --size 1024x768 --replay "; }
+  std::string dir_, session_;
+};
+
+TEST_F(ViewerEdit, HardFeatureLinePenPutsAChainOfLineEdgesOnTheUndoStack) {
+  const std::string saved = dir_ + "/line.qcs", shot = dir_ + "/line.png";
+  std::string log;
+  ASSERT_EQ(runViewer(common() + shq(replay("line.json", "{\"events\": [" + key("L") + ", " + key("H") + ", " +
+                                                            ctrlDrag() + kUndoRedo + "]}")) +
+                          " --screenshot " + shq(shot) + " --save-session " + shq(saved),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  EXPECT_NE(log.find("comb: hard feature line ("), std::string::npos) << log;
+  ASSERT_NE(log.find(", applied,"), std::string::npos) << "the line was rolled back: " << log;
+
+  const quadcage::Session initial = quadcage::loadSession(session_);
+  const quadcage::Session lined = quadcage::loadSession(saved);
+  EXPECT_EQ(initial.state.constraints.lineEdges(), 0);
+  EXPECT_NE(log.find("comb status: redone"), std::string::npos) << "the line was not on the undo stack: " << log;
+  // The 127 px diagonal over edges of about 7 px: a dozen line edges or more, one open
+  // chain (every vertex on at most two of them, ends on one, one component).
+  const std::vector<char>& line = lined.state.constraints.lineEdge;
+  std::map<int, std::vector<int>> neighbours;
+  for (size_t e = 0; e < line.size(); ++e) {
+    if (!line[e]) continue;
+    const auto h = lined.mesh.halfedge_handle(lined.mesh.edge_handle(static_cast<unsigned>(e)), 0);
+    const int a = lined.mesh.from_vertex_handle(h).idx(), b = lined.mesh.to_vertex_handle(h).idx();
+    neighbours[a].push_back(b);
+    neighbours[b].push_back(a);
+  }
+  const int edges = lined.state.constraints.lineEdges();
+  std::cout << edges << " hard line edges\n";
+  EXPECT_GE(edges, 10);
+  int ends = 0;
+  for (const auto& [v, n] : neighbours) {
+    EXPECT_LE(n.size(), 2u) << "vertex " << v;
+    ends += n.size() == 1;
+  }
+  EXPECT_EQ(ends, 2);
+  std::vector<int> stack = {neighbours.begin()->first};
+  std::map<int, bool> seen = {{stack[0], true}};
+  while (!stack.empty()) {
+    const int v = stack.back();
+    stack.pop_back();
+    for (int w : neighbours[v])
+      if (!seen[w]) {
+        seen[w] = true;
+        stack.push_back(w);
+      }
+  }
+  EXPECT_EQ(seen.size(), neighbours.size()) << "the line edges are not one chain";
+  EXPECT_EQ(lined.state.nonQuadFaces, 0);
+
+  // The line is drawn: pixels of its exact colour along the drag's box.
+  const Image png = readPng(shot);
+  ASSERT_EQ(png.width, 1024);
+  int lineColour = 0;
+  for (int y = kY0 - 10; y < kY0 + kStep * kSteps + 10; ++y)
+    for (int x = kX0 - 10; x < kX0 + kStep * kSteps + 10; ++x) lineColour += png.at(x, y) == style::kFeatureLineRGB8;
+  std::cout << lineColour << " line pixels\n";
+  EXPECT_GT(lineColour, 60) << "the hard line is not drawn";
+}
+
+// A singularity found in the screenshot (the cage's irregular vertices are discs whose
+// centre is exactly the valence colour), dragged with alt 40 px down-left onto the
+// surface: the log names the vertices, the saved session has the singularity there.
+TEST_F(ViewerEdit, AltDragMovesTheSingularityUnderTheCursor) {
+  const std::string before = dir_ + "/before.png", saved = dir_ + "/moved.qcs";
+  std::string log;
+  ASSERT_EQ(runViewer(common() + shq(replay("wait.json", R"({"events": [{"type": "wait_idle"}]})")) + " --screenshot " +
+                          shq(before),
+                      &log),
+            0)
+      << log;
+  const Image png = readPng(before);
+  ASSERT_EQ(png.width, 1024);
+  // The valence-3 / 5 pixel nearest the middle of spot's body, then the centroid of
+  // those colours within 5 px of it.
+  const Eigen::Vector2d body(560, 370);
+  std::vector<Eigen::Vector2d> disc;
+  for (int y = 0; y < png.height; ++y)
+    for (int x = 0; x < png.width; ++x)
+      if (png.at(x, y) == style::kSingularity5RGB8 || png.at(x, y) == style::kSingularity3RGB8) disc.emplace_back(x, y);
+  ASSERT_FALSE(disc.empty()) << "no singularity drawn";
+  const Eigen::Vector2d nearest = *std::min_element(
+      disc.begin(), disc.end(), [&](const auto& a, const auto& b) { return (a - body).norm() < (b - body).norm(); });
+  Eigen::Vector2d centre(0, 0);
+  int n = 0;
+  for (const auto& p : disc)
+    if ((p - nearest).norm() <= 5) centre += p, ++n;
+  centre /= n;
+  const int x = static_cast<int>(std::lround(centre.x())), y = static_cast<int>(std::lround(centre.y()));
+  std::cout << "singularity drawn at " << x << ", " << y << "\n";
+
+  std::string events = R"({"events": [{"type": "move", "x": )" + std::to_string(x) + R"(, "y": )" + std::to_string(y) +
+                       R"(}, {"type": "press", "button": 0, "mods": 4})";
+  for (int i = 1; i <= 5; ++i)
+    events += R"(, {"type": "move", "x": )" + std::to_string(x - 6 * i) + R"(, "y": )" + std::to_string(y + 8 * i) + "}";
+  events += R"(, {"type": "release", "button": 0, "mods": 4}, {"type": "wait_idle"})" + kUndoRedo + "]}";
+  ASSERT_EQ(runViewer(common() + shq(replay("move.json", events)) + " --save-session " + shq(saved), &log), 0) << log;
+  std::cout << log;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("comb: move singularity ([0-9]+) -> ([0-9]+) region"))) << log;
+  ASSERT_NE(log.find(", applied,"), std::string::npos) << "the move was rolled back: " << log;
+  const int from = std::stoi(m[1].str()), to = std::stoi(m[2].str());
+
+  const quadcage::Session initial = quadcage::loadSession(session_);
+  const quadcage::Session moved = quadcage::loadSession(saved);
+  auto singular = [](const quadcage::Session& s, int v) {
+    return std::binary_search(s.state.singularVertices.begin(), s.state.singularVertices.end(), v);
+  };
+  ASSERT_TRUE(singular(initial, from));
+  EXPECT_FALSE(singular(initial, to));
+  EXPECT_FALSE(singular(moved, from));
+  EXPECT_TRUE(singular(moved, to));
+  EXPECT_EQ(moved.state.singularVertices.size(), initial.state.singularVertices.size());
+  EXPECT_EQ(quadcage::vertexIndex4(moved.mesh, moved.geometry, moved.state.field, to),
+            quadcage::vertexIndex4(initial.mesh, initial.geometry, initial.state.field, from));
+  EXPECT_NE(log.find("comb status: redone"), std::string::npos) << "the move was not on the undo stack: " << log;
+  EXPECT_EQ(moved.state.nonQuadFaces, 0);
+  // The drag's end is about 50 px from the start: the target is some edges away.
+  const quadcage::Vec3 d = moved.mesh.point(moved.mesh.vertex_handle(static_cast<unsigned>(to))) -
+                           moved.mesh.point(moved.mesh.vertex_handle(static_cast<unsigned>(from)));
+  EXPECT_GT(d.norm() * initial.state.map.scale, 2.0) << "moved by less than two target edges";
+}
+
+}  // namespace
