@@ -59,6 +59,41 @@ Image readPng(const std::string& path) {
   return png;
 }
 
+// Centres of the discs drawn in exactly this colour: its 8-connected pixel components.
+std::vector<Eigen::Vector2d> discCentres(const Image& png, const std::array<uint8_t, 3>& rgb8) {
+  std::vector<char> seen(static_cast<size_t>(png.width) * png.height, 0);
+  std::vector<Eigen::Vector2d> centres;
+  for (int y0 = 0; y0 < png.height; ++y0)
+    for (int x0 = 0; x0 < png.width; ++x0) {
+      if (seen[static_cast<size_t>(y0) * png.width + x0] || png.at(x0, y0) != rgb8) continue;
+      Eigen::Vector2d sum(0, 0);
+      int count = 0;
+      std::vector<std::array<int, 2>> stack = {{x0, y0}};
+      seen[static_cast<size_t>(y0) * png.width + x0] = 1;
+      while (!stack.empty()) {
+        const auto [x, y] = stack.back();
+        stack.pop_back();
+        sum += Eigen::Vector2d(x, y);
+        ++count;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int u = x + dx, v = y + dy;
+            if (u < 0 || v < 0 || u >= png.width || v >= png.height) continue;
+            char& s = seen[static_cast<size_t>(v) * png.width + u];
+            if (s || png.at(u, v) != rgb8) continue;
+            s = 1;
+            stack.push_back({u, v});
+          }
+      }
+      if (count >= 4) centres.push_back(sum / count);  // a disc, not a stray pixel
+    }
+  return centres;
+}
+
+std::string at(const Eigen::Vector2d& p) {
+  return "\"x\": " + std::to_string(std::lround(p.x())) + ", \"y\": " + std::to_string(std::lround(p.y()));
+}
+
 std::string key(const char* k, int mods = 0) {
   return std::string(R"({"type": "key", "key": ")") + k + R"(", "mods": )" + std::to_string(mods) + "}";
 }
@@ -221,6 +256,76 @@ TEST_F(ViewerEdit, AltDragMovesTheSingularityUnderTheCursor) {
   const quadcage::Vec3 d = moved.mesh.point(moved.mesh.vertex_handle(static_cast<unsigned>(to))) -
                            moved.mesh.point(moved.mesh.vertex_handle(static_cast<unsigned>(from)));
   EXPECT_GT(d.norm() * initial.state.map.scale, 2.0) << "moved by less than two target edges";
+}
+
+// The two valence-5 singularities drawn closest together, alt+shift+clicked and merged
+// with G: one valence-6 vertex; then S with the cursor on its (orange) disc splits it
+// into two valence-5 vertices again.
+TEST_F(ViewerEdit, AltShiftClickSelectsGMergesAndSSplits) {
+  const std::string before = dir_ + "/before.png", mergedShot = dir_ + "/merged.png";
+  const std::string merged = dir_ + "/merged.qcs", split = dir_ + "/split.qcs";
+  std::string log;
+  ASSERT_EQ(runViewer(common() + shq(replay("wait.json", R"({"events": [{"type": "wait_idle"}]})")) + " --screenshot " +
+                          shq(before),
+                      &log),
+            0)
+      << log;
+  const std::vector<Eigen::Vector2d> red = discCentres(readPng(before), style::kSingularity5RGB8);
+  ASSERT_GE(red.size(), 2u);
+  size_t a = 0, b = 1;
+  for (size_t i = 0; i < red.size(); ++i)
+    for (size_t j = i + 1; j < red.size(); ++j)
+      if ((red[i] - red[j]).norm() < (red[a] - red[b]).norm()) a = i, b = j;
+  std::string events = "{\"events\": [";
+  for (const Eigen::Vector2d& p : {red[a], red[b]})
+    events += R"({"type": "move", )" + at(p) + R"(}, {"type": "press", "button": 0, "mods": 5}, )" +
+              R"({"type": "release", "button": 0, "mods": 5}, )";
+  events += key("G") + R"(, {"type": "wait_idle"}]})";
+  ASSERT_EQ(runViewer(common() + shq(replay("merge.json", events)) + " --screenshot " + shq(mergedShot) +
+                          " --save-session " + shq(merged),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  ASSERT_NE(log.find("comb: merge singularities "), std::string::npos) << log;
+  ASSERT_NE(log.find(", applied,"), std::string::npos) << "the merge was rolled back: " << log;
+
+  const quadcage::Session initial = quadcage::loadSession(session_);
+  const quadcage::Session m = quadcage::loadSession(merged);
+  auto indexOf = [](const quadcage::Session& s, int v) {
+    return quadcage::vertexIndex4(s.mesh, s.geometry, s.state.field, v);
+  };
+  auto valence6 = [&](const quadcage::Session& s) {
+    std::vector<int> out;
+    for (int v : s.state.singularVertices)
+      if (indexOf(s, v) == -2) out.push_back(v);
+    return out;
+  };
+  EXPECT_EQ(m.state.singularVertices.size() + 1, initial.state.singularVertices.size());
+  const std::vector<int> six = valence6(m);
+  ASSERT_EQ(six.size(), valence6(initial).size() + 1) << "no new valence-6 vertex";
+  EXPECT_EQ(m.state.nonQuadFaces, 0);
+
+  const std::vector<Eigen::Vector2d> orange = discCentres(readPng(mergedShot), style::kSingularity6RGB8);
+  ASSERT_EQ(orange.size(), 1u) << "the merged vertex is not drawn in the valence-6 colour";
+  const std::string splitEvents =
+      R"({"events": [{"type": "move", )" + at(orange[0]) + "}, " + key("S") + R"(, {"type": "wait_idle"}]})";
+  ASSERT_EQ(runViewer("--session " + shq(merged) + " --size 1024x768 --replay " + shq(replay("split.json", splitEvents)) +
+                          " --save-session " + shq(split),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  ASSERT_NE(log.find("comb: split singularity "), std::string::npos) << log;
+  ASSERT_NE(log.find(", applied,"), std::string::npos) << "the split was rolled back: " << log;
+  const quadcage::Session sp = quadcage::loadSession(split);
+  EXPECT_EQ(sp.state.singularVertices.size(), initial.state.singularVertices.size());
+  EXPECT_EQ(valence6(sp).size(), valence6(initial).size());
+  int fives = 0, fivesBefore = 0;
+  for (int v : sp.state.singularVertices) fives += indexOf(sp, v) == -1;
+  for (int v : initial.state.singularVertices) fivesBefore += indexOf(initial, v) == -1;
+  EXPECT_EQ(fives, fivesBefore);
+  EXPECT_EQ(sp.state.nonQuadFaces, 0);
 }
 
 }  // namespace

@@ -827,7 +827,7 @@ class App {
     window_.windowSize(&windowWidth, &windowHeight);
     if (!io.WantCaptureMouse) {
       const bool panButton = io.MouseDown[1] || io.MouseDown[2] || (io.MouseDown[0] && io.KeyShift);
-      if (brushing_ || movingFrom_)
+      if (brushing_ || movingFrom_ || clickConsumed_)
         ;  // the left drag draws a stroke or moves a singularity (mouseButton / cursorMoved)
       else if (panButton)
         camera_.pan(io.MouseDelta.x, io.MouseDelta.y, static_cast<float>(windowHeight));
@@ -1564,6 +1564,11 @@ class App {
       // with the "move singularity" tool.
       const bool moveWanted = (mods & GLFW_MOD_ALT) || (wanted && combToolUi_ == kToolMoveSingularity);
       if (!(wanted || moveWanted) || !canBrush() || ImGui::GetIO().WantCaptureMouse) return;
+      if ((mods & GLFW_MOD_ALT) && (mods & GLFW_MOD_SHIFT)) {
+        toggleMergeSelection();  // a click, not a drag: the camera stays until the release
+        clickConsumed_ = true;
+        return;
+      }
       if (moveWanted) {
         beginSingularityDrag();
         return;
@@ -1581,6 +1586,8 @@ class App {
         runBrush();
     } else if (action == GLFW_RELEASE && movingFrom_) {
       endSingularityDrag();
+    } else if (action == GLFW_RELEASE) {
+      clickConsumed_ = false;
     }
   }
 
@@ -1605,7 +1612,7 @@ class App {
     if (action != GLFW_PRESS || ImGui::GetIO().WantTextInput) return;
     // C / E / R / L / M pick the tool (comb, eraser, reparameterize, feature line, move
     // singularity) like the radio buttons; H toggles hard feature lines; S splits the
-    // singularity under the cursor. (F is taken: fit.)
+    // singularity under the cursor, G merges the selection. (F is taken: fit.)
     if (!(mods & (GLFW_MOD_CONTROL | GLFW_MOD_ALT))) {
       if (key == GLFW_KEY_C) combToolUi_ = kToolComb;
       if (key == GLFW_KEY_E) combToolUi_ = kToolErase;
@@ -1614,6 +1621,7 @@ class App {
       if (key == GLFW_KEY_M) combToolUi_ = kToolMoveSingularity;
       if (key == GLFW_KEY_H) featureHardUi_ = !featureHardUi_;
       if (key == GLFW_KEY_S) splitSingularityUnderCursor();
+      if (key == GLFW_KEY_G) mergeSelection();
       return;
     }
     if (!(mods & GLFW_MOD_CONTROL) || key != GLFW_KEY_Z) return;
@@ -1690,6 +1698,7 @@ class App {
     if (!combJob_.valid() || combJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
     CombJob job = combJob_.get();
     brushRenderer_->clear();
+    mergeSelection_.clear();  // its vertices may no longer be singular
     if (!job.created.empty()) {
       if (!job.error.empty() || !job.session) {
         combStatus_ = "session failed: " + job.error;
@@ -1739,6 +1748,7 @@ class App {
     cageUploaded_ = SubdivisionSettings{};
     cageRenderer_->upload(makeCageDrawData(session_->quads), {});
     uploadLineEdges();
+    mergeSelection_.clear();  // undo / redo / a new session: its vertices may no longer be singular
   }
 
   void dropSession() {
@@ -1976,6 +1986,44 @@ class App {
     runSingularityEdit(edit, "move singularity " + std::to_string(from) + " -> " + std::to_string(to));
   }
 
+  // Alt+shift+click adds the singularity under the cursor to the merge selection (or
+  // takes it out again); G merges the selection into one vertex.
+  void toggleMergeSelection() {
+    const std::optional<int> v = singularityUnderCursor();
+    if (!v) {
+      combStatus_ = "merge selection: no singularity under the cursor";
+      combFailed_ = true;
+      return;
+    }
+    const auto at = std::find(mergeSelection_.begin(), mergeSelection_.end(), *v);
+    if (at == mergeSelection_.end())
+      mergeSelection_.push_back(*v);
+    else
+      mergeSelection_.erase(at);
+    combStatus_ = "merge selection: " + vertexList(mergeSelection_);
+    combFailed_ = false;
+  }
+
+  static std::string vertexList(const std::vector<int>& vertices) {
+    std::string text;
+    for (int v : vertices) text += (text.empty() ? "" : ", ") + std::to_string(v);
+    return text.empty() ? "empty" : text;
+  }
+
+  void mergeSelection() {
+    if (!canBrush()) return;
+    if (mergeSelection_.size() < 2) {
+      combStatus_ = "merge: select two or more singularities (alt+shift+click)";
+      combFailed_ = true;
+      return;
+    }
+    SingularityEditOptions edit;
+    edit.kind = SingularityEditKind::Merge;
+    edit.vertices = mergeSelection_;
+    mergeSelection_.clear();
+    runSingularityEdit(edit, "merge singularities " + vertexList(edit.vertices));
+  }
+
   void splitSingularityUnderCursor() {
     if (!canBrush()) return;
     const std::optional<int> v = singularityUnderCursor();
@@ -2011,6 +2059,9 @@ class App {
     ImGui::SameLine();
     ImGui::Checkbox("show lines", &showLineEdges_);
     ImGui::TextColored(kGrey, "alt+drag a singularity to move it, S splits the one under the cursor");
+    ImGui::TextColored(kGrey, "merge selection (alt+shift+click, G merges): %s", vertexList(mergeSelection_).c_str());
+    ImGui::SameLine();
+    if (ImGui::SmallButton("clear")) mergeSelection_.clear();
   }
 
   void panelComb() {
@@ -2163,6 +2214,7 @@ class App {
     ImGui::BulletText("drop a mesh file on the window to open it");
     ImGui::BulletText("Comb: ctrl+left drag (or Brush mode) strokes; C / E / R comb / eraser / reparameterize;");
     ImGui::BulletText("L feature line (H: hard), M / alt+drag: move a singularity, S: split the one under the cursor;");
+    ImGui::BulletText("alt+shift+click: select singularities, G: merge them;");
     ImGui::BulletText("ctrl+Z undo, ctrl+shift+Z redo");
     ImGui::TextColored(kGrey, "%s", glInfo_.c_str());
   }
@@ -2249,6 +2301,8 @@ class App {
   double edgeLength_ = 0;             // the session's target edge length (1 / map scale)
   std::optional<int> movingFrom_;      // the singularity being dragged
   int moveTarget_ = -1;                // ... and the vertex under the cursor (-1: off the surface)
+  std::vector<int> mergeSelection_;    // singularities to merge (G)
+  bool clickConsumed_ = false;         // a click selected: no orbit / pan until the release
   float combRadiusUi_ = 0;
   double defaultRadius_ = 0;
   bool combKeepUi_ = true;
