@@ -2058,8 +2058,8 @@ class App {
     ImGui::EndDisabled();
     ImGui::SameLine();
     ImGui::Checkbox("show lines", &showLineEdges_);
-    ImGui::TextColored(kGrey, "alt+drag a singularity to move it, S splits the one under the cursor");
-    ImGui::TextColored(kGrey, "merge selection (alt+shift+click, G merges): %s", vertexList(mergeSelection_).c_str());
+    ImGui::TextColored(kGrey, "alt+drag: move a singularity; S: split the one under the cursor");
+    ImGui::TextColored(kGrey, "alt+shift+click selects, G merges: %s", vertexList(mergeSelection_).c_str());
     ImGui::SameLine();
     if (ImGui::SmallButton("clear")) mergeSelection_.clear();
   }
