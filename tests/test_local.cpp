@@ -181,6 +181,39 @@ TEST(LocalField, OuterRingAndOuterJumpsFixedBoundaryJumpsFree) {
   EXPECT_EQ(field.regionIndex4After, field.regionIndex4Before) << "the boundary fixes the index sum of the region";
 }
 
+TEST(LocalField, RegionOnlyIndicesGiveTheSameResult) {
+  // With the current singular vertices the indices are recomputed on the region only
+  // (FieldScope::nearScopeOnly): field, singular vertices and region counts must be
+  // those of the whole-mesh index pass, for a comb that moves singularities, also at a
+  // mesh boundary (camelhead: boundary indices are reals summed in fan order).
+  for (const char* name : {"spot.obj", "camelhead.obj"}) {
+    Fixture s = setupSample(name);
+    auto centreVertex = s.mesh.vertex_handle(s.mesh.n_vertices() / 3);
+    for (auto v : s.mesh.vertices())
+      if (s.mesh.is_boundary(v)) {
+        centreVertex = v;
+        break;
+      }
+    int center = faceNear(s.mesh, s.mesh.point(centreVertex));
+    Region region = makeRegion(s.mesh, growFaces(s.mesh, {center}, 8));
+    FieldConstraints constraints = s.state.constraints;
+    for (const FaceDirection& d : turnedDirections(s.mesh, s.state, center, 2, 0.6)) constraints.directions.push_back(d);
+    LocalFieldResult full = computeLocalCrossField(s.mesh, s.stage.geometry, region, constraints, s.state.field);
+    LocalFieldResult near =
+        computeLocalCrossField(s.mesh, s.stage.geometry, region, constraints, s.state.field, {}, &s.state.singularVertices);
+    ASSERT_EQ(full.solve.field.theta.size(), near.solve.field.theta.size());
+    for (size_t f = 0; f < full.solve.field.theta.size(); ++f)
+      ASSERT_TRUE(sameBits(full.solve.field.theta[f], near.solve.field.theta[f])) << name << " face " << f;
+    EXPECT_EQ(full.solve.field.periodJump, near.solve.field.periodJump) << name;
+    EXPECT_EQ(full.singularVertices, near.singularVertices) << name;
+    EXPECT_EQ(full.regionSingularitiesBefore, near.regionSingularitiesBefore) << name;
+    EXPECT_EQ(full.regionSingularitiesAfter, near.regionSingularitiesAfter) << name;
+    EXPECT_EQ(full.regionIndex4After, near.regionIndex4After) << name;
+    for (int v : region.vertices) EXPECT_EQ(full.solve.indices.index4[v], near.solve.indices.index4[v]) << name;
+    if (std::string(name) == "camelhead.obj") EXPECT_TRUE(region.touchesMeshBoundary);
+  }
+}
+
 TEST(LocalField, WholeComponentGetsOneGaugeFace) {
   // Two tori, the region covers all of the first: no outer faces there, no constraint
   // (a torus of revolution has no curvature constraint set here: constraints empty).
@@ -275,6 +308,12 @@ TEST_P(LocalOperation, TurnedDirectionsChangeOnlyTheRegion) {
   std::vector<int> inner = growFaces(s.mesh, options.innerFaces, r.grown * options.ringWidth);
   expectOutsideUnchanged(s.mesh, s.state, state, inner);
   expectValidState(s, state, GetParam());
+  // The undo diff of the inner faces' elements (O(region)) is the whole-mesh diff.
+  const StateDiff whole = diffStates(s.state, state), near = diffStatesNear(s.mesh, s.state, state, r.innerFaces);
+  EXPECT_EQ(whole.faces, near.faces);
+  EXPECT_EQ(whole.edges, near.edges);
+  EXPECT_EQ(whole.halfedges, near.halfedges);
+  EXPECT_EQ(whole.constraintsChanged, near.constraintsChanged);
   // The change did something: the field in the constrained faces follows the new angle.
   for (const FaceDirection& d : options.directions) {
     double diff = std::remainder(state.field.theta[d.face] - d.theta, M_PI_2);

@@ -1,7 +1,7 @@
 // Per-stage timing of a local remeshing operation (thesis table 4.2) against the region
 // size: bench_local MESH [--faces N] [--regions 2800,5500,11000,22000] [--repeat K]
 //                        [--turn ANGLE] [--no-extract] [--complex | --warm] [--grow R]
-//                        [--global-extraction]
+//                        [--global-extraction] [--perf-fifo CTL]
 // The global pipeline runs once (field with the default constraints, MIQ map for N
 // quads, extraction). Then per region size: a disk of faces grown ring by ring around
 // one centre face until it holds at least that many faces, and one local operation on
@@ -9,14 +9,20 @@
 // the directions of the centre's 2-ring turned by ANGLE radians (--turn). Printed per
 // run: the region, success / grow rounds, the extraction (stitched into the cage of the
 // global extraction, session/CageStitching.h, unless --global-extraction), wall seconds of field / cut / param (combing,
-// assembly, solve, repair) / extraction / validation / total, flips, residuals.
+// assembly, solve, repair) / extraction / validation / total, flips, residuals, and a
+// hash of everything the operation produced (state, last attempt's field and map, cage
+// patch) so that a speed-up can be checked to leave the result bit for bit the same.
+// --perf-fifo CTL: writes "enable" / "disable" to a perf control fifo around each local
+// operation (perf record --control=fifo:CTL -D -1), to profile the local path only.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <cstring>
 #include <exception>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,12 +31,54 @@
 #include "mesh/MeshIO.h"
 #include "quality/MapQuality.h"
 #include "session/Pipeline.h"
+#include "session/StateDelta.h"
 
 namespace {
 
 using namespace quadcage;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// FNV-1a over the bytes of what a local operation produced.
+struct Hash {
+  unsigned long long value = 1469598103934665603ull;
+  void bytes(const void* data, size_t size) {
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    for (size_t k = 0; k < size; ++k) value = (value ^ p[k]) * 1099511628211ull;
+  }
+  template <class T>
+  void vector(const std::vector<T>& v) {
+    const size_t size = v.size();
+    bytes(&size, sizeof size);
+    if (size) bytes(v.data(), size * sizeof(T));
+  }
+};
+
+unsigned long long resultHash(const LocalState& state, const LocalRemeshResult& result) {
+  Hash h;
+  for (const CrossField* f : {&state.field, &state.combed, &result.field.solve.field, &result.param.combed}) {
+    h.vector(f->theta);
+    h.vector(f->periodJump);
+  }
+  h.vector(state.cut.edgeKind);
+  h.vector(result.cut.cut.edgeKind);
+  h.vector(state.singularVertices);
+  h.vector(state.map.cornerUv);
+  h.vector(result.param.map.cornerUv);
+  h.vector(result.innerFaces);
+  const CagePatch& c = result.cagePatch;
+  h.vector(c.removedFaces);
+  h.vector(c.removedVertices);
+  for (const auto& face : c.newFaces) h.vector(face);
+  for (const auto& v : c.newVertices) {
+    h.bytes(&v.position, sizeof v.position);
+    h.bytes(&v.key.u, sizeof v.key.u);
+    h.bytes(&v.key.v, sizeof v.key.v);
+    h.bytes(&v.key.element, sizeof v.key.element);
+    h.vector(v.ball);
+  }
+  return h.value;
+}
 
 int usage() {
   std::fprintf(stderr,
@@ -48,6 +96,7 @@ int main(int argc, char** argv) {
   int targetFaces = 10000, repeat = 1;
   double turn = 0;
   bool extract = true, complexField = false, warmStart = false, stitch = true;
+  std::string perfFifo;
   int growRounds = 3;
   std::vector<int> sizes = {2800, 5500, 11000, 22000};
   for (int k = 2; k < argc; ++k) {
@@ -61,6 +110,7 @@ int main(int argc, char** argv) {
     else if (arg == "--complex") complexField = true;
     else if (arg == "--global-extraction") stitch = false;
     else if (arg == "--warm") warmStart = true;
+    else if (arg == "--perf-fifo" && (value = next())) perfFifo = value;
     else if (arg == "--grow" && (value = next())) growRounds = std::atoi(value);
     else if (arg == "--regions" && (value = next())) {
       sizes.clear();
@@ -147,11 +197,18 @@ int main(int argc, char** argv) {
         if (turn != 0)
           for (int f : growFaces(mesh, {center}, 2))
             options.directions.push_back({f, state.field.theta[f] + turn, ConstraintSource::User});
+        auto perf = [&](const char* command) {
+          if (perfFifo.empty()) return;
+          std::ofstream ctl(perfFifo);
+          ctl << command << std::endl;
+        };
+        perf("enable");
         auto start = Clock::now();
         const std::clock_t cpuStart = std::clock();
         LocalRemeshResult result = localRemesh(mesh, stage.geometry, work, options);
         const double total = since(start);
         const double cpu = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
+        perf("disable");
         const LocalRemeshTimings& s = result.seconds;
         const LocalParamResult& p = result.param;
         if (!result.attempts.empty()) {
@@ -164,6 +221,36 @@ int main(int argc, char** argv) {
                       result.field.solve.integerVariables, result.field.solve.realVariables, result.param.variables,
                       result.param.integerVariables, result.param.solver.freeIntegers, result.param.constraints,
                       result.param.solver.seconds);
+          const MixedIntegerResult& fs = result.field.solve.solver;
+          std::printf("  field solver: %d rounding steps (%d Gauss-Seidel, %d CG, %d full solves, %lld GS updates, %d CG "
+                      "iterations); s: elimination %.4f, reduction %.4f, analysis %.4f, factorisation %.4f, rounding %.4f\n",
+                      fs.roundingSteps, fs.localSolves, fs.cgSolves, fs.fullSolves, fs.gaussSeidelUpdates, fs.cgIterations,
+                      fs.secondsElimination, fs.secondsReduction, fs.secondsAnalysis, fs.secondsFactorization,
+                      fs.secondsRounding);
+          const CrossFieldResult& fr = result.field.solve;
+          std::printf("  field (last attempt): setup %.4f, assembly %.4f, solver %.4f, indices %.4f, total %.4f s\n",
+                      fr.secondsSetup, fr.secondsAssembly, fs.seconds, fr.secondsIndices, fr.seconds);
+          std::printf("  map: %d relaxed stiffening rounds, %d stiffening rounds, %d flipped before stiffening\n",
+                      p.relaxedStiffeningRoundsUsed, p.stiffeningRoundsUsed, p.flippedBeforeStiffening);
+        }
+        std::printf("  result hash %016llx\n", resultHash(work, result));
+        if (result.success) {
+          // Session bookkeeping as recordSessionEdit does it: the undo delta, the cage
+          // patch applied, the cage as the session's quad mesh.
+          auto tb = Clock::now();
+          StateDelta delta = makeStateDelta(mesh, state, work, result.innerFaces);
+          const double deltaSeconds = since(tb);
+          StitchableCage edited = cage;
+          tb = Clock::now();
+          if (stitch) applyCagePatch(mesh, work.map, result.cagePatch, edited);
+          const double applySeconds = since(tb);
+          tb = Clock::now();
+          PolyMesh quadMesh = cagePolyMesh(edited);
+          const double polySeconds = since(tb);
+          std::printf("  bookkeeping: delta %.4f s (%zu faces, %zu edges, %zu corners), cage patch %.4f s, quad mesh %.4f "
+                      "s (%zu faces)\n",
+                      deltaSeconds, delta.where.faces.size(), delta.where.edges.size(), delta.where.halfedges.size(),
+                      applySeconds, polySeconds, size_t(quadMesh.n_faces()));
         }
         if (stitch && result.success) {
           const CagePatch& c = result.cagePatch;

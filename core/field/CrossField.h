@@ -31,6 +31,11 @@ struct FieldIndices {
 // boundary I_b = (pi - Theta + theta_m - theta_1 - sum kappa - pi/2 sum p) / 2pi.
 FieldIndices computeFieldIndices(const TriMesh& mesh, const SurfaceGeometry& geometry, const CrossField& field);
 
+// The same at `vertices` only (ascending, distinct): index4 / boundaryIndex are 0
+// elsewhere, singularities and indexSum cover those vertices. O(their fans).
+FieldIndices computeFieldIndicesAt(const TriMesh& mesh, const SurfaceGeometry& geometry, const CrossField& field,
+                                   const std::vector<int>& vertices);
+
 // Residual of edge e: theta_g - theta_f - kappa - pi/2 p (f = face(h0), g = face(h1)).
 double matchingResidual(const SurfaceGeometry& geometry, const CrossField& field, int edge, const TriMesh& mesh);
 

@@ -1,6 +1,7 @@
 #include "field/CrossFieldSolver.h"
 
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -59,17 +60,18 @@ FieldSetup prepare(const TriMesh& mesh, const SurfaceGeometry& geometry, const F
   // Only fixed faces next to a free one can root a forest edge; the others (most of
   // the mesh for a local scope) are done at once instead of passing the queue, which
   // pops equal distances by face index, so the forest is the same.
-  std::vector<char> done(nf, 0);
+  std::vector<char> done(nf, 0), freeNeighbour(nf, 0);
+  for (size_t f = 0; f < nf; ++f)  // circulates the free faces only
+    if (!isFixed(s.fixedTheta[f]))
+      for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+        auto g = h.opp().face();
+        if (g.is_valid()) freeNeighbour[g.idx()] = 1;
+      }
   for (size_t f = 0; f < nf; ++f)
     if (isFixed(s.fixedTheta[f])) {
       ++s.fixedFaces;
-      bool freeNeighbour = false;
-      for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
-        auto g = h.opp().face();
-        freeNeighbour = freeNeighbour || (g.is_valid() && !isFixed(s.fixedTheta[g.idx()]));
-      }
       distance[f] = 0;
-      if (freeNeighbour) queue.push({0.0, static_cast<int>(f)});
+      if (freeNeighbour[f]) queue.push({0.0, static_cast<int>(f)});
       else done[f] = 1;
     }
   size_t nextSeed = 0;
@@ -129,6 +131,16 @@ void combAlongForest(const TriMesh& mesh, const SurfaceGeometry& geometry, const
   principalMatching(mesh, geometry, field);
 }
 
+// Calls fn(edge) for `edges` (ascending) or, when null, for every edge of the mesh.
+template <class Fn>
+void forEachEdge(const TriMesh& mesh, const std::vector<int>* edges, Fn fn) {
+  if (!edges) {
+    for (auto e : mesh.edges()) fn(e);
+    return;
+  }
+  for (int e : *edges) fn(OpenMesh::make_smart(mesh.edge_handle(static_cast<unsigned>(e)), mesh));
+}
+
 // How the MIQ solve treats each edge's period jump.
 enum class JumpKind : char { MeshBoundary, FixedPair, Forest, Free };
 struct EdgeJumps {
@@ -136,24 +148,38 @@ struct EdgeJumps {
   std::vector<int> fixed;      // per edge: the jump of FixedPair edges (0 otherwise)
 };
 
+// scopeEdges (optional, with `current`): ascending, every edge of a face in the scope;
+// every other edge lies between faces outside it and keeps current's jump (a mesh
+// boundary edge among them is FixedPair with current's jump, 0, which acts as
+// MeshBoundary does everywhere the kinds are read).
 EdgeJumps classifyJumps(const TriMesh& mesh, const SurfaceGeometry& geometry, const FieldSetup& setup,
-                        const CrossField* current) {
+                        const CrossField* current, const std::vector<int>* scopeEdges = nullptr) {
   EdgeJumps j;
-  j.kind.assign(mesh.n_edges(), JumpKind::MeshBoundary);
-  j.fixed.assign(mesh.n_edges(), 0);
   std::vector<char> isForest(mesh.n_edges(), 0);
   for (int e : setup.parentEdge)
     if (e >= 0) isForest[e] = 1;
-  for (auto e : mesh.edges()) {
-    if (e.is_boundary()) continue;
+  if (scopeEdges && current) {
+    j.kind.assign(mesh.n_edges(), JumpKind::FixedPair);
+    j.fixed = current->periodJump;
+  } else {
+    j.kind.assign(mesh.n_edges(), JumpKind::MeshBoundary);
+    j.fixed.assign(mesh.n_edges(), 0);
+  }
+  forEachEdge(mesh, scopeEdges && current ? scopeEdges : nullptr, [&](OpenMesh::SmartEdgeHandle e) {
+    if (e.is_boundary()) {
+      j.kind[e.idx()] = JumpKind::MeshBoundary;
+      j.fixed[e.idx()] = 0;
+      return;
+    }
     int f = e.h0().face().idx(), g = e.h1().face().idx();
     if (isFixed(setup.fixedTheta[f]) && isFixed(setup.fixedTheta[g])) {
       j.kind[e.idx()] = JumpKind::FixedPair;
       j.fixed[e.idx()] = fixedPairJump(geometry, setup, current, e.idx(), f, g);
     } else {
       j.kind[e.idx()] = isForest[e.idx()] ? JumpKind::Forest : JumpKind::Free;
+      j.fixed[e.idx()] = 0;
     }
-  }
+  });
   return j;
 }
 
@@ -324,12 +350,15 @@ CrossField solveComplex(const TriMesh& mesh, const SurfaceGeometry& geometry, co
   return field;
 }
 
+// scopeEdges (null: all): ascending, holding every edge with a free face; the others
+// have only fixed unknowns, so they add no variable and no energy term.
 CrossField solveMiq(const TriMesh& mesh, const SurfaceGeometry& geometry, const FieldSetup& setup,
                     const EdgeJumps& jumps, const std::vector<IndexTarget>& targets, const CrossFieldOptions& options,
-                    const CrossField* warm, CrossFieldResult& result) {
+                    const CrossField* warm, const std::vector<int>* scopeEdges, CrossFieldResult& result) {
+  const auto assemblyStart = std::chrono::steady_clock::now();
   const size_t nf = mesh.n_faces(), ne = mesh.n_edges();
   std::vector<int> thetaVar(nf, -1), jumpVar(ne, -1);
-  std::vector<int> jumpValue(ne, 0);
+  std::vector<int> jumpValue = jumps.fixed;  // FixedPair edges keep theirs, every other starts at 0
   // Jumps around a targeted vertex are left to the solve (not taken from the warm start).
   std::vector<char> nearTarget(ne, 0);
   for (const IndexTarget& t : targets)
@@ -340,19 +369,16 @@ CrossField solveMiq(const TriMesh& mesh, const SurfaceGeometry& geometry, const 
     if (!isFixed(setup.fixedTheta[f])) thetaVar[f] = n++;
   result.realVariables = n;
   std::vector<int> integers;
-  for (auto e : mesh.edges()) {
-    const JumpKind kind = jumps.kind[e.idx()];
-    if (kind == JumpKind::MeshBoundary || kind == JumpKind::Forest) continue;
-    if (kind == JumpKind::FixedPair) {
-      jumpValue[e.idx()] = jumps.fixed[e.idx()];
-    } else if (warm && !nearTarget[e.idx()] &&
-               std::fabs(matchingResidual(geometry, *warm, e.idx(), mesh)) < options.warmStartTolerance) {
+  forEachEdge(mesh, scopeEdges, [&](OpenMesh::SmartEdgeHandle e) {
+    if (jumps.kind[e.idx()] != JumpKind::Free) return;
+    if (warm && !nearTarget[e.idx()] &&
+        std::fabs(matchingResidual(geometry, *warm, e.idx(), mesh)) < options.warmStartTolerance) {
       jumpValue[e.idx()] = warm->periodJump[e.idx()];
     } else {
       jumpVar[e.idx()] = n;
       integers.push_back(n++);
     }
-  }
+  });
   result.integerVariables = static_cast<int>(integers.size());
 
   // One row per enforced target: sum_fan sign * p = 4 I0 - target4 (ALGORITHMS.md 1.4).
@@ -374,10 +400,10 @@ CrossField solveMiq(const TriMesh& mesh, const SurfaceGeometry& geometry, const 
   // One residual row per interior edge: theta_f + kappa + pi/2 p - theta_g.
   // E = sum r^2 = x^T (B^T B) x + 2 c^T B x + c^T c  ->  A = 2 B^T B, b = -2 B^T c.
   Triplets t;
-  t.entries.reserve(9 * ne);
+  t.entries.reserve(9 * (scopeEdges ? scopeEdges->size() : ne));
   Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
-  for (auto e : mesh.edges()) {
-    if (e.is_boundary()) continue;
+  forEachEdge(mesh, scopeEdges, [&](OpenMesh::SmartEdgeHandle e) {
+    if (e.is_boundary()) return;
     int f = e.h0().face().idx(), g = e.h1().face().idx();
     int vars[3] = {thetaVar[f], thetaVar[g], jumpVar[e.idx()]};
     double coefs[3] = {1.0, -1.0, M_PI_2};
@@ -391,12 +417,13 @@ CrossField solveMiq(const TriMesh& mesh, const SurfaceGeometry& geometry, const 
         if (vars[j] >= 0) t.add(vars[i], vars[j], 2 * coefs[i] * coefs[j]);
       b[vars[i]] -= 2 * coefs[i] * constant;
     }
-  }
+  });
   CrossField field;
   field.theta.assign(nf, 0.0);
   field.periodJump = jumpValue;
   for (size_t f = 0; f < nf; ++f)
     if (isFixed(setup.fixedTheta[f])) field.theta[f] = setup.fixedTheta[f];
+  result.secondsAssembly = std::chrono::duration<double>(std::chrono::steady_clock::now() - assemblyStart).count();
   if (n == 0) return field;
   MixedIntegerProblem problem;
   problem.A.resize(n, n);
@@ -443,9 +470,29 @@ IndexTargetCheck checkIndexTargets(const TriMesh& mesh, const SurfaceGeometry& g
 CrossFieldResult computeCrossField(const TriMesh& mesh, const SurfaceGeometry& geometry,
                                    const FieldConstraints& constraints, const CrossFieldOptions& options,
                                    const FieldScope& scope, const CrossField* current) {
-  auto start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  auto start = Clock::now();
   CrossFieldResult result;
   FieldSetup setup = prepare(mesh, geometry, constraints, scope, current);
+  // With nearScopeOnly: the faces in the scope, their edges and vertices (ascending).
+  const bool nearScope = scope.nearScopeOnly && !scope.faceFree.empty();
+  std::vector<int> scopeEdges, scopeVertices;
+  if (nearScope) {
+    for (size_t f = 0; f < mesh.n_faces(); ++f) {
+      if (setup.outside[f]) continue;
+      for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+        scopeEdges.push_back(h.edge().idx());
+        scopeVertices.push_back(h.to().idx());
+      }
+    }
+    for (const IndexTarget& t : constraints.indexTargets)
+      if (t.vertex >= 0 && t.vertex < static_cast<int>(mesh.n_vertices())) scopeVertices.push_back(t.vertex);
+    for (std::vector<int>* list : {&scopeEdges, &scopeVertices}) {
+      std::sort(list->begin(), list->end());
+      list->erase(std::unique(list->begin(), list->end()), list->end());
+    }
+  }
   result.fixedFaces = setup.fixedFaces;
   result.gaugeFaces = setup.gaugeFaces;
   auto keepOutsideJumps = [&](CrossField& field) {
@@ -465,7 +512,7 @@ CrossFieldResult computeCrossField(const TriMesh& mesh, const SurfaceGeometry& g
     combAlongForest(mesh, geometry, setup, result.field);
     keepOutsideJumps(result.field);
   } else {
-    const EdgeJumps jumps = classifyJumps(mesh, geometry, setup, current);
+    const EdgeJumps jumps = classifyJumps(mesh, geometry, setup, current, nearScope ? &scopeEdges : nullptr);
     const std::vector<IndexTarget> targets = sortedTargets(constraints.indexTargets);
     const IndexTargetCheck check = checkTargets(mesh, geometry, targets, jumps);
     if (!check.feasible) throw IndexTargetError(check.message);
@@ -474,15 +521,29 @@ CrossFieldResult computeCrossField(const TriMesh& mesh, const SurfaceGeometry& g
       warm = solveComplex(mesh, geometry, setup);
       combAlongForest(mesh, geometry, setup, warm);
     }
-    result.field = solveMiq(mesh, geometry, setup, jumps, targets, options, options.warmStart ? &warm : nullptr, result);
+    result.secondsSetup = seconds(start);
+    result.field = solveMiq(mesh, geometry, setup, jumps, targets, options, options.warmStart ? &warm : nullptr,
+                            nearScope ? &scopeEdges : nullptr, result);
   }
-  result.indices = computeFieldIndices(mesh, geometry, result.field);
+  const auto indicesStart = Clock::now();
+  result.indices = nearScope ? computeFieldIndicesAt(mesh, geometry, result.field, scopeVertices)
+                             : computeFieldIndices(mesh, geometry, result.field);
   for (const IndexTarget& t : constraints.indexTargets)
     if (result.indices.index4[t.vertex] != t.index4)
       throw IndexTargetError("index target " + quarterIndexString(t.index4) + " at vertex " + std::to_string(t.vertex) +
                              " missed: the field has " + quarterIndexString(result.indices.index4[t.vertex]) + " there");
-  result.energy = fieldEnergy(mesh, geometry, result.field);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (nearScope) {
+    result.energy = 0;
+    for (int e : scopeEdges) {
+      if (mesh.is_boundary(mesh.edge_handle(static_cast<unsigned>(e)))) continue;
+      const double r = matchingResidual(geometry, result.field, e, mesh);
+      result.energy += r * r;
+    }
+  } else {
+    result.energy = fieldEnergy(mesh, geometry, result.field);
+  }
+  result.secondsIndices = seconds(indicesStart);
+  result.seconds = seconds(start);
   return result;
 }
 

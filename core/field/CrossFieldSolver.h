@@ -33,6 +33,11 @@ struct CrossFieldOptions {
 // are not free keeps current's period jump.
 struct FieldScope {
   std::vector<char> faceFree;
+  // For a local solve (O(scope) instead of O(mesh) around the solver): the result's
+  // indices are computed at the vertices of the scope's faces (and of index targets)
+  // only, 0 elsewhere (the field there is current's, so is its index), and its energy
+  // sums the edges of the scope's faces only.
+  bool nearScopeOnly = false;
 };
 
 // Index targets (FieldConstraints::indexTargets) that cannot be met: refused before
@@ -73,6 +78,9 @@ struct CrossFieldResult {
   int indexConstraints = 0;     // index-target rows given to the mixed-integer solver
   MixedIntegerResult solver;    // MIQ statistics
   double seconds = 0;
+  double secondsSetup = 0;      // fixed faces, forest, jump classification, target check (MIQ)
+  double secondsAssembly = 0;   // the MIQ system (the solve is solver.seconds)
+  double secondsIndices = 0;    // indices and energy of the result
 };
 
 // Throws std::invalid_argument when scope/current do not match the mesh, and

@@ -24,9 +24,14 @@ struct LocalFieldResult {
 };
 
 // `constraints`: the direction constraints to honour (those on faces outside the region
-// are ignored: the faces are fixed anyway).
+// are ignored: the faces are fixed anyway). `currentSingularVertices` (optional): the
+// singular vertices of `current` (ascending, all of them, as LocalState holds them);
+// with it the indices are recomputed at the region's vertices only (O(region): every
+// other vertex keeps its faces and edges, so its index), and solve.indices hold only
+// those (FieldScope::nearScopeOnly). The result is the same either way.
 LocalFieldResult computeLocalCrossField(const TriMesh& mesh, const SurfaceGeometry& geometry, const Region& region,
                                         const FieldConstraints& constraints, const CrossField& current,
-                                        const LocalFieldOptions& options = {});
+                                        const LocalFieldOptions& options = {},
+                                        const std::vector<int>* currentSingularVertices = nullptr);
 
 }  // namespace quadcage

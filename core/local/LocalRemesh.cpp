@@ -89,7 +89,8 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       auto t1 = Clock::now();
       next.constraints = changedConstraints(state.constraints, region, options);
       const FieldConstraints solveConstraints = constraintsForSolve(mesh, geometry, region, next.constraints, state, options);
-      result.field = computeLocalCrossField(mesh, geometry, region, solveConstraints, state.field, options.field);
+      result.field = computeLocalCrossField(mesh, geometry, region, solveConstraints, state.field, options.field,
+                                            &state.singularVertices);
       next.field = result.field.solve.field;
       next.singularVertices = result.field.singularVertices;
       if (attempt == 0) firstRegionSingularities = result.field.regionSingularitiesBefore;

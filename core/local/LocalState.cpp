@@ -35,29 +35,58 @@ bool sameConstraints(const FieldConstraints& a, const FieldConstraints& b) {
 }
 }  // namespace
 
+namespace {
+// Per element: whether a and b agree on it (an index outside either is a difference).
+bool sameFace(const LocalState& a, const LocalState& b, size_t f) {
+  return f < a.field.theta.size() && f < b.field.theta.size() && sameBits(a.field.theta[f], b.field.theta[f]) &&
+         f < a.combed.theta.size() && f < b.combed.theta.size() && sameBits(a.combed.theta[f], b.combed.theta[f]);
+}
+bool sameEdge(const LocalState& a, const LocalState& b, size_t e) {
+  return e < a.field.periodJump.size() && e < b.field.periodJump.size() &&
+         a.field.periodJump[e] == b.field.periodJump[e] && e < a.combed.periodJump.size() &&
+         e < b.combed.periodJump.size() && a.combed.periodJump[e] == b.combed.periodJump[e] &&
+         e < a.cut.edgeKind.size() && e < b.cut.edgeKind.size() && a.cut.edgeKind[e] == b.cut.edgeKind[e];
+}
+bool sameCorner(const LocalState& a, const LocalState& b, size_t h) {
+  return h < a.map.cornerUv.size() && h < b.map.cornerUv.size() &&
+         sameBits(a.map.cornerUv[h][0], b.map.cornerUv[h][0]) && sameBits(a.map.cornerUv[h][1], b.map.cornerUv[h][1]);
+}
+}  // namespace
+
 StateDiff diffStates(const LocalState& a, const LocalState& b) {
   StateDiff d;
   d.constraintsChanged = !sameConstraints(a.constraints, b.constraints);
   const size_t nf = std::max(a.field.theta.size(), b.field.theta.size());
-  for (size_t f = 0; f < nf; ++f) {
-    bool same = f < a.field.theta.size() && f < b.field.theta.size() && sameBits(a.field.theta[f], b.field.theta[f]) &&
-                f < a.combed.theta.size() && f < b.combed.theta.size() && sameBits(a.combed.theta[f], b.combed.theta[f]);
-    if (!same) d.faces.push_back(static_cast<int>(f));
-  }
+  for (size_t f = 0; f < nf; ++f)
+    if (!sameFace(a, b, f)) d.faces.push_back(static_cast<int>(f));
   const size_t ne = std::max(a.field.periodJump.size(), b.field.periodJump.size());
-  for (size_t e = 0; e < ne; ++e) {
-    bool same = e < a.field.periodJump.size() && e < b.field.periodJump.size() &&
-                a.field.periodJump[e] == b.field.periodJump[e] && e < a.combed.periodJump.size() &&
-                e < b.combed.periodJump.size() && a.combed.periodJump[e] == b.combed.periodJump[e] &&
-                e < a.cut.edgeKind.size() && e < b.cut.edgeKind.size() && a.cut.edgeKind[e] == b.cut.edgeKind[e];
-    if (!same) d.edges.push_back(static_cast<int>(e));
-  }
+  for (size_t e = 0; e < ne; ++e)
+    if (!sameEdge(a, b, e)) d.edges.push_back(static_cast<int>(e));
   const size_t nh = std::max(a.map.cornerUv.size(), b.map.cornerUv.size());
-  for (size_t h = 0; h < nh; ++h) {
-    bool same = h < a.map.cornerUv.size() && h < b.map.cornerUv.size() &&
-                sameBits(a.map.cornerUv[h][0], b.map.cornerUv[h][0]) && sameBits(a.map.cornerUv[h][1], b.map.cornerUv[h][1]);
-    if (!same) d.halfedges.push_back(static_cast<int>(h));
+  for (size_t h = 0; h < nh; ++h)
+    if (!sameCorner(a, b, h)) d.halfedges.push_back(static_cast<int>(h));
+  return d;
+}
+
+StateDiff diffStatesNear(const TriMesh& mesh, const LocalState& a, const LocalState& b, const std::vector<int>& faces) {
+  StateDiff d;
+  d.constraintsChanged = !sameConstraints(a.constraints, b.constraints);
+  std::vector<int> candidateFaces = faces, edges, corners;
+  for (int f : faces)
+    for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+      edges.push_back(h.edge().idx());
+      corners.push_back(h.idx());
+    }
+  for (std::vector<int>* list : {&candidateFaces, &edges, &corners}) {
+    std::sort(list->begin(), list->end());
+    list->erase(std::unique(list->begin(), list->end()), list->end());
   }
+  for (int f : candidateFaces)
+    if (!sameFace(a, b, size_t(f))) d.faces.push_back(f);
+  for (int e : edges)
+    if (!sameEdge(a, b, size_t(e))) d.edges.push_back(e);
+  for (int h : corners)
+    if (!sameCorner(a, b, size_t(h))) d.halfedges.push_back(h);
   return d;
 }
 

@@ -43,4 +43,10 @@ struct StateDiff {
 };
 StateDiff diffStates(const LocalState& a, const LocalState& b);
 
+// The same, looking only at `faces` (a local operation's inner faces), their edges and
+// corners: everything a local operation writes (field and combed frames of inner faces,
+// jumps and cut kinds of inner and region-boundary edges, corners of inner faces), so
+// for a's and b's around one localRemesh it equals diffStates in O(region).
+StateDiff diffStatesNear(const TriMesh& mesh, const LocalState& a, const LocalState& b, const std::vector<int>& faces);
+
 }  // namespace quadcage

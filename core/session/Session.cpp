@@ -123,7 +123,8 @@ EditKind editKindOf(SingularityEditKind kind) {
 void recordSessionEdit(Session& s, EditKind kind, const LocalState& before, LocalRemeshResult* remesh, bool stitched) {
   SessionEdit edit;
   edit.kind = kind;
-  edit.delta = makeStateDelta(before, s.state);
+  // A local operation changes its inner faces' elements only: diff those (O(region)).
+  edit.delta = remesh ? makeStateDelta(s.mesh, before, s.state, remesh->innerFaces) : makeStateDelta(before, s.state);
   if (!remesh) {
     edit.quads = s.quads;
   } else if (stitched) {

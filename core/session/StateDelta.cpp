@@ -27,17 +27,32 @@ StateValues capture(const LocalState& s, const StateDiff& d) {
 }
 }  // namespace
 
-StateDelta makeStateDelta(const LocalState& before, const LocalState& after) {
+namespace {
+void requireSameSizes(const LocalState& before, const LocalState& after) {
   if (before.field.theta.size() != after.field.theta.size() || before.combed.theta.size() != after.combed.theta.size() ||
       before.field.periodJump.size() != after.field.periodJump.size() ||
       before.combed.periodJump.size() != after.combed.periodJump.size() ||
       before.cut.edgeKind.size() != after.cut.edgeKind.size() || before.map.cornerUv.size() != after.map.cornerUv.size())
     throw std::invalid_argument("makeStateDelta: states of different meshes");
+}
+StateDelta deltaOf(const LocalState& before, const LocalState& after, StateDiff where) {
   StateDelta d;
-  d.where = diffStates(before, after);
+  d.where = std::move(where);
   d.before = capture(before, d.where);
   d.after = capture(after, d.where);
   return d;
+}
+}  // namespace
+
+StateDelta makeStateDelta(const LocalState& before, const LocalState& after) {
+  requireSameSizes(before, after);
+  return deltaOf(before, after, diffStates(before, after));
+}
+
+StateDelta makeStateDelta(const TriMesh& mesh, const LocalState& before, const LocalState& after,
+                          const std::vector<int>& faces) {
+  requireSameSizes(before, after);
+  return deltaOf(before, after, diffStatesNear(mesh, before, after, faces));
 }
 
 void applyStateDelta(LocalState& s, const StateDelta& delta, bool forward) {

@@ -27,6 +27,9 @@ struct StateDelta {
 
 // Throws std::invalid_argument when a and b differ in size (not one mesh).
 StateDelta makeStateDelta(const LocalState& before, const LocalState& after);
+// After one local operation on `faces` (its inner faces): diffStatesNear, O(region).
+StateDelta makeStateDelta(const TriMesh& mesh, const LocalState& before, const LocalState& after,
+                          const std::vector<int>& faces);
 // Writes delta.before (undo) or delta.after (redo) into `state`.
 void applyStateDelta(LocalState& state, const StateDelta& delta, bool forward);
 

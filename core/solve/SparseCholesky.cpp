@@ -116,6 +116,7 @@ bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   impl_->factored = false;
   if (!impl_->factor) return false;
   cholmod_sparse a = Impl::view(A);
+  const SerialOpenMpRegions serial;  // see ThreadPolicy.h
   cholmod_factorize(&a, impl_->factor, &impl_->common);
   impl_->factored = impl_->common.status >= CHOLMOD_OK && impl_->factor->minor == impl_->factor->n;
   return impl_->factored;

@@ -44,4 +44,7 @@ DenseThreads applyDenseThreadPolicy() {
   return applied;
 }
 
+SerialOpenMpRegions::SerialOpenMpRegions() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+SerialOpenMpRegions::~SerialOpenMpRegions() { omp_set_max_active_levels(levels_); }
+
 }  // namespace quadcage

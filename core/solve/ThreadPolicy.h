@@ -19,4 +19,22 @@ struct DenseThreads {
 // SparseCholesky and the mixed-integer solver before they work.
 DenseThreads applyDenseThreadPolicy();
 
+// While alive, every OpenMP parallel region this thread opens runs inactive (one
+// thread, max-active-levels 0). For CHOLMOD's numeric factorisation: its supernodal
+// loops open a team per supernode (num_threads fixed at its build), and on the small
+// local-remeshing systems starting those teams costs more than the loops (with dynamic
+// teams libgomp reads the affinity and the load average, then wakes workers by futex:
+// 11k system calls and about 30% of one 2.8k-face local operation on armadillo). The
+// loops only gather and scatter, so the factor is bit for bit the same.
+class SerialOpenMpRegions {
+ public:
+  SerialOpenMpRegions();
+  ~SerialOpenMpRegions();
+  SerialOpenMpRegions(const SerialOpenMpRegions&) = delete;
+  SerialOpenMpRegions& operator=(const SerialOpenMpRegions&) = delete;
+
+ private:
+  int levels_;
+};
+
 }  // namespace quadcage
