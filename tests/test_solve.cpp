@@ -636,6 +636,43 @@ TEST(SparseCholesky, TrailingBlockGivesTheInverseRestrictedToIt) {
   EXPECT_LE((A * x - problem.b).norm(), 1e-10 * problem.b.norm());
 }
 
+TEST(SparseCholesky, SimplicialFactorSolvesRefusesIndefiniteAndGivesTheTrailingBlock) {
+  // The simplicial factor (local remeshing's small systems) does what the supernodal one
+  // does: the same solution up to round-off, a failed factorisation on an indefinite
+  // matrix (the mixed-integer solver's shift retries rely on it), and the trailing block.
+  const MixedIntegerProblem problem = gridProblem(12, 5);
+  Eigen::SparseMatrix<double> A = problem.A;
+  for (int j = 0; j < A.rows(); ++j) A.coeffRef(j, j) += 0.01;
+  A.makeCompressed();
+  const std::vector<int> last = {149, 3, 77, 60, 148};
+  SparseCholesky supernodal, simplicial;
+  simplicial.setSimplicial(true);
+  supernodal.analyze(A, last);
+  simplicial.analyze(A, last);
+  ASSERT_TRUE(supernodal.factorize(A));
+  ASSERT_TRUE(simplicial.factorize(A));
+  const Eigen::VectorXd b = problem.b;
+  EXPECT_LE((simplicial.solve(b) - supernodal.solve(b)).norm(), 1e-10 * supernodal.solve(b).norm());
+#ifdef QUADCAGE_HAVE_CHOLMOD
+  Eigen::MatrixXd H, Hs;
+  ASSERT_TRUE(supernodal.inverseOfTrailing(last, H));
+  ASSERT_TRUE(simplicial.inverseOfTrailing(last, Hs));
+  EXPECT_LE((H - Hs).norm(), 1e-10 * H.norm());
+  Eigen::SparseMatrix<double> indefinite = A;
+  indefinite.coeffRef(7, 7) = -1.0;
+  simplicial.analyze(indefinite);
+  EXPECT_FALSE(simplicial.factorize(indefinite));
+#endif
+  // The mixed-integer solver with it: the same integers and x up to round-off.
+  MixedIntegerOptions options;
+  MixedIntegerResult plain = solveMixedInteger(problem, options);
+  options.simplicialFactor = true;
+  MixedIntegerResult fast = solveMixedInteger(problem, options);
+  ASSERT_TRUE(plain.success && fast.success);
+  for (int i : problem.integerVariables) EXPECT_EQ(plain.x[i], fast.x[i]);
+  EXPECT_LE((plain.x - fast.x).norm(), 1e-8 * (1 + plain.x.norm()));
+}
+
 TEST(MixedIntegerSolver, IntegerBlockIsTheExactGreedy) {
   // Same choices as rounding with a full re-solve after every batch, on random problems
   // (constraints on integers included) and on the seam grid.

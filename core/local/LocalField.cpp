@@ -18,8 +18,10 @@ LocalFieldResult computeLocalCrossField(const TriMesh& mesh, const SurfaceGeomet
     scope.nearScopeOnly = currentSingularVertices != nullptr;
   }
   // The whole mesh: exactly the global call (its gauge face gets angle 0, as globally).
+  CrossFieldOptions local = options.field;
+  local.mixedInteger.simplicialFactor = local.mixedInteger.simplicialFactor || options.simplicialFactor;
   result.solve = whole ? computeCrossField(mesh, geometry, constraints, options.field)
-                       : computeCrossField(mesh, geometry, constraints, options.field, scope, &current);
+                       : computeCrossField(mesh, geometry, constraints, local, scope, &current);
   if (scope.nearScopeOnly) {
     // The current singularities off the region, the new ones on it, both ascending.
     std::vector<int> outside, inside;

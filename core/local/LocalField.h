@@ -13,6 +13,9 @@ namespace quadcage {
 
 struct LocalFieldOptions {
   CrossFieldOptions field;
+  // A region smaller than the mesh factors its (small) system simplicially
+  // (MixedIntegerOptions::simplicialFactor); a region of all faces is the global call.
+  bool simplicialFactor = true;
 };
 
 struct LocalFieldResult {

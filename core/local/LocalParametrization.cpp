@@ -388,7 +388,9 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
   auto t2 = Clock::now();
   Eigen::VectorXd x;
   if (n > 0) {
-    MixedIntegerSolver solver(n, constraints, integers, options.miq.mixedInteger);
+    MixedIntegerOptions solverOptions = options.miq.mixedInteger;
+    solverOptions.simplicialFactor = solverOptions.simplicialFactor || options.simplicialFactor;
+    MixedIntegerSolver solver(n, constraints, integers, solverOptions);
     auto check = [](MixedIntegerResult solved) {
       if (!solved.success) throw std::runtime_error("local parametrization: mixed-integer solve failed: " + solved.message);
       return solved;

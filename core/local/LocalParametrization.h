@@ -32,6 +32,9 @@ struct LocalParamOptions {
   MiqOptions miq;
   bool repairFolds = true;
   FoldoverRepairOptions repair;
+  // The region's system is factored simplicially (MixedIntegerOptions::simplicialFactor);
+  // a region of all faces runs the global solver with miq's options as they are.
+  bool simplicialFactor = true;
 };
 
 struct LocalParamResult {

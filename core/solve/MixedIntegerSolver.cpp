@@ -743,6 +743,7 @@ MixedIntegerResult solveMixedInteger(const MixedIntegerProblem& problem, const M
       result.secondsReduction = since(reductionStart);
 
       SparseCholesky factor;  // one symbolic analysis for the whole run: fixing keeps the pattern
+      factor.setSimplicial(options.simplicialFactor);
       if (system.size() > 0) {
         const auto analysisStart = Clock::now();
         factor.analyze(system.A, blockIntegers(elimination, options));
@@ -815,6 +816,7 @@ struct MixedIntegerSolver::Impl {
     result.reusedAnalysis = reuse && factor.analysed() && (anyOrdering || analysedWithBlock == block);
     if (!result.reusedAnalysis && work.size() > 0) {
       const auto analysisStart = Clock::now();
+      factor.setSimplicial(options.simplicialFactor);
       factor.analyze(work.A, blockIntegers(elimination, options));
       analysedWithBlock = block;
       result.secondsAnalysis = since(analysisStart);

@@ -66,6 +66,9 @@ struct MixedIntegerOptions {
                                       // always added (raised up to 1e-6 if Cholesky still fails)
   bool finalFullSolve = true;         // one exact solve after the last integer is fixed
   bool cgCholeskyPreconditioner = true; // PCG with the last full factor; false: Jacobi
+  // Simplicial instead of supernodal sparse Cholesky (SparseCholesky::setSimplicial):
+  // for the small systems of local remeshing; the round-off differs.
+  bool simplicialFactor = false;
 };
 
 struct MixedIntegerResult {

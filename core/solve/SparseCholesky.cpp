@@ -23,6 +23,13 @@ struct SparseCholesky::Impl {
   int trailing = 0;  // variables the analysis put last
   bool analysed = false;
   bool factored = false;
+  bool simplicial = false;  // setSimplicial
+
+  // The factor kind for the next analysis.
+  void chooseKind() {
+    common.supernodal = simplicial ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
+    common.final_ll = simplicial ? 1 : 0;  // LL^T either way (the supernodal one always is)
+  }
 
   Impl() {
     cholmod_start(&common);
@@ -81,8 +88,11 @@ SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) { analyze(A, {}); }
 
+void SparseCholesky::setSimplicial(bool simplicial) { impl_->simplicial = simplicial; }
+
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A, const std::vector<int>& last) {
   impl_->reset();
+  impl_->chooseKind();
   cholmod_sparse a = Impl::view(A);
   cholmod_common& c = impl_->common;
   const int n = int(A.rows());
@@ -152,7 +162,7 @@ Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& rhs) const {
 bool SparseCholesky::inverseOfTrailing(const std::vector<int>& variables, Eigen::MatrixXd& H) const {
   const cholmod_factor* L = impl_->factor;
   const int k = int(variables.size());
-  if (!impl_->factored || !L || !L->is_super || !L->is_ll || k == 0 || impl_->trailing != k) return false;
+  if (!impl_->factored || !L || !L->is_ll || k == 0 || impl_->trailing != k) return false;
   const int n = int(L->n), first = n - k;
   const int* perm = static_cast<const int*>(L->Perm);
   std::vector<int> position(static_cast<size_t>(n), -1);  // variable -> index into `variables`
@@ -162,14 +172,23 @@ bool SparseCholesky::inverseOfTrailing(const std::vector<int>& variables, Eigen:
     order[size_t(t)] = position[size_t(perm[first + t])];
     if (order[size_t(t)] < 0) return false;  // another set was put last
   }
-  // L_tt from the supernodes that hold the trailing columns (their rows are trailing too).
+  // L_tt from the columns (simplicial) or supernodes that hold the trailing columns
+  // (their rows are trailing too).
   Eigen::MatrixXd Ltt = Eigen::MatrixXd::Zero(k, k);
+  if (!L->is_super) {
+    const int* Lp = static_cast<const int*>(L->p);
+    const int* Li = static_cast<const int*>(L->i);
+    const int* Lnz = static_cast<const int*>(L->nz);
+    const double* Lx = static_cast<const double*>(L->x);
+    for (int j = first; j < n; ++j)
+      for (int p = Lp[j]; p < Lp[j] + Lnz[j]; ++p) Ltt(Li[p] - first, j - first) = Lx[p];
+  }
   const int* super = static_cast<const int*>(L->super);
   const int* pi = static_cast<const int*>(L->pi);
   const int* px = static_cast<const int*>(L->px);
   const int* rows = static_cast<const int*>(L->s);
   const double* x = static_cast<const double*>(L->x);
-  for (size_t s = 0; s < L->nsuper; ++s) {
+  for (size_t s = 0; L->is_super && s < L->nsuper; ++s) {
     const int k1 = super[s], k2 = super[s + 1];
     if (k2 <= first) continue;
     const int nsrow = pi[s + 1] - pi[s];
@@ -205,6 +224,8 @@ SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) { applyDenseT
 SparseCholesky::~SparseCholesky() = default;
 SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
 SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
+
+void SparseCholesky::setSimplicial(bool) {}
 
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
   impl_->factor.analyzePattern(A);

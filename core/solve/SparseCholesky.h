@@ -16,6 +16,14 @@ class SparseCholesky {
   SparseCholesky(SparseCholesky&&) noexcept;
   SparseCholesky& operator=(SparseCholesky&&) noexcept;
 
+  // Analyses from now on make a simplicial factor (CHOLMOD's up-looking LL^T) instead of
+  // the supernodal one. On the small, very sparse systems of local remeshing (4k-17k
+  // unknowns on armadillo) its numeric factorisation is about 9x faster: the supernodes
+  // there are a few columns each, so BLAS calls and CHOLMOD's per-supernode OpenMP
+  // regions cost more than the arithmetic. The round-off differs from the supernodal
+  // factor. Without CHOLMOD (Eigen's SimplicialLDLT) there is nothing to switch.
+  void setSimplicial(bool simplicial);
+
   // A: symmetric, both triangles or the lower one stored (only the lower is read).
   void analyze(const Eigen::SparseMatrix<double>& A);
   // The same with the fill-reducing ordering constrained to put `last` (distinct

@@ -23,9 +23,10 @@ DenseThreads applyDenseThreadPolicy();
 // thread, max-active-levels 0). For CHOLMOD's numeric factorisation: its supernodal
 // loops open a team per supernode (num_threads fixed at its build), and on the small
 // local-remeshing systems starting those teams costs more than the loops (with dynamic
-// teams libgomp reads the affinity and the load average, then wakes workers by futex:
-// 11k system calls and about 30% of one 2.8k-face local operation on armadillo). The
-// loops only gather and scatter, so the factor is bit for bit the same.
+// teams libgomp reads the affinity and the load average for each, and wakes workers by
+// futex: 11k system calls in one 2.8k-face local operation on armadillo, 5k left
+// inactive: a region still ends on a futex wake). The loops only gather and scatter, so
+// the factor is bit for bit the same. (SparseCholesky::setSimplicial avoids them all.)
 class SerialOpenMpRegions {
  public:
   SerialOpenMpRegions();
