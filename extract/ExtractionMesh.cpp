@@ -11,26 +11,44 @@ namespace quadcage::extract {
 
 namespace {
 
+// Opposite halfedges through per-vertex lists of outgoing halfedges (a few per vertex,
+// filled in triangle order) instead of a map of directed edges: the same checks in the
+// same order (so the same first error), without a tree node per halfedge.
 void buildConnectivity(const ExtractionInput& input, ExtractionMesh& mesh) {
   const int n = static_cast<int>(input.triangles.size());
   mesh.faceCount = n;
   mesh.vertexCount = static_cast<int>(input.positions.size());
   mesh.from.resize(3 * n);
   mesh.opposite.assign(3 * n, -1);
-  std::map<std::pair<int, int>, int> directed;
+  auto valid = [&](int v) { return v >= 0 && v < mesh.vertexCount; };
+  std::vector<int> start(size_t(mesh.vertexCount) + 1, 0);
+  for (const auto& tri : input.triangles)
+    for (int v : tri)
+      if (valid(v)) ++start[size_t(v) + 1];
+  for (int v = 0; v < mesh.vertexCount; ++v) start[size_t(v) + 1] += start[size_t(v)];
+  std::vector<int> fill(start.begin(), start.end() - 1), outgoing(size_t(start.back()));
+  std::vector<int> to(3 * size_t(n));
   for (int t = 0; t < n; ++t)
     for (int k = 0; k < 3; ++k) {
       int a = input.triangles[t][k], b = input.triangles[t][(k + 1) % 3];
-      if (a < 0 || a >= mesh.vertexCount || b < 0 || b >= mesh.vertexCount || a == b)
+      if (!valid(a) || !valid(b) || a == b)
         throw std::invalid_argument("extraction: triangle " + std::to_string(t) + " has an invalid vertex index");
-      mesh.from[3 * t + k] = a;
-      if (!directed.emplace(std::make_pair(a, b), 3 * t + k).second)
-        throw std::invalid_argument("extraction: edge " + std::to_string(a) + "-" + std::to_string(b) +
-                                    " is used twice in the same direction (non-manifold or inconsistently oriented)");
+      const int h = 3 * t + k;
+      mesh.from[h] = a;
+      to[size_t(h)] = b;
+      for (int p = start[size_t(a)]; p < fill[size_t(a)]; ++p)
+        if (to[size_t(outgoing[size_t(p)])] == b)
+          throw std::invalid_argument("extraction: edge " + std::to_string(a) + "-" + std::to_string(b) +
+                                      " is used twice in the same direction (non-manifold or inconsistently oriented)");
+      outgoing[size_t(fill[size_t(a)]++)] = h;
     }
-  for (const auto& [ab, h] : directed) {
-    auto it = directed.find({ab.second, ab.first});
-    if (it != directed.end()) mesh.opposite[h] = it->second;
+  for (int h = 0; h < 3 * n; ++h) {
+    const int a = mesh.from[h], b = to[size_t(h)];
+    for (int p = start[size_t(b)]; p < start[size_t(b) + 1]; ++p)
+      if (to[size_t(outgoing[size_t(p)])] == a) {
+        mesh.opposite[h] = outgoing[size_t(p)];
+        break;
+      }
   }
 }
 

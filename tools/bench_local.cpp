@@ -80,6 +80,22 @@ unsigned long long resultHash(const LocalState& state, const LocalRemeshResult& 
   return h.value;
 }
 
+// The integers only (jumps, cut, singularities, grown region, cage patch sizes): equal
+// when a change moved round-off but no decision.
+unsigned long long decisionHash(const LocalState& state, const LocalRemeshResult& result) {
+  Hash h;
+  for (const CrossField* f : {&state.field, &state.combed, &result.field.solve.field, &result.param.combed})
+    h.vector(f->periodJump);
+  h.vector(state.cut.edgeKind);
+  h.vector(result.cut.cut.edgeKind);
+  h.vector(state.singularVertices);
+  h.vector(result.innerFaces);
+  const size_t sizes[3] = {result.cagePatch.removedFaces.size(), result.cagePatch.newFaces.size(),
+                           result.cagePatch.newVertices.size()};
+  h.bytes(sizes, sizeof sizes);
+  return h.value;
+}
+
 int usage() {
   std::fprintf(stderr,
                "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n"
@@ -233,7 +249,8 @@ int main(int argc, char** argv) {
           std::printf("  map: %d relaxed stiffening rounds, %d stiffening rounds, %d flipped before stiffening\n",
                       p.relaxedStiffeningRoundsUsed, p.stiffeningRoundsUsed, p.flippedBeforeStiffening);
         }
-        std::printf("  result hash %016llx\n", resultHash(work, result));
+        std::printf("  result hash %016llx, decision hash %016llx\n", resultHash(work, result),
+                    decisionHash(work, result));
         if (result.success) {
           // Session bookkeeping as recordSessionEdit does it: the undo delta, the cage
           // patch applied, the cage as the session's quad mesh.

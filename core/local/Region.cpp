@@ -18,45 +18,58 @@ Region makeRegion(const TriMesh& mesh, const std::vector<int>& innerFaces) {
     if (f < 0 || f >= nf) throw std::invalid_argument("region: face " + std::to_string(f) + " is not in the mesh");
     r.faceRole[f] = RegionRole::Inner;
   }
+  // Everything below visits the inner faces, their vertices and the faces, edges and
+  // half-edges around those (O(region)); the per-element role arrays are whole-mesh.
+  r.innerFaces = innerFaces;
+  std::sort(r.innerFaces.begin(), r.innerFaces.end());
+  r.innerFaces.erase(std::unique(r.innerFaces.begin(), r.innerFaces.end()), r.innerFaces.end());
   r.isRegionVertex.assign(nv, 0);
-  for (auto f : mesh.faces())
-    if (r.faceRole[f.idx()] == RegionRole::Inner)
-      for (auto v : f.vertices()) r.isRegionVertex[v.idx()] = 1;
-  for (auto f : mesh.faces()) {
-    if (r.faceRole[f.idx()] != RegionRole::None) continue;
-    for (auto v : f.vertices())
-      if (r.isRegionVertex[v.idx()]) r.faceRole[f.idx()] = RegionRole::Outer;
-  }
-  for (int f = 0; f < nf; ++f) {
-    if (r.faceRole[f] == RegionRole::Inner) r.innerFaces.push_back(f);
-    if (r.faceRole[f] == RegionRole::Outer) r.outerFaces.push_back(f);
-  }
-  for (int v = 0; v < nv; ++v)
-    if (r.isRegionVertex[v]) r.vertices.push_back(v);
+  for (int f : r.innerFaces)
+    for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices())
+      if (!r.isRegionVertex[v.idx()]) {
+        r.isRegionVertex[v.idx()] = 1;
+        r.vertices.push_back(v.idx());
+      }
+  std::sort(r.vertices.begin(), r.vertices.end());
+  for (int v : r.vertices)
+    for (auto f : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).faces())
+      if (r.faceRole[f.idx()] == RegionRole::None) {
+        r.faceRole[f.idx()] = RegionRole::Outer;
+        r.outerFaces.push_back(f.idx());
+      }
+  std::sort(r.outerFaces.begin(), r.outerFaces.end());
 
   // Edges: both faces inner / both outer / any other edge of an inner face.
   r.edgeRole.assign(ne, RegionRole::None);
   auto role = [&](OpenMesh::SmartHalfedgeHandle h) {
     return h.is_boundary() ? RegionRole::None : r.faceRole[h.face().idx()];
   };
-  for (auto e : mesh.edges()) {
+  std::vector<int> candidates;  // edges of inner and outer faces: no other edge has a role
+  for (const std::vector<int>* faces : {&r.innerFaces, &r.outerFaces})
+    for (int f : *faces)
+      for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges())
+        candidates.push_back(h.edge().idx());
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  for (int ei : candidates) {
+    auto e = OpenMesh::make_smart(mesh.edge_handle(static_cast<unsigned>(ei)), mesh);
     RegionRole a = role(e.h0()), b = role(e.h1());
-    if (a == RegionRole::Inner && b == RegionRole::Inner) r.edgeRole[e.idx()] = RegionRole::Inner;
-    else if (a == RegionRole::Outer && b == RegionRole::Outer) r.edgeRole[e.idx()] = RegionRole::Outer;
-    else if (a == RegionRole::Inner || b == RegionRole::Inner) r.edgeRole[e.idx()] = RegionRole::Boundary;
+    if (a == RegionRole::Inner && b == RegionRole::Inner) r.edgeRole[ei] = RegionRole::Inner;
+    else if (a == RegionRole::Outer && b == RegionRole::Outer) r.edgeRole[ei] = RegionRole::Outer;
+    else if (a == RegionRole::Inner || b == RegionRole::Inner) r.edgeRole[ei] = RegionRole::Boundary;
     if (e.is_boundary() && (a == RegionRole::Inner || b == RegionRole::Inner)) r.touchesMeshBoundary = true;
-  }
-  for (int e = 0; e < ne; ++e) {
-    if (r.edgeRole[e] == RegionRole::Inner) r.innerEdges.push_back(e);
-    if (r.edgeRole[e] == RegionRole::Boundary) r.boundaryEdges.push_back(e);
-    if (r.edgeRole[e] == RegionRole::Outer) r.outerEdges.push_back(e);
+    if (r.edgeRole[ei] == RegionRole::Inner) r.innerEdges.push_back(ei);
+    if (r.edgeRole[ei] == RegionRole::Boundary) r.boundaryEdges.push_back(ei);
+    if (r.edgeRole[ei] == RegionRole::Outer) r.outerEdges.push_back(ei);
   }
   r.halfedgeRole.assign(nh, RegionRole::None);
-  for (auto h : mesh.halfedges()) {
-    if (h.is_boundary() || !r.isRegionVertex[h.to().idx()]) continue;
-    r.halfedgeRole[h.idx()] = r.faceRole[h.face().idx()];  // a face at a region vertex is in T_R
-  }
-  for (int h = 0; h < nh; ++h) {
+  candidates.clear();  // half-edges pointing to a region vertex
+  for (int v : r.vertices)
+    for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).incoming_halfedges())
+      if (!h.is_boundary()) candidates.push_back(h.idx());
+  std::sort(candidates.begin(), candidates.end());
+  for (int h : candidates) {
+    r.halfedgeRole[h] = r.faceRole[mesh.face_handle(mesh.halfedge_handle(static_cast<unsigned>(h))).idx()];  // in T_R
     if (r.halfedgeRole[h] == RegionRole::Inner) r.innerHalfedges.push_back(h);
     if (r.halfedgeRole[h] == RegionRole::Outer) r.outerHalfedges.push_back(h);
   }

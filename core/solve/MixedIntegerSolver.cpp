@@ -29,6 +29,10 @@ struct WorkingSystem {
   std::vector<Eigen::Index> diagonalPosition;  // into A.valuePtr()
   std::vector<char> fixed;
   std::vector<char> inQueue;  // Gauss-Seidel front membership, all 0 between steps
+  std::vector<int> front;     // the Gauss-Seidel FIFO (reused: no allocation per step)
+  // Which x changed since the rounding keys were last read (see RoundingKeys).
+  std::vector<int> moved;
+  bool allMoved = true;
 
   int size() const { return int(b.size()); }
   double diagonal(int j) const { return A.valuePtr()[diagonalPosition[j]]; }
@@ -108,7 +112,9 @@ struct IterationOutcome {
 // scaled residual was above tolerance. Converged when the front empties.
 IterationOutcome gaussSeidelFront(WorkingSystem& system, const std::vector<int>& seeds,
                                   double tolerance, long long maxUpdates) {
-  std::deque<int> front;
+  std::vector<int>& front = system.front;  // FIFO: [head, size) are queued
+  front.clear();
+  size_t head = 0;
   auto push = [&](int j) {
     if (system.fixed[j] || system.inQueue[j]) return;
     system.inQueue[j] = 1;
@@ -117,21 +123,22 @@ IterationOutcome gaussSeidelFront(WorkingSystem& system, const std::vector<int>&
   for (int j : seeds) push(j);
 
   IterationOutcome outcome;
-  while (!front.empty() && outcome.work < maxUpdates) {
-    const int j = front.front();
-    front.pop_front();
+  while (head < front.size() && outcome.work < maxUpdates) {
+    const int j = front[head++];
     system.inQueue[j] = 0;
     const double residual = residualAt(system, j);
     if (scaledResidual(system, j, residual) <= tolerance) continue;
     const double diagonal = system.diagonal(j);
     if (diagonal <= 0.0) continue;
     system.x[j] += residual / diagonal;
+    system.moved.push_back(j);
     ++outcome.work;
     for (SparseMatrix::InnerIterator it(system.A, j); it; ++it)
       if (it.row() != j && it.value() != 0.0) push(int(it.row()));
   }
-  outcome.converged = front.empty();
-  for (int j : front) system.inQueue[j] = 0;
+  outcome.converged = head == front.size();
+  for (size_t k = head; k < front.size(); ++k) system.inQueue[size_t(front[k])] = 0;
+  front.clear();
   return outcome;
 }
 
@@ -162,6 +169,7 @@ IterationOutcome conjugateGradient(WorkingSystem& system, const SparseCholesky* 
   };
 
   IterationOutcome outcome;
+  system.allMoved = true;
   Eigen::VectorXd r = system.b - system.A * system.x;
   for (int j = 0; j < m; ++j)
     if (system.fixed[j]) r[j] = 0.0;
@@ -200,20 +208,23 @@ double roundingError(double value) { return std::abs(value - std::round(value));
 double roundingKey(double value) { return std::floor(roundingError(value) * 1e6); }
 
 // The integers to round in this step, from the still-free ones (increasing index).
+// key(i) must be roundingKey(x[i]).
+template <class Key>
 std::vector<int> chooseBatch(const std::vector<int>& candidates, const Eigen::VectorXd& x,
-                             const MixedIntegerOptions& options) {
+                             const MixedIntegerOptions& options, Key key,
+                             std::vector<std::pair<double, int>>& byError) {
   if (options.rounding == RoundingStrategy::Direct) return candidates;
   if (options.rounding == RoundingStrategy::GreedySingle) {
     int best = candidates.front();
     for (int i : candidates)
-      if (roundingKey(x[i]) < roundingKey(x[best])) best = i;
+      if (key(i) < key(best)) best = i;
     return {best};
   }
   // Multiple: the longest smallest-error prefix whose summed error stays within budget.
   // Batches are usually short, so sort only a growing prefix instead of everything.
-  std::vector<std::pair<double, int>> byError;
+  byError.clear();
   byError.reserve(candidates.size());
-  for (int i : candidates) byError.emplace_back(roundingKey(x[i]), i);
+  for (int i : candidates) byError.emplace_back(key(i), i);
   size_t sortedCount = std::min<size_t>(16, byError.size());
   for (;;) {
     std::partial_sort(byError.begin(), byError.begin() + std::ptrdiff_t(sortedCount), byError.end());
@@ -229,6 +240,32 @@ std::vector<int> chooseBatch(const std::vector<int>& candidates, const Eigen::Ve
     sortedCount = std::min(2 * sortedCount, byError.size());
   }
 }
+
+std::vector<int> chooseBatch(const std::vector<int>& candidates, const Eigen::VectorXd& x,
+                             const MixedIntegerOptions& options) {
+  std::vector<std::pair<double, int>> byError;
+  return chooseBatch(candidates, x, options, [&](int i) { return roundingKey(x[i]); }, byError);
+}
+
+// roundingKey(x[i]) kept per variable and refreshed only where x moved since the last
+// step (system.moved, or everything after a CG or full solve): a Gauss-Seidel step
+// touches a small front, while recomputing every key cost O(integers) rounding calls
+// per step, most of the rounding time of a large local field.
+struct RoundingKeys {
+  std::vector<double> key;
+  std::vector<std::pair<double, int>> scratch;
+
+  void refresh(WorkingSystem& system, const std::vector<int>& candidates) {
+    if (system.allMoved || key.size() != size_t(system.size())) {
+      key.resize(size_t(system.size()));
+      for (int i : candidates) key[size_t(i)] = roundingKey(system.x[i]);
+    } else {
+      for (int j : system.moved) key[size_t(j)] = roundingKey(system.x[j]);
+    }
+    system.moved.clear();
+    system.allMoved = false;
+  }
+};
 
 double quadraticEnergy(const SparseMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
   const Eigen::VectorXd Ax = A * x;
@@ -254,6 +291,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 bool fullSolve(WorkingSystem& system, SparseCholesky& factor, MixedIntegerResult& result) {
   const auto start = Clock::now();
   const bool factored = factor.factorize(system.A);
+  system.allMoved = true;
   if (factored) {
     system.x = factor.solve(system.b);
     for (int j = 0; j < system.size(); ++j)
@@ -283,9 +321,14 @@ bool roundLocal(WorkingSystem& system, SparseCholesky& factor, std::vector<int> 
                 const MixedIntegerOptions& options, MixedIntegerResult& result) {
   const bool anyIntegers = !candidates.empty();
   std::vector<int> frontSeeds;
+  RoundingKeys keys;
+  system.allMoved = true;
   while (!candidates.empty()) {
     frontSeeds.clear();
-    for (int i : chooseBatch(candidates, system.x, options)) fixVariable(system, i, std::round(system.x[i]), frontSeeds);
+    keys.refresh(system, candidates);
+    const auto key = [&](int i) { return keys.key[size_t(i)]; };
+    for (int i : chooseBatch(candidates, system.x, options, key, keys.scratch))
+      fixVariable(system, i, std::round(system.x[i]), frontSeeds);
     candidates.erase(
         std::remove_if(candidates.begin(), candidates.end(), [&](int i) { return system.fixed[i] != 0; }),
         candidates.end());
