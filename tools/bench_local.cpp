@@ -1,7 +1,7 @@
 // Per-stage timing of a local remeshing operation (thesis table 4.2) against the region
 // size: bench_local MESH [--faces N] [--regions 2800,5500,11000,22000] [--repeat K]
 //                        [--turn ANGLE] [--no-extract] [--complex | --warm] [--grow R]
-//                        [--global-extraction] [--perf-fifo CTL]
+//                        [--global-extraction] [--perf-fifo CTL] [--centre F] [--supernodal]
 // The global pipeline runs once (field with the default constraints, MIQ map for N
 // quads, extraction). Then per region size: a disk of faces grown ring by ring around
 // one centre face until it holds at least that many faces, and one local operation on
@@ -14,6 +14,8 @@
 // patch) so that a speed-up can be checked to leave the result bit for bit the same.
 // --perf-fifo CTL: writes "enable" / "disable" to a perf control fifo around each local
 // operation (perf record --control=fifo:CTL -D -1), to profile the local path only.
+// --centre F: the regions grow around face F instead of the automatic centre.
+// --supernodal: the local solves factor supernodally (as before simplicialFactor).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -113,6 +115,8 @@ int main(int argc, char** argv) {
   double turn = 0;
   bool extract = true, complexField = false, warmStart = false, stitch = true;
   std::string perfFifo;
+  int centreFace = -1;
+  bool supernodal = false;
   int growRounds = 3;
   std::vector<int> sizes = {2800, 5500, 11000, 22000};
   for (int k = 2; k < argc; ++k) {
@@ -127,6 +131,8 @@ int main(int argc, char** argv) {
     else if (arg == "--global-extraction") stitch = false;
     else if (arg == "--warm") warmStart = true;
     else if (arg == "--perf-fifo" && (value = next())) perfFifo = value;
+    else if (arg == "--centre" && (value = next())) centreFace = std::atoi(value);
+    else if (arg == "--supernodal") supernodal = true;
     else if (arg == "--grow" && (value = next())) growRounds = std::atoi(value);
     else if (arg == "--regions" && (value = next())) {
       sizes.clear();
@@ -193,6 +199,7 @@ int main(int argc, char** argv) {
         center = byDistance[k].second;
         break;
       }
+    if (centreFace >= 0 && centreFace < static_cast<int>(mesh.n_faces())) center = centreFace;
     std::printf("centre face %d\n", center);
     std::printf("%7s %5s %5s | %7s %7s %7s (%6s %6s %6s %6s) %7s %7s | %7s | %5s %8s %8s  %s\n", "faces", "ok", "grown",
                 "field", "cut", "param", "comb", "asm", "solve", "repair", "extract", "valid", "total", "flips",
@@ -210,6 +217,7 @@ int main(int argc, char** argv) {
         if (stitch) options.cage = &cage;
         if (complexField) options.field.field.solver = FieldSolverKind::Complex;
         options.field.field.warmStart = warmStart;
+        if (supernodal) options.field.simplicialFactor = options.param.simplicialFactor = false;
         if (turn != 0)
           for (int f : growFaces(mesh, {center}, 2))
             options.directions.push_back({f, state.field.theta[f] + turn, ConstraintSource::User});
@@ -255,8 +263,14 @@ int main(int argc, char** argv) {
           // Session bookkeeping as recordSessionEdit does it: the undo delta, the cage
           // patch applied, the cage as the session's quad mesh.
           auto tb = Clock::now();
+          StateDelta wholeDelta = makeStateDelta(state, work);  // the whole-mesh diff it replaced
+          const double wholeDeltaSeconds = since(tb);
+          tb = Clock::now();
           StateDelta delta = makeStateDelta(mesh, state, work, result.innerFaces);
           const double deltaSeconds = since(tb);
+          tb = Clock::now();
+          LocalState copy = state;  // the session keeps the state before the operation
+          const double copySeconds = since(tb);
           StitchableCage edited = cage;
           tb = Clock::now();
           if (stitch) applyCagePatch(mesh, work.map, result.cagePatch, edited);
@@ -264,10 +278,14 @@ int main(int argc, char** argv) {
           tb = Clock::now();
           PolyMesh quadMesh = cagePolyMesh(edited);
           const double polySeconds = since(tb);
-          std::printf("  bookkeeping: delta %.4f s (%zu faces, %zu edges, %zu corners), cage patch %.4f s, quad mesh %.4f "
-                      "s (%zu faces)\n",
+          std::printf("  bookkeeping: delta %.4f s (%zu faces, %zu edges, %zu corners; whole-mesh diff %.4f s%s), state "
+                      "copy %.4f s, cage patch %.4f s, quad mesh %.4f s (%zu faces)\n",
                       deltaSeconds, delta.where.faces.size(), delta.where.edges.size(), delta.where.halfedges.size(),
-                      applySeconds, polySeconds, size_t(quadMesh.n_faces()));
+                      wholeDeltaSeconds,
+                      wholeDelta.where.faces == delta.where.faces && wholeDelta.where.halfedges == delta.where.halfedges
+                          ? ", same" : ", DIFFERENT",
+                      copySeconds, applySeconds, polySeconds, size_t(quadMesh.n_faces()));
+          (void)copy;
         }
         if (stitch && result.success) {
           const CagePatch& c = result.cagePatch;

@@ -72,13 +72,20 @@ StateDiff diffStatesNear(const TriMesh& mesh, const LocalState& a, const LocalSt
   StateDiff d;
   d.constraintsChanged = !sameConstraints(a.constraints, b.constraints);
   std::vector<int> candidateFaces = faces, edges, corners;
-  for (int f : faces)
-    for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
-      edges.push_back(h.edge().idx());
-      corners.push_back(h.idx());
+  edges.reserve(3 * faces.size());
+  corners.reserve(3 * faces.size());
+  for (int f : faces) {
+    // A face's half-edges: h, next(h), prev(h).
+    const int h = mesh.halfedge_handle(mesh.face_handle(static_cast<unsigned>(f))).idx();
+    const int n = mesh.next_halfedge_handle(OpenMesh::HalfedgeHandle(h)).idx();
+    const int p = mesh.prev_halfedge_handle(OpenMesh::HalfedgeHandle(h)).idx();
+    for (int k : {h, n, p}) {
+      corners.push_back(k);
+      edges.push_back(mesh.edge_handle(OpenMesh::HalfedgeHandle(k)).idx());
     }
+  }
   for (std::vector<int>* list : {&candidateFaces, &edges, &corners}) {
-    std::sort(list->begin(), list->end());
+    if (!std::is_sorted(list->begin(), list->end())) std::sort(list->begin(), list->end());
     list->erase(std::unique(list->begin(), list->end()), list->end());
   }
   for (int f : candidateFaces)

@@ -52,7 +52,13 @@ StateDelta makeStateDelta(const LocalState& before, const LocalState& after) {
 StateDelta makeStateDelta(const TriMesh& mesh, const LocalState& before, const LocalState& after,
                           const std::vector<int>& faces) {
   requireSameSizes(before, after);
-  return deltaOf(before, after, diffStatesNear(mesh, before, after, faces));
+  // Both give the same diff. The whole-mesh one is a linear scan of the state arrays,
+  // the near one sorts the region's edges and corners: on armadillo (86k faces) they
+  // cost the same at a 2.8k-face region (~1.3 ms) and the scan wins from ~6k faces on,
+  // so sort only for regions under 1/16 of the mesh (the near one then wins more the
+  // larger the mesh).
+  if (16 * faces.size() < mesh.n_faces()) return deltaOf(before, after, diffStatesNear(mesh, before, after, faces));
+  return deltaOf(before, after, diffStates(before, after));
 }
 
 void applyStateDelta(LocalState& s, const StateDelta& delta, bool forward) {

@@ -27,7 +27,8 @@ struct StateDelta {
 
 // Throws std::invalid_argument when a and b differ in size (not one mesh).
 StateDelta makeStateDelta(const LocalState& before, const LocalState& after);
-// After one local operation on `faces` (its inner faces): diffStatesNear, O(region).
+// After one local operation on `faces` (its inner faces): the same delta, by
+// diffStatesNear (O(region log region)) for a region small against the mesh.
 StateDelta makeStateDelta(const TriMesh& mesh, const LocalState& before, const LocalState& after,
                           const std::vector<int>& faces);
 // Writes delta.before (undo) or delta.after (redo) into `state`.
