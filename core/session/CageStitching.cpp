@@ -149,7 +149,8 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
   const double meanEdge = std::max(edgeSum / std::max(1, edgeCount), 1e-6);
   int rings = static_cast<int>(std::ceil(options.marginGridUnits / meanEdge)) + 2;
   std::vector<char> inPatch(triangles, 0), exact(triangles, 0);
-  std::vector<int> patchList, vertexScratch, patchVertices;
+  std::vector<char> vertexChecked(mesh.n_vertices(), 0);  // reset through checkedVertices
+  std::vector<int> patchList, vertexScratch, patchVertices, checkedVertices;
   std::string lastProblem;
   patch.secondsPatch += since(t0);
 
@@ -175,9 +176,15 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
       frontier.swap(next);
     }
     // The patch must be a manifold mesh: a vertex it meets in more than one fan
-    // (pinched between two arms of the patch) gets all its faces.
+    // (pinched between two arms of the patch) gets all its faces. A vertex is looked at
+    // again only after a face of it joined the patch (nothing else changes its fan).
+    for (int v : checkedVertices) vertexChecked[v] = 0;
+    checkedVertices.clear();
     for (size_t k = 0; k < patchList.size(); ++k)
       for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(patchList[k])), mesh).vertices()) {
+        if (vertexChecked[v.idx()]) continue;
+        vertexChecked[v.idx()] = 1;
+        checkedVertices.push_back(v.idx());
         int entries = 0;
         bool previous = false, first = true, firstIn = false;
         for (auto h : v.outgoing_halfedges()) {
@@ -192,6 +199,7 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
           if (!inPatch[g.idx()]) {
             inPatch[g.idx()] = 1;
             patchList.push_back(g.idx());
+            for (auto w : g.vertices()) vertexChecked[w.idx()] = 0;
           }
       }
     if (patchList.size() > options.maxPatchFraction * triangles) return global("the patch would be most of the mesh");
@@ -200,17 +208,32 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
       if (f >= 0 && f < triangles && inPatch[f]) return global("the old cage has extraction defects near the change");
     for (int f : cage.repairedTriangles)
       if (f >= 0 && f < triangles && inPatch[f]) return global("the old cage was repaired near the change");
-    // E: patch triangles whose three vertices have their whole fan in the patch.
+    // E: patch triangles whose three vertices have their whole fan in the patch (per
+    // vertex once: 1 whole fan, 2 not).
     int exactCount = 0;
+    for (int v : checkedVertices) vertexChecked[v] = 0;
+    checkedVertices.clear();
+    auto wholeFan = [&](OpenMesh::SmartVertexHandle v) {
+      char& known = vertexChecked[v.idx()];
+      if (!known) {
+        bool all = true;
+        for (auto g : v.faces()) all = all && inPatch[g.idx()];
+        known = all ? 1 : 2;
+        checkedVertices.push_back(v.idx());
+      }
+      return known == 1;
+    };
     for (int f : patchList) {
       bool all = true;
       for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices()) {
-        for (auto g : v.faces()) all = all && inPatch[g.idx()];
+        all = all && wholeFan(v);
         if (!all) break;
       }
       exact[f] = all;
       exactCount += all;
     }
+    for (int v : checkedVertices) vertexChecked[v] = 0;
+    checkedVertices.clear();
     patch.patchTriangles = static_cast<int>(patchList.size());
     patch.exactTriangles = exactCount;
     patch.secondsPatch += since(t1);
