@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "CollinearTriangles.h"
 #include "DegenerateEdges.h"
 #include "ExtractionMesh.h"
 #include "GridVertices.h"
@@ -56,10 +57,37 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
   auto t0 = Clock::now();
   DegenerateEdgeCollapse collapse;
   if (options.collapseDegenerateEdges) collapse = collapseDegenerateEdges(original);
-  const bool collapsed = collapse.collapsedEdges > 0;
-  const ExtractionInput& input = collapsed ? collapse.input : original;
+  bool collapsed = collapse.collapsedEdges > 0;
+  ExtractionInput sanitized;  // when collinear triangles were removed
+  const ExtractionInput* current = collapsed ? &collapse.input : &original;
   stats.collapsedEdges = collapse.collapsedEdges;
-  const ExtractionMesh mesh = buildExtractionMesh(input, options, stats, result.warnings);
+  // Per triangle of the input being extracted: the caller's triangle.
+  std::vector<int> callerTriangle;
+  if (collapsed) callerTriangle = collapse.originalTriangle;
+  std::vector<int> changedByCollinearRemoval;  // caller's triangles
+  ExtractionMesh mesh = buildExtractionMesh(*current, options, stats, result.warnings);
+  // Collinear triangles (CollinearTriangles.h); a few rounds, since a flip can leave the
+  // next collinear triangle of a run for the next round.
+  for (int round = 0; options.removeCollinearTriangles && round < 4 && stats.degenerateTriangles > 0; ++round) {
+    CollinearTriangleRemoval removal = removeCollinearTriangles(*current, mesh);
+    if (removal.flippedEdges == 0 && removal.droppedTriangles == 0) break;
+    stats.collinearFlips += removal.flippedEdges;
+    stats.collinearDropped += removal.droppedTriangles;
+    auto caller = [&](int t) { return collapsed ? callerTriangle[t] : t; };
+    for (int t : removal.changedTriangles) changedByCollinearRemoval.push_back(caller(t));
+    std::vector<int> composed;
+    for (int t : removal.originalTriangle) composed.push_back(caller(t));
+    callerTriangle = std::move(composed);
+    collapsed = true;
+    sanitized = std::move(removal.input);
+    current = &sanitized;
+    // The counters the sanitization adds up are those of the new triangulation.
+    stats.flippedTriangles = stats.degenerateTriangles = stats.nonSeamlessEdges = 0;
+    stats.singularVertices = stats.inconsistentHolonomies = 0;
+    result.warnings.clear();
+    mesh = buildExtractionMesh(*current, options, stats, result.warnings);
+  }
+  const ExtractionInput& input = *current;
   stats.secondsPrepare = since(t0);
 
   auto t1 = Clock::now();
@@ -308,20 +336,26 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
   stats.secondsFaces = since(t3);
 
   if (collapsed) {
-    // Back to the caller's triangle numbers; the collapsed triangles count as repaired.
+    // Back to the caller's triangle numbers; the collapsed, flipped and dropped triangles
+    // count as repaired. (An edge grid point keeps its corner number: a flipped triangle's
+    // corners are not the caller's.)
     auto toOriginal = [&](std::vector<int>& triangles) {
       for (int& t : triangles)
-        if (t >= 0) t = collapse.originalTriangle[t];
+        if (t >= 0) t = callerTriangle[t];
     };
     toOriginal(defects);
     toOriginal(result.repairedTriangles);
     result.repairedTriangles.insert(result.repairedTriangles.end(), collapse.removedTriangles.begin(),
                                     collapse.removedTriangles.end());
+    result.repairedTriangles.insert(result.repairedTriangles.end(), changedByCollinearRemoval.begin(),
+                                    changedByCollinearRemoval.end());
     std::sort(result.repairedTriangles.begin(), result.repairedTriangles.end());
+    result.repairedTriangles.erase(std::unique(result.repairedTriangles.begin(), result.repairedTriangles.end()),
+                                   result.repairedTriangles.end());
     for (size_t k = 0; k < result.vertexElement.size(); ++k) {
       int& e = result.vertexElement[k];
-      if (result.vertexKind[k] == GridVertexKind::Face) e = collapse.originalTriangle[e];
-      else if (result.vertexKind[k] == GridVertexKind::Edge) e = 3 * collapse.originalTriangle[e / 3] + e % 3;
+      if (result.vertexKind[k] == GridVertexKind::Face) e = callerTriangle[e];
+      else if (result.vertexKind[k] == GridVertexKind::Edge) e = 3 * callerTriangle[e / 3] + e % 3;
     }
     stats.triangles = static_cast<int>(original.triangles.size());
   }

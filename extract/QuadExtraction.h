@@ -30,6 +30,9 @@ struct ExtractionOptions {
   bool quadrangulateDefects = true;
   // Edges whose corners have the same uv are collapsed first (DegenerateEdges.h).
   bool collapseDegenerateEdges = true;
+  // Then collinear (zero-area) triangles are flipped away or dropped at the boundary
+  // (CollinearTriangles.h).
+  bool removeCollinearTriangles = true;
 };
 
 enum class GridVertexKind { Face, Edge, Vertex };
@@ -57,6 +60,8 @@ struct ExtractionStats {
   int splitVertices = 0;          // non-manifold output vertices split into one per fan
   double largestCoordinate = 1;   // max(1, largest |uv| of the input): see coordinateBound
   int collapsedEdges = 0;         // degenerate edges collapsed before extraction
+  int collinearFlips = 0;         // edges flipped to remove collinear triangles
+  int collinearDropped = 0;       // collinear triangles dropped at the boundary
   int removedSpurs = 0;           // out-and-back steps cut off face cycles (folds, duplicate grid points)
   int mergedOddPolygons = 0;      // pairs of odd polygons merged (with the polygons on the path between them)
   int splitDiagonals = 0;         // diagonals that split even polygons into quads

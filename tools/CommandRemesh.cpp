@@ -49,6 +49,8 @@ nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTr
           {"unwanted_holes", s.unwantedHoles},
           {"split_vertices", s.splitVertices},
           {"collapsed_edges", s.collapsedEdges},
+          {"collinear_flips", s.collinearFlips},
+          {"collinear_dropped", s.collinearDropped},
           {"removed_spurs", s.removedSpurs},
           {"merged_odd_polygons", s.mergedOddPolygons},
           {"split_diagonals", s.splitDiagonals},
