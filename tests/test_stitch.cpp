@@ -222,7 +222,9 @@ TEST(Stitch, RegionTouchingTheMeshBoundaryEqualsGlobal) {
 }
 
 TEST(Stitch, NearOldDefectsFallsBackToTheGlobalResult) {
-  Fixture s = setup("camelhead.obj", 1200);
+  // 1000 quads: at 1200 the cage has been clean since collinear map triangles are
+  // removed before extraction (extract/CollinearTriangles.h); 1000 still has defects.
+  Fixture s = setup("camelhead.obj", 1000);
   ASSERT_FALSE(s.cage.clean);
   int boundaryFace = -1;
   for (auto f : s.mesh.faces())
