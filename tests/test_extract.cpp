@@ -385,6 +385,16 @@ void expectCleanCage(const RemeshRun& run, int faces, const std::string& what) {
 
 }  // namespace
 
+// Hausdorff distance at about 500 quads. Below 1% of the diagonal only for the torus: a
+// uniform grid of 500 quads is about 6% of the diagonal wide, and a flat quad across a
+// part whose curvature radius is about 5% of the diagonal (kitten's ears and paws,
+// fandisk's fillets and creases, bob's horns) is 1.5-2.5% off the surface at its centre.
+// 1% there needs adaptive quad sizes, which a single-h MIQ map does not give. These are
+// the samples that cannot, with their bound (measured: bob 1.58%, kitten 2.15%, fandisk
+// 2.46%); at 3000 quads all are below 1% (below).
+const std::map<std::string, double> kHausdorffBoundAt500 = {
+    {"torus.obj", 0.01}, {"bob_small.obj", 0.02}, {"kitten.obj", 0.025}, {"fandisk.obj", 0.03}};
+
 TEST(Remesh, FlipFreeSamplesGiveCleanCagesAt500And3000Quads) {
   for (const char* file : {"bob_small.obj", "torus.obj", "kitten.obj", "fandisk.obj"})
     for (int faces : {500, 3000}) {
@@ -392,6 +402,7 @@ TEST(Remesh, FlipFreeSamplesGiveCleanCagesAt500And3000Quads) {
       ASSERT_EQ(run.map.miq.flipped, 0) << file;
       expectCleanCage(run, faces, std::string(file) + " @" + std::to_string(faces));
       if (faces == 3000) EXPECT_LT(run.quality.hausdorff, 0.01) << file;
+      if (faces == 500) EXPECT_LT(run.quality.hausdorff, kHausdorffBoundAt500.at(file)) << file;
     }
 }
 
