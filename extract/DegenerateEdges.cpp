@@ -1,7 +1,8 @@
 #include "DegenerateEdges.h"
 
 #include <algorithm>
-#include <map>
+#include <cstdint>
+#include <unordered_map>
 #include <set>
 
 namespace quadcage::extract {
@@ -11,18 +12,26 @@ DegenerateEdgeCollapse collapseDegenerateEdges(const ExtractionInput& input) {
   const int faces = static_cast<int>(input.triangles.size());
   const int vertexCount = static_cast<int>(input.positions.size());
   auto same = [](const std::array<double, 2>& a, const std::array<double, 2>& b) { return a[0] == b[0] && a[1] == b[1]; };
-  // Degenerate edges seen from one triangle; cheap test first, most maps have none.
+  // Degenerate edges seen from one triangle.
   bool any = false;
   // Malformed input is left as it is, for the extractor to reject with its message.
   bool valid = input.cornerUv.size() == input.triangles.size();
-  std::set<std::pair<int, int>> seen;
-  for (int t = 0; t < faces && valid; ++t)
-    for (int k = 0; k < 3 && valid; ++k) {
-      const int a = input.triangles[t][k], b = input.triangles[t][(k + 1) % 3];
-      valid = a >= 0 && a < vertexCount && b >= 0 && b < vertexCount && a != b && seen.insert({a, b}).second;
-    }
+  // Cheap test first (most maps have no degenerate edge), then the validity checks.
   for (int t = 0; t < faces && !any && valid; ++t)
     for (int k = 0; k < 3 && !any; ++k) any = same(input.cornerUv[t][k], input.cornerUv[t][(k + 1) % 3]);
+  if (any) {
+    std::vector<std::uint64_t> seen;
+    seen.reserve(3 * static_cast<size_t>(faces));
+    for (int t = 0; t < faces && valid; ++t)
+      for (int k = 0; k < 3 && valid; ++k) {
+        const int a = input.triangles[t][k], b = input.triangles[t][(k + 1) % 3];
+        valid = a >= 0 && a < vertexCount && b >= 0 && b < vertexCount && a != b;
+        if (valid) seen.push_back(static_cast<std::uint64_t>(a) * static_cast<std::uint64_t>(vertexCount) + b);
+      }
+    std::sort(seen.begin(), seen.end());
+    valid = valid && std::adjacent_find(seen.begin(), seen.end()) == seen.end();
+    any = valid;
+  }
   std::vector<std::array<int, 3>> triangles = input.triangles;
   std::vector<char> alive(faces, 1);
   if (any) {
@@ -31,7 +40,14 @@ DegenerateEdgeCollapse collapseDegenerateEdges(const ExtractionInput& input) {
       for (int v : triangles[t])
         if (v >= 0 && v < vertexCount) incident[v].push_back(t);
     // Directed edge -> triangle, kept up to date, for the opposite side and boundary tests.
-    std::map<std::pair<int, int>, int> directed;
+    struct EdgeHash {
+      size_t operator()(const std::pair<int, int>& e) const {
+        return std::hash<std::uint64_t>()((static_cast<std::uint64_t>(static_cast<unsigned>(e.first)) << 32) |
+                                          static_cast<unsigned>(e.second));
+      }
+    };
+    std::unordered_map<std::pair<int, int>, int, EdgeHash> directed;
+    directed.reserve(3 * static_cast<size_t>(faces));
     for (int t = 0; t < faces; ++t)
       for (int k = 0; k < 3; ++k) directed[{triangles[t][k], triangles[t][(k + 1) % 3]}] = t;
     auto onBoundary = [&](int v) {

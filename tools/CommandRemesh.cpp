@@ -59,7 +59,11 @@ nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTr
           {"degenerate_triangles", s.degenerateTriangles},
           {"non_seamless_edges", s.nonSeamlessEdges},
           {"singular_vertices", s.singularVertices},
-          {"defect_triangles", defectTriangles}};
+          {"defect_triangles", defectTriangles},
+          {"seconds", {{"prepare", s.secondsPrepare},
+                       {"grid_vertices", s.secondsGridVertices},
+                       {"trace", s.secondsTrace},
+                       {"faces", s.secondsFaces}}}};
 }
 
 nlohmann::json qualityJson(const QuadMeshQuality& q) {
