@@ -49,6 +49,8 @@ nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTr
           {"unwanted_holes", s.unwantedHoles},
           {"split_vertices", s.splitVertices},
           {"collapsed_edges", s.collapsedEdges},
+          {"collinear_flips", s.collinearFlips},
+          {"collinear_dropped", s.collinearDropped},
           {"removed_spurs", s.removedSpurs},
           {"merged_odd_polygons", s.mergedOddPolygons},
           {"split_diagonals", s.splitDiagonals},
@@ -57,7 +59,11 @@ nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTr
           {"degenerate_triangles", s.degenerateTriangles},
           {"non_seamless_edges", s.nonSeamlessEdges},
           {"singular_vertices", s.singularVertices},
-          {"defect_triangles", defectTriangles}};
+          {"defect_triangles", defectTriangles},
+          {"seconds", {{"prepare", s.secondsPrepare},
+                       {"grid_vertices", s.secondsGridVertices},
+                       {"trace", s.secondsTrace},
+                       {"faces", s.secondsFaces}}}};
 }
 
 nlohmann::json qualityJson(const QuadMeshQuality& q) {
