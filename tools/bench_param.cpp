@@ -34,8 +34,9 @@ int usage() {
                "  --thesis: local updates with Bommes' parametrization set (no Gauss-Seidel, CG <= 20)\n"
                "  --rigid: move the mesh rigidly first (the map must not change)\n"
                "  --list-folds: print every folded or degenerate triangle of the final map\n"
-               "  --cancel-pairs D: experiment (issue 4): opposite interior singularities closer than D target\n"
-               "                    edge lengths (straight-line) get index targets 0 and the field is solved again\n");
+               "  --cancel-pairs D: opposite interior singularity pairs closer than D target edge lengths are\n"
+               "                    cancelled (field/PairCancellation.h; as quadcage param --cancel-pairs D)\n"
+               "  --global-cancel: the cancellation re-solves every face (default: the faces near the pairs)\n");
   return 2;
 }
 
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
   bool rigid = false;
   bool listFolds = false;
   double cancelDistance = 0;
+  bool globalCancel = false;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
     auto next = [&]() -> const char* { return k + 1 < argc ? argv[++k] : nullptr; };
@@ -70,6 +72,7 @@ int main(int argc, char** argv) {
     else if (arg == "--rigid") rigid = true;
     else if (arg == "--list-folds") listFolds = true;
     else if (arg == "--cancel-pairs" && (value = next())) cancelDistance = std::atof(value);
+    else if (arg == "--global-cancel") globalCancel = true;
     else if (arg == "--keep-integers") options.stiffeningSolve = StiffeningSolve::KeepIntegers;
     else if (arg == "--local") options.mixedInteger = MixedIntegerOptions{};  // CoMISo defaults
     else if (arg == "--thesis") {  // Bommes' thesis parametrization set: CG only
@@ -103,62 +106,15 @@ int main(int argc, char** argv) {
     std::printf("field stage: geometry %.3f, constraints %.3f, field %.3f, cut %.3f s\n", stage.secondsGeometry,
                 stage.secondsConstraints, stage.secondsField, stage.secondsCut);
     if (cancelDistance > 0) {
-      // Resolution-aware field (experiment): the closest opposite pairs first, each
-      // vertex once; targets 0 on both, every other vertex free, one global re-solve.
-      double area = 0;
-      for (auto f : load.mesh.faces()) area += load.mesh.calc_face_area(f);
-      const double h = options.edgeLength > 0 ? options.edgeLength : std::sqrt(area / std::max(1, options.targetFaces));
-      // A vertex whose faces are all constrained keeps its index: never target it.
-      std::vector<char> fixedFace(load.mesh.n_faces(), 0);
-      for (const FaceDirection& d : stage.constraints.directions) fixedFace[size_t(d.face)] = 1;
-      auto changeable = [&](OpenMesh::SmartVertexHandle v) {
-        for (auto f : v.faces())
-          if (!fixedFace[size_t(f.idx())]) return true;
-        return false;
-      };
-      struct Pair { double d; int a, b; };
-      std::vector<Pair> pairs;
-      const auto& sing = stage.field.indices.singularities;
-      for (size_t i = 0; i < sing.size(); ++i)
-        for (size_t j = i + 1; j < sing.size(); ++j) {
-          if (sing[i].boundary || sing[j].boundary || sing[i].index4 + sing[j].index4 != 0) continue;
-          if (!changeable(OpenMesh::make_smart(load.mesh.vertex_handle(unsigned(sing[i].vertex)), load.mesh)) ||
-              !changeable(OpenMesh::make_smart(load.mesh.vertex_handle(unsigned(sing[j].vertex)), load.mesh)))
-            continue;
-          const double d = (load.mesh.point(load.mesh.vertex_handle(unsigned(sing[i].vertex))) -
-                            load.mesh.point(load.mesh.vertex_handle(unsigned(sing[j].vertex)))).norm();
-          if (d < cancelDistance * h) pairs.push_back({d, sing[i].vertex, sing[j].vertex});
-        }
-      std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.d < y.d; });
-      std::vector<char> used(load.mesh.n_vertices(), 0);
-      std::vector<IndexTarget> targets;
-      // Forbidding the two vertices alone only moves the pair a vertex further: every
-      // vertex within the pair's ball (centre the midpoint, radius max(d, h)) gets 0.
-      std::vector<char> targeted(load.mesh.n_vertices(), 0);
-      size_t cancelled = 0;
-      for (const Pair& p : pairs) {
-        if (used[size_t(p.a)] || used[size_t(p.b)]) continue;
-        ++cancelled;
-        const Vec3 mid = 0.5 * (load.mesh.point(load.mesh.vertex_handle(unsigned(p.a))) +
-                                load.mesh.point(load.mesh.vertex_handle(unsigned(p.b))));
-        const double radius = std::max(p.d, h);
-        for (auto v : load.mesh.vertices()) {
-          if (v.is_boundary() || !changeable(v) || (load.mesh.point(v) - mid).norm() > radius) continue;
-          used[size_t(v.idx())] = 1;
-          if (!targeted[size_t(v.idx())]) targets.push_back({v.idx(), 0});
-          targeted[size_t(v.idx())] = 1;
-        }
-      }
-      std::sort(targets.begin(), targets.end(), [](const IndexTarget& x, const IndexTarget& y) { return x.vertex < y.vertex; });
-      stage.constraints.indexTargets = targets;
-      const auto t0 = std::chrono::steady_clock::now();
-      stage.field = computeCrossField(load.mesh, stage.geometry, stage.constraints, fieldOptions.field);
-      stage.singularVertices.clear();
-      for (const auto& sv : stage.field.indices.singularities) stage.singularVertices.push_back(sv.vertex);
-      stage.cut = computeCutGraph(load.mesh, stage.geometry, stage.singularVertices);
-      std::printf("cancelled %zu pairs closer than %.2f h (%zu vertices forbidden): %zu singularities now, re-solve + cut %.3f s\n",
-                  cancelled, cancelDistance, targets.size(), stage.singularVertices.size(),
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      PairCancellationOptions cancel;
+      cancel.distance = cancelDistance;
+      cancel.localSolve = !globalCancel;
+      const PairCancellationResult& c = cancelCloseSingularPairs(load.mesh, stage, fieldOptions, options, cancel);
+      std::printf("cancelled %zu pairs closer than %.2f h (%zu vertices targeted 0, %s solve; %d same-sign, %d anchored "
+                  "close pairs left)%s%s: %d -> %d singularities, re-solve %.3f s\n",
+                  c.plan.pairs.size(), cancelDistance, c.plan.zeroTargets.size(), globalCancel ? "global" : "local",
+                  c.plan.closeSameSignPairs, c.plan.closeAnchoredPairs, c.applied ? "" : " NOT APPLIED: ",
+                  c.message.c_str(), c.singularitiesBefore, c.singularitiesAfter, c.seconds);
     }
     for (int r = 0; r < repeat; ++r) {
       const auto start = std::chrono::steady_clock::now();
@@ -199,6 +155,11 @@ int main(int argc, char** argv) {
       std::printf("param %.3f s (cpu %.3f s): combing %.3f, assembly %.3f, solve %.3f, stiffening %.3f (%d rounds, %d re-rounded)\n",
                   total, cpu, map.seconds.combing, map.seconds.assembly, map.seconds.solve, map.seconds.stiffening,
                   map.stiffeningRoundsUsed, map.stiffeningReroundings);
+      for (size_t p = 0; p < map.seconds.passSetup.size(); ++p)
+        std::printf("  pass %zu: setup %.3f, first map %.3f, stiffening %.3f s\n", p, map.seconds.passSetup[p],
+                    p < map.seconds.passSolve.size() ? map.seconds.passSolve[p] : 0.0,
+                    p < map.seconds.passStiffening.size() ? map.seconds.passStiffening[p] : 0.0);
+      std::printf("  stiffen + assemble (all rounds) %.3f s\n", map.seconds.stiffenWeights);
       std::printf("  kept solve: max constraint residual %.2g, integers not guaranteed %d, %s\n",
                   map.solver.maxConstraintResidual, map.solver.integersNotGuaranteed, map.solver.message.c_str());
       printSolver("first", map.firstSolver);

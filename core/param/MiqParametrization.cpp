@@ -91,6 +91,16 @@ std::vector<SeamEdge> seamSegments(const TriMesh& mesh, const CutGraph& cut, con
 }
 }  // namespace
 
+double miqEdgeLength(const SurfaceGeometry& geometry, const MiqOptions& options) {
+  double totalArea = 0;
+  for (const auto& fr : geometry.frames) totalArea += fr.area;
+  totalArea = snapToGrid(totalArea, std::ldexp(1.0, std::ilogb(std::max(totalArea, 1e-300)) - 30));
+  const double h = options.edgeLength > 0 ? options.edgeLength
+                                          : std::sqrt(totalArea / std::max(1, options.targetFaces));
+  if (!(h > 0)) throw std::invalid_argument("parametrization: the target edge length must be positive");
+  return h;
+}
+
 MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& geometry, const CrossField& field,
                                     const CutGraph& cut, const std::vector<int>& singularVertices,
                                     const MiqOptions& options) {
@@ -107,12 +117,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   result.seconds.combing = since(t0);
 
   auto t1 = Clock::now();
-  double totalArea = 0;
-  for (const auto& fr : geometry.frames) totalArea += fr.area;
-  totalArea = snapToGrid(totalArea, std::ldexp(1.0, std::ilogb(std::max(totalArea, 1e-300)) - 30));
-  double h = options.edgeLength > 0 ? options.edgeLength
-                                    : std::sqrt(totalArea / std::max(1, options.targetFaces));
-  if (!(h > 0)) throw std::invalid_argument("parametrization: the target edge length must be positive");
+  const double h = miqEdgeLength(geometry, options);
   result.edgeLength = h;
   const double s = 1.0 / h;
   result.map.scale = s;
@@ -382,7 +387,9 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     // stiffened on it first, so that the rounding works in a metric in which the
     // continuous map is fold-free; flips left after rounding come from the integers.
     // One elimination, reduction map and symbolic analysis for every solve below.
+    auto tPass = Clock::now();
     MixedIntegerSolver solver(n, problem.constraints, problem.integerVariables, options.mixedInteger);
+    result.seconds.passSetup.push_back(since(tPass));
     auto check = [](MixedIntegerResult solved) {
       if (!solved.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + solved.message);
       return solved;
@@ -425,6 +432,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     result.flipped = result.flippedBeforeStiffening = countFlips();
     result.energyBeforeStiffening = unitEnergy();
     result.seconds.solve += since(t2);
+    result.seconds.passSolve.push_back(since(tPass) - result.seconds.passSetup.back());
 
     // Stiffening of the integer map: re-solve with raised weights while triangles fold,
     // keep the round with the fewest.
@@ -433,8 +441,10 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     MixedIntegerResult bestSolver = result.solver;
     int bestFlips = result.flipped;
     for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
+      auto tWeights = Clock::now();
       stiffen();
       assemble();
+      result.seconds.stiffenWeights += since(tWeights);
       const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
       MixedIntegerResult solved =
           reround ? solver.solve(problem.A, problem.b) : solver.solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
@@ -461,6 +471,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     result.solver = std::move(bestSolver);
     result.flipped = bestFlips;
     result.seconds.stiffening += since(t3);
+    result.seconds.passStiffening.push_back(since(t3));
 
     // A separation that contradicts the other constraints (e.g. two boundary
     // singularities on one iso-line) makes the elimination drop a row: that pass is

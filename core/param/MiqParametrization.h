@@ -51,6 +51,10 @@ struct MiqTimings {
   double combing = 0, assembly = 0;
   double solve = 0;       // the first integer map, relaxed stiffening rounds included
   double stiffening = 0;  // the rounds after it
+  // Per pass (a pass re-solves after separating collapsed singular pairs): the solver
+  // setup (elimination, reduction map, analysis), the first integer map, the stiffening.
+  std::vector<double> passSetup, passSolve, passStiffening;
+  double stiffenWeights = 0;  // stiffen() + assemble() + countFlips() over all rounds
 };
 
 struct MiqResult {
@@ -83,6 +87,10 @@ struct MiqResult {
   MixedIntegerResult solver;     // the solve whose map is kept
   MiqTimings seconds;
 };
+
+// h: options.edgeLength, or sqrt(total area / targetFaces) (the area snapped so that a
+// rigid motion of the mesh gives the same h). Throws std::invalid_argument if not positive.
+double miqEdgeLength(const SurfaceGeometry& geometry, const MiqOptions& options);
 
 // `field` is the smooth cross field (uncombed is fine), `cut` its cut graph, with every
 // singular vertex on it. Throws std::runtime_error if combing fails (a field/cut bug).

@@ -27,6 +27,20 @@ FieldStage runFieldStage(const TriMesh& mesh, const FieldStageOptions& options) 
   return stage;
 }
 
+PairCancellationResult cancelCloseSingularPairs(const TriMesh& mesh, FieldStage& stage, const FieldStageOptions& options,
+                                                const MiqOptions& map, PairCancellationOptions cancel) {
+  if (!(cancel.edgeLength > 0)) cancel.edgeLength = miqEdgeLength(stage.geometry, map);
+  stage.cancellation = cancelCloseSingularPairs(mesh, stage.geometry, stage.constraints, options.field, stage.field, cancel);
+  if (stage.cancellation.applied) {
+    auto t = Clock::now();
+    stage.singularVertices.clear();
+    for (const auto& s : stage.field.indices.singularities) stage.singularVertices.push_back(s.vertex);
+    stage.cut = computeCutGraph(mesh, stage.geometry, stage.singularVertices);
+    stage.secondsCut += since(t);
+  }
+  return stage.cancellation;
+}
+
 MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features,
                      const FoldoverRepairOptions& repair) {
   if (features && options.featureEdges.empty()) options.featureEdges = stage.constraints.featureEdge;

@@ -6,6 +6,7 @@
 #include "cut/CutGraph.h"
 #include "field/CrossFieldSolver.h"
 #include "field/FieldConstraints.h"
+#include "field/PairCancellation.h"
 #include "field/SurfaceGeometry.h"
 #include "mesh/MeshTypes.h"
 #include "param/FoldoverRepair.h"
@@ -25,9 +26,17 @@ struct FieldStage {
   CutGraph cut;
   std::vector<int> singularVertices;
   double secondsGeometry = 0, secondsConstraints = 0, secondsField = 0, secondsCut = 0;
+  PairCancellationResult cancellation;  // cancelCloseSingularPairs (its seconds: re-solve; cut in secondsCut)
 };
 
 FieldStage runFieldStage(const TriMesh& mesh, const FieldStageOptions& options);
+
+// The map's resolution known (cancel.edgeLength, when <= 0, is the h of `map`):
+// opposite singular pairs closer than cancel.distance h cancelled in stage.field
+// (field/PairCancellation.h) and the cut graph recomputed when the field changed.
+// stage.constraints is not changed (the zero targets are the map's, not the user's).
+PairCancellationResult cancelCloseSingularPairs(const TriMesh& mesh, FieldStage& stage, const FieldStageOptions& options,
+                                                const MiqOptions& map, PairCancellationOptions cancel);
 
 // MIQ map on top of a field stage; with options.featureEdges empty and `features`
 // set, the stage's detected feature edges are used. Triangles the stiffening left

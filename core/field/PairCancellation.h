@@ -1,0 +1,76 @@
+#pragma once
+// Resolution-aware cross field: opposite-sign interior singularity pairs closer than a
+// few target quad edges (D h) are cancelled. At the map's resolution such a dipole is
+// not a feature of the field but noise: the two cones round onto one or two grid
+// points, the faces between them fold, and no stiffening undoes it (armadillo at 2000
+// quads: 94 flips left with 220 singularities, 22 with the close pairs cancelled).
+//
+// Cancelling a pair puts index target 0 (FieldConstraints::indexTargets) on every
+// interior vertex of the ball around it (centre the midpoint, radius max(d, h)):
+// forbidding only the two vertices just moves the pair one vertex further. Then the
+// field is solved again on the faces near the balls (the rest keeps its angles and
+// period jumps), and the index sum of that area, fixed by Poincare-Hopf, stays as it
+// was (0 for the pair).
+//
+// What is never touched: targets the caller already set (their vertices get no target
+// and pairs at them are skipped), boundary singularities (their index follows the
+// boundary alignment), singularities at a vertex next to a hard direction other than a
+// curvature one (boundary, feature, user, feature line: there the cone is where the
+// input puts it). Same-sign close pairs cannot cancel and are left: merging +1/4 +1/4
+// into one +1/2 (valence 2) would be a worse quad vertex than two valence-3 ones.
+// Singularities inside a ball that are not in its pair are left free (no target).
+#include <string>
+#include <vector>
+
+#include "field/CrossFieldSolver.h"
+#include "field/FieldConstraints.h"
+#include "field/SurfaceGeometry.h"
+#include "mesh/MeshTypes.h"
+
+namespace quadcage {
+
+struct PairCancellationOptions {
+  double distance = 0.0;    // pairs closer than distance * edgeLength (straight line); <= 0: off
+  double edgeLength = 0.0;  // h, the target quad edge length (mesh units)
+  // Re-solve only the faces within the balls grown by marginEdgeLengths * h (faster,
+  // and the field elsewhere is exactly the one the user saw); false: every face free.
+  bool localSolve = true;
+  double marginEdgeLengths = 1.0;
+};
+
+struct CancelledPair {
+  int positive = -1, negative = -1;  // vertices
+  double distance = 0;               // straight-line, mesh units
+};
+
+// Which pairs to cancel and the index targets and scope that do it.
+struct PairCancellationPlan {
+  std::vector<CancelledPair> pairs;     // closest first, each vertex in at most one pair
+  std::vector<IndexTarget> zeroTargets; // sorted by vertex; none at a vertex the caller targeted
+  FieldScope scope;                     // faces the re-solve may change (empty: all)
+  int closeSameSignPairs = 0;           // left (cannot cancel)
+  int closeAnchoredPairs = 0;           // left: boundary, hard direction, or a caller's target
+};
+
+PairCancellationPlan planPairCancellation(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                          const FieldConstraints& constraints, const CrossFieldResult& field,
+                                          const PairCancellationOptions& options);
+
+struct PairCancellationResult {
+  PairCancellationPlan plan;
+  bool applied = false;         // the field was re-solved with the plan's targets
+  std::string message;          // why not, when a plan was refused (IndexTargetError)
+  int singularitiesBefore = 0;
+  int singularitiesAfter = 0;
+  double seconds = 0;
+};
+
+// Plans, then re-solves `field` in place (options.field's solver must be MIQ; with the
+// complex solver nothing is done). `constraints` keeps the caller's targets: the zero
+// targets are merged into a copy for the solve only.
+PairCancellationResult cancelCloseSingularPairs(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                                const FieldConstraints& constraints,
+                                                const CrossFieldOptions& fieldOptions, CrossFieldResult& field,
+                                                const PairCancellationOptions& options);
+
+}  // namespace quadcage
