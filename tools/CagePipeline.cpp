@@ -16,6 +16,16 @@ void addCageScaleOptions(CLI::App& cmd, CageScale& scale, const std::string& fea
       ->check(CLI::PositiveNumber)
       ->excludes(faces);
   cmd.add_flag("--features", scale.features, featuresHelp);
+  addCancelPairsOptions(cmd, scale.cancelPairs);
+}
+
+void addCancelPairsOptions(CLI::App& cmd, double& cancelPairs) {
+  auto cancel = cmd.add_option("--cancel-pairs", cancelPairs,
+                               "Cancel opposite singularity pairs closer than D target edge lengths (default " +
+                                   std::to_string(cancelPairs) + ", 0 off)")
+                    ->check(CLI::NonNegativeNumber);
+  cmd.add_flag_callback("--no-cancel-pairs", [&cancelPairs] { cancelPairs = 0; }, "Keep every singularity of the field")
+      ->excludes(cancel);
 }
 
 MiqCage runMiqMap(const TriMesh& mesh, const CageScale& scale, const ProgressFunction& progress) {
@@ -23,13 +33,23 @@ MiqCage runMiqMap(const TriMesh& mesh, const CageScale& scale, const ProgressFun
   FieldStageOptions fieldOptions;
   fieldOptions.constraints.alignToFeatures = true;
   cage.field = runFieldStage(mesh, fieldOptions);
-  const FieldStage& field = cage.field;
-  cage.secondsField = field.secondsGeometry + field.secondsConstraints + field.secondsField + field.secondsCut;
-  progress("field + cut (" + std::to_string(field.singularVertices.size()) + " singularities)", cage.secondsField);
-
   MiqOptions miq;
   miq.targetFaces = scale.faces;
   miq.edgeLength = scale.edgeLength;
+  if (scale.cancelPairs > 0) {
+    PairCancellationOptions cancel;
+    cancel.distance = scale.cancelPairs;
+    cancelCloseSingularPairs(mesh, cage.field, fieldOptions, miq, cancel);
+  }
+  const FieldStage& field = cage.field;
+  cage.secondsField = field.secondsGeometry + field.secondsConstraints + field.secondsField + field.secondsCut +
+                      field.cancellation.seconds;
+  std::string cancelled;
+  if (field.cancellation.plan.pairs.size() > 0)
+    cancelled = ", " + std::to_string(field.cancellation.plan.pairs.size()) + " close pairs cancelled";
+  progress("field + cut (" + std::to_string(field.singularVertices.size()) + " singularities" + cancelled + ")",
+           cage.secondsField);
+
   auto t = Clock::now();
   cage.map = runMapStage(mesh, field, miq, scale.features);
   cage.mapQuality = measureMapQuality(mesh, cage.map.miq.map, field.singularVertices);

@@ -16,10 +16,15 @@ struct CageScale {
   int faces = 2000;
   double edgeLength = 0;  // > 0 wins over faces
   bool features = false;
+  // Opposite singular pairs closer than this many target edge lengths are cancelled
+  // before the map (field/PairCancellation.h); 0: off.
+  double cancelPairs = 0;
 };
 
-// --faces N | --edge-length L, --features on `cmd`.
+// --faces N | --edge-length L, --features, --cancel-pairs D | --no-cancel-pairs on `cmd`.
 void addCageScaleOptions(CLI::App& cmd, CageScale& scale, const std::string& featuresHelp);
+// --cancel-pairs D | --no-cancel-pairs alone (param).
+void addCancelPairsOptions(CLI::App& cmd, double& cancelPairs);
 
 struct MiqCage {
   FieldStage field;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "CagePipeline.h"
 #include "Commands.h"
 #include "mesh/MeshIO.h"
 #include "param/MapIO.h"
@@ -21,6 +22,7 @@ struct ParamOptions {
   double edgeLength = 0;
   bool features = false;
   bool json = false;
+  double cancelPairs = 0;
 };
 
 int runParam(const ParamOptions& o) {
@@ -37,6 +39,11 @@ int runParam(const ParamOptions& o) {
   MiqOptions miq;
   miq.targetFaces = o.faces;
   miq.edgeLength = o.edgeLength;
+  if (o.cancelPairs > 0) {
+    PairCancellationOptions cancel;
+    cancel.distance = o.cancelPairs;
+    cancelCloseSingularPairs(load.mesh, stage, fieldOptions, miq, cancel);
+  }
   MiqResult map = runMiqStage(load.mesh, stage, miq, o.features);
   MapQuality quality = measureMapQuality(load.mesh, map.map, stage.singularVertices);
   double mapArea = 0;
@@ -48,6 +55,8 @@ int runParam(const ParamOptions& o) {
       {"edge_length", map.edgeLength},
       {"map_area", mapArea},
       {"singularities", stage.singularVertices.size()},
+      {"cancelled_pairs", stage.cancellation.plan.pairs.size()},
+      {"singularities_before_cancellation", stage.cancellation.singularitiesBefore},
       {"flipped", quality.flipped},
       {"flipped_before_stiffening", map.flippedBeforeStiffening},
       {"separated_singular_pairs", map.separatedSingularPairs},
@@ -67,6 +76,7 @@ int runParam(const ParamOptions& o) {
         {"geometry", stage.secondsGeometry},
         {"constraints", stage.secondsConstraints},
         {"field", stage.secondsField},
+        {"cancel_pairs", stage.cancellation.seconds},
         {"cut", stage.secondsCut},
         {"combing", map.seconds.combing},
         {"assembly", map.seconds.assembly},
@@ -96,6 +106,7 @@ void addParamCommand(CLI::App& app, RunFunction& run) {
       ->check(CLI::PositiveNumber)
       ->excludes(faces);
   cmd->add_flag("--features", o->features, "Sharp feature edges on iso-lines too");
+  addCancelPairsOptions(*cmd, o->cancelPairs);
   cmd->add_flag("--json", o->json, "Print one JSON object");
   cmd->add_option("-o,--output", o->output, "Write the mesh with the map as per-corner texture coordinates (.obj)");
   cmd->callback([o, &run] { run = [o] { return runParam(*o); }; });

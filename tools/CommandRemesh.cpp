@@ -187,6 +187,8 @@ int runRemesh(const RemeshOptions& o) {
     singularities = stage.singularVertices.size();
     mapJson = {{"method", "miq"},
                {"flipped", mapQuality.flipped},
+               {"cancelled_pairs", stage.cancellation.plan.pairs.size()},
+               {"singularities_before_cancellation", stage.cancellation.singularitiesBefore},
                {"flipped_before_stiffening", map.flippedBeforeStiffening},
                {"separated_singular_pairs", map.separatedSingularPairs},
                {"flipped_before_repair", mapStage.repair.flippedBefore},
@@ -195,7 +197,8 @@ int runRemesh(const RemeshOptions& o) {
                {"seamless_residual", mapQuality.seamlessResidual},
                {"integer_residual", mapQuality.integerResidual}};
     secondsJson = {{"load", secondsLoad},
-                   {"field", stage.secondsGeometry + stage.secondsConstraints + stage.secondsField},
+                   {"field", stage.secondsGeometry + stage.secondsConstraints + stage.secondsField +
+                                 stage.cancellation.seconds},
                    {"cut", stage.secondsCut},
                    {"map", secondsMap}};
     if (!o.session.empty()) {

@@ -24,6 +24,7 @@ FieldStage runFieldStage(const TriMesh& mesh, const FieldStageOptions& options) 
   for (const auto& s : stage.field.indices.singularities) stage.singularVertices.push_back(s.vertex);
   stage.cut = computeCutGraph(mesh, stage.geometry, stage.singularVertices);
   stage.secondsCut = since(t);
+  stage.cancellation.singularitiesBefore = stage.cancellation.singularitiesAfter = int(stage.singularVertices.size());
   return stage;
 }
 
