@@ -155,10 +155,18 @@ int main(int argc, char** argv) {
       std::printf("param %.3f s (cpu %.3f s): combing %.3f, assembly %.3f, solve %.3f, stiffening %.3f (%d rounds, %d re-rounded)\n",
                   total, cpu, map.seconds.combing, map.seconds.assembly, map.seconds.solve, map.seconds.stiffening,
                   map.stiffeningRoundsUsed, map.stiffeningReroundings);
-      for (size_t p = 0; p < map.seconds.passSetup.size(); ++p)
-        std::printf("  pass %zu: setup %.3f, first map %.3f, stiffening %.3f s\n", p, map.seconds.passSetup[p],
-                    p < map.seconds.passSolve.size() ? map.seconds.passSolve[p] : 0.0,
-                    p < map.seconds.passStiffening.size() ? map.seconds.passStiffening[p] : 0.0);
+      std::string firstMaps, stiffenings;
+      char buffer[64];
+      for (size_t p = 0; p < map.seconds.passSetup.size(); ++p) {
+        std::snprintf(buffer, sizeof buffer, " %.3f+%.3f", map.seconds.passSetup[p],
+                      p < map.seconds.passSolve.size() ? map.seconds.passSolve[p] : 0.0);
+        firstMaps += buffer;
+      }
+      for (double t : map.seconds.passStiffening) {
+        std::snprintf(buffer, sizeof buffer, " %.3f", t);
+        stiffenings += buffer;
+      }
+      std::printf("  first integer maps (setup+solve):%s s; stiffenings:%s s\n", firstMaps.c_str(), stiffenings.c_str());
       std::printf("  stiffen + assemble (all rounds) %.3f s\n", map.seconds.stiffenWeights);
       std::printf("  kept solve: max constraint residual %.2g, integers not guaranteed %d, %s\n",
                   map.solver.maxConstraintResidual, map.solver.integersNotGuaranteed, map.solver.message.c_str());
@@ -171,8 +179,8 @@ int main(int argc, char** argv) {
       int miqFlips = map.flippedBeforeStiffening;
       for (int flips : map.stiffeningFlips) miqFlips = std::min(miqFlips, flips);
       std::printf("  relaxed map: %d flips at unit weights, %d stiffening rounds on it; %d fractional solves replaced; "
-                  "%d singular pairs separated\n",
-                  map.flippedRelaxed, map.relaxedStiffeningRoundsUsed, map.rejectedSolves, map.separatedSingularPairs);
+                  "%d singular pairs separated (%d passes refused)\n",
+                  map.flippedRelaxed, map.relaxedStiffeningRoundsUsed, map.rejectedSolves, map.separatedSingularPairs, map.refusedSeparations);
       std::printf("  flips %d before stiffening, %d after (per round:%s), %d after the foldover repair (%.3f s); "
                   "quality: %d flipped, %d degenerate\n",
                   map.flippedBeforeStiffening, miqFlips, rounds.c_str(), map.flipped, mapStage.repair.seconds,

@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "mesh/UnionFind.h"
@@ -380,24 +381,35 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     return collapsedSingularPairSeparations(input, separatedGroup);
   };
 
-  auto t2 = Clock::now();
-  MiqResult previous;
-  for (int pass = 0;; ++pass) {
-    // First solve. Where the relaxed (continuous) map already folds, the weights are
-    // stiffened on it first, so that the rounding works in a metric in which the
-    // continuous map is fold-free; flips left after rounding come from the integers.
-    // One elimination, reduction map and symbolic analysis for every solve below.
-    auto tPass = Clock::now();
-    MixedIntegerSolver solver(n, problem.constraints, problem.integerVariables, options.mixedInteger);
+  auto check = [](MixedIntegerResult solved) {
+    if (!solved.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + solved.message);
+    return solved;
+  };
+  // Integer pivots the elimination could not make integral (rows with fractional
+  // coefficients; parity relations such as 2a + 3b = c it handles with auxiliary
+  // integers) may come out fractional for some weights: such a map is not seamless and
+  // is not kept.
+  auto integral = [&](const MixedIntegerResult& solved) {
+    if (solved.integersNotGuaranteed == 0) return true;
+    for (int i : integers)
+      if (std::fabs(solved.x[i] - std::round(solved.x[i])) > 1e-6) return false;
+    return true;
+  };
+
+  // The first integer map of the current constraints: one elimination, reduction map
+  // and symbolic analysis, kept in `solver` for the stiffening rounds. With
+  // relaxedRounds, where the relaxed (continuous) map already folds, the weights are
+  // stiffened on it first, so that the rounding works in a metric in which the
+  // continuous map is fold-free; flips left after rounding come from the integers.
+  std::unique_ptr<MixedIntegerSolver> solver;
+  auto firstIntegerMap = [&](bool relaxedRounds) {
+    const auto tPass = Clock::now();
+    solver = std::make_unique<MixedIntegerSolver>(n, problem.constraints, problem.integerVariables, options.mixedInteger);
     result.seconds.passSetup.push_back(since(tPass));
-    auto check = [](MixedIntegerResult solved) {
-      if (!solved.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + solved.message);
-      return solved;
-    };
-    if (pass == 0 && options.relaxedStiffeningRounds > 0) {
+    if (relaxedRounds && options.relaxedStiffeningRounds > 0) {
       // The relaxed solves leave their factorisation in the solver: the rounding below
       // starts from the last one without factorising again.
-      MixedIntegerResult relaxed = check(solver.solveRelaxed(problem.A, problem.b));
+      MixedIntegerResult relaxed = check(solver->solveRelaxed(problem.A, problem.b));
       result.firstSolver = relaxed;  // replaced by the integer solve if no round follows
       for (int round = 0; round < options.relaxedStiffeningRounds; ++round) {
         extract(relaxed.x);
@@ -406,54 +418,49 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
         if (flips == 0) break;
         stiffen();
         assemble();
-        relaxed = check(solver.solveRelaxed(problem.A, problem.b));
+        relaxed = check(solver->solveRelaxed(problem.A, problem.b));
         ++result.relaxedStiffeningRoundsUsed;
       }
     }
-    // Integer pivots the elimination could not make integral (rows with fractional
-    // coefficients; parity relations such as 2a + 3b = c it handles with auxiliary
-    // integers) may come out fractional for some weights: such a map is not seamless and
-    // is not kept.
-    auto integral = [&](const MixedIntegerResult& solved) {
-      if (solved.integersNotGuaranteed == 0) return true;
-      for (int i : integers)
-        if (std::fabs(solved.x[i] - std::round(solved.x[i])) > 1e-6) return false;
-      return true;
-    };
-    result.solver = check(solver.solve(problem.A, problem.b));
+    result.solver = check(solver->solve(problem.A, problem.b));
     if (!integral(result.solver) && result.relaxedStiffeningRoundsUsed > 0) {  // round at unit weights instead
       ++result.rejectedSolves;
       std::fill(weight.begin(), weight.end(), 1.0);
       assemble();
-      result.solver = check(solver.solve(problem.A, problem.b));
+      result.solver = check(solver->solve(problem.A, problem.b));
     }
     if (result.relaxedStiffeningRoundsUsed == 0) result.firstSolver = result.solver;
     extract(result.solver.x);
     result.flipped = result.flippedBeforeStiffening = countFlips();
     result.energyBeforeStiffening = unitEnergy();
-    result.seconds.solve += since(t2);
+    result.seconds.solve += since(tPass);
     result.seconds.passSolve.push_back(since(tPass) - result.seconds.passSetup.back());
+  };
 
-    // Stiffening of the integer map: re-solve with raised weights while triangles fold,
-    // keep the round with the fewest.
-    auto t3 = Clock::now();
+  // Stiffening of the integer map: re-solve with raised weights while triangles fold,
+  // keep the round with the fewest.
+  auto stiffenIntegerMap = [&]() {
+    const auto t3 = Clock::now();
+    result.stiffeningFlips.clear();
+    result.stiffeningRoundsUsed = 0;
+    result.stiffeningReroundings = 0;
     IntegerGridMap bestMap = result.map;
     MixedIntegerResult bestSolver = result.solver;
     int bestFlips = result.flipped;
     for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
-      auto tWeights = Clock::now();
+      const auto tWeights = Clock::now();
       stiffen();
       assemble();
       result.seconds.stiffenWeights += since(tWeights);
       const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
-      MixedIntegerResult solved =
-          reround ? solver.solve(problem.A, problem.b) : solver.solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
+      MixedIntegerResult solved = reround ? solver->solve(problem.A, problem.b)
+                                          : solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
       if (!solved.success) break;
       if (reround) ++result.stiffeningReroundings;
       ++result.stiffeningRoundsUsed;
       if (!integral(solved)) {  // not kept: this round keeps the last integral map's integers
         ++result.rejectedSolves;
-        solved = solver.solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
+        solved = solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
         if (!solved.success) break;
       }
       extract(solved.x);
@@ -466,33 +473,55 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       }
       result.solver = std::move(solved);
     }
-
     result.map = std::move(bestMap);
     result.solver = std::move(bestSolver);
     result.flipped = bestFlips;
     result.seconds.stiffening += since(t3);
     result.seconds.passStiffening.push_back(since(t3));
+  };
 
-    // A separation that contradicts the other constraints (e.g. two boundary
-    // singularities on one iso-line) makes the elimination drop a row: that pass is
-    // not kept.
-    if (pass > 0 && result.solver.inconsistentConstraints > previous.solver.inconsistentConstraints) {
-      result = std::move(previous);
-      break;
-    }
+  // Separation constraints for the singular pairs the kept map put on one grid point,
+  // then the first integer map again (fromUnitWeights: the stiffening weights dropped,
+  // as after a stiffening they belong to the old integers). A separation that
+  // contradicts the other constraints (e.g. two boundary singularities on one iso-line)
+  // makes the elimination drop a row: that pass is undone. True when a pass was kept.
+  auto separateAndResolve = [&](bool fromUnitWeights) {
     std::vector<LinearConstraint> separations = collapsedSingularPairs();
-    if (separations.empty() || pass >= 3) break;
-    previous = result;
+    if (separations.empty()) return false;
+    MiqResult previous = result;
+    std::unique_ptr<MixedIntegerSolver> previousSolver = std::move(solver);
+    const size_t previousConstraints = problem.constraints.size();
+    const std::vector<double> previousWeight = weight;
     result.separatedSingularPairs += int(separations.size()) / 2;
     for (auto& row : separations) problem.constraints.push_back(std::move(row));
-    // The next pass starts again from unit weights but without the relaxed rounds (a
-    // pass then costs one elimination, one rounding and the stiffening rounds).
-    std::fill(weight.begin(), weight.end(), 1.0);
+    if (fromUnitWeights) {
+      std::fill(weight.begin(), weight.end(), 1.0);
+      assemble();
+    }
+    firstIntegerMap(false);
+    if (result.solver.inconsistentConstraints <= previous.solver.inconsistentConstraints) return true;
+    const MiqTimings seconds = result.seconds;
+    result = std::move(previous);
+    result.seconds = seconds;
+    ++result.refusedSeparations;
+    solver = std::move(previousSolver);
+    problem.constraints.resize(previousConstraints);
+    weight = previousWeight;
     assemble();
-    result.stiffeningFlips.clear();
-    result.stiffeningRoundsUsed = 0;
-    result.stiffeningReroundings = 0;
-    t2 = Clock::now();
+    return false;
+  };
+
+  // Most collapses show in the first integer map: separated before the stiffening, whose
+  // rounds would otherwise be spent on a map about to be replaced; the stiffening's
+  // re-roundings may collapse other pairs, separated (and stiffened again) after it.
+  const int maxSeparationPasses = 3;
+  int passes = 0;
+  firstIntegerMap(true);
+  while (passes < maxSeparationPasses && separateAndResolve(false)) ++passes;
+  stiffenIntegerMap();
+  while (passes < maxSeparationPasses && separateAndResolve(true)) {
+    ++passes;
+    stiffenIntegerMap();
   }
   result.droppedConstraints = result.solver.droppedConstraints;
 

@@ -75,6 +75,7 @@ struct MiqResult {
   // Pairs of nearby singular vertices (up to three rings apart in the cut mesh) that
   // rounded onto one grid point and were constrained a grid step apart (then re-solved).
   int separatedSingularPairs = 0;
+  int refusedSeparations = 0;   // separation passes undone (they made a constraint row inconsistent)
   std::vector<int> stiffeningFlips;  // flipped triangles after each stiffening round
   // Solves whose integers came out fractional (integer pivots the elimination could not
   // guarantee integral), replaced: the first by rounding at unit weights, a stiffening

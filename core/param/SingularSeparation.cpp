@@ -1,5 +1,6 @@
 #include "param/SingularSeparation.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace quadcage {
@@ -26,6 +27,10 @@ std::vector<LinearConstraint> collapsedSingularPairSeparations(const SingularSep
     // BFS tree (one chart, so path independent up to the target's curl).
     struct Step { int instance; int corner; Eigen::Vector2d image; int depth; };
     std::vector<Step> queue{{start, startCorner, Eigen::Vector2d::Zero(), 0}};
+    // Offsets from a given to the pairs separated from it here (and a's own, zero): a
+    // cluster of three on one point must not get two equal steps, which would leave the
+    // other two on one point, in one group, never separated again.
+    std::vector<Eigen::Vector2d> usedOffsets{Eigen::Vector2d::Zero()};
     seenBy[start] = start;
     for (size_t q = 0; q < queue.size(); ++q) {
       const Step at = queue[q];
@@ -53,6 +58,18 @@ std::vector<LinearConstraint> collapsedSingularPairSeparations(const SingularSep
           step[axis] = (image[axis] >= 0 ? 1.0 : -1.0) * std::max(1.0, std::round(std::fabs(image[axis])));
           const bool onBoundary = mesh.is_boundary(mesh.vertex_handle(a)) || mesh.is_boundary(mesh.vertex_handle(b));
           if (!onBoundary) step[1 - axis] = std::round(image[1 - axis]);
+          auto used = [&](const Eigen::Vector2d& offset) {
+            return std::find(usedOffsets.begin(), usedOffsets.end(), offset) != usedOffsets.end();
+          };
+          // Taken: one cell further across (towards the image), else along the axis.
+          const double across = image[1 - axis] >= step[1 - axis] ? 1.0 : -1.0;
+          for (int k = 1; used(step) && k <= 8; ++k) {
+            Eigen::Vector2d tried = step;
+            if (!onBoundary && k % 2 == 1) tried[1 - axis] += across * double((k + 1) / 2);
+            else tried[axis] += (step[axis] >= 0 ? 1.0 : -1.0) * double((k + 1) / 2);
+            if (!used(tried)) step = tried;
+          }
+          usedOffsets.push_back(step);
           for (int c = 0; c < 2; ++c)
             separations.push_back(LinearConstraint{{{2 * next + c, 1.0}, {2 * start + c, -1.0}}, -step[c]});
         }
