@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
     else if (arg == "--list-folds") listFolds = true;
     else if (arg == "--cancel-pairs" && (value = next())) cancelDistance = std::atof(value);
     else if (arg == "--global-cancel") globalCancel = true;
+    else if (arg == "--no-relaxed-separation") options.separateOnRelaxedMap = false;
     else if (arg == "--keep-integers") options.stiffeningSolve = StiffeningSolve::KeepIntegers;
     else if (arg == "--local") options.mixedInteger = MixedIntegerOptions{};  // CoMISo defaults
     else if (arg == "--thesis") {  // Bommes' thesis parametrization set: CG only

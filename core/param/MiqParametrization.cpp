@@ -406,6 +406,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     const auto tPass = Clock::now();
     solver = std::make_unique<MixedIntegerSolver>(n, problem.constraints, problem.integerVariables, options.mixedInteger);
     result.seconds.passSetup.push_back(since(tPass));
+    Eigen::VectorXd lastRelaxed;
     if (relaxedRounds && options.relaxedStiffeningRounds > 0) {
       // The relaxed solves leave their factorisation in the solver: the rounding below
       // starts from the last one without factorising again.
@@ -420,6 +421,19 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
         assemble();
         relaxed = check(solver->solveRelaxed(problem.A, problem.b));
         ++result.relaxedStiffeningRoundsUsed;
+      }
+      lastRelaxed = std::move(relaxed.x);
+    }
+    if (lastRelaxed.size() > 0 && options.separateOnRelaxedMap) {
+      // Pairs already on one point in the relaxed map will round onto it: separated
+      // before the first rounding (one elimination instead of a pass per rounding).
+      extract(lastRelaxed);
+      std::vector<LinearConstraint> separations = collapsedSingularPairs();
+      if (!separations.empty()) {
+        result.separatedSingularPairs += int(separations.size()) / 2;
+        for (auto& row : separations) problem.constraints.push_back(std::move(row));
+        solver = std::make_unique<MixedIntegerSolver>(n, problem.constraints, problem.integerVariables,
+                                                      options.mixedInteger);
       }
     }
     result.solver = check(solver->solve(problem.A, problem.b));

@@ -40,6 +40,9 @@ struct MiqOptions {
   // so that the integers are rounded in a metric where the continuous map is fold-free
   // (0: round at unit weights, as libigl).
   int relaxedStiffeningRounds = 5;
+  // Singular pairs on one grid point already in the (stiffened) relaxed map separated
+  // before the first rounding (param/SingularSeparation.h).
+  bool separateOnRelaxedMap = true;
   int stiffeningRounds = 5;   // then: solves with raised weights while triangles are flipped
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
