@@ -40,6 +40,9 @@ struct MiqOptions {
   // so that the integers are rounded in a metric where the continuous map is fold-free
   // (0: round at unit weights, as libigl).
   int relaxedStiffeningRounds = 5;
+  // Singular pairs on one grid point already in the (stiffened) relaxed map separated
+  // before the first rounding (param/SingularSeparation.h).
+  bool separateOnRelaxedMap = true;
   int stiffeningRounds = 5;   // then: solves with raised weights while triangles are flipped
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
@@ -51,6 +54,10 @@ struct MiqTimings {
   double combing = 0, assembly = 0;
   double solve = 0;       // the first integer map, relaxed stiffening rounds included
   double stiffening = 0;  // the rounds after it
+  // Per pass (a pass re-solves after separating collapsed singular pairs): the solver
+  // setup (elimination, reduction map, analysis), the first integer map, the stiffening.
+  std::vector<double> passSetup, passSolve, passStiffening;
+  double stiffenWeights = 0;  // stiffen() + assemble() + countFlips() over all rounds
 };
 
 struct MiqResult {
@@ -71,6 +78,7 @@ struct MiqResult {
   // Pairs of nearby singular vertices (up to three rings apart in the cut mesh) that
   // rounded onto one grid point and were constrained a grid step apart (then re-solved).
   int separatedSingularPairs = 0;
+  int refusedSeparations = 0;   // separation passes undone (they made a constraint row inconsistent)
   std::vector<int> stiffeningFlips;  // flipped triangles after each stiffening round
   // Solves whose integers came out fractional (integer pivots the elimination could not
   // guarantee integral), replaced: the first by rounding at unit weights, a stiffening
@@ -83,6 +91,10 @@ struct MiqResult {
   MixedIntegerResult solver;     // the solve whose map is kept
   MiqTimings seconds;
 };
+
+// h: options.edgeLength, or sqrt(total area / targetFaces) (the area snapped so that a
+// rigid motion of the mesh gives the same h). Throws std::invalid_argument if not positive.
+double miqEdgeLength(const SurfaceGeometry& geometry, const MiqOptions& options);
 
 // `field` is the smooth cross field (uncombed is fine), `cut` its cut graph, with every
 // singular vertex on it. Throws std::runtime_error if combing fails (a field/cut bug).
