@@ -213,6 +213,11 @@ Outcome runFeatureLineEdit(Session& session, const EditOptions& o, const Stroke&
                  {"line_residual", r.remesh.validation.lineResidual},
                  {"line_edges", session.state.constraints.lineEdges()},
                  {"feature_line_constraints", session.state.constraints.count(ConstraintSource::FeatureLine)}};
+  if (r.loop)
+    out.details["loop"] = {{"index", quarterIndexString(r.loopIndex4)},
+                           {"singularities", r.loopSingularities},
+                           {"index_targets", r.loopTargets.size()},
+                           {"message", r.loopMessage}};
   out.snapSeconds = secondsSnap;
   out.remesh = std::move(r.remesh);
   return out;

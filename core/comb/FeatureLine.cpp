@@ -1,5 +1,8 @@
 #include "comb/FeatureLine.h"
 
+#include "comb/FeatureLoop.h"
+#include "edit/SurfacePaths.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -213,13 +216,66 @@ std::vector<FaceDirection> featureLineDirections(const TriMesh& mesh, const Surf
   return result;
 }
 
+std::vector<FaceDirection> smoothedFeatureLineDirections(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                                         const FeatureLinePath& path, double smoothingLength,
+                                                         double maxEdgeOffset) {
+  const int n = static_cast<int>(path.vertices.size());
+  auto at = [&](int i) { return mesh.point(mesh.vertex_handle(static_cast<unsigned>(path.vertices[i]))); };
+  // Arc length at each path vertex (a loop: and back at the first, arc[n]).
+  std::vector<double> arc{0.0};
+  for (int i = 0; i < static_cast<int>(path.edges.size()); ++i) arc.push_back(arc.back() + (at((i + 1) % n) - at(i)).norm());
+  const double total = arc.back();
+  const double reach = path.closed ? std::min(smoothingLength, total / 4) : smoothingLength;
+  auto pointAt = [&](double s) {  // the path's point at arc length s (wrapped around a loop, clamped on a line)
+    s = path.closed ? s - total * std::floor(s / total) : std::clamp(s, 0.0, total);
+    const int i = std::clamp(static_cast<int>(std::upper_bound(arc.begin(), arc.end(), s) - arc.begin()) - 1, 0,
+                             static_cast<int>(path.edges.size()) - 1);
+    const double length = arc[i + 1] - arc[i];
+    const double t = length > 0 ? (s - arc[i]) / length : 0.0;
+    return at(i) + t * (at((i + 1) % n) - at(i));
+  };
+  std::vector<char> taken(mesh.n_faces(), 0);
+  std::vector<FaceDirection> result;
+  for (int i = 0; i < static_cast<int>(path.edges.size()); ++i) {
+    const int a = path.vertices[i], b = path.vertices[(i + 1) % n];
+    auto h = OpenMesh::make_smart(
+        mesh.find_halfedge(mesh.vertex_handle(static_cast<unsigned>(a)), mesh.vertex_handle(static_cast<unsigned>(b))), mesh);
+    const Vec3 E = at((i + 1) % n) - at(i);
+    const double middle = 0.5 * (arc[i] + arc[i + 1]);
+    Vec3 T = pointAt(middle + reach) - pointAt(middle - reach);
+    if (!(T.norm() > 0)) T = E;
+    for (auto g : {h, h.opp()}) {
+      if (g.is_boundary()) continue;
+      const int f = g.face().idx();
+      if (taken[f] || !(geometry.frames[f].area > 0)) continue;
+      taken[f] = 1;
+      const double edge = angleInFace(geometry.frames[f], E);
+      double offset = angleInFace(geometry.frames[f], T) - edge;  // as lines: mod pi, in [-pi/2, pi/2]
+      offset -= M_PI * std::round(offset / M_PI);
+      const double theta = edge + std::clamp(offset, -maxEdgeOffset, maxEdgeOffset);
+      double canonical = snapAngle(theta - M_PI_2 * std::floor(theta / M_PI_2));
+      if (canonical >= M_PI_2) canonical = 0.0;
+      result.push_back({f, canonical, ConstraintSource::FeatureLine});
+    }
+  }
+  std::sort(result.begin(), result.end(), [](const FaceDirection& x, const FaceDirection& y) { return x.face < y.face; });
+  return result;
+}
+
 FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
                                    const FeatureLinePath& path, const FeatureLineOptions& options) {
   if (path.edges.empty()) throw std::invalid_argument("the feature line has no edge");
   FeatureLineResult result;
   result.radius = options.radius > 0 ? options.radius : defaultStrokeRadius(1.0 / state.map.scale);
-  result.directions =
-      featureLineDirections(mesh, geometry, path, options.smoothing >= 0 ? options.smoothing : options.hard ? 2 : 0);
+  const double h = 1.0 / state.map.scale;
+  const bool hardLoop = options.hard && path.closed;
+  if (hardLoop && options.smoothing < 0)
+    result.directions = smoothedFeatureLineDirections(
+        mesh, geometry, path, options.loopSmoothingLength > 0 ? options.loopSmoothingLength : h,
+        options.maxEdgeOffsetDegrees * M_PI / 180);
+  else
+    result.directions =
+        featureLineDirections(mesh, geometry, path, options.smoothing >= 0 ? options.smoothing : options.hard ? 2 : 0);
   std::vector<SurfaceSample> roots;
   for (const FaceDirection& d : result.directions) roots.push_back({d.face, {1.0 / 3, 1.0 / 3, 1.0 / 3}});
   result.region = strokeRegion(mesh, roots, result.radius);
@@ -232,6 +288,40 @@ FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& g
     remesh.lineEdges = path.edges;
     const auto& flags = state.constraints.lineEdge;
     for (int e : path.edges) result.newLineEdges += flags.empty() || !flags[e];
+  }
+  if (options.keepSingularities) {
+    const double near = options.keepBeyond > 0 ? options.keepBeyond : h;
+    const std::vector<double> toPath = edgeDistances(mesh, path.vertices, near);
+    remesh.keepSingularIndices = true;
+    remesh.indexMayChange.assign(mesh.n_vertices(), 0);
+    for (size_t v = 0; v < toPath.size(); ++v) remesh.indexMayChange[v] = toPath[v] <= near;
+  }
+  if (hardLoop) {
+    std::vector<double> theta = state.field.theta;  // the line's directions where it holds them
+    for (const FaceDirection& d : result.directions) theta[d.face] = d.theta;
+    LoopTargetOptions loopOptions;
+    loopOptions.edgeLength = h;
+    loopOptions.band = options.loopBand;
+    LoopTargets loop = loopIndexTargets(mesh, geometry, path, theta, loopOptions);
+    result.loop = true;
+    result.loopIndex4 = loop.index4;
+    result.loopMessage = loop.message;
+    if (!loop.valid && loop.interior.valid) {  // a real loop whose interior cannot take its singularities
+      result.remesh.rolledBack = true;
+      result.remesh.message = "hard loop refused: " + loop.message;
+      return result;
+    }
+    if (loop.valid) {
+      result.loopTargets = loop.targets;
+      result.loopSingularities = loop.singularVertices;
+      remesh.indexTargets = mergeIndexTargets(remesh.indexTargets, loop.targets);
+      // The whole interior is solved: its index sum changes.
+      std::vector<int> faces = result.region.faces;
+      faces.insert(faces.end(), loop.interior.faces.begin(), loop.interior.faces.end());
+      std::sort(faces.begin(), faces.end());
+      faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+      remesh.innerFaces = faces;
+    }
   }
   if (options.keepConstraints) {
     result.remesh = localRemesh(mesh, geometry, state, remesh);

@@ -58,6 +58,17 @@ FeatureLinePath snapFeatureLine(const TriMesh& mesh, const std::vector<SurfaceSa
 std::vector<FaceDirection> featureLineDirections(const TriMesh& mesh, const SurfaceGeometry& geometry,
                                                  const FeatureLinePath& path, int smoothing = 0);
 
+// For a hard line on a fine mesh: each path edge's faces get the tangent of the path
+// smoothed over +-smoothingLength of arc length (the chord between those two points of
+// the path), turned toward the edge where they are more than maxEdgeOffset apart. Every
+// path edge is then within maxEdgeOffset (< 45 degrees) of its faces' direction, so
+// the map puts every edge on the same family of iso-lines: a zigzag more than 45
+// degrees off the smooth tangent would otherwise switch coordinate and make a step
+// of two grid corners less than a grid unit apart (collapsed, flipped triangles).
+std::vector<FaceDirection> smoothedFeatureLineDirections(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                                         const FeatureLinePath& path, double smoothingLength,
+                                                         double maxEdgeOffset);
+
 struct FeatureLineOptions {
   bool hard = false;
   double radius = 0;            // <= 0: defaultStrokeRadius(1 / map scale), as the comb
@@ -65,6 +76,18 @@ struct FeatureLineOptions {
   // featureLineDirections' chord half-width; < 0: 0 (each edge's own direction) for a
   // soft line, 2 for a hard one.
   int smoothing = -1;
+  // A hard loop: smoothedFeatureLineDirections over this arc length (<= 0: one target
+  // edge length), edges at most maxEdgeOffsetDegrees off their faces' direction.
+  double loopSmoothingLength = 0;
+  double maxEdgeOffsetDegrees = 40;
+  // Singularities of the region farther than keepBeyond (edge distance; <= 0: one target
+  // edge length) from the path keep their index: a line moves or cancels only the ones
+  // next to it, never an unrelated pair a grown region happens to reach.
+  bool keepSingularities = true;
+  double keepBeyond = 0;
+  // A hard loop: its interior gets the singularities it needs as index targets, none
+  // within loopBand of the line (<= 0: one target edge length); comb/FeatureLoop.h.
+  double loopBand = 0;
   // param.miq: the global map's options; innerFaces / directions / lineEdges are set here.
   LocalRemeshOptions remesh;
 };
@@ -75,6 +98,11 @@ struct FeatureLineResult {
   std::vector<FaceDirection> directions;  // the new constraints
   int clearedConstraints = 0;
   int newLineEdges = 0;                   // hard: path edges that were not line edges yet
+  bool loop = false;                      // a closed hard line: loopTargets / loopMessage hold
+  std::vector<IndexTarget> loopTargets;   // the interior's quarters, 0 inside and on the band
+  std::vector<int> loopSingularities;     // where the quarters were put
+  int loopIndex4 = 0;                     // 4 * the index sum the interior needs
+  std::string loopMessage;                // what was placed, or why not (then nothing was solved)
   LocalRemeshResult remesh;
 };
 

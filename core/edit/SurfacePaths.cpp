@@ -14,14 +14,16 @@ using Item = std::pair<double, int>;
 using MinQueue = std::priority_queue<Item, std::vector<Item>, std::greater<Item>>;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// Dijkstra from `source`; stops when `stop` is settled or beyond `bound`.
-void dijkstra(const TriMesh& mesh, int source, int stop, double bound, std::vector<double>& distance,
+// Dijkstra from `sources`; stops when `stop` is settled or beyond `bound`.
+void dijkstra(const TriMesh& mesh, const std::vector<int>& sources, int stop, double bound, std::vector<double>& distance,
               std::vector<int>& parent) {
   distance.assign(mesh.n_vertices(), kInfinity);
   parent.assign(mesh.n_vertices(), -1);
   MinQueue queue;
-  distance[source] = 0;
-  queue.push({0.0, source});
+  for (int source : sources) {
+    distance[source] = 0;
+    queue.push({0.0, source});
+  }
   while (!queue.empty()) {
     auto [d, v] = queue.top();
     queue.pop();
@@ -43,7 +45,7 @@ void dijkstra(const TriMesh& mesh, int source, int stop, double bound, std::vect
 std::vector<int> shortestVertexPath(const TriMesh& mesh, int a, int b) {
   std::vector<double> distance;
   std::vector<int> parent;
-  dijkstra(mesh, a, b, kInfinity, distance, parent);
+  dijkstra(mesh, {a}, b, kInfinity, distance, parent);
   if (distance[b] == kInfinity) return {};
   std::vector<int> path;
   for (int v = b; v != -1; v = parent[v]) path.push_back(v);
@@ -54,7 +56,14 @@ std::vector<int> shortestVertexPath(const TriMesh& mesh, int a, int b) {
 std::vector<double> edgeDistances(const TriMesh& mesh, int source, double bound) {
   std::vector<double> distance;
   std::vector<int> parent;
-  dijkstra(mesh, source, -1, bound, distance, parent);
+  dijkstra(mesh, {source}, -1, bound, distance, parent);
+  return distance;
+}
+
+std::vector<double> edgeDistances(const TriMesh& mesh, const std::vector<int>& sources, double bound) {
+  std::vector<double> distance;
+  std::vector<int> parent;
+  dijkstra(mesh, sources, -1, bound, distance, parent);
   return distance;
 }
 

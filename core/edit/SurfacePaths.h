@@ -15,6 +15,8 @@ std::vector<int> shortestVertexPath(const TriMesh& mesh, int a, int b);
 
 // Distance along edges from `source` to every vertex within `bound` (infinity beyond).
 std::vector<double> edgeDistances(const TriMesh& mesh, int source, double bound);
+// ... from the nearest of `sources` (e.g. the vertices of a line).
+std::vector<double> edgeDistances(const TriMesh& mesh, const std::vector<int>& sources, double bound);
 
 // Faces within dual (centroid-to-centroid) distance `radius` of the faces around the
 // path's vertices, ascending.

@@ -45,16 +45,18 @@ FieldConstraints changedConstraints(const FieldConstraints& current, const Regio
 FieldConstraints constraintsForSolve(const TriMesh& mesh, const SurfaceGeometry& geometry, const Region& region,
                                      const FieldConstraints& stored, const LocalState& state,
                                      const LocalRemeshOptions& options) {
-  if (options.indexTargets.empty() && !options.keepOtherIndices) return stored;
+  if (options.indexTargets.empty() && !options.keepOtherIndices && !options.keepSingularIndices) return stored;
   FieldConstraints c = stored;
   std::vector<IndexTarget> changes;
-  if (options.keepOtherIndices) {
+  if (options.keepOtherIndices || options.keepSingularIndices) {
     for (int v : region.vertices) {
       if (geometry.boundaryVertex[v] || findIndexTarget(stored.indexTargets, v)) continue;
       int sum = 0;
       for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).outgoing_halfedges())
         sum += acrossSign(h) * state.field.periodJump[h.edge().idx()];
-      changes.push_back({v, geometry.baseIndex4[v] - sum});
+      const int index4 = geometry.baseIndex4[v] - sum;
+      const bool mayChange = !options.indexMayChange.empty() && options.indexMayChange[v];
+      if (options.keepOtherIndices || (index4 != 0 && !mayChange)) changes.push_back({v, index4});
     }
   }
   changes.insert(changes.end(), options.indexTargets.begin(), options.indexTargets.end());

@@ -34,6 +34,12 @@ struct LocalRemeshOptions {
   // when replaceStoredIndexTargets, else the state's own.
   std::vector<IndexTarget> indexTargets;
   bool keepOtherIndices = false;
+  // With keepSingularIndices every current singularity among the region's interior
+  // vertices keeps its index, except where indexMayChange (per vertex; empty: nowhere)
+  // says the operation may move or cancel it. Regular vertices stay free (unlike
+  // keepOtherIndices), so a changed direction constraint can still make singularities.
+  bool keepSingularIndices = false;
+  std::vector<char> indexMayChange;
   bool replaceStoredIndexTargets = false;
   std::vector<IndexTarget> storedIndexTargets;
   // Edges that become hard feature-line edges (FieldConstraints::lineEdge). The

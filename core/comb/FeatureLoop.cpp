@@ -1,0 +1,220 @@
+#include "comb/FeatureLoop.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "edit/SurfacePaths.h"
+
+namespace quadcage {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Faces reachable from `seed` without crossing a loop edge (or a mesh boundary).
+std::vector<char> floodSide(const TriMesh& mesh, int seed, const std::vector<char>& loopEdge) {
+  std::vector<char> side(mesh.n_faces(), 0);
+  std::vector<int> stack{seed};
+  side[seed] = 1;
+  while (!stack.empty()) {
+    const int f = stack.back();
+    stack.pop_back();
+    for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+      if (loopEdge[h.edge().idx()] || h.opp().is_boundary()) continue;
+      const int g = h.opp().face().idx();
+      if (!side[g]) side[g] = 1, stack.push_back(g);
+    }
+  }
+  return side;
+}
+
+// x minus the nearest multiple of pi/2: in [-pi/4, pi/4].
+double offAxis(double x) { return x - M_PI_2 * std::round(x / M_PI_2); }
+
+Vec3 point(const TriMesh& mesh, int v) { return mesh.point(mesh.vertex_handle(static_cast<unsigned>(v))); }
+
+}  // namespace
+
+LoopInterior loopInterior(const TriMesh& mesh, const FeatureLinePath& path) {
+  LoopInterior d;
+  const size_t n = path.vertices.size();
+  if (!path.closed || n < 3 || path.edges.size() != n) {
+    d.why = "the line is not a loop";
+    return d;
+  }
+  std::vector<char> onLoop(mesh.n_vertices(), 0), loopEdge(mesh.n_edges(), 0);
+  for (int v : path.vertices) {
+    if (onLoop[v]) {
+      d.why = "the loop passes vertex " + std::to_string(v) + " twice";
+      return d;
+    }
+    onLoop[v] = 1;
+  }
+  for (int e : path.edges) loopEdge[e] = 1;
+  auto h = mesh.find_halfedge(mesh.vertex_handle(static_cast<unsigned>(path.vertices[0])),
+                              mesh.vertex_handle(static_cast<unsigned>(path.vertices[1])));
+  if (!h.is_valid() || mesh.is_boundary(h) || mesh.is_boundary(mesh.opposite_halfedge_handle(h))) {
+    d.why = "the loop runs along the mesh boundary";
+    return d;
+  }
+  const int leftSeed = mesh.face_handle(h).idx(), rightSeed = mesh.opposite_face_handle(h).idx();
+  const std::vector<char> left = floodSide(mesh, leftSeed, loopEdge);
+  if (left[rightSeed]) {
+    d.why = "the loop does not split the surface in two (both sides are connected)";
+    return d;
+  }
+  const std::vector<char> right = floodSide(mesh, rightSeed, loopEdge);
+  const auto leftCount = std::count(left.begin(), left.end(), 1), rightCount = std::count(right.begin(), right.end(), 1);
+  d.onLeft = leftCount <= rightCount;
+  const std::vector<char>& side = d.onLeft ? left : right;
+  std::set<int> vertices, edges;
+  for (int f = 0; f < static_cast<int>(mesh.n_faces()); ++f) {
+    if (!side[f]) continue;
+    d.faces.push_back(f);
+    for (auto g : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+      edges.insert(g.edge().idx());
+      if (!onLoop[g.to().idx()]) vertices.insert(g.to().idx());
+    }
+  }
+  d.vertices.assign(vertices.begin(), vertices.end());
+  for (int v : d.vertices)
+    if (mesh.is_boundary(mesh.vertex_handle(static_cast<unsigned>(v)))) {
+      d.why = "the loop's interior reaches the mesh boundary (vertex " + std::to_string(v) + ")";
+      return d;
+    }
+  d.euler = static_cast<int>(d.vertices.size() + n) - static_cast<int>(edges.size()) + static_cast<int>(d.faces.size());
+  d.valid = true;
+  return d;
+}
+
+std::vector<int> loopCornerQuarters(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
+                                    const LoopInterior& interior, const std::vector<double>& theta) {
+  const int n = static_cast<int>(path.vertices.size());
+  std::vector<char> inside(mesh.n_faces(), 0);
+  for (int f : interior.faces) inside[f] = 1;
+  // The face of D along the path edge a -> b, and how far the field there is off the ray
+  // from `from` (a or b) along the edge (field minus ray, counter-clockwise).
+  auto sideFace = [&](int a, int b) {
+    auto h = mesh.find_halfedge(mesh.vertex_handle(static_cast<unsigned>(a)), mesh.vertex_handle(static_cast<unsigned>(b)));
+    return (interior.onLeft ? mesh.face_handle(h) : mesh.opposite_face_handle(h)).idx();
+  };
+  auto fieldOffRay = [&](int f, int from, int to) {
+    return offAxis(theta[f] - angleInFace(geometry.frames[f], point(mesh, to) - point(mesh, from)));
+  };
+  std::vector<int> quarters(n, 2);
+  for (int i = 0; i < n; ++i) {
+    const int v = path.vertices[i], prev = path.vertices[(i + n - 1) % n], next = path.vertices[(i + 1) % n];
+    double angle = 0;  // of D's faces at v
+    for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).incoming_halfedges()) {
+      if (h.is_boundary() || !inside[h.face().idx()]) continue;
+      const Vec3 a = mesh.point(h.from()) - mesh.point(h.to()), b = mesh.point(h.next().to()) - mesh.point(h.to());
+      angle += std::atan2(cross(a, b).norm(), dot(a, b));
+    }
+    const double offOut = fieldOffRay(sideFace(v, next), v, next);
+    const double offIn = fieldOffRay(sideFace(prev, v), v, prev);
+    // Counter-clockwise through D: from the outgoing ray to the incoming one when D is
+    // on the left, else the other way; the field's turn across D's fan is the least
+    // one, so the map's corner is the nearest multiple of pi/2 to
+    // angle + (field off the last ray) - (field off the first ray).
+    const double turn = interior.onLeft ? angle + offIn - offOut : angle + offOut - offIn;
+    quarters[i] = static_cast<int>(std::lround(turn / M_PI_2));
+  }
+  return quarters;
+}
+
+int loopInteriorIndex4(const LoopInterior& interior, const std::vector<int>& cornerQuarters) {
+  int sum = 4 * interior.euler;
+  for (int q : cornerQuarters) sum -= 2 - q;
+  return sum;
+}
+
+LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
+                             const std::vector<double>& theta, const LoopTargetOptions& options) {
+  LoopTargets r;
+  r.interior = loopInterior(mesh, path);
+  if (!r.interior.valid) {
+    r.message = r.interior.why;
+    return r;
+  }
+  const LoopInterior& d = r.interior;
+  r.cornerQuarters = loopCornerQuarters(mesh, geometry, path, d, theta);
+  r.index4 = loopInteriorIndex4(d, r.cornerQuarters);
+  const double h = options.edgeLength;
+  const double band = options.band > 0 ? options.band : h;
+  const std::vector<double> toLoop = edgeDistances(mesh, path.vertices, kInfinity);
+  std::vector<int> free;  // interior vertices beyond the band: where quarters may go
+  int deepest = -1;
+  for (int v : d.vertices) {
+    if (toLoop[v] > band) free.push_back(v);
+    if (deepest < 0 || toLoop[v] > toLoop[deepest]) deepest = v;
+  }
+  const int pieces = std::abs(r.index4);
+  std::ostringstream msg;
+  if (pieces > 0 && static_cast<int>(free.size()) < pieces) {
+    msg << "the loop is too small: its interior needs index " << quarterIndexString(r.index4) << " (" << pieces
+        << " singularities of " << (r.index4 > 0 ? "+" : "-") << "1/4) farther than " << band
+        << " from the line, and has " << free.size() << " such vertices";
+    r.message = msg.str();
+    return r;
+  }
+  // On a circle around the deepest vertex, radius rho / (1 + 2 sin(pi / k)): as far
+  // from each other (2 r sin(pi / k)) as from the loop (rho - r). For four quarters the
+  // circle's points are on the field's diagonals at the centre (the corners of the grid
+  // square the concentric loops go around).
+  if (pieces == 1) {
+    r.singularVertices = {deepest};
+  } else if (pieces > 1) {
+    const double rho = toLoop[deepest];
+    const double radius = rho / (1 + 2 * std::sin(M_PI / pieces));
+    auto c = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(deepest)), mesh);
+    Vec3 normal(0, 0, 0);
+    for (auto f : c.faces()) normal += geometry.frames[f.idx()].n;
+    normal.normalize();
+    const int f0 = c.faces().begin()->idx();
+    Vec3 t = directionInFace(geometry.frames[f0], theta[f0]);
+    t = (t - dot(t, normal) * normal).normalized();
+    const Vec3 b = cross(normal, t);
+    for (int j = 0; j < pieces; ++j) {
+      const double a = M_PI / pieces + 2 * M_PI * j / pieces;
+      const Vec3 goal = mesh.point(c) + radius * (std::cos(a) * t + std::sin(a) * b);
+      int best = -1;
+      for (int v : free) {
+        if (std::find(r.singularVertices.begin(), r.singularVertices.end(), v) != r.singularVertices.end()) continue;
+        if (best < 0 || (point(mesh, v) - goal).sqrnorm() < (point(mesh, best) - goal).sqrnorm()) best = v;
+      }
+      r.singularVertices.push_back(best);
+    }
+  }
+  r.spacing = kInfinity;
+  for (size_t i = 0; i < r.singularVertices.size(); ++i) {
+    const int v = r.singularVertices[i];
+    r.spacing = std::min(r.spacing, toLoop[v]);
+    const std::vector<double> from = edgeDistances(mesh, v, toLoop[deepest] * 4 + h);
+    for (size_t j = i + 1; j < r.singularVertices.size(); ++j) r.spacing = std::min(r.spacing, from[r.singularVertices[j]]);
+  }
+  const int quarter = r.index4 > 0 ? 1 : -1;
+  for (int v : d.vertices) {
+    const bool singular = std::find(r.singularVertices.begin(), r.singularVertices.end(), v) != r.singularVertices.end();
+    r.targets.push_back({v, singular ? quarter : 0});
+  }
+  std::vector<char> inside(mesh.n_vertices(), 0);
+  for (int v : d.vertices) inside[v] = 1;
+  for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
+    if (inside[v] || !(toLoop[v] <= band) || geometry.boundaryVertex[v]) continue;
+    r.targets.push_back({v, 0});
+    ++r.bandVertices;
+  }
+  std::sort(r.targets.begin(), r.targets.end(), [](const IndexTarget& a, const IndexTarget& b) { return a.vertex < b.vertex; });
+  r.valid = true;
+  msg << "loop interior: " << d.faces.size() << " faces, chi " << d.euler << ", index " << quarterIndexString(r.index4);
+  if (pieces > 0)
+    msg << " as " << pieces << " x " << (quarter > 0 ? "+" : "-") << "1/4 (spacing " << r.spacing / h << " edge lengths)";
+  msg << "; no singularity within " << band / h << " edge lengths of the line (" << r.bandVertices << " vertices)";
+  r.message = msg.str();
+  return r;
+}
+
+}  // namespace quadcage

@@ -1,0 +1,67 @@
+#pragma once
+// A closed hard feature line (a loop, e.g. around an eye) and the singularities its
+// interior needs (issue 9). In the map a hard loop is a rectilinear polygon: at loop
+// vertex v its corner inside the interior D spans q_v quarter turns (2: straight, 1: a
+// convex grid corner, 3: a concave one). Gauss-Bonnet for the map's flat metric with
+// cones (cone angle 2 pi (1 - I)), or Poincare-Hopf with the boundary indices of
+// ALGORITHMS.md 1.5 ((2 - q) / 4), gives
+//     4 sum_{v inside D} I(v) = 4 chi(D) - sum_{v on the loop} (2 - q_v):
+// a smooth loop around a disc (q = 2 everywhere) needs +1 inside, a loop with four
+// convex corners (a grid square) needs 0.
+// +1 is never one vertex (valence 0), and a field solver left alone puts the quarters
+// next to the line, where rounding the map collapses them onto it. So the loop's
+// targets place the quarters themselves, spread over the interior (on a circle around
+// its deepest vertex, as far from each other as from the loop), and forbid every other
+// singularity inside D and on a band along both sides of the line.
+#include <string>
+#include <vector>
+
+#include "comb/FeatureLine.h"
+
+namespace quadcage {
+
+// The side of a loop with fewer faces.
+struct LoopInterior {
+  bool valid = false;
+  std::string why;            // when not valid
+  bool onLeft = false;        // D lies left of the path (the faces of halfedges v_i -> v_i+1)
+  std::vector<int> faces;     // ascending
+  std::vector<int> vertices;  // D's vertices not on the loop, ascending
+  int euler = 0;              // V - E + F of D with the loop
+};
+
+// Not valid for an open path, a loop through a vertex twice, one that does not split
+// its component in two, or an interior with mesh-boundary vertices.
+LoopInterior loopInterior(const TriMesh& mesh, const FeatureLinePath& path);
+
+// Per loop vertex (path order): q_v for the field `theta` (per face; what matters are
+// the faces along the path, where the line's directions hold): the corner angle inside
+// D corrected by how far the field is off the two path edges, rounded to quarters
+// (the field turns the least it can across D's fan).
+std::vector<int> loopCornerQuarters(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
+                                    const LoopInterior& interior, const std::vector<double>& theta);
+
+// 4 * the index sum D's vertices need (the formula above).
+int loopInteriorIndex4(const LoopInterior& interior, const std::vector<int>& cornerQuarters);
+
+struct LoopTargetOptions {
+  double edgeLength = 0;  // the map's target edge length (> 0)
+  double band = 0;        // no singularity within this edge distance of the loop (<= 0: one edge length)
+};
+
+struct LoopTargets {
+  LoopInterior interior;
+  std::vector<int> cornerQuarters;
+  int index4 = 0;                     // 4 * index sum inside
+  std::vector<int> singularVertices;  // the interior's quarters (|index4| of them, each sign(index4) / 4)
+  double spacing = 0;                 // least edge distance between them and from them to the loop
+  int bandVertices = 0;               // vertices with target 0 within the band (both sides, loop included)
+  std::vector<IndexTarget> targets;   // sorted: the quarters, 0 on every other vertex of D and the band
+  bool valid = false;
+  std::string message;                // what was placed, or why nothing could be
+};
+
+LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
+                             const std::vector<double>& theta, const LoopTargetOptions& options);
+
+}  // namespace quadcage

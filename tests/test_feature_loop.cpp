@@ -1,0 +1,280 @@
+// Hard feature loops (issue 9, comb/FeatureLoop.h): the index a loop's interior needs
+// (a smooth loop on a flat grid: +1, a grid square: 0, either way round), and a hard
+// loop around spot's eye as a session edit: a closed chain of cage edges on the path
+// (within 1e-9), every path edge on an integer iso-line, pure quads, Poincare-Hopf, the
+// interior's singularities where the targets put them and none on the band. Also: a
+// feature line keeps the singularities of its region that are not next to it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "TestMeshes.h"
+#include "TestPaths.h"
+#include "comb/FeatureLoop.h"
+#include "edit/SingularityEdit.h"
+#include "edit/SurfacePaths.h"
+#include "mesh/MeshIO.h"
+#include "quality/MapQuality.h"
+#include "session/SessionFeatureLine.h"
+
+using namespace quadcage;
+
+namespace {
+
+// A closed stroke: `m` points on an ellipse in the plane through c spanned by t, b
+// (lifted along n), the first point repeated at the end.
+std::vector<Vec3> ellipse(const Vec3& c, const Vec3& t, const Vec3& b, const Vec3& n, double rt, double rb, int m,
+                          double lift) {
+  std::vector<Vec3> points;
+  for (int j = 0; j <= m; ++j) {
+    const double a = 2 * M_PI * j / m;
+    points.push_back(c + rt * std::cos(a) * t + rb * std::sin(a) * b + lift * n);
+  }
+  return points;
+}
+
+FeatureLinePath snapLoop(const TriMesh& mesh, const std::vector<Vec3>& points, double closeDistance) {
+  SurfaceProjector projector(mesh);
+  FeatureLineSnapOptions o;
+  o.closeDistance = closeDistance;
+  return snapFeatureLine(mesh, projectFeatureLine(mesh, projector, points, 0), o);
+}
+
+FeatureLinePath reversed(FeatureLinePath path) {
+  std::reverse(path.vertices.begin(), path.vertices.end());
+  // edges[i] joins vertices[i] and vertices[i + 1]: the reversed loop's edge i is the
+  // old edge n - 2 - i (the last one, back to the first vertex, stays last).
+  const size_t n = path.edges.size();
+  std::vector<int> edges(n);
+  for (size_t i = 0; i + 1 < n; ++i) edges[i] = path.edges[n - 2 - i];
+  edges[n - 1] = path.edges[n - 1];
+  path.edges = edges;
+  return path;
+}
+
+std::vector<double> thetaWith(const TriMesh& mesh, const std::vector<FaceDirection>& directions, double base) {
+  std::vector<double> theta(mesh.n_faces(), base);
+  for (const FaceDirection& d : directions) theta[d.face] = d.theta;
+  return theta;
+}
+
+int index4Of(const LoopInterior& d, const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
+             const std::vector<double>& theta) {
+  return loopInteriorIndex4(d, loopCornerQuarters(mesh, geometry, path, d, theta));
+}
+
+double gridDistance(double x) { return std::fabs(x - std::round(x)); }
+
+double isoLineResidual(const TriMesh& mesh, const IntegerGridMap& map, const std::vector<int>& edges) {
+  double worst = 0;
+  for (int e : edges) {
+    auto eh = OpenMesh::make_smart(mesh.edge_handle(e), mesh);
+    for (auto h : {eh.h0(), eh.h1()}) {
+      if (h.is_boundary()) continue;
+      const Uv& a = map.cornerUv[h.prev().idx()];
+      const Uv& b = map.cornerUv[h.idx()];
+      double best = 1e300;
+      for (int c = 0; c < 2; ++c) best = std::min(best, std::fabs(a[c] - b[c]) + gridDistance(a[c]));
+      worst = std::max(worst, best);
+    }
+  }
+  return worst;
+}
+
+double segmentDistance(const Vec3& p, const Vec3& a, const Vec3& b, double* t) {
+  const Vec3 ab = b - a;
+  const double s = std::clamp(dot(p - a, ab) / ab.sqrnorm(), 0.0, 1.0);
+  *t = s;
+  return (a + s * ab - p).norm();
+}
+
+// Cage vertices within 1e-9 of a path edge, in path order.
+std::vector<int> cageVerticesOnPath(const TriMesh& mesh, const PolyMesh& quads, const FeatureLinePath& path) {
+  std::vector<std::pair<double, int>> on;
+  const size_t n = path.vertices.size();
+  for (auto q : quads.vertices()) {
+    for (size_t i = 0; i < path.edges.size(); ++i) {
+      double t = 0;
+      const Vec3 a = mesh.point(mesh.vertex_handle(path.vertices[i]));
+      const Vec3 b = mesh.point(mesh.vertex_handle(path.vertices[(i + 1) % n]));
+      if (segmentDistance(quads.point(q), a, b, &t) <= 1e-9) {
+        on.push_back({static_cast<double>(i) + t, q.idx()});
+        break;
+      }
+    }
+  }
+  std::sort(on.begin(), on.end());
+  std::vector<int> result;
+  for (auto& [t, q] : on) result.push_back(q);
+  return result;
+}
+
+}  // namespace
+
+TEST(FeatureLoop, InteriorIndexOfASmoothLoopIsOneAndOfAGridSquareZero) {
+  const TriMesh mesh = quadcage::test::makeGridPatch(30);
+  const SurfaceGeometry geometry = computeSurfaceGeometry(mesh);
+  // A circle of radius 0.3 around the centre, the field along its smoothed tangent.
+  const FeatureLinePath circle =
+      snapLoop(mesh, ellipse(Vec3(0.5, 0.5, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), 0.3, 0.3, 120, 0.01), 0.05);
+  ASSERT_TRUE(circle.closed);
+  const LoopInterior inside = loopInterior(mesh, circle);
+  ASSERT_TRUE(inside.valid) << inside.why;
+  EXPECT_EQ(inside.euler, 1) << "a disc";
+  const double area = M_PI * 0.3 * 0.3;
+  EXPECT_NEAR(static_cast<double>(inside.faces.size()) / (2 * 30 * 30), area, 0.05) << "the side inside the circle";
+  const std::vector<double> along =
+      thetaWith(mesh, smoothedFeatureLineDirections(mesh, geometry, circle, 0.1, 40 * M_PI / 180), 0.0);
+  const std::vector<int> q = loopCornerQuarters(mesh, geometry, circle, inside, along);
+  EXPECT_EQ(std::count(q.begin(), q.end(), 2), static_cast<long>(q.size())) << "no grid corner on a smooth loop";
+  EXPECT_EQ(index4Of(inside, mesh, geometry, circle, along), 4) << "a field along a circle has index +1 inside";
+  const FeatureLinePath back = reversed(circle);
+  const LoopInterior insideBack = loopInterior(mesh, back);
+  ASSERT_TRUE(insideBack.valid);
+  EXPECT_NE(insideBack.onLeft, inside.onLeft);
+  EXPECT_EQ(insideBack.faces, inside.faces);
+  EXPECT_EQ(index4Of(insideBack, mesh, geometry, back, along), 4) << "drawn the other way round";
+
+  // A square on grid lines, the field along the grid: four convex corners, index 0.
+  FeatureLinePath box;
+  box.closed = true;
+  for (int k = 0; k < 40; ++k) {
+    const int i = k % 10, side = k / 10;
+    const double lo = 10.0 / 30, hi = 20.0 / 30, s = i / 30.0;
+    const Vec3 p = side == 0 ? Vec3(lo + s, lo, 0) : side == 1 ? Vec3(hi, lo + s, 0) : side == 2 ? Vec3(hi - s, hi, 0) : Vec3(lo, hi - s, 0);
+    box.vertices.push_back(nearestVertex(mesh, p));
+  }
+  for (int k = 0; k < 40; ++k) {
+    auto h = mesh.find_halfedge(mesh.vertex_handle(box.vertices[k]), mesh.vertex_handle(box.vertices[(k + 1) % 40]));
+    ASSERT_TRUE(h.is_valid()) << "square edge " << k;
+    box.edges.push_back(mesh.edge_handle(h).idx());
+  }
+  const LoopInterior boxInside = loopInterior(mesh, box);
+  ASSERT_TRUE(boxInside.valid) << boxInside.why;
+  std::vector<double> grid(mesh.n_faces());  // the x axis in every face's frame
+  for (size_t f = 0; f < grid.size(); ++f) grid[f] = angleInFace(geometry.frames[f], Vec3(1, 0, 0));
+  const std::vector<int> corners = loopCornerQuarters(mesh, geometry, box, boxInside, grid);
+  EXPECT_EQ(std::count(corners.begin(), corners.end(), 1), 4) << "four convex corners";
+  EXPECT_EQ(std::count(corners.begin(), corners.end(), 2), 36);
+  EXPECT_EQ(index4Of(boxInside, mesh, geometry, box, grid), 0);
+  EXPECT_EQ(index4Of(loopInterior(mesh, reversed(box)), mesh, geometry, reversed(box), grid), 0);
+
+  // The targets: the quarters farther than the band from the line, 0 elsewhere inside.
+  LoopTargetOptions o;
+  o.edgeLength = 0.1;
+  const LoopTargets targets = loopIndexTargets(mesh, geometry, circle, along, o);
+  ASSERT_TRUE(targets.valid) << targets.message;
+  ASSERT_EQ(targets.singularVertices.size(), 4u);
+  EXPECT_GT(targets.spacing, o.edgeLength) << targets.message;
+  int sum4 = 0;
+  for (const IndexTarget& t : targets.targets) sum4 += t.index4;
+  EXPECT_EQ(sum4, 4);
+  EXPECT_GT(targets.bandVertices, 0);
+}
+
+TEST(FeatureLoop, HardEyeLoopOnSpotIsAClosedChainOfCageEdges) {
+  SessionSettings settings;
+  settings.targetFaces = 2000;
+  Session s = createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
+  const double h = 1.0 / s.state.map.scale;
+  // Around spot's eye (the side of the head, in front of the ear): a circle of radius
+  // 0.18 (about 3.4 target edges) in the tangent plane at the nearest vertex.
+  const int centre = nearestVertex(s.mesh, Vec3(0.35, 0.55, -0.5));
+  Vec3 n(0, 0, 0);
+  for (auto f : OpenMesh::make_smart(s.mesh.vertex_handle(centre), s.mesh).faces()) n += s.mesh.calc_face_normal(f) * s.geometry.frames[f.idx()].area;
+  n.normalize();
+  const Vec3 t = cross(n, Vec3(0, 1, 0)).normalized(), b = cross(n, t);
+  const FeatureLinePath path =
+      snapLoop(s.mesh, ellipse(s.mesh.point(s.mesh.vertex_handle(centre)), t, b, n, 0.18, 0.18, 96, 0.002), h);
+  ASSERT_TRUE(path.closed);
+  const int singularitiesBefore = static_cast<int>(s.state.singularVertices.size());
+  FeatureLineOptions o;
+  o.hard = true;
+  FeatureLineResult r = applyFeatureLine(s, path, o);
+  ASSERT_TRUE(r.remesh.success) << r.remesh.message << " / " << r.loopMessage;
+  ASSERT_TRUE(r.loop);
+  EXPECT_EQ(r.remesh.validation.flippedInner, 0);
+  EXPECT_LE(isoLineResidual(s.mesh, s.state.map, path.edges), 1e-9) << "every loop edge on an integer iso-line";
+
+  // Pure quads, closed, manifold; the map seamless and its singularities on the grid.
+  MapQuality mq = measureMapQuality(s.mesh, s.state.map, s.state.singularVertices);
+  EXPECT_LE(mq.seamlessResidual, 1e-9);
+  EXPECT_LE(mq.integerResidual, 1e-9);
+  EXPECT_EQ(mq.flipped, 0);
+  for (auto f : s.quads.faces()) EXPECT_EQ(s.quads.valence(f), 4u);
+  for (auto e : s.quads.edges()) EXPECT_FALSE(s.quads.is_boundary(e));
+  for (auto v : s.quads.vertices()) EXPECT_TRUE(s.quads.is_manifold(v));
+
+  // The cage vertices on the loop, in loop order, form a closed chain of cage edges.
+  const std::vector<int> chain = cageVerticesOnPath(s.mesh, s.quads, path);
+  ASSERT_GE(chain.size(), 8u) << "a loop of about " << 2 * M_PI * 0.18 / h << " target edges";
+  for (size_t i = 0; i < chain.size(); ++i) {
+    const int a = chain[i], c = chain[(i + 1) % chain.size()];
+    EXPECT_TRUE(s.quads.find_halfedge(s.quads.vertex_handle(a), s.quads.vertex_handle(c)).is_valid())
+        << "cage vertices " << a << " and " << c << " on the loop are not joined (" << i << " of " << chain.size() << ")";
+  }
+
+  // Poincare-Hopf: the indices sum to chi = 2; the interior holds what the loop needs,
+  // exactly at the vertices the targets chose, and no singularity is on the loop.
+  const FieldIndices indices = computeFieldIndices(s.mesh, s.geometry, s.state.field);
+  int total4 = 0;
+  for (int i4 : indices.index4) total4 += i4;
+  EXPECT_EQ(total4, 8);
+  const LoopInterior inside = loopInterior(s.mesh, path);
+  ASSERT_TRUE(inside.valid);
+  int inside4 = 0;
+  for (int v : inside.vertices) inside4 += indices.index4[v];
+  EXPECT_EQ(inside4, r.loopIndex4) << r.loopMessage;
+  EXPECT_GT(r.loopIndex4, 0) << "a loop around a bump of a closed surface winds the field positively";
+  EXPECT_EQ(static_cast<int>(r.loopSingularities.size()), std::abs(r.loopIndex4));
+  for (int v : r.loopSingularities) EXPECT_EQ(indices.index4[v], r.loopIndex4 > 0 ? 1 : -1) << "vertex " << v;
+  for (int v : path.vertices) EXPECT_EQ(indices.index4[v], 0) << "a singularity on the loop at vertex " << v;
+  const std::vector<double> toLoop = edgeDistances(s.mesh, path.vertices, h);
+  for (size_t v = 0; v < toLoop.size(); ++v)
+    if (toLoop[v] <= h) EXPECT_EQ(indices.index4[v], 0) << "a singularity on the band at vertex " << v;
+  EXPECT_GT(static_cast<int>(s.state.singularVertices.size()), 0) << singularitiesBefore;
+  // Undo restores the state before the loop.
+  ASSERT_TRUE(undo(s));
+  EXPECT_EQ(static_cast<int>(s.state.singularVertices.size()), singularitiesBefore);
+}
+
+TEST(FeatureLoop, FeatureLinesKeepTheSingularitiesOfTheirRegionNotNextToThem) {
+  SessionSettings settings;
+  settings.targetFaces = 1000;
+  for (bool hard : {false, true}) {
+    Session s = createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
+    const double h = 1.0 / s.state.map.scale;
+    // A straight line over the side of the body (as the feature-line tests draw it).
+    const int centre = nearestVertex(s.mesh, Vec3(0.47, 0.05, -0.1));
+    Vec3 n(0, 0, 0);
+    for (auto f : OpenMesh::make_smart(s.mesh.vertex_handle(centre), s.mesh).faces()) n += s.geometry.frames[f.idx()].n;
+    n.normalize();
+    // Along the field there (a hard line across it would need a map the region cannot give).
+    const int f0 = OpenMesh::make_smart(s.mesh.vertex_handle(centre), s.mesh).faces().begin()->idx();
+    Vec3 t = directionInFace(s.geometry.frames[f0], s.state.field.theta[f0]);
+    t = (t - dot(t, n) * n).normalized();
+    std::vector<Vec3> points;
+    for (int j = 0; j <= 48; ++j)
+      points.push_back(s.mesh.point(s.mesh.vertex_handle(centre)) + (-3 * h + 6 * h * j / 48) * t + 0.02 * h * n);
+    SurfaceProjector projector(s.mesh);
+    const FeatureLinePath path = snapFeatureLine(s.mesh, projectFeatureLine(s.mesh, projector, points, 5 * h), {});
+    std::vector<std::pair<int, int>> before;  // singularities with their index
+    for (int v : s.state.singularVertices) before.push_back({v, vertexIndex4(s.mesh, s.geometry, s.state.field, v)});
+    FeatureLineOptions o;
+    o.hard = hard;
+    FeatureLineResult r = applyFeatureLine(s, path, o);
+    ASSERT_TRUE(r.remesh.success) << (hard ? "hard: " : "soft: ") << r.remesh.message;
+    std::vector<char> inRegion(s.mesh.n_vertices(), 0);
+    for (int f : r.remesh.innerFaces)
+      for (auto v : OpenMesh::make_smart(s.mesh.face_handle(f), s.mesh).vertices()) inRegion[v.idx()] = 1;
+    const std::vector<double> toPath = edgeDistances(s.mesh, path.vertices, h);
+    int kept = 0;
+    for (auto [v, i4] : before) {
+      if (!inRegion[v] || toPath[v] <= h) continue;  // outside: untouched anyway; next to the line: may change
+      EXPECT_EQ(vertexIndex4(s.mesh, s.geometry, s.state.field, v), i4) << (hard ? "hard" : "soft") << " line: vertex " << v;
+      ++kept;
+    }
+    EXPECT_GE(kept, 2) << "the region of " << r.remesh.innerFaces.size() << " faces holds unrelated singularities";
+  }
+}
