@@ -9,6 +9,10 @@
 // extraction / validation / total, and the message. --sweep K: also move each of the
 // first K interior singularities (any index) by D target edges with the first radius,
 // and a split of a merged pair, and print how many succeeded (reliability).
+// --session-ops R1,R2,...: instead, every session operation (move, merge, split,
+// delete-pair, pin, soft line, hard line) as the CLI and viewer run it (a Session with
+// the cage stitched), on a fresh copy per run, at each radius (target edge lengths),
+// printing the region faces and the per-stage seconds.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,6 +29,7 @@
 #include "mesh/MeshIO.h"
 #include "quality/MapQuality.h"
 #include "session/Pipeline.h"
+#include "session/SessionFeatureLine.h"
 
 namespace {
 
@@ -33,7 +38,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K]\n");
+  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...]\n");
   return 2;
 }
 
@@ -45,6 +50,146 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+void printRun(const char* name, double radius, const LocalRemeshResult& m, double total) {
+  const LocalRemeshTimings& s = m.seconds;
+  std::printf("%-12s r=%4.1fh %7d %4s %5d | %6.3f %6.3f %6.3f %6.3f %7.3f %6.3f | %7.3f | %s\n", name, radius,
+              m.regionFaces, m.success ? "yes" : "no", m.grown, s.region, s.field, s.cut, s.param, s.extraction,
+              s.validation, total, m.message.c_str());
+}
+
+// The session operations at each radius (see the header comment).
+int runSessionOps(const TriMesh& input, int targetFaces, double distance, const std::vector<double>& radii) {
+  SessionSettings settings;
+  settings.targetFaces = targetFaces;
+  auto t = Clock::now();
+  const Session base = createSession(input, settings);
+  const TriMesh& mesh = base.mesh;
+  const SurfaceGeometry& g = base.geometry;
+  const double h = 1.0 / base.state.map.scale;
+  std::printf("session: %zu faces, %zu quads (%d non-quads), %zu singularities, target edge %.4g, %.2f s\n",
+              size_t(mesh.n_faces()), size_t(base.quads.n_faces()), base.state.nonQuadFaces,
+              base.state.singularVertices.size(), h, since(t));
+  auto index4 = [&](int v) { return vertexIndex4(mesh, g, base.state.field, v); };
+  std::vector<char> flippedVertex(mesh.n_vertices(), 0);
+  for (auto f : mesh.faces())
+    if (g.frames[f.idx()].area > 0 && uvSignedArea(mesh, base.state.map, f) <= 0)
+      for (auto v : f.vertices()) flippedVertex[v.idx()] = 1;
+  auto cleanAround = [&](int v, double radius) {
+    const std::vector<double> d = edgeDistances(mesh, v, radius);
+    for (size_t w = 0; w < d.size(); ++w)
+      if (d[w] <= radius && flippedVertex[w]) return false;
+    return true;
+  };
+  const double reach = (distance + 2 * *std::max_element(radii.begin(), radii.end())) * h;
+  // Pairs closer than `distance` target edges, among singularities in clean areas.
+  auto closestPair = [&](bool opposite) {
+    std::pair<int, int> best{-1, -1};
+    double bestDistance = std::numeric_limits<double>::infinity();
+    for (int v : base.state.singularVertices) {
+      if (g.boundaryVertex[v] || (!opposite && index4(v) != -1)) continue;
+      const std::vector<double> d = edgeDistances(mesh, v, distance * h);
+      for (int w : base.state.singularVertices) {
+        if (w == v || g.boundaryVertex[w] || !(d[w] < bestDistance)) continue;
+        if (opposite ? index4(v) + index4(w) != 0 : index4(w) != -1) continue;
+        if (!cleanAround(v, reach)) continue;
+        bestDistance = d[w], best = {v, w};
+      }
+    }
+    return best;
+  };
+  // A valence-5 singularity in a clean area and a regular vertex `distance` from it.
+  int moveFrom = -1, moveTo = -1;
+  for (int v : base.state.singularVertices) {
+    if (g.boundaryVertex[v] || index4(v) != -1 || !cleanAround(v, reach)) continue;
+    const std::vector<double> d = edgeDistances(mesh, v, (distance + 0.5) * h);
+    for (size_t w = 0; w < d.size() && moveTo < 0; ++w)
+      if (d[w] >= (distance - 0.5) * h && d[w] <= (distance + 0.5) * h && !g.boundaryVertex[w] && index4(int(w)) == 0)
+        moveFrom = v, moveTo = int(w);
+    if (moveTo >= 0) break;
+  }
+  // A line of 6 target edges along the field through a clean regular vertex.
+  int lineCentre = -1;
+  {
+    std::vector<double> clearance(mesh.n_vertices(), reach);
+    for (int v : base.state.singularVertices) {
+      const std::vector<double> d = edgeDistances(mesh, v, 4 * h);
+      for (size_t w = 0; w < d.size(); ++w) clearance[w] = std::min(clearance[w], d[w]);
+    }
+    for (size_t v = 0; v < mesh.n_vertices() && lineCentre < 0; v += 97)
+      if (!g.boundaryVertex[v] && clearance[v] >= 4 * h && cleanAround(int(v), reach)) lineCentre = int(v);
+  }
+  FeatureLinePath line;
+  if (lineCentre >= 0) {
+    auto c = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(lineCentre)), mesh);
+    const int f0 = c.faces().begin()->idx();
+    const Vec3 n = g.frames[f0].n;
+    const Vec3 dir = directionInFace(g.frames[f0], base.state.field.theta[f0]);
+    std::vector<Vec3> points;
+    for (int j = 0; j <= 48; ++j) points.push_back(mesh.point(c) + (-3 * h + 6 * h * j / 48) * dir + 0.02 * h * n);
+    SurfaceProjector projector(mesh);
+    line = snapFeatureLine(mesh, projectFeatureLine(mesh, projector, points, 5 * h), {});
+  }
+  std::printf("%-12s %7s %7s %4s %5s | %6s %6s %6s %6s %7s %6s | %7s |\n", "op", "radius", "faces", "ok", "grown",
+              "region", "field", "cut", "param", "extract", "valid", "total");
+  for (double radius : radii) {
+    auto edit = [&](const char* name, SingularityEditOptions o, Session* keep = nullptr) {
+      Session s = base;
+      o.corridorRadius = radius * h;
+      auto start = Clock::now();
+      SingularityEditResult r = editSingularities(s, o);
+      printRun(name, radius, r.remesh, since(start));
+      if (keep && r.remesh.success) *keep = std::move(s);
+      return r;
+    };
+    if (moveFrom >= 0) {
+      SingularityEditOptions o;
+      o.kind = SingularityEditKind::Move;
+      o.vertices = {moveFrom, moveTo};
+      edit("move", o);
+    }
+    const auto fives = closestPair(false);
+    if (fives.first >= 0) {
+      SingularityEditOptions o;
+      o.kind = SingularityEditKind::Merge;
+      o.vertices = {fives.first, fives.second};
+      Session merged;
+      SingularityEditResult m = edit("merge", o, &merged);
+      if (m.remesh.success) {
+        SingularityEditOptions sp;
+        sp.kind = SingularityEditKind::Split;
+        sp.vertices = {m.mergeAt};
+        sp.corridorRadius = radius * h;
+        auto start = Clock::now();
+        SingularityEditResult r = editSingularities(merged, sp);
+        printRun("split", radius, r.remesh, since(start));
+      }
+    }
+    const auto pair = closestPair(true);
+    if (pair.first >= 0) {
+      SingularityEditOptions o;
+      o.kind = SingularityEditKind::DeletePair;
+      o.vertices = {pair.first, pair.second};
+      edit("delete-pair", o);
+    }
+    {
+      SingularityEditOptions o;
+      o.kind = SingularityEditKind::Pin;
+      edit("pin", o);
+    }
+    if (!line.edges.empty())
+      for (bool hard : {false, true}) {
+        Session s = base;
+        FeatureLineOptions o;
+        o.hard = hard;
+        o.radius = radius * h;
+        auto start = Clock::now();
+        FeatureLineResult r = applyFeatureLine(s, line, o);
+        printRun(hard ? "hard line" : "soft line", radius, r.remesh, since(start));
+      }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -54,6 +199,7 @@ int main(int argc, char** argv) {
   double distance = 3;
   std::vector<double> radii = {2.5, 5};
   std::vector<std::string> ops = {"move", "merge"};
+  std::vector<double> sessionRadii;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
     const char* value = k + 1 < argc ? argv[k + 1] : nullptr;
@@ -64,6 +210,8 @@ int main(int argc, char** argv) {
     else if (arg == "--distance") distance = std::atof(value);
     else if (arg == "--sweep") sweep = std::atoi(value);
     else if (arg == "--ops") ops = split(value);
+    else if (arg == "--session-ops")
+      for (const std::string& r : split(value)) sessionRadii.push_back(std::atof(r.c_str()));
     else if (arg == "--radii") {
       radii.clear();
       for (const std::string& r : split(value)) radii.push_back(std::atof(r.c_str()));
@@ -72,6 +220,7 @@ int main(int argc, char** argv) {
   try {
     TriMeshLoad load = loadTriMesh(path);
     const TriMesh& mesh = load.mesh;
+    if (!sessionRadii.empty()) return runSessionOps(mesh, targetFaces, distance, sessionRadii);
     auto t = Clock::now();
     FieldStage stage = runFieldStage(mesh, {});
     const double fieldSeconds = since(t);
