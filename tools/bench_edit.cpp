@@ -80,58 +80,59 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
       if (d[w] <= radius && flippedVertex[w]) return false;
     return true;
   };
-  const double reach = (distance + 2 * *std::max_element(radii.begin(), radii.end())) * h;
-  // Pairs closer than `distance` target edges, among singularities in clean areas.
-  auto closestPair = [&](bool opposite) {
-    std::pair<int, int> best{-1, -1};
-    double bestDistance = std::numeric_limits<double>::infinity();
-    for (int v : base.state.singularVertices) {
-      if (g.boundaryVertex[v] || (!opposite && index4(v) != -1)) continue;
-      const std::vector<double> d = edgeDistances(mesh, v, distance * h);
-      for (int w : base.state.singularVertices) {
-        if (w == v || g.boundaryVertex[w] || !(d[w] < bestDistance)) continue;
-        if (opposite ? index4(v) + index4(w) != 0 : index4(w) != -1) continue;
-        if (!cleanAround(v, reach)) continue;
-        bestDistance = d[w], best = {v, w};
-      }
-    }
-    return best;
-  };
-  // A valence-5 singularity in a clean area and a regular vertex `distance` from it.
-  int moveFrom = -1, moveTo = -1;
-  for (int v : base.state.singularVertices) {
-    if (g.boundaryVertex[v] || index4(v) != -1 || !cleanAround(v, reach)) continue;
-    const std::vector<double> d = edgeDistances(mesh, v, (distance + 0.5) * h);
-    for (size_t w = 0; w < d.size() && moveTo < 0; ++w)
-      if (d[w] >= (distance - 0.5) * h && d[w] <= (distance + 0.5) * h && !g.boundaryVertex[w] && index4(int(w)) == 0)
-        moveFrom = v, moveTo = int(w);
-    if (moveTo >= 0) break;
-  }
-  // A line of 6 target edges along the field through a clean regular vertex.
-  int lineCentre = -1;
-  {
-    std::vector<double> clearance(mesh.n_vertices(), reach);
-    for (int v : base.state.singularVertices) {
-      const std::vector<double> d = edgeDistances(mesh, v, 4 * h);
-      for (size_t w = 0; w < d.size(); ++w) clearance[w] = std::min(clearance[w], d[w]);
-    }
-    for (size_t v = 0; v < mesh.n_vertices() && lineCentre < 0; v += 97)
-      if (!g.boundaryVertex[v] && clearance[v] >= 4 * h && cleanAround(int(v), reach)) lineCentre = int(v);
-  }
-  FeatureLinePath line;
-  if (lineCentre >= 0) {
-    auto c = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(lineCentre)), mesh);
-    const int f0 = c.faces().begin()->idx();
-    const Vec3 n = g.frames[f0].n;
-    const Vec3 dir = directionInFace(g.frames[f0], base.state.field.theta[f0]);
-    std::vector<Vec3> points;
-    for (int j = 0; j <= 48; ++j) points.push_back(mesh.point(c) + (-3 * h + 6 * h * j / 48) * dir + 0.02 * h * n);
-    SurfaceProjector projector(mesh);
-    line = snapFeatureLine(mesh, projectFeatureLine(mesh, projector, points, 5 * h), {});
-  }
   std::printf("%-12s %7s %7s %4s %5s | %6s %6s %6s %6s %7s %6s | %7s |\n", "op", "radius", "faces", "ok", "grown",
               "region", "field", "cut", "param", "extract", "valid", "total");
   for (double radius : radii) {
+    // The global map's folds within this reach of an operation would fail any local one.
+    const double reach = (distance + radius + 1) * h;
+    // Pairs closer than `distance` target edges, among singularities in clean areas.
+    auto closestPair = [&](bool opposite) {
+      std::pair<int, int> best{-1, -1};
+      double bestDistance = std::numeric_limits<double>::infinity();
+      for (int v : base.state.singularVertices) {
+        if (g.boundaryVertex[v] || (!opposite && index4(v) != -1)) continue;
+        const std::vector<double> d = edgeDistances(mesh, v, distance * h);
+        for (int w : base.state.singularVertices) {
+          if (w == v || g.boundaryVertex[w] || !(d[w] < bestDistance)) continue;
+          if (opposite ? index4(v) + index4(w) != 0 : index4(w) != -1) continue;
+          if (!cleanAround(v, reach)) continue;
+          bestDistance = d[w], best = {v, w};
+        }
+      }
+      return best;
+    };
+    // A valence-5 singularity in a clean area and a regular vertex `distance` from it.
+    int moveFrom = -1, moveTo = -1;
+    for (int v : base.state.singularVertices) {
+      if (g.boundaryVertex[v] || index4(v) != -1 || !cleanAround(v, reach)) continue;
+      const std::vector<double> d = edgeDistances(mesh, v, (distance + 0.5) * h);
+      for (size_t w = 0; w < d.size() && moveTo < 0; ++w)
+        if (d[w] >= (distance - 0.5) * h && d[w] <= (distance + 0.5) * h && !g.boundaryVertex[w] && index4(int(w)) == 0)
+          moveFrom = v, moveTo = int(w);
+      if (moveTo >= 0) break;
+    }
+    // A line of 6 target edges along the field through a clean regular vertex.
+    int lineCentre = -1;
+    {
+      std::vector<double> clearance(mesh.n_vertices(), reach);
+      for (int v : base.state.singularVertices) {
+        const std::vector<double> d = edgeDistances(mesh, v, 4 * h);
+        for (size_t w = 0; w < d.size(); ++w) clearance[w] = std::min(clearance[w], d[w]);
+      }
+      for (size_t v = 0; v < mesh.n_vertices() && lineCentre < 0; v += 97)
+        if (!g.boundaryVertex[v] && clearance[v] >= 4 * h && cleanAround(int(v), reach)) lineCentre = int(v);
+    }
+    FeatureLinePath line;
+    if (lineCentre >= 0) {
+      auto c = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(lineCentre)), mesh);
+      const int f0 = c.faces().begin()->idx();
+      const Vec3 n = g.frames[f0].n;
+      const Vec3 dir = directionInFace(g.frames[f0], base.state.field.theta[f0]);
+      std::vector<Vec3> points;
+      for (int j = 0; j <= 48; ++j) points.push_back(mesh.point(c) + (-3 * h + 6 * h * j / 48) * dir + 0.02 * h * n);
+      SurfaceProjector projector(mesh);
+      line = snapFeatureLine(mesh, projectFeatureLine(mesh, projector, points, 5 * h), {});
+    }
     auto edit = [&](const char* name, SingularityEditOptions o, Session* keep = nullptr) {
       Session s = base;
       o.corridorRadius = radius * h;
