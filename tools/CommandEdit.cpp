@@ -37,7 +37,7 @@ struct EditOptions {
   std::string merge, at, split, to;
   bool pin = false, unpin = false;
   std::string featureLine;
-  bool hard = false, clear = false;
+  bool hard = false, clear = false, freeSingularities = false;
   double radius = 0;
   bool json = false, quiet = false;
 };
@@ -196,6 +196,7 @@ Outcome runFeatureLineEdit(Session& session, const EditOptions& o, const Stroke&
   options.hard = o.hard;
   options.radius = o.radius > 0 ? o.radius : line.radius;
   options.keepConstraints = !o.clear;
+  options.keepSingularities = !o.freeSingularities;
   FeatureLineResult r = applyFeatureLine(session, path, options);
   Outcome out;
   out.kind = EditKind::FeatureLine;
@@ -234,6 +235,7 @@ int runEdit(const EditOptions& o) {
         "give exactly one operation (--move-singularity, --merge, --split, --delete-pair, --pin, --unpin, --feature-line)");
   if (o.hard && o.featureLine.empty()) throw std::invalid_argument("--hard goes with --feature-line");
   if (o.clear && o.featureLine.empty()) throw std::invalid_argument("--clear goes with --feature-line");
+  if (o.freeSingularities && o.featureLine.empty()) throw std::invalid_argument("--free-singularities goes with --feature-line");
   if (!o.at.empty() && o.merge.empty()) throw std::invalid_argument("--at goes with --merge");
   if (!o.to.empty() && o.split.empty()) throw std::invalid_argument("--to goes with --split");
   if (!o.exportPath.empty() && !isSupportedMeshExtension(o.exportPath))
@@ -301,6 +303,9 @@ void addEditCommand(CLI::App& app, RunFunction& run) {
   cmd->add_flag("--hard", o->hard, "--feature-line: its edges also on iso-lines of the map (a chain of cage edges)");
   auto keep = cmd->add_flag("--keep", "--feature-line: keep the region's earlier stroke constraints (default)");
   cmd->add_flag("--clear", o->clear, "--feature-line: clear the region's earlier stroke constraints first")->excludes(keep);
+  cmd->add_flag("--free-singularities", o->freeSingularities,
+                "--feature-line: the line may move or cancel any singularity of its region (default: only those within one "
+                "target edge of it)");
   std::vector<CLI::Option*> ops = {move, merge, split, pair, pin, unpin, line};
   for (CLI::Option* a : ops)
     for (CLI::Option* b : ops)

@@ -12,7 +12,8 @@
 // --session-ops R1,R2,...: instead, every session operation (move, merge, split,
 // delete-pair, pin, soft line, hard line) as the CLI and viewer run it (a Session with
 // the cage stitched), on a fresh copy per run, at each radius (target edge lengths),
-// printing the region faces and the per-stage seconds.
+// printing the region faces and the per-stage seconds; --line-keep 0: lines may
+// change any singularity of their region (FeatureLineOptions::keepSingularities off).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -58,7 +59,8 @@ void printRun(const char* name, double radius, const LocalRemeshResult& m, doubl
 }
 
 // The session operations at each radius (see the header comment).
-int runSessionOps(const TriMesh& input, int targetFaces, double distance, const std::vector<double>& radii) {
+int runSessionOps(const TriMesh& input, int targetFaces, double distance, const std::vector<double>& radii,
+                  bool keepSingularities) {
   SessionSettings settings;
   settings.targetFaces = targetFaces;
   auto t = Clock::now();
@@ -183,6 +185,7 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
         FeatureLineOptions o;
         o.hard = hard;
         o.radius = radius * h;
+        o.keepSingularities = keepSingularities;
         auto start = Clock::now();
         FeatureLineResult r = applyFeatureLine(s, line, o);
         printRun(hard ? "hard line" : "soft line", radius, r.remesh, since(start));
@@ -201,6 +204,7 @@ int main(int argc, char** argv) {
   std::vector<double> radii = {2.5, 5};
   std::vector<std::string> ops = {"move", "merge"};
   std::vector<double> sessionRadii;
+  bool lineKeep = true;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
     const char* value = k + 1 < argc ? argv[k + 1] : nullptr;
@@ -211,6 +215,7 @@ int main(int argc, char** argv) {
     else if (arg == "--distance") distance = std::atof(value);
     else if (arg == "--sweep") sweep = std::atoi(value);
     else if (arg == "--ops") ops = split(value);
+    else if (arg == "--line-keep") lineKeep = std::atoi(value) != 0;
     else if (arg == "--session-ops")
       for (const std::string& r : split(value)) sessionRadii.push_back(std::atof(r.c_str()));
     else if (arg == "--radii") {
@@ -221,7 +226,7 @@ int main(int argc, char** argv) {
   try {
     TriMeshLoad load = loadTriMesh(path);
     const TriMesh& mesh = load.mesh;
-    if (!sessionRadii.empty()) return runSessionOps(mesh, targetFaces, distance, sessionRadii);
+    if (!sessionRadii.empty()) return runSessionOps(mesh, targetFaces, distance, sessionRadii, lineKeep);
     auto t = Clock::now();
     FieldStage stage = runFieldStage(mesh, {});
     const double fieldSeconds = since(t);
