@@ -278,3 +278,44 @@ TEST(FeatureLoop, FeatureLinesKeepTheSingularitiesOfTheirRegionNotNextToThem) {
     EXPECT_GE(kept, 2) << "the region of " << r.remesh.innerFaces.size() << " faces holds unrelated singularities";
   }
 }
+
+TEST(FeatureLoop, EraserRemovesTheHardLinesOfItsRegionAndUndoBringsThemBack) {
+  SessionSettings settings;
+  settings.targetFaces = 1000;
+  Session s = createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
+  const double h = 1.0 / s.state.map.scale;
+  const int centre = nearestVertex(s.mesh, Vec3(0.47, 0.05, -0.1));
+  const int f0 = OpenMesh::make_smart(s.mesh.vertex_handle(centre), s.mesh).faces().begin()->idx();
+  const Vec3 n = s.geometry.frames[f0].n;
+  const Vec3 t = directionInFace(s.geometry.frames[f0], s.state.field.theta[f0]);
+  std::vector<Vec3> points;
+  for (int j = 0; j <= 48; ++j)
+    points.push_back(s.mesh.point(s.mesh.vertex_handle(centre)) + (-3 * h + 6 * h * j / 48) * t + 0.02 * h * n);
+  SurfaceProjector projector(s.mesh);
+  const FeatureLinePath path = snapFeatureLine(s.mesh, projectFeatureLine(s.mesh, projector, points, 5 * h), {});
+  FeatureLineOptions o;
+  o.hard = true;
+  ASSERT_TRUE(applyFeatureLine(s, path, o).remesh.success);
+  ASSERT_EQ(s.state.constraints.lineEdges(), static_cast<int>(path.edges.size()));
+  const LocalState withLine = s.state;
+  // The eraser over the middle of the line: its region holds the whole line.
+  BrushOptions erase;
+  erase.kind = BrushKind::Erase;
+  BrushResult r = applyBrush(s, projectStroke(s.mesh, projector, points), erase);
+  ASSERT_TRUE(r.remesh.success) << r.remesh.message;
+  EXPECT_EQ(r.clearedLineEdges, static_cast<int>(path.edges.size()));
+  EXPECT_EQ(s.state.constraints.lineEdges(), 0);
+  EXPECT_EQ(s.state.constraints.count(ConstraintSource::FeatureLine), 0) << "the line's directions go with it";
+  MapQuality q = measureMapQuality(s.mesh, s.state.map, s.state.singularVertices);
+  EXPECT_LE(q.seamlessResidual, 1e-9);
+  EXPECT_EQ(q.flipped, 0);
+  for (auto f : s.quads.faces()) EXPECT_EQ(s.quads.valence(f), 4u);
+  ASSERT_TRUE(undo(s));
+  EXPECT_TRUE(identicalStates(s.state, withLine));
+  // With clearLines off the eraser keeps the line.
+  erase.clearLines = false;
+  BrushResult kept = applyBrush(s, projectStroke(s.mesh, projector, points), erase);
+  ASSERT_TRUE(kept.remesh.success) << kept.remesh.message;
+  EXPECT_EQ(kept.clearedLineEdges, 0);
+  EXPECT_EQ(s.state.constraints.lineEdges(), static_cast<int>(path.edges.size()));
+}

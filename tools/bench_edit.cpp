@@ -56,6 +56,7 @@ void printRun(const char* name, double radius, const LocalRemeshResult& m, doubl
   std::printf("%-12s r=%4.1fh %7d %4s %5d | %6.3f %6.3f %6.3f %6.3f %7.3f %6.3f | %7.3f | %s\n", name, radius,
               m.regionFaces, m.success ? "yes" : "no", m.grown, s.region, s.field, s.cut, s.param, s.extraction,
               s.validation, total, m.message.c_str());
+  if (m.success && m.cagePatch.global) std::printf("             (the stitch fell back to the global extraction)\n");
 }
 
 // The session operations at each radius (see the header comment).

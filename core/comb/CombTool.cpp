@@ -48,6 +48,18 @@ BrushResult applyBrush(const TriMesh& mesh, const SurfaceGeometry& geometry, Loc
   // Clearing User (and soft feature line) constraints only: done on a copy, so a
   // rolled-back operation leaves `state` (constraints included) exactly as it was.
   LocalState next = state;
+  if (options.kind == BrushKind::Erase && options.clearLines && !next.constraints.lineEdge.empty()) {
+    std::vector<char>& iso = remesh.param.miq.featureEdges;  // the global map's iso-lines hold them too
+    const std::vector<char>& sharp = next.constraints.featureEdge;
+    for (int f : result.region.faces)
+      for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
+        const int e = h.edge().idx();
+        if (!next.constraints.lineEdge[e]) continue;
+        next.constraints.lineEdge[e] = 0;
+        ++result.clearedLineEdges;
+        if (e < static_cast<int>(iso.size()) && !(e < static_cast<int>(sharp.size()) && sharp[e])) iso[e] = 0;
+      }
+  }
   result.clearedConstraints = clearBrushConstraints(mesh, next.constraints, result.region.faces);
   result.remesh = localRemesh(mesh, geometry, next, remesh);
   if (result.remesh.success) state = std::move(next);

@@ -3,7 +3,9 @@
 // (LocalRemesh: validate, grow, or roll back with a message) on the stroke's region:
 // - comb: the stroke's per-face directions become User constraints; the region's
 //   earlier User constraints are kept (and replaced only on the same face) or cleared;
-// - erase: the region's User constraints are cleared;
+// - erase: the region's User constraints are cleared, and (clearLines) the hard
+//   feature lines through it: their edges stop being iso-lines, their faces' directions
+//   go with them;
 // - reparameterize: the region is recomputed without changing any constraint.
 // Only User (and soft FeatureLine) constraints are ever cleared: boundary, feature and
 // curvature constraints come from the geometry and would be asked for again by the
@@ -27,6 +29,7 @@ struct BrushOptions {
   double radius = 0;             // <= 0: defaultStrokeRadius(1 / map scale)
   bool keepConstraints = true;   // comb: keep the region's earlier User constraints
   int k = 5;                     // regression neighbours on each side
+  bool clearLines = true;        // erase: also remove the hard line edges of the region's faces
   // param.miq: the global map's options. innerFaces / directions / clearInnerConstraints
   // are set by the brush.
   LocalRemeshOptions remesh;
@@ -38,6 +41,7 @@ struct BrushResult {
   std::vector<SampleDirection> sampleDirections;
   std::vector<FaceDirection> directions;  // comb: the new constraints
   int clearedConstraints = 0;             // User constraints removed from the region
+  int clearedLineEdges = 0;               // erase: hard line edges removed
   LocalRemeshResult remesh;               // success / rolledBack / grown / message / seconds
 };
 
