@@ -1,6 +1,6 @@
 // quadcage edit SESSION --move-singularity A B | --merge V1,V2,... [--at V] |
 // --split V [--to A,B] | --delete-pair A B | --pin | --unpin | --feature-line LINE.json
-// [--hard]: one operation on a saved session (issue 9): on its singularities, each a
+// [--hard] [--free-singularities]: one operation on a saved session (issue 9): on its singularities, each a
 // local remeshing operation with index targets (edit/SingularityEdit.h), or a drawn
 // feature line (comb/FeatureLine.h), that validates, grows and retries, or rolls back. A vertex is an id or a point "x,y,z" snapped to the nearest mesh vertex (in a
 // list, points are separated by ';'). Every input is read and checked before any
