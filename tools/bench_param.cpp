@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
       std::printf("cancelled %zu pairs closer than %.2f h (%zu vertices targeted 0, %s solve; %d same-sign, %d anchored "
                   "close pairs left)%s%s: %d -> %d singularities, re-solve %.3f s\n",
                   c.plan.pairs.size(), cancelDistance, c.plan.zeroTargets.size(), globalCancel ? "global" : "local",
-                  c.plan.closeSameSignPairs, c.plan.closeAnchoredPairs, c.applied ? "" : " NOT APPLIED: ",
+                  c.plan.closeSameSignPairs, c.plan.closeAnchoredPairs, c.applied || c.plan.pairs.empty() ? "" : " NOT APPLIED: ",
                   c.message.c_str(), c.singularitiesBefore, c.singularitiesAfter, c.seconds);
     }
     for (int r = 0; r < repeat; ++r) {
