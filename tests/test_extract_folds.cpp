@@ -300,9 +300,10 @@ void expectValidCage(const FoldedRun& run, const std::string& what) {
 TEST(RemeshFolds, SamplesWithFoldedMapsGiveValidCages) {
   // Before the cycle repair: spot @500 had 2 non-quads and 2 holes (3 flipped triangles
   // around cones the map winds the wrong way), fertility @2000 2 non-quads (1 flip).
-  // camelhead @2000 (an open surface): 4 non-quads (2 flips).
+  // camelhead @2000 (an open surface): 4 non-quads (2 flips). Fertility @2000 no longer
+  // folds since the singular pairs are separated before the stiffening: @1000 does (1 flip).
   for (auto [file, faces] :
-       {std::pair<const char*, int>{"spot.obj", 500}, {"fertility.obj", 2000}, {"camelhead.obj", 2000}}) {
+       {std::pair<const char*, int>{"spot.obj", 500}, {"fertility.obj", 1000}, {"camelhead.obj", 2000}}) {
     FoldedRun run = remeshSample(file, faces);
     const std::string what = std::string(file) + " @" + std::to_string(faces);
     EXPECT_GT(run.map.miq.flipped, 0) << what << ": the map no longer folds; pick another sample";
