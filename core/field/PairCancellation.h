@@ -3,7 +3,10 @@
 // few target quad edges (D h) are cancelled. At the map's resolution such a dipole is
 // not a feature of the field but noise: the two cones round onto one or two grid
 // points, the faces between them fold, and no stiffening undoes it (armadillo at 2000
-// quads: 94 flips left with 220 singularities, 22 with the close pairs cancelled).
+// quads: 123 flipped or degenerate triangles left with 220 singularities, 9 with the
+// pairs closer than 3 h cancelled, 90 left). The price: fewer cones where the surface
+// curves a lot, so the cage deviates more (its Hausdorff distance doubled there, and on
+// spot and fertility it grew too), which is why the CLI leaves it off by default.
 //
 // Cancelling a pair puts index target 0 (FieldConstraints::indexTargets) on every
 // interior vertex of the ball around it (centre the midpoint, radius max(d, h)):
