@@ -1,6 +1,7 @@
 #include "CagePipeline.h"
 
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 
 namespace quadcage::cli {
@@ -20,9 +21,11 @@ void addCageScaleOptions(CLI::App& cmd, CageScale& scale, const std::string& fea
 }
 
 void addCancelPairsOptions(CLI::App& cmd, double& cancelPairs) {
+  char current[32];
+  std::snprintf(current, sizeof current, "%g", cancelPairs);
   auto cancel = cmd.add_option("--cancel-pairs", cancelPairs,
-                               "Cancel opposite singularity pairs closer than D target edge lengths (default " +
-                                   std::to_string(cancelPairs) + ", 0 off)")
+                               std::string("Cancel opposite singularity pairs closer than D target edge lengths (default ") +
+                                   current + ", 0 off)")
                     ->check(CLI::NonNegativeNumber);
   cmd.add_flag_callback("--no-cancel-pairs", [&cancelPairs] { cancelPairs = 0; }, "Keep every singularity of the field")
       ->excludes(cancel);
