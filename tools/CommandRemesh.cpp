@@ -119,6 +119,7 @@ int runRemesh(const RemeshOptions& o) {
   nlohmann::json mapJson, secondsJson;
   double edgeLength = 0;
   size_t singularities = 0;
+  std::vector<int> singularVertexList;
   double secondsMap = 0;
   if (o.method == "smooth") {
     // Feature alignment in the smooth schedule is measured worse than none (see
@@ -150,6 +151,7 @@ int runRemesh(const RemeshOptions& o) {
     gridMap = f.map;
     edgeLength = r.edgeLength;
     singularities = f.singularVertices.size();
+    singularVertexList.assign(f.singularVertices.begin(), f.singularVertices.end());
     mapJson = {{"method", "smooth"},
                {"flipped", mapQuality.flipped},
                {"flipped_before_repair", f.flippedBeforeRepair},
@@ -191,6 +193,7 @@ int runRemesh(const RemeshOptions& o) {
     gridMap = map.map;
     edgeLength = map.edgeLength;
     singularities = stage.singularVertices.size();
+    singularVertexList.assign(stage.singularVertices.begin(), stage.singularVertices.end());
     mapJson = {{"method", "miq"},
                {"flipped", mapQuality.flipped},
                {"flipped_before_stiffening", map.flippedBeforeStiffening},
@@ -224,6 +227,7 @@ int runRemesh(const RemeshOptions& o) {
                              std::to_string(quads.report.defectTriangles.size()) + " defect triangles)");
 
   const auto& rs = quads.report.stats;
+  const IrregularVertexOrigin irregular = classifyIrregularVertices(load.mesh, quads, singularVertexList);
   secondsJson["extract"] = secondsExtract;
   secondsJson["quality"] = secondsQuality;
   nlohmann::json j = {{"file", o.input},
@@ -235,6 +239,10 @@ int runRemesh(const RemeshOptions& o) {
                       {"map", mapJson},
                       {"extraction", extractionJson(rs, quads.report.defectTriangles.size(), quads.report.repairedTriangles.size())},
                       {"quality", qualityJson(quality)},
+                      {"irregular_origin",
+                       {{"at_singularities", irregular.atSingularities},
+                        {"near_repairs", irregular.nearRepairs},
+                        {"elsewhere", irregular.elsewhere}}},
                       {"seconds", secondsJson}};
   if (!o.session.empty()) {
     t = Clock::now();

@@ -72,4 +72,39 @@ QuadExtractionStage runQuadExtraction(const TriMesh& mesh, const IntegerGridMap&
   return stage;
 }
 
+IrregularVertexOrigin classifyIrregularVertices(const TriMesh& mesh, const QuadExtractionStage& quads,
+                                                const std::vector<int>& singularVertices) {
+  std::vector<char> singular(mesh.n_vertices(), 0), repaired(mesh.n_faces(), 0);
+  for (int v : singularVertices)
+    if (v >= 0 && v < static_cast<int>(mesh.n_vertices())) singular[v] = 1;
+  for (int t : quads.report.repairedTriangles)
+    if (t >= 0 && t < static_cast<int>(mesh.n_faces())) repaired[t] = 1;
+  // Triangles of the element a cage vertex lies on.
+  auto nearRepair = [&](extract::GridVertexKind kind, int element) {
+    if (kind == extract::GridVertexKind::Face) return repaired[element] != 0;
+    if (kind == extract::GridVertexKind::Edge) {
+      auto h = OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(element / 3)), mesh).halfedge();
+      bool any = repaired[element / 3] != 0;
+      for (auto g : {h, h.next(), h.prev()})
+        if (!g.opp().is_boundary()) any = any || repaired[g.opp().face().idx()] != 0;
+      return any;
+    }
+    for (auto f : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(element)), mesh).faces())
+      if (repaired[f.idx()]) return true;
+    return false;
+  };
+  IrregularVertexOrigin origin;
+  const auto& report = quads.report;
+  for (auto v : quads.quads.vertices()) {
+    if (quads.quads.is_boundary(v) || quads.quads.valence(v) == 4 || v.idx() >= static_cast<int>(report.vertexKind.size()))
+      continue;
+    const auto kind = report.vertexKind[v.idx()];
+    const int element = report.vertexElement[v.idx()];
+    if (kind == extract::GridVertexKind::Vertex && singular[element]) ++origin.atSingularities;
+    else if (nearRepair(kind, element)) ++origin.nearRepairs;
+    else ++origin.elsewhere;
+  }
+  return origin;
+}
+
 }  // namespace quadcage

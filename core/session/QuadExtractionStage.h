@@ -22,4 +22,14 @@ extract::ExtractionInput makePatchExtractionInput(const TriMesh& mesh, const Int
 QuadExtractionStage runQuadExtraction(const TriMesh& mesh, const IntegerGridMap& map,
                                       const extract::ExtractionOptions& options = {});
 
+// Where a cage's interior irregular vertices (valence != 4) come from: at a field
+// singularity (a grid point on a singular mesh vertex), next to the triangles the
+// extraction repaired (polygon repair, collapsed or removed triangles: the valence there
+// follows the repair), or elsewhere (neither: an extraction or map defect).
+struct IrregularVertexOrigin {
+  int atSingularities = 0, nearRepairs = 0, elsewhere = 0;
+};
+IrregularVertexOrigin classifyIrregularVertices(const TriMesh& mesh, const QuadExtractionStage& quads,
+                                                const std::vector<int>& singularVertices);
+
 }  // namespace quadcage
