@@ -101,8 +101,7 @@ double distance(const std::array<double, 3>& p, const std::array<double, 3>& q) 
 }  // namespace
 
 PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
-                                       const std::vector<std::array<double, 3>>& positions, int maxPath,
-                                       const std::vector<char>& keepValence) {
+                                       const std::vector<std::array<double, 3>>& positions, int maxPath) {
   PolygonRepairStats stats;
   auto touch = [&](const std::vector<int>& cycle) {
     stats.touchedVertices.insert(stats.touchedVertices.end(), cycle.begin(), cycle.end());
@@ -164,36 +163,8 @@ PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
     ++stats.mergedOddPairs;
   }
 
-  // Vertex degrees in the cycle graph (undirected edges), for choosing diagonals.
-  std::map<int, int> degree;
-  std::set<int> onBoundary;  // an edge without its reverse: a regular vertex there has 3
-  {
-    std::set<Edge> undirected;
-    for (const auto& [edge, c] : set.owner) {
-      undirected.insert({std::min(edge.first, edge.second), std::max(edge.first, edge.second)});
-      if (!set.owner.count({edge.second, edge.first})) {
-        onBoundary.insert(edge.first);
-        onBoundary.insert(edge.second);
-      }
-    }
-    for (const auto& [a, b] : undirected) {
-      ++degree[a];
-      ++degree[b];
-    }
-  }
-  // A diagonal raises both ends' valence: an end below the regular valence (4, or 3 on a
-  // boundary) comes closer to it, one at it or above, or on a cone, moves away
-  // (armadillo@2000: 51 of 236 irregular vertices were next to repairs with the shortest
-  // diagonal alone).
-  auto valenceCost = [&](int v) {
-    if (v < static_cast<int>(keepValence.size()) && keepValence[v]) return 1;
-    const int d = degree.count(v) ? degree[v] : 0;
-    const int regular = onBoundary.count(v) ? 3 : 4;
-    return d < regular ? -1 : 1;
-  };
-
-  // Even polygons: a quad cut off by a diagonal three corners apart that is not an edge
-  // yet (the one that best evens the valences, then the shortest), until a quad is left.
+  // Even polygons: a quad cut off by the shortest diagonal three corners apart that is
+  // not an edge yet, until a quad is left.
   const int count = static_cast<int>(cycles.size());
   for (int c = 0; c < count; ++c) {
     while (cycles[c].size() > 4 && cycles[c].size() % 2 == 0 && simple(cycles[c])) {
@@ -201,16 +172,13 @@ PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
       const size_t n = cycle.size();
       int best = -1;
       double bestLength = 0;
-      int bestCost = 0;
       for (size_t i = 0; i < n; ++i) {
         const int a = cycle[i], b = cycle[(i + 3) % n];
         if (set.hasEdge(a, b)) continue;
         const double length = distance(positions[a], positions[b]);
-        const int cost = valenceCost(a) + valenceCost(b);
-        if (best < 0 || cost < bestCost || (cost == bestCost && length < bestLength)) {
+        if (best < 0 || length < bestLength) {
           best = static_cast<int>(i);
           bestLength = length;
-          bestCost = cost;
         }
       }
       if (best < 0) break;
@@ -221,8 +189,6 @@ PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
       set.unindex(c);
       cycles[c] = std::move(rest);
       set.index(c);
-      ++degree[quad.front()];
-      ++degree[quad.back()];
       cycles.push_back(std::move(quad));
       set.index(static_cast<int>(cycles.size()) - 1);
       ++stats.splitDiagonals;

@@ -23,10 +23,7 @@ struct PolygonRepairStats {
 // `positions`: per vertex id, for choosing the shortest diagonals. A diagonal that is
 // already an edge of another cycle is never added (it would be a non-manifold edge).
 // Odd polygons are paired across at most `maxPath` shared edges.
-// `keepValence` (per vertex id, optional): vertices whose valence is the map's (grid
-// points on cones), which diagonals avoid where another choice exists.
 PolygonRepairStats quadrangulateCycles(std::vector<std::vector<int>>& cycles,
-                                       const std::vector<std::array<double, 3>>& positions, int maxPath = 8,
-                                       const std::vector<char>& keepValence = {});
+                                       const std::vector<std::array<double, 3>>& positions, int maxPath = 8);
 
 }  // namespace quadcage::extract

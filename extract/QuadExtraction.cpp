@@ -235,11 +235,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
     if (!touched.empty()) {
       std::vector<std::array<double, 3>> positions(n);
       for (int q = 0; q < n; ++q) positions[q] = grid.vertices[q].position;
-      // Grid points on cones keep the valence the map gives them where possible.
-      std::vector<char> onCone(n, 0);
-      for (int q = 0; q < n; ++q)
-        onCone[q] = grid.vertices[q].kind == GridVertexKind::Vertex && mesh.singular[grid.vertices[q].element];
-      const PolygonRepairStats repair = quadrangulateCycles(cycles, positions, 8, onCone);
+      const PolygonRepairStats repair = quadrangulateCycles(cycles, positions);
       stats.removedSpurs += repair.removedSpurs;
       stats.mergedOddPolygons += repair.mergedOddPairs;
       stats.splitDiagonals += repair.splitDiagonals;
