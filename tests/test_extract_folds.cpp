@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <random>
 #include <set>
 
 #include "PolygonRepair.h"
@@ -322,4 +323,95 @@ TEST(RemeshFolds, SamplesWithFoldedMapsGiveValidCages) {
                 run.quads.report.stats.mergedOddPolygons, run.quads.report.stats.splitDiagonals,
                 run.quads.report.repairedTriangles.size());
   }
+}
+
+// ---- collinear (zero-area) map triangles ----
+
+namespace {
+
+// The 2 x 2 cells of [0,2]^2 (uv = xy), with the cell [1,2] x [0,1] fanned around an
+// extra vertex q (index 9) at 3D `qPosition` and uv `qUv`.
+extract::ExtractionInput fannedCells(std::array<double, 3> qPosition, std::array<double, 2> qUv) {
+  extract::ExtractionInput input;
+  for (int y = 0; y <= 2; ++y)
+    for (int x = 0; x <= 2; ++x) input.positions.push_back({double(x), double(y), 0});
+  input.positions.push_back(qPosition);
+  auto id = [](int x, int y) { return 3 * y + x; };
+  const int q = 9;
+  input.triangles = {{id(0, 0), id(1, 0), id(1, 1)}, {id(0, 0), id(1, 1), id(0, 1)},
+                     {id(0, 1), id(1, 1), id(1, 2)}, {id(0, 1), id(1, 2), id(0, 2)},
+                     {id(1, 1), id(2, 1), id(2, 2)}, {id(1, 1), id(2, 2), id(1, 2)},
+                     {id(1, 0), id(2, 0), q},        {id(2, 0), id(2, 1), q},
+                     {id(2, 1), id(1, 1), q},        {id(1, 1), id(1, 0), q}};
+  for (const auto& t : input.triangles) {
+    std::array<std::array<double, 2>, 3> uv;
+    for (int k = 0; k < 3; ++k)
+      uv[k] = t[k] == q ? qUv : std::array<double, 2>{input.positions[t[k]][0], input.positions[t[k]][1]};
+    input.cornerUv.push_back(uv);
+  }
+  return input;
+}
+
+void expectFourUnitCells(const extract::QuadExtractionResult& r, const std::string& what) {
+  EXPECT_TRUE(r.clean()) << what;
+  ASSERT_EQ(r.faces.size(), 4u) << what;
+  for (const auto& f : r.faces) {
+    ASSERT_EQ(f.size(), 4u) << what;
+    for (size_t k = 0; k < 4; ++k) {
+      const auto &a = r.positions[f[k]], &b = r.positions[f[(k + 1) % 4]];
+      EXPECT_NEAR(std::hypot(a[0] - b[0], a[1] - b[1]), 1.0, 1e-12) << what;
+    }
+  }
+  EXPECT_EQ(r.positions.size(), 9u) << what;
+  EXPECT_EQ(r.stats.degenerateTriangles, 0) << what;  // after the removal
+}
+
+}  // namespace
+
+TEST(QuadExtractionCollinear, InteriorSliverIsFlippedAway) {
+  // q lies on the interior edge (1,1)-(2,1) in uv (between its ends) but off it in 3D:
+  // the triangle (2,1), (1,1), q has zero area. Flipping that edge with the cell above
+  // gives two positive triangles; the four unit cells come out exactly, also when every
+  // triangle has its own chart (the far corner is taken across by the edge's automorphism).
+  const extract::ExtractionInput input = fannedCells({1.5, 0.9, 0}, {1.5, 1.0});
+  extract::ExtractionOptions keep;
+  keep.removeCollinearTriangles = false;
+  const auto before = extractQuads(input, keep);
+  EXPECT_EQ(before.stats.degenerateTriangles, 1);
+  EXPECT_FALSE(before.clean());
+  const auto after = extractQuads(input);
+  expectFourUnitCells(after, "flip");
+  EXPECT_EQ(after.stats.collinearFlips, 1);
+  EXPECT_EQ(after.stats.collinearDropped, 0);
+  EXPECT_EQ(after.repairedTriangles, (std::vector<int>{4, 8}));  // the sliver and the cell above
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    extract::ExtractionInput scrambled = input;
+    std::mt19937 random(seed);
+    std::uniform_int_distribution<int> turn(0, 3), shift(-5, 5);
+    for (auto& tri : scrambled.cornerUv) {
+      const int k = turn(random);
+      const double tu = shift(random), tv = shift(random);
+      for (auto& uv : tri) {
+        std::array<double, 2> r = uv;
+        for (int i = 0; i < k; ++i) r = {-r[1], r[0]};
+        uv = {r[0] + tu, r[1] + tv};
+      }
+    }
+    expectFourUnitCells(extractQuads(scrambled), "flip, seed " + std::to_string(seed));
+  }
+}
+
+TEST(QuadExtractionCollinear, BoundarySliverIsDroppedAndTheBoundaryFollowsTheMap) {
+  // q is interior in 3D, a tenth of a cell from the boundary edge (1,0)-(2,0), and the map
+  // puts it onto that edge (as the rounding does to cones next to a hole). The sliver
+  // (1,0), (2,0), q is dropped: q becomes a boundary vertex and the cells are exact.
+  const extract::ExtractionInput input = fannedCells({1.5, 0.1, 0}, {1.5, 0.0});
+  extract::ExtractionOptions keep;
+  keep.removeCollinearTriangles = false;
+  const auto before = extractQuads(input, keep);
+  EXPECT_EQ(before.stats.degenerateTriangles, 1);
+  const auto after = extractQuads(input);
+  expectFourUnitCells(after, "drop");
+  EXPECT_EQ(after.stats.collinearDropped, 1);
+  EXPECT_EQ(after.repairedTriangles, (std::vector<int>{6}));
 }

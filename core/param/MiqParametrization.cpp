@@ -531,7 +531,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   const int maxSeparationPasses = 3;
   int passes = 0;
   firstIntegerMap(true);
-  while (passes < maxSeparationPasses && separateAndResolve(false)) ++passes;
+  while (options.separateBeforeStiffening && passes < maxSeparationPasses && separateAndResolve(false)) ++passes;
   stiffenIntegerMap();
   while (passes < maxSeparationPasses && separateAndResolve(true)) {
     ++passes;

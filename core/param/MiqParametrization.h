@@ -43,6 +43,9 @@ struct MiqOptions {
   // Singular pairs on one grid point already in the (stiffened) relaxed map separated
   // before the first rounding (param/SingularSeparation.h).
   bool separateOnRelaxedMap = true;
+  // Collapsed pairs of the first integer map separated before its stiffening (faster:
+  // one stiffening instead of one per pass) or only after it, each pass stiffened.
+  bool separateBeforeStiffening = false;
   int stiffeningRounds = 5;   // then: solves with raised weights while triangles are flipped
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
