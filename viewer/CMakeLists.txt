@@ -11,16 +11,13 @@ add_executable(quadcage-viewer
   LoadedMesh.cpp
   SubdivisionPreview.cpp
   FieldData.cpp
-  FieldPreview.cpp
   FieldRenderer.cpp
   ParamData.cpp
-  ParamPreview.cpp
   ParamRenderer.cpp
   SmoothOptimizerData.cpp
   SmoothOptimizer.cpp
   OverlayGL.cpp
   CageData.cpp
-  RemeshPreview.cpp
   CageRenderer.cpp
   Offscreen.cpp
   Scene.cpp
