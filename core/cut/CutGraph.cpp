@@ -1,89 +1,19 @@
 #include "cut/CutGraph.h"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
-#include <queue>
 
+#include "cut/DualSpanningTree.h"
+#include "cut/EdgePathSearch.h"
 #include "mesh/UnionFind.h"
 
 namespace quadcage {
-
-namespace {
-
-// Dual spanning tree by BFS from one seed per component; returns per edge whether the
-// tree crosses it.
-std::vector<char> dualSpanningTree(const TriMesh& mesh, const CutGraphOptions& options) {
-  const size_t nf = mesh.n_faces();
-  std::vector<char> inTree(mesh.n_edges(), 0);
-  std::vector<int> component(nf, -1);
-  // Components first (to pick central seeds).
-  int components = 0;
-  std::vector<int> stack;
-  for (size_t s = 0; s < nf; ++s) {
-    if (component[s] >= 0) continue;
-    component[s] = components;
-    stack.assign(1, static_cast<int>(s));
-    while (!stack.empty()) {
-      int f = stack.back();
-      stack.pop_back();
-      for (auto g : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).faces())
-        if (component[g.idx()] < 0) {
-          component[g.idx()] = components;
-          stack.push_back(g.idx());
-        }
-    }
-    ++components;
-  }
-  std::vector<Vec3> centroidSum(components, Vec3(0, 0, 0));
-  std::vector<int> count(components, 0);
-  std::vector<Vec3> faceCentroid(nf);
-  for (auto f : mesh.faces()) {
-    Vec3 c(0, 0, 0);
-    for (auto v : f.vertices()) c += mesh.point(v);
-    faceCentroid[f.idx()] = c / 3.0;
-    centroidSum[component[f.idx()]] += c / 3.0;
-    ++count[component[f.idx()]];
-  }
-  std::vector<int> seed(components, -1);
-  std::vector<double> best(components, std::numeric_limits<double>::infinity());
-  for (size_t f = 0; f < nf; ++f) {
-    int c = component[f];
-    double d = (faceCentroid[f] - centroidSum[c] / count[c]).sqrnorm();
-    if (d < best[c]) {
-      best[c] = d;
-      seed[c] = static_cast<int>(f);
-    }
-  }
-  if (options.seedFace >= 0 && static_cast<size_t>(options.seedFace) < nf) seed[component[options.seedFace]] = options.seedFace;
-  std::vector<char> visited(nf, 0);
-  std::queue<int> queue;
-  for (int c = 0; c < components; ++c) {
-    visited[seed[c]] = 1;
-    queue.push(seed[c]);
-  }
-  while (!queue.empty()) {
-    int f = queue.front();
-    queue.pop();
-    for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
-      auto g = h.opp().face();
-      if (!g.is_valid() || visited[g.idx()]) continue;
-      visited[g.idx()] = 1;
-      inTree[h.edge().idx()] = 1;
-      queue.push(g.idx());
-    }
-  }
-  return inTree;
-}
-
-}  // namespace
 
 CutGraph computeCutGraph(const TriMesh& mesh, const SurfaceGeometry& geometry, const std::vector<int>& singularVertices,
                          const CutGraphOptions& options) {
   const size_t ne = mesh.n_edges(), nv = mesh.n_vertices();
   CutGraph cut;
   cut.edgeKind.assign(ne, CutKind::None);
-  std::vector<char> inTree = dualSpanningTree(mesh, options);
+  std::vector<char> inTree = dualSpanningTree(mesh, options.seedFace);
   std::vector<int> degree(nv, 0);
   for (auto e : mesh.edges()) {
     if (e.is_boundary()) {
@@ -118,52 +48,18 @@ CutGraph computeCutGraph(const TriMesh& mesh, const SurfaceGeometry& geometry, c
   for (size_t v = 0; v < nv; ++v) onGraph[v] = degree[v] > 0;
   // Connect each singularity by a shortest path (edge lengths) to the graph. In a
   // component with no graph yet (a sphere), the first singularity starts it.
-  std::vector<double> distance(nv, std::numeric_limits<double>::infinity());
-  std::vector<int> parentHalfedge(nv, -1);
-  std::vector<int> touched;
+  EdgePathSearch search(mesh, geometry.edgeLength);
   std::vector<int> sortedSingular = singularVertices;
   std::sort(sortedSingular.begin(), sortedSingular.end());
   for (int s : sortedSingular) {
     if (s < 0 || static_cast<size_t>(s) >= nv || onGraph[s]) continue;
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-    distance[s] = 0;
-    touched.assign(1, s);
-    heap.push({0.0, s});
-    int reached = -1;
-    while (!heap.empty()) {
-      auto [d, v] = heap.top();
-      heap.pop();
-      if (d > distance[v]) continue;
-      if (onGraph[v]) {
-        reached = v;
-        break;
-      }
-      for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).outgoing_halfedges()) {
-        if (h.edge().is_boundary()) continue;
-        int w = h.to().idx();
-        double nd = d + geometry.edgeLength[h.edge().idx()];
-        if (nd < distance[w]) {
-          if (std::isinf(distance[w])) touched.push_back(w);
-          distance[w] = nd;
-          parentHalfedge[w] = h.idx();
-          heap.push({nd, w});
-        }
-      }
-    }
-    if (reached >= 0) {
-      for (int v = reached; v != s;) {
-        auto h = OpenMesh::make_smart(mesh.halfedge_handle(static_cast<unsigned>(parentHalfedge[v])), mesh);
-        cut.edgeKind[h.edge().idx()] = CutKind::Singularity;
-        onGraph[v] = 1;
-        v = h.from().idx();
-      }
-    }
+    search.run({s}, [&](int e) { return !mesh.is_boundary(mesh.edge_handle(static_cast<unsigned>(e))); },
+               [&](int v) { return onGraph[v] != 0; },
+               [&](int e, int v) {
+                 if (e >= 0) cut.edgeKind[e] = CutKind::Singularity;
+                 onGraph[v] = 1;
+               });
     onGraph[s] = 1;  // also when nothing was reached: it roots the graph of its component
-    for (int v : touched) {
-      distance[v] = std::numeric_limits<double>::infinity();
-      parentHalfedge[v] = -1;
-    }
   }
   for (auto kind : cut.edgeKind) {
     if (kind == CutKind::Disk) ++cut.diskCutEdges;

@@ -1,84 +1,20 @@
 #include "local/LocalCutGraph.h"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
-#include <queue>
 
+#include "cut/EdgePathSearch.h"
 #include "mesh/UnionFind.h"
 
 namespace quadcage {
 
 namespace {
 
-using Item = std::pair<double, int>;
-using MinHeap = std::priority_queue<Item, std::vector<Item>, std::greater<Item>>;
-
-// Dijkstra over the region's path edges (inner and boundary, not on the mesh
-// boundary) from `sources` to the first popped vertex with isTarget; marks the path
-// in `cut` as `kind` and returns the reached vertex (-1: none). The relaxation is the
-// one of computeCutGraph, so a whole-mesh region finds the same paths.
-struct PathSearch {
-  const TriMesh& mesh;
-  const SurfaceGeometry& geometry;
-  const Region& region;
-  std::vector<double> distance;
-  std::vector<int> parentHalfedge;
-  std::vector<int> touched;
-  PathSearch(const TriMesh& m, const SurfaceGeometry& g, const Region& r)
-      : mesh(m), geometry(g), region(r), distance(m.n_vertices(), std::numeric_limits<double>::infinity()),
-        parentHalfedge(m.n_vertices(), -1) {}
-
-  template <class IsTarget, class OnPath>
-  int run(const std::vector<int>& sources, IsTarget isTarget, OnPath onPathEdge) {
-    MinHeap heap;
-    touched.clear();
-    for (int s : sources) {
-      distance[s] = 0;
-      touched.push_back(s);
-      heap.push({0.0, s});
-    }
-    int reached = -1;
-    while (!heap.empty()) {
-      auto [d, v] = heap.top();
-      heap.pop();
-      if (d > distance[v]) continue;
-      if (isTarget(v)) {
-        reached = v;
-        break;
-      }
-      for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).outgoing_halfedges()) {
-        const int e = h.edge().idx();
-        if (h.edge().is_boundary()) continue;
-        const RegionRole role = region.edgeRole[e];
-        if (role != RegionRole::Inner && role != RegionRole::Boundary) continue;
-        int w = h.to().idx();
-        double nd = d + geometry.edgeLength[e];
-        if (nd < distance[w]) {
-          if (std::isinf(distance[w])) touched.push_back(w);
-          distance[w] = nd;
-          parentHalfedge[w] = h.idx();
-          heap.push({nd, w});
-        }
-      }
-    }
-    if (reached >= 0)
-      for (int v = reached; parentHalfedge[v] >= 0 && distance[v] > 0;) {
-        auto h = OpenMesh::make_smart(mesh.halfedge_handle(static_cast<unsigned>(parentHalfedge[v])), mesh);
-        onPathEdge(h.edge().idx(), v);
-        v = h.from().idx();
-        if (distance[v] == 0) {
-          onPathEdge(-1, v);
-          break;
-        }
-      }
-    for (int v : touched) {
-      distance[v] = std::numeric_limits<double>::infinity();
-      parentHalfedge[v] = -1;
-    }
-    return reached;
-  }
-};
+// The region's path edges: inner and boundary, not on the mesh boundary.
+bool isRegionPathEdge(const TriMesh& mesh, const Region& region, int e) {
+  if (mesh.is_boundary(mesh.edge_handle(static_cast<unsigned>(e)))) return false;
+  const RegionRole role = region.edgeRole[e];
+  return role == RegionRole::Inner || role == RegionRole::Boundary;
+}
 
 }  // namespace
 
@@ -111,7 +47,8 @@ LocalCutResult computeLocalCutGraph(const TriMesh& mesh, const SurfaceGeometry& 
   }
 
   // 2. Singularities at region vertices, in ascending order (as computeCutGraph).
-  PathSearch search(mesh, geometry, region);
+  EdgePathSearch search(mesh, geometry.edgeLength);
+  auto pathEdge = [&](int e) { return isRegionPathEdge(mesh, region, e); };
   std::vector<int> sorted;
   for (int s : singularVertices)
     if (s >= 0 && s < nv && region.isRegionVertex[s]) sorted.push_back(s);
@@ -119,7 +56,7 @@ LocalCutResult computeLocalCutGraph(const TriMesh& mesh, const SurfaceGeometry& 
   sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
   for (int s : sorted) {
     if (onGraph[s]) continue;
-    int reached = search.run({s}, [&](int v) { return onGraph[v] != 0; }, [&](int e, int v) {
+    int reached = search.run({s}, pathEdge, [&](int v) { return onGraph[v] != 0; }, [&](int e, int v) {
       if (e >= 0) {
         cut.edgeKind[e] = CutKind::Singularity;
         ++result.singularityPathEdges;
@@ -146,7 +83,7 @@ LocalCutResult computeLocalCutGraph(const TriMesh& mesh, const SurfaceGeometry& 
     for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(a)), mesh).outgoing_halfedges())
       entry = entry || (cut.isCut(h.edge().idx()) && region.edgeRole[h.edge().idx()] == RegionRole::Outer);
     if (!entry) continue;
-    search.run({a}, [&](int v) { return v != a && onGraph[v] != 0; }, [&](int e, int v) {
+    search.run({a}, pathEdge, [&](int v) { return v != a && onGraph[v] != 0; }, [&](int e, int v) {
       if (e >= 0 && !cut.isCut(e)) {
         cut.edgeKind[e] = CutKind::Singularity;
         ++result.entryPathEdges;
@@ -200,7 +137,7 @@ LocalCutResult computeLocalCutGraph(const TriMesh& mesh, const SurfaceGeometry& 
       for (int v : vertices) left += !discovered[v];
       if (left == 0) break;
       std::vector<int> pathVertices;
-      int reached = search.run(sources, [&](int v) { return onGraph[v] && !discovered[v]; }, [&](int e, int v) {
+      int reached = search.run(sources, pathEdge, [&](int v) { return onGraph[v] && !discovered[v]; }, [&](int e, int v) {
         if (e >= 0 && !cut.isCut(e)) {
           cut.edgeKind[e] = CutKind::Singularity;
           ++result.connectionEdges;

@@ -10,6 +10,7 @@
 
 #include <Eigen/SparseCholesky>
 
+#include "cut/DualSpanningTree.h"
 #include "solve/SparseCholesky.h"
 
 namespace quadcage {
@@ -109,64 +110,7 @@ std::vector<SmoothStage> defaultSmoothSchedule() {
 CutGraph dualTreeComplementCut(const TriMesh& mesh, int seedFace) {
   CutGraph cut;
   cut.edgeKind.assign(mesh.n_edges(), CutKind::None);
-  const size_t nf = mesh.n_faces();
-  std::vector<char> visited(nf, 0), inTree(mesh.n_edges(), 0);
-  // One BFS per component from the face nearest the component's centroid (or seedFace).
-  std::vector<int> component(nf, -1);
-  int components = 0;
-  std::vector<int> stack;
-  std::vector<int> seeds;
-  for (size_t s = 0; s < nf; ++s) {
-    if (component[s] >= 0) continue;
-    std::vector<int> members;
-    component[s] = components;
-    stack.assign(1, static_cast<int>(s));
-    Vec3 sum(0, 0, 0);
-    while (!stack.empty()) {
-      int f = stack.back();
-      stack.pop_back();
-      members.push_back(f);
-      auto fh = OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh);
-      for (auto v : fh.vertices()) sum += mesh.point(v) / 3.0;
-      for (auto g : fh.faces())
-        if (component[g.idx()] < 0) {
-          component[g.idx()] = components;
-          stack.push_back(g.idx());
-        }
-    }
-    Vec3 centroid = sum / static_cast<double>(members.size());
-    int best = members.front();
-    double bestD = kInf;
-    for (int f : members) {
-      Vec3 c(0, 0, 0);
-      for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices())
-        c += mesh.point(v) / 3.0;
-      double d = (c - centroid).sqrnorm();
-      if (d < bestD) {
-        bestD = d;
-        best = f;
-      }
-    }
-    if (seedFace >= 0 && static_cast<size_t>(seedFace) < nf && component[seedFace] == components) best = seedFace;
-    seeds.push_back(best);
-    ++components;
-  }
-  std::queue<int> queue;
-  for (int s : seeds) {
-    visited[s] = 1;
-    queue.push(s);
-  }
-  while (!queue.empty()) {
-    int f = queue.front();
-    queue.pop();
-    for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
-      auto g = h.opp().face();
-      if (!g.is_valid() || visited[g.idx()]) continue;
-      visited[g.idx()] = 1;
-      inTree[h.edge().idx()] = 1;
-      queue.push(g.idx());
-    }
-  }
+  const std::vector<char> inTree = dualSpanningTree(mesh, seedFace);
   for (auto e : mesh.edges()) {
     if (e.is_boundary() || inTree[e.idx()]) continue;
     cut.edgeKind[e.idx()] = CutKind::Disk;
