@@ -83,3 +83,34 @@ TEST(CliRemesh, SmoothMethodWritesAPureQuadCageAndItsReport) {
   // An unknown method is a usage error.
   EXPECT_EQ(remesh(quote(samplePath("torus.obj")) + " -o " + quote(dir + "/x.obj") + " --method lscm", &text), 2);
 }
+
+TEST(CliRemesh, AdaptiveSizesAreReportedAndMisuseIsRefused) {
+  std::string dir = scratchDir("CliRemeshAdaptive");
+  std::string cage = dir + "/kitten_cage.obj", report = dir + "/report.json", text;
+  ASSERT_EQ(remesh(quote(samplePath("kitten.obj")) + " -o " + quote(cage) + " --faces 800 --adaptive 3 --report " +
+                       quote(report),
+                   &text),
+            0)
+      << text;
+  nlohmann::json j = nlohmann::json::parse(readFile(report));
+  EXPECT_EQ(j["quality"]["non_quads"], 0);
+  EXPECT_EQ(j["map"]["adaptive"]["max_ratio"], 3.0);
+  const double smallest = j["map"]["adaptive"]["smallest_edge_factor"], largest = j["map"]["adaptive"]["largest_edge_factor"];
+  EXPECT_LT(smallest, 1.0);
+  EXPECT_GT(largest, 1.0);
+  EXPECT_LE(largest / smallest, 3.0 + 1e-9);
+  // Below 1, with a session (local remeshing keeps one size) or the smooth method: usage
+  // errors, and nothing is written.
+  const std::string out = dir + "/never.obj";
+  EXPECT_EQ(remesh(quote(samplePath("kitten.obj")) + " -o " + quote(out) + " --adaptive 0.5", &text), 2) << text;
+  EXPECT_EQ(remesh(quote(samplePath("kitten.obj")) + " -o " + quote(out) + " --adaptive 2 --save-session " +
+                       quote(dir + "/s.qcs"),
+                   &text),
+            2)
+      << text;
+  EXPECT_NE(text.find("--adaptive"), std::string::npos) << text;
+  EXPECT_EQ(remesh(quote(samplePath("kitten.obj")) + " -o " + quote(out) + " --adaptive 2 --method smooth", &text), 2)
+      << text;
+  EXPECT_FALSE(fileExists(out));
+  EXPECT_FALSE(fileExists(dir + "/s.qcs"));
+}

@@ -17,6 +17,10 @@ void addCageScaleOptions(CLI::App& cmd, CageScale& scale, const std::string& fea
       ->check(CLI::PositiveNumber)
       ->excludes(faces);
   cmd.add_flag("--features", scale.features, featuresHelp);
+  cmd.add_option("--adaptive", scale.adaptive,
+                 "Smaller quads where the surface bends, larger where it is flat, the largest edge up to R times "
+                 "the smallest (default 1: one size)")
+      ->check(CLI::Range(1.0, 100.0));
   addCancelPairsOptions(cmd, scale.cancelPairs);
 }
 
@@ -44,9 +48,15 @@ MiqCage runMiqMap(const TriMesh& mesh, const CageScale& scale, const ProgressFun
     cancel.distance = scale.cancelPairs;
     cancelCloseSingularPairs(mesh, cage.field, fieldOptions, miq, cancel);
   }
+  if (scale.adaptive > 1) {
+    SizingOptions sizing;
+    sizing.maxRatio = scale.adaptive;
+    cage.sizing = curvatureSizingField(mesh, cage.field.geometry, miqEdgeLength(cage.field.geometry, miq), sizing);
+    miq.faceDensity = cage.sizing.faceDensity;
+  }
   const FieldStage& field = cage.field;
   cage.secondsField = field.secondsGeometry + field.secondsConstraints + field.secondsField + field.secondsCut +
-                      field.cancellation.seconds;
+                      field.cancellation.seconds + cage.sizing.seconds;
   std::string cancelled;
   if (field.cancellation.plan.pairs.size() > 0)
     cancelled = ", " + std::to_string(field.cancellation.plan.pairs.size()) + " close pairs cancelled";

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mesh/MeshTypes.h"
+#include "param/SizingField.h"
 #include "quality/MapQuality.h"
 #include "session/Pipeline.h"
 #include "session/QuadExtractionStage.h"
@@ -19,19 +20,23 @@ struct CageScale {
   // Opposite singular pairs closer than this many target edge lengths are cancelled
   // before the map (field/PairCancellation.h); 0: off.
   double cancelPairs = 0;
+  // Curvature-adaptive quad sizes up to this ratio of the largest to the smallest edge
+  // (param/SizingField.h); 1: one size.
+  double adaptive = 1;
 };
 
-// --faces N | --edge-length L, --features, --cancel-pairs D | --no-cancel-pairs on `cmd`.
+// --faces N | --edge-length L, --features, --adaptive R, --cancel-pairs D | --no-cancel-pairs on `cmd`.
 void addCageScaleOptions(CLI::App& cmd, CageScale& scale, const std::string& featuresHelp);
 // --cancel-pairs D | --no-cancel-pairs alone (param).
 void addCancelPairsOptions(CLI::App& cmd, double& cancelPairs);
 
 struct MiqCage {
   FieldStage field;
+  SizingField sizing;  // uniform (empty density) unless --adaptive
   MapStage map;
   MapQuality mapQuality;
   QuadExtractionStage quads;
-  double secondsField = 0;  // geometry + constraints + field + cut
+  double secondsField = 0;  // geometry + constraints + field + cut (+ sizing)
   double secondsMap = 0;
   double secondsExtract = 0;
 };

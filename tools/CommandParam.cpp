@@ -18,34 +18,22 @@ namespace quadcage::cli {
 namespace {
 struct ParamOptions {
   std::string input, output;
-  int faces = 2000;
-  double edgeLength = 0;
-  bool features = false;
+  CageScale scale;
   bool json = false;
-  double cancelPairs = 0;
 };
 
 int runParam(const ParamOptions& o) {
   if (!o.output.empty() && std::filesystem::path(o.output).extension() != ".obj")
     throw std::invalid_argument("-o: the map is written as OBJ (texture coordinates per corner): use .obj");
-  if (o.faces <= 0 && o.edgeLength <= 0) throw std::invalid_argument("--faces or --edge-length must be positive");
+  if (o.scale.faces <= 0 && o.scale.edgeLength <= 0) throw std::invalid_argument("--faces or --edge-length must be positive");
   auto start = std::chrono::steady_clock::now();
   TriMeshLoad load = loadTriMesh(o.input);
   for (const auto& r : load.repairs) std::cerr << "note: " << o.input << ": " << r << "\n";
   double secondsLoad = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  FieldStageOptions fieldOptions;
-  fieldOptions.constraints.alignToFeatures = true;
-  FieldStage stage = runFieldStage(load.mesh, fieldOptions);
-  MiqOptions miq;
-  miq.targetFaces = o.faces;
-  miq.edgeLength = o.edgeLength;
-  if (o.cancelPairs > 0) {
-    PairCancellationOptions cancel;
-    cancel.distance = o.cancelPairs;
-    cancelCloseSingularPairs(load.mesh, stage, fieldOptions, miq, cancel);
-  }
-  MiqResult map = runMiqStage(load.mesh, stage, miq, o.features);
-  MapQuality quality = measureMapQuality(load.mesh, map.map, stage.singularVertices);
+  const MiqCage cage = runMiqMap(load.mesh, o.scale, [](const std::string&, double) {});
+  const FieldStage& stage = cage.field;
+  const MiqResult& map = cage.map.miq;
+  const MapQuality& quality = cage.mapQuality;
   double mapArea = 0;
   for (auto f : load.mesh.faces()) mapArea += std::fabs(uvSignedArea(load.mesh, map.map, f));
   if (!o.output.empty()) writeMapObj(load.mesh, map.map, o.output);
@@ -58,6 +46,9 @@ int runParam(const ParamOptions& o) {
       {"cancelled_pairs", stage.cancellation.plan.pairs.size()},
       {"singularities_before_cancellation", stage.cancellation.singularitiesBefore},
       {"flipped", quality.flipped},
+      {"adaptive", {{"max_ratio", o.scale.adaptive},
+                    {"smallest_edge_factor", cage.sizing.smallestEdgeFactor},
+                    {"largest_edge_factor", cage.sizing.largestEdgeFactor}}},
       {"flipped_before_stiffening", map.flippedBeforeStiffening},
       {"separated_singular_pairs", map.separatedSingularPairs},
       {"degenerate", quality.degenerate},
@@ -78,6 +69,7 @@ int runParam(const ParamOptions& o) {
         {"field", stage.secondsField},
         {"cancel_pairs", stage.cancellation.seconds},
         {"cut", stage.secondsCut},
+        {"sizing", cage.sizing.seconds},
         {"combing", map.seconds.combing},
         {"assembly", map.seconds.assembly},
         {"solve", map.seconds.solve},
@@ -101,12 +93,7 @@ void addParamCommand(CLI::App& app, RunFunction& run) {
   auto o = std::make_shared<ParamOptions>();
   CLI::App* cmd = app.add_subcommand("param", "MIQ integer-grid map (seamless, singularities on integers)");
   cmd->add_option("mesh", o->input, "Triangle mesh")->required();
-  auto faces = cmd->add_option("--faces", o->faces, "Target number of quads (default 2000)")->check(CLI::PositiveNumber);
-  cmd->add_option("--edge-length", o->edgeLength, "Target quad edge length in mesh units")
-      ->check(CLI::PositiveNumber)
-      ->excludes(faces);
-  cmd->add_flag("--features", o->features, "Sharp feature edges on iso-lines too");
-  addCancelPairsOptions(*cmd, o->cancelPairs);
+  addCageScaleOptions(*cmd, o->scale, "Sharp feature edges on iso-lines too");
   cmd->add_flag("--json", o->json, "Print one JSON object");
   cmd->add_option("-o,--output", o->output, "Write the mesh with the map as per-corner texture coordinates (.obj)");
   cmd->callback([o, &run] { run = [o] { return runParam(*o); }; });

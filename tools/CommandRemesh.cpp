@@ -95,6 +95,11 @@ int runRemesh(const RemeshOptions& o) {
     throw std::invalid_argument("--report " + o.report + ": the report is JSON (use .json)");
   if (!o.session.empty() && o.method != "miq")
     throw std::invalid_argument("--save-session " + o.session + ": sessions hold a cross field (use --method miq)");
+  if (!o.session.empty() && o.scale.adaptive > 1)
+    throw std::invalid_argument("--save-session " + o.session +
+                                ": local remeshing keeps one quad size (--adaptive is for remesh, bake and report)");
+  if (o.method != "miq" && o.scale.adaptive > 1)
+    throw std::invalid_argument("--adaptive: only --method miq sizes quads by curvature");
   auto progress = [&](const std::string& stage, double seconds) {
     if (!o.quiet) std::cerr << "  " << stage << " " << seconds << " s\n";
   };
@@ -196,6 +201,9 @@ int runRemesh(const RemeshOptions& o) {
     singularVertexList.assign(stage.singularVertices.begin(), stage.singularVertices.end());
     mapJson = {{"method", "miq"},
                {"flipped", mapQuality.flipped},
+               {"adaptive", {{"max_ratio", o.scale.adaptive},
+                             {"smallest_edge_factor", cage.sizing.smallestEdgeFactor},
+                             {"largest_edge_factor", cage.sizing.largestEdgeFactor}}},
                {"cancelled_pairs", stage.cancellation.plan.pairs.size()},
                {"singularities_before_cancellation", stage.cancellation.singularitiesBefore},
                {"flipped_before_stiffening", map.flippedBeforeStiffening},

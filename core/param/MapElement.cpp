@@ -30,6 +30,12 @@ MapElement makeMapElement(const TriMesh& mesh, const SurfaceGeometry& geometry, 
   return el;
 }
 
+void setTargetDensity(MapElement& el, double density) {
+  el.a *= density / el.density;
+  el.b *= density / el.density;
+  el.density = density;
+}
+
 Eigen::Matrix2d quarterTurns(int k) {
   k = ((k % 4) + 4) % 4;
   Eigen::Matrix2d r;

@@ -16,12 +16,16 @@ struct MapElement {
   std::array<Eigen::Vector2d, 3> x;     // local positions, x[0] = 0
   std::array<Eigen::Vector2d, 3> grad;  // g_i = R(x_{i+2} - x_{i+1}) / 2A
   double area = 0;                      // 0 for faces without area
-  Eigen::Vector2d a, b;                 // u and v target directions (unit)
+  Eigen::Vector2d a, b;                 // u and v target gradients: unit times density
+  double density = 1;                   // h / h_f of an adaptive size (param/SizingField.h)
 };
 
 // `theta` is the combed frame angle of f; `lengthCell` the snapping cell (a power of two).
 MapElement makeMapElement(const TriMesh& mesh, const SurfaceGeometry& geometry, double theta,
                           OpenMesh::SmartFaceHandle f, double lengthCell);
+
+// Scales the target gradients a, b by `density` (quads h / density wide on this face).
+void setTargetDensity(MapElement& el, double density);
 
 // R^k: k quarter turns counter-clockwise.
 Eigen::Matrix2d quarterTurns(int k);

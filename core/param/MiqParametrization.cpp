@@ -128,6 +128,12 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   const double lengthCell =
       geometry.meanEdgeLength > 0 ? std::ldexp(1.0, std::ilogb(geometry.meanEdgeLength) - 30) : 0.0;
   for (auto f : mesh.faces()) elements.push_back(makeMapElement(mesh, geometry, combed.theta[f.idx()], f, lengthCell));
+  if (!options.faceDensity.empty()) {
+    if (options.faceDensity.size() != mesh.n_faces())
+      throw std::invalid_argument("parametrization: the size field has " + std::to_string(options.faceDensity.size()) +
+                                  " values for " + std::to_string(mesh.n_faces()) + " faces");
+    for (auto f : mesh.faces()) setTargetDensity(elements[f.idx()], options.faceDensity[f.idx()]);
+  }
 
   const int uvVariables = 2 * topo.instances;
   auto uVar = [&](int halfedge) { return 2 * topo.cornerInstance[halfedge]; };
@@ -349,7 +355,8 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       Eigen::JacobiSVD<Eigen::Matrix2d> svd(j.J);
       const double tau = j.det <= foldTolerance ? -1.0 : 1.0;
       Eigen::Vector2d sigma = svd.singularValues();
-      distortion[f.idx()] = std::fabs(tau * sigma[0] / s - 1) + std::fabs(tau * sigma[1] / s - 1);
+      const double target = s * el.density;
+      distortion[f.idx()] = std::fabs(tau * sigma[0] / target - 1) + std::fabs(tau * sigma[1] / target - 1);
     }
     for (auto f : mesh.faces()) {
       double laplacian = 0;

@@ -33,6 +33,9 @@ struct MiqOptions {
   // h = sqrt(total area / targetFaces).
   double edgeLength = 0.0;
   int targetFaces = 2000;
+  // Per face h / h_f (param/SizingField.h): the target gradient is scaled by it, so the
+  // quads are smaller where it is above 1; empty: one size h everywhere.
+  std::vector<double> faceDensity;
   bool boundaryIsoLines = true;
   // Sharp feature edges (per edge flags) on iso-lines too; empty = none.
   std::vector<char> featureEdges;
