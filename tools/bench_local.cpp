@@ -101,7 +101,7 @@ unsigned long long decisionHash(const LocalState& state, const LocalRemeshResult
 int usage() {
   std::fprintf(stderr,
                "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n"
-               "                   [--complex | --warm] [--grow R]\n"
+               "                   [--complex | --warm] [--grow R] [--centre F] [--supernodal]\n"
                "  --complex: the local field by the Dirichlet complex solve (Knoppel et al.), --warm: MIQ warm-started\n");
   return 2;
 }
