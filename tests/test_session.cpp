@@ -7,10 +7,12 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "TestPaths.h"
 #include "io/InputFileError.h"
 #include "mesh/MeshIO.h"
+#include "session/BrushPreview.h"
 #include "session/SessionFile.h"
 
 using namespace quadcage;
@@ -114,6 +116,42 @@ TEST(Session, UndoAfterStrokesRestoresTheInitialStateRedoReapplies) {
   EXPECT_TRUE(r.remesh.rolledBack);
   EXPECT_EQ(s.undo.size(), 3u);
   EXPECT_TRUE(identicalStates(s.state, beforeFailure));
+}
+
+// Live update (viewer): previews of a growing stroke leave the session untouched bit for
+// bit; committing the last one is exactly applyBrush of the same samples (state, quad
+// mesh, one undo entry that restores the state before).
+TEST(Session, BrushPreviewLeavesTheSessionAndItsCommitEqualsApplyBrush) {
+  Session live = spotSession();
+  Session direct = spotSession();
+  ASSERT_TRUE(identicalStates(live.state, direct.state));
+  const LocalState initial = live.state;
+  const PolyMesh initialQuads = live.quads;
+  const double h = 1.0 / live.state.map.scale;
+  const std::vector<SurfaceSample> stroke = strokeAt(live, static_cast<int>(live.mesh.n_vertices() / 2), 0.5, 6 * h);
+  ASSERT_GE(stroke.size(), 8u);
+  BrushPreview last;
+  for (size_t n : {stroke.size() / 2, stroke.size()}) {
+    last = previewBrush(live, std::vector<SurfaceSample>(stroke.begin(), stroke.begin() + std::ptrdiff_t(n)), {});
+    ASSERT_TRUE(last.result.remesh.success) << last.result.remesh.message;
+    EXPECT_TRUE(identicalStates(live.state, initial));
+    EXPECT_TRUE(sameQuads(live.quads, initialQuads));
+    EXPECT_TRUE(live.undo.empty());
+  }
+  const std::optional<PolyMesh> previewed = previewQuads(live, last);
+  ASSERT_TRUE(previewed.has_value());
+  const BrushResult committed = commitBrushPreview(live, std::move(last));
+  const BrushResult applied = applyBrush(direct, stroke, {});
+  ASSERT_TRUE(committed.remesh.success);
+  ASSERT_TRUE(applied.remesh.success);
+  EXPECT_EQ(committed.remesh.regionFaces, applied.remesh.regionFaces);
+  EXPECT_TRUE(identicalStates(live.state, direct.state));
+  EXPECT_TRUE(sameQuads(live.quads, direct.quads));
+  EXPECT_TRUE(sameQuads(live.quads, *previewed));
+  ASSERT_EQ(live.undo.size(), 1u);
+  ASSERT_TRUE(undo(live));
+  EXPECT_TRUE(identicalStates(live.state, initial));
+  EXPECT_TRUE(sameQuads(live.quads, initialQuads));
 }
 
 TEST(SessionFile, SaveLoadSaveIsByteIdenticalAndEditsTheSame) {

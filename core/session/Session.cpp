@@ -2,7 +2,9 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include "session/BrushPreview.h"
 
 namespace quadcage {
 
@@ -141,14 +143,9 @@ void recordSessionEdit(Session& s, EditKind kind, const LocalState& before, Loca
 }
 
 BrushResult applyBrush(Session& s, const std::vector<SurfaceSample>& samples, BrushOptions options) {
-  options.remesh.param.miq = sessionMiqOptions(s);
-  options.remesh.extract = true;  // the session's quad mesh follows every operation
-  options.remesh.cage = s.stitch && s.cage.valid() ? &s.cage : nullptr;
-  const LocalState before = s.state;
-  BrushResult r = applyBrush(s.mesh, s.geometry, s.state, samples, options);
-  if (!r.remesh.success) return r;
-  recordSessionEdit(s, editKindOf(options.kind), before, &r.remesh, options.remesh.cage != nullptr);
-  return r;
+  // The same path as a live preview that is committed (BrushPreview.h): one code path,
+  // so a committed preview is exactly this.
+  return commitBrushPreview(s, previewBrush(s, samples, std::move(options)));
 }
 
 SingularityEditResult editSingularities(Session& s, SingularityEditOptions options) {

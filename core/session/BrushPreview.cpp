@@ -1,0 +1,38 @@
+#include "session/BrushPreview.h"
+
+#include <utility>
+
+#include "session/CageStitching.h"
+
+namespace quadcage {
+
+BrushPreview previewBrush(const Session& s, const std::vector<SurfaceSample>& samples, BrushOptions options) {
+  options.remesh.param.miq = sessionMiqOptions(s);
+  options.remesh.extract = true;  // the session's quad mesh follows every operation
+  options.remesh.cage = s.stitch && s.cage.valid() ? &s.cage : nullptr;
+  BrushPreview p;
+  p.samples = samples;
+  p.stitched = options.remesh.cage != nullptr;
+  p.state = s.state;
+  p.result = applyBrush(s.mesh, s.geometry, p.state, samples, options);
+  p.options = std::move(options);
+  return p;
+}
+
+std::optional<PolyMesh> previewQuads(const Session& s, const BrushPreview& p) {
+  const LocalRemeshResult& remesh = p.result.remesh;
+  if (!remesh.success) return std::nullopt;
+  if (!p.stitched) return remesh.quads.quads;
+  StitchableCage cage = s.cage;  // the session's cage stays as it is until a commit
+  applyCagePatch(s.mesh, p.state.map, remesh.cagePatch, cage);
+  return cagePolyMesh(cage);
+}
+
+BrushResult commitBrushPreview(Session& s, BrushPreview&& p) {
+  if (!p.result.remesh.success) return std::move(p.result);
+  std::swap(s.state, p.state);  // p.state is now the state before
+  recordSessionEdit(s, editKindOf(p.options.kind), p.state, &p.result.remesh, p.stitched);
+  return std::move(p.result);
+}
+
+}  // namespace quadcage
