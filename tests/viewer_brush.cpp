@@ -10,6 +10,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
 #include <set>
 #include <string>
 #include <vector>
@@ -82,6 +86,69 @@ std::string dragEvents(const std::string& keys = "") {
   return e;
 }
 
+// Everything that differs between the two sessions' states lies within the comb
+// region (12 target edge lengths) of the faces that got User constraints.
+void expectChangedWithinStrokeRegion(const quadcage::Session& initial, const quadcage::Session& brushed) {
+  EXPECT_EQ(initial.state.constraints.count(quadcage::ConstraintSource::User), 0);
+  std::vector<quadcage::SurfaceSample> path;
+  for (const auto& d : brushed.state.constraints.directions)
+    if (d.source == quadcage::ConstraintSource::User) path.push_back({d.face, {1 / 3.0, 1 / 3.0, 1 / 3.0}});
+  // A 127 px diagonal over faces of about 10 px: a dozen faces or more.
+  EXPECT_GE(path.size(), 10u);
+  const double radius = quadcage::defaultStrokeRadius(1.0 / initial.state.map.scale);
+  const quadcage::StrokeRegion region = quadcage::strokeRegion(brushed.mesh, path, radius);
+  const quadcage::StateDiff diff = quadcage::diffStates(initial.state, brushed.state);
+  EXPECT_TRUE(diff.constraintsChanged);
+  ASSERT_FALSE(diff.faces.empty());
+  std::cout << path.size() << " stroke faces, " << region.faces.size() << " region faces, changed: " << diff.faces.size()
+            << " faces, " << diff.edges.size() << " edges, " << diff.halfedges.size() << " halfedges\n";
+  auto inRegion = [&](int f) { return region.distance[static_cast<size_t>(f)] <= radius; };
+  for (int f : diff.faces) EXPECT_TRUE(inRegion(f)) << "face " << f << " changed at " << region.distance[f];
+  for (int e : diff.edges) {
+    const auto eh = brushed.mesh.edge_handle(static_cast<unsigned>(e));
+    bool near = false;
+    for (int side = 0; side < 2; ++side) {
+      const auto fh = brushed.mesh.face_handle(brushed.mesh.halfedge_handle(eh, side));
+      near = near || (fh.is_valid() && inRegion(fh.idx()));
+    }
+    EXPECT_TRUE(near) << "edge " << e << " changed outside the region";
+  }
+  for (int h : diff.halfedges) {
+    const auto fh = brushed.mesh.face_handle(brushed.mesh.halfedge_handle(static_cast<unsigned>(h)));
+    EXPECT_TRUE(fh.is_valid() && inRegion(fh.idx())) << "halfedge " << h << " changed outside the region";
+  }
+  EXPECT_LT(region.faces.size(), brushed.mesh.n_faces());  // a local operation, not the whole mesh
+  EXPECT_EQ(brushed.state.nonQuadFaces, 0);
+}
+
+// The same drag, the mouse held still (the replay waits until no job runs) after 5 of
+// its 10 steps and before the release: the live preview catches up with the stroke.
+// `first`: events before it; `keys`: after it; `release`: false ends with the button down.
+std::string pausedDragEvents(const std::string& first = "", const std::string& keys = "", bool release = true) {
+  std::string e = R"({"events": [)" + first + R"({"type": "move", "x": 530, "y": 360}, {"type": "press", "button": 0, "mods": 2})";
+  for (int i = 1; i <= kSteps; ++i) {
+    e += R"(, {"type": "move", "x": )" + std::to_string(kX0 + kStep * i) + R"(, "y": )" + std::to_string(kY0 + kStep * i) +
+         "}";
+    if (i == kSteps / 2 || i == kSteps) e += R"(, {"type": "wait_idle"})";
+  }
+  if (release) e += R"(, {"type": "release", "button": 0, "mods": 2}, {"type": "wait_idle"})";
+  return e + keys + "]}";
+}
+
+// "live previews: N" from the replay's output (-1 when missing).
+int livePreviews(const std::string& log) {
+  const std::string key = "live previews: ";
+  const size_t at = log.rfind(key);
+  return at == std::string::npos ? -1 : std::atoi(log.c_str() + at + key.size());
+}
+
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
 class ViewerBrush : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -125,38 +192,7 @@ TEST_F(ViewerBrush, ReplayedDragCombsTheRegionOnlyAndTheCageChangesUnderIt) {
 
   // The session: comb constraints on the stroke's faces, state changed only within the
   // radius (12 target edge lengths) of them.
-  const quadcage::Session initial = quadcage::loadSession(session_);
-  const quadcage::Session brushed = quadcage::loadSession(saved);
-  EXPECT_EQ(initial.state.constraints.count(quadcage::ConstraintSource::User), 0);
-  std::vector<quadcage::SurfaceSample> path;
-  for (const auto& d : brushed.state.constraints.directions)
-    if (d.source == quadcage::ConstraintSource::User) path.push_back({d.face, {1 / 3.0, 1 / 3.0, 1 / 3.0}});
-  // A 127 px diagonal over faces of about 10 px: a dozen faces or more.
-  EXPECT_GE(path.size(), 10u);
-  const double radius = quadcage::defaultStrokeRadius(1.0 / initial.state.map.scale);
-  const quadcage::StrokeRegion region = quadcage::strokeRegion(brushed.mesh, path, radius);
-  const quadcage::StateDiff diff = quadcage::diffStates(initial.state, brushed.state);
-  EXPECT_TRUE(diff.constraintsChanged);
-  ASSERT_FALSE(diff.faces.empty());
-  std::cout << path.size() << " stroke faces, " << region.faces.size() << " region faces, changed: " << diff.faces.size()
-            << " faces, " << diff.edges.size() << " edges, " << diff.halfedges.size() << " halfedges\n";
-  auto inRegion = [&](int f) { return region.distance[static_cast<size_t>(f)] <= radius; };
-  for (int f : diff.faces) EXPECT_TRUE(inRegion(f)) << "face " << f << " changed at " << region.distance[f];
-  for (int e : diff.edges) {
-    const auto eh = brushed.mesh.edge_handle(static_cast<unsigned>(e));
-    bool near = false;
-    for (int side = 0; side < 2; ++side) {
-      const auto fh = brushed.mesh.face_handle(brushed.mesh.halfedge_handle(eh, side));
-      near = near || (fh.is_valid() && inRegion(fh.idx()));
-    }
-    EXPECT_TRUE(near) << "edge " << e << " changed outside the region";
-  }
-  for (int h : diff.halfedges) {
-    const auto fh = brushed.mesh.face_handle(brushed.mesh.halfedge_handle(static_cast<unsigned>(h)));
-    EXPECT_TRUE(fh.is_valid() && inRegion(fh.idx())) << "halfedge " << h << " changed outside the region";
-  }
-  EXPECT_LT(region.faces.size(), brushed.mesh.n_faces());  // a local operation, not the whole mesh
-  EXPECT_EQ(brushed.state.nonQuadFaces, 0);
+  expectChangedWithinStrokeRegion(quadcage::loadSession(session_), quadcage::loadSession(saved));
 
   // The screenshot shows the new cage: it differs from the one before the stroke under
   // the stroke (its box padded by 30 px), and not in the image's far corner.
@@ -269,6 +305,78 @@ TEST_F(ViewerBrush, EraserAndReparameterizeBrushesByKey) {
   const quadcage::Session r = quadcage::loadSession(reparameterized);
   EXPECT_GE(r.state.constraints.count(quadcage::ConstraintSource::User), 10);
   EXPECT_EQ(r.state.nonQuadFaces, 0);
+}
+
+// Live update (on by default): while the stroke is drawn the local solve re-runs on the
+// stroke so far (at least once, seen in the replay's log), the session is not changed
+// until the release, then exactly one operation is committed, the last preview when it
+// covers the whole stroke: the same session as the stroke with live update off (key V),
+// changed within the region only; one Ctrl+Z restores the session before the stroke and
+// a second finds nothing to undo; the screenshot is written.
+TEST_F(ViewerBrush, LiveUpdateWhileDraggingCommitsOneOperationEqualToANonLiveStroke) {
+  const std::string common = "--session " + shq(session_) + " --size 1024x768 --replay ";
+  const std::string untouched = dir_ + "/untouched.qcs", held = dir_ + "/held.qcs", live = dir_ + "/live.qcs",
+                    notLive = dir_ + "/not-live.qcs", undone = dir_ + "/undone.qcs", shot = dir_ + "/live.png";
+  const std::string ctrlZ = R"(, {"type": "key", "key": "Z", "mods": 2})";
+  std::string log;
+  // The session as the viewer saves it, unchanged (the reference for "nothing changed").
+  ASSERT_EQ(runViewer(common + shq(replay("wait.json", R"({"events": [{"type": "wait_idle"}]})")) +
+                          " --save-session " + shq(untouched),
+                      &log),
+            0)
+      << log;
+  EXPECT_EQ(livePreviews(log), 0) << log;
+
+  // Button still down: previews ran, nothing was committed.
+  ASSERT_EQ(runViewer(common + shq(replay("held.json", pausedDragEvents("", "", false))) + " --save-session " +
+                          shq(held),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  EXPECT_GE(livePreviews(log), 1) << log;
+  EXPECT_NE(log.find("live preview 1: "), std::string::npos) << log;
+  EXPECT_EQ(log.find("comb: "), std::string::npos) << "committed before the release: " << log;
+  EXPECT_EQ(fileBytes(held), fileBytes(untouched)) << "a preview changed the session";
+
+  // Released: one operation, the last preview's.
+  ASSERT_EQ(runViewer(common + shq(replay("live.json", pausedDragEvents())) + " --screenshot " + shq(shot) +
+                          " --save-session " + shq(live),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  EXPECT_GE(livePreviews(log), 2) << log;
+  EXPECT_NE(log.find(", applied,"), std::string::npos) << "the stroke was rolled back: " << log;
+  EXPECT_NE(log.find("[live preview committed]"), std::string::npos) << log;
+  ASSERT_TRUE(fileExists(shot));
+  const Image image = readPng(shot);
+  EXPECT_EQ(image.width, 1024);
+  EXPECT_EQ(image.height, 768);
+
+  // Live update off (key V): the same samples, solved once on release, the same session.
+  const std::string keyV = R"({"type": "key", "key": "V"}, )";
+  ASSERT_EQ(runViewer(common + shq(replay("not-live.json", pausedDragEvents(keyV))) + " --save-session " + shq(notLive),
+                      &log),
+            0)
+      << log;
+  EXPECT_EQ(livePreviews(log), 0) << log;
+  EXPECT_EQ(log.find("[live preview committed]"), std::string::npos) << log;
+  EXPECT_NE(log.find(", applied,"), std::string::npos) << log;
+  EXPECT_EQ(fileBytes(live), fileBytes(notLive)) << "the committed preview differs from a non-live stroke";
+
+  const quadcage::Session initial = quadcage::loadSession(session_);
+  expectChangedWithinStrokeRegion(initial, quadcage::loadSession(live));
+
+  // One Ctrl+Z: back to the session before the stroke; a second: nothing left to undo.
+  ASSERT_EQ(runViewer(common + shq(replay("undo.json", pausedDragEvents("", ctrlZ + ctrlZ))) + " --save-session " +
+                          shq(undone),
+                      &log),
+            0)
+      << log;
+  EXPECT_NE(log.find("comb status: nothing to undo"), std::string::npos) << log;
+  EXPECT_TRUE(quadcage::identicalStates(initial.state, quadcage::loadSession(undone).state));
+  EXPECT_EQ(fileBytes(undone), fileBytes(untouched));
 }
 
 TEST_F(ViewerBrush, BadReplayAndSessionUsage) {

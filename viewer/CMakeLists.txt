@@ -29,6 +29,7 @@ add_executable(quadcage-viewer
   BakeRenderer.cpp
   BrushData.cpp
   BrushRenderer.cpp
+  LiveBrush.cpp
   EditData.cpp)
 target_compile_definitions(quadcage-viewer PRIVATE GL_GLEXT_PROTOTYPES)
 find_package(Threads REQUIRED)

@@ -34,6 +34,7 @@
 #include "BrushRenderer.h"
 #include "CageRenderer.h"
 #include "EditData.h"
+#include "LiveBrush.h"
 #include "FieldPreview.h"
 #include "LoadedMesh.h"
 #include "Offscreen.h"
@@ -524,6 +525,7 @@ class App {
       if (remesh_ && remesh_->poll()) uploadRemesh();
       if (cagePreview_ && cagePreview_->poll()) refreshCageUpload();
       pollComb();
+      pollLive();
       if (replayRun && replayStep(frame)) {
         int width = 0, height = 0;
         window_.framebufferSize(&width, &height);
@@ -747,7 +749,8 @@ class App {
   bool working() const {
     return (preview_ && preview_->busy()) || (field_ && field_->busy()) || (param_ && param_->busy()) ||
            (smooth_ && smooth_->busy()) ||
-           (remesh_ && remesh_->busy()) || (cagePreview_ && cagePreview_->busy()) || combJob_.valid();
+           (remesh_ && remesh_->busy()) || (cagePreview_ && cagePreview_->busy()) || combJob_.valid() ||
+           live_.busy();
   }
 
   void requestRemesh() {
@@ -1531,6 +1534,7 @@ class App {
     std::string created;               // a session was created: its description
     CageDrawData draw;                 // of session->quads
     double seconds = 0;
+    bool reusedPreview = false;        // a live preview of the same stroke was committed
   };
 
   // During a --replay the real pointer (Xvfb's sits mid-screen and reports a motion
@@ -1551,7 +1555,8 @@ class App {
     if (app && app->liveInput()) app->keyEvent(key, action, mods);
   }
 
-  bool combBusy() const { return combJob_.valid(); }
+  // A live preview reads the session: nothing may change or move it meanwhile.
+  bool combBusy() const { return combJob_.valid() || live_.busy(); }
   bool canBrush() const { return session_.has_value() && !combBusy() && picker_; }
 
   double brushRadius() const { return combRadiusUi_ > 0 ? combRadiusUi_ : defaultRadius_; }
@@ -1574,16 +1579,20 @@ class App {
         return;
       }
       brushing_ = true;
+      releasePending_ = false;
+      live_.reset();
+      livePreviewShown_ = false;
       stroke_.clear();
       lastPixel_ = {static_cast<int>(std::floor(cursorX_)), static_cast<int>(std::floor(cursorY_))};
       addStrokePixel(lastPixel_[0], lastPixel_[1]);
       refreshStrokePreview();
     } else if (action == GLFW_RELEASE && brushing_) {
       brushing_ = false;
-      if (combToolUi_ == kToolFeatureLine)
-        runFeatureLine();
+      // A running preview still reads the session: the release waits for it (pollLive).
+      if (live_.busy())
+        releasePending_ = true;
       else
-        runBrush();
+        finishStroke();
     } else if (action == GLFW_RELEASE && movingFrom_) {
       endSingularityDrag();
     } else if (action == GLFW_RELEASE) {
@@ -1606,6 +1615,58 @@ class App {
     for (size_t i = 1; i < line.size(); ++i) addStrokePixel(line[i][0], line[i][1]);
     lastPixel_ = pixel;
     refreshStrokePreview();
+    startLivePreview();
+  }
+
+  void finishStroke() {
+    if (combToolUi_ == kToolFeatureLine)
+      runFeatureLine();
+    else
+      runBrush();
+  }
+
+  // ---- Live update (issue 7 item 8): the local solve re-run while the stroke is drawn ----
+
+  bool liveWanted() const {
+    return liveUi_ && brushing_ && session_ && combToolUi_ != kToolFeatureLine && combToolUi_ != kToolMoveSingularity &&
+           stroke_.size() >= (brushKind() == BrushKind::Comb ? 2u : 1u);
+  }
+
+  BrushOptions strokeBrushOptions() const {
+    BrushOptions brush;
+    brush.kind = brushKind();
+    brush.radius = brushRadius();
+    brush.keepConstraints = combKeepUi_;
+    return brush;
+  }
+
+  void startLivePreview() {
+    if (liveWanted()) live_.maybeStart(*session_, stroke_, strokeBrushOptions());
+  }
+
+  // A finished preview is shown (its cage; the session stays as it was), the next one
+  // starts if the stroke has grown, and a release that waited for it goes ahead.
+  void pollLive() {
+    const LivePreview* done = live_.poll();
+    if (!done) return;
+    const LocalRemeshResult& m = done->preview.result.remesh;
+    const bool applied = done->error.empty() && m.success;
+    if (done->draw && brushing_) {
+      cageRenderer_->upload(*done->draw, {});
+      livePreviewShown_ = true;
+    }
+    liveStatus_ = !done->error.empty() ? done->error
+                  : applied           ? "region " + std::to_string(m.regionFaces) + " faces"
+                                      : "would roll back: " + m.message;
+    std::cout << "live preview " << live_.totalPreviews() << ": " << done->preview.samples.size() << " samples, "
+              << (done->error.empty() ? std::string(applied ? "applied" : "rolled back") : "error: " + done->error)
+              << ", region " << m.regionFaces << " faces, solve " << m.seconds.total << " s, job " << done->seconds
+              << " s\n";
+    if (brushing_) startLivePreview();
+    if (releasePending_ && !live_.busy()) {
+      releasePending_ = false;
+      finishStroke();
+    }
   }
 
   void keyEvent(int key, int action, int mods) {
@@ -1620,6 +1681,7 @@ class App {
       if (key == GLFW_KEY_L) combToolUi_ = kToolFeatureLine;
       if (key == GLFW_KEY_M) combToolUi_ = kToolMoveSingularity;
       if (key == GLFW_KEY_H) featureHardUi_ = !featureHardUi_;
+      if (key == GLFW_KEY_V) liveUi_ = !liveUi_;
       if (key == GLFW_KEY_S) splitSingularityUnderCursor();
       if (key == GLFW_KEY_G) mergeSelection();
       return;
@@ -1664,12 +1726,27 @@ class App {
       brushRenderer_->clear();
       return;
     }
-    BrushOptions brush;
-    brush.kind = kind;
-    brush.radius = brushRadius();
-    brush.keepConstraints = combKeepUi_;
+    const BrushOptions brush = strokeBrushOptions();
     combStatus_ = std::string(toString(kind)) + ": " + std::to_string(stroke_.size()) + " samples ...";
     combFailed_ = false;
+    // The last live preview ran on exactly this stroke: commit it instead of solving again.
+    if (std::optional<BrushPreview> preview = live_.takeMatching(stroke_, brush)) {
+      startCombJob([s = std::move(*session_), p = std::move(*preview)]() mutable {
+        CombJob job;
+        job.kind = p.options.kind;
+        job.label = toString(p.options.kind);
+        job.reusedPreview = true;
+        const auto t = std::chrono::steady_clock::now();
+        job.brush = commitBrushPreview(s, std::move(p));
+        job.remesh = job.brush->remesh;
+        if (job.remesh->success) job.draw = makeCageDrawData(s.quads);
+        job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+        job.session = std::move(s);
+        return job;
+      });
+      session_.reset();
+      return;
+    }
     startCombJob([s = std::move(*session_), samples = stroke_, brush]() mutable {
       CombJob job;
       job.kind = brush.kind;
@@ -1721,10 +1798,14 @@ class App {
     if (m.success) {
       cageRenderer_->upload(job.draw, {});
       uploadLineEdges();
+    } else if (livePreviewShown_) {
+      cageRenderer_->upload(makeCageDrawData(session_->quads), {});  // the preview's cage goes
     }
+    livePreviewShown_ = false;
     std::cout << "comb: " << job.label << " region " << m.regionFaces
               << " faces, grown " << m.grown << ", " << (m.success ? "applied" : "rolled back") << ", "
-              << m.seconds.total << " s (" << m.message << ")\n";
+              << m.seconds.total << " s (" << m.message << ")" << (job.reusedPreview ? " [live preview committed]" : "")
+              << "\n";
   }
 
   // A session (created, opened or loaded with --session) becomes the one brushed; the
@@ -1753,6 +1834,8 @@ class App {
 
   void dropSession() {
     if (combJob_.valid()) combJob_.wait();
+    live_.reset();
+    releasePending_ = false;
     combJob_ = {};
     session_.reset();
     combMesh_.reset();
@@ -2109,6 +2192,16 @@ class App {
     ImGui::Checkbox("keep earlier strokes", &combKeepUi_);
     ImGui::SameLine();
     ImGui::Checkbox("brush mode", &brushMode_);
+    ImGui::Checkbox("Live update", &liveUi_);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("re-run the local solve while the stroke is drawn (V)");
+    if (liveUi_ && (live_.busy() || brushing_ || live_.last())) {
+      ImGui::SameLine();
+      ImGui::TextColored(live_.busy() ? kYellow : kGrey, "%s", live_.busy() ? "live ..." : "live");
+      if (const LivePreview* last = live_.last())
+        ImGui::TextColored(kGrey, "live preview %d: %zu samples, %s s, %s", live_.strokePreviews(),
+                           last->preview.samples.size(), formatDouble(last->preview.result.remesh.seconds.total).c_str(),
+                           liveStatus_.c_str());
+    }
     ImGui::BeginDisabled(combBusy());
     ImGui::BeginDisabled(!session_ || session_->undo.empty());
     if (ImGui::Button("Undo")) undoEdit();
@@ -2202,6 +2295,7 @@ class App {
       }
     }
     if (!combStatus_.empty()) std::cout << "comb status: " << combStatus_ << "\n";
+    std::cout << "live previews: " << live_.totalPreviews() << "\n";
     return code;
   }
 
@@ -2215,7 +2309,7 @@ class App {
     ImGui::BulletText("Comb: ctrl+left drag (or Brush mode) strokes; C / E / R comb / eraser / reparameterize;");
     ImGui::BulletText("L feature line (H: hard), M / alt+drag: move a singularity, S: split the one under the cursor;");
     ImGui::BulletText("alt+shift+click: select singularities, G: merge them;");
-    ImGui::BulletText("ctrl+Z undo, ctrl+shift+Z redo");
+    ImGui::BulletText("V: live update while a stroke is drawn; ctrl+Z undo, ctrl+shift+Z redo");
     ImGui::TextColored(kGrey, "%s", glInfo_.c_str());
   }
 
@@ -2306,6 +2400,11 @@ class App {
   float combRadiusUi_ = 0;
   double defaultRadius_ = 0;
   bool combKeepUi_ = true;
+  bool liveUi_ = true;             // "Live update": preview the stroke so far while drawing
+  LiveBrush live_;
+  bool releasePending_ = false;    // the stroke ended while a preview ran: finish it after
+  bool livePreviewShown_ = false;  // the cage drawn is a preview's, not the session's
+  std::string liveStatus_;
   int combFacesUi_ = 2500;
   std::string sessionPathUi_ = "session.qcs";
   std::string combStatus_;
