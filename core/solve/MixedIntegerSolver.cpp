@@ -33,10 +33,6 @@ struct WorkingSystem {
   // Which x changed since the rounding keys were last read (see RoundingKeys).
   std::vector<int> moved;
   bool allMoved = true;
-  // Estimates of r = b - A x (gaussSeidelFront), moved by fixVariable and the front's
-  // updates while residualValid; whatever else moves x (CG, full solves) clears it.
-  Eigen::VectorXd residual;
-  bool residualValid = false;
 
   int size() const { return int(b.size()); }
   double diagonal(int j) const { return A.valuePtr()[diagonalPosition[j]]; }
@@ -92,11 +88,9 @@ void fixVariable(WorkingSystem& system, int i, double value, std::vector<int>& f
   double* values = system.A.valuePtr();
   const int* outer = system.A.outerIndexPtr();
   const int* inner = system.A.innerIndexPtr();
-  const double step = value - system.x[i];  // r_k loses A_ki (value - x_i): what b_k and A_ki lose
   for (int p = outer[i]; p < outer[i + 1]; ++p) {
     const int k = inner[p];
     if (k == i || values[p] == 0.0) continue;
-    if (system.residualValid) system.residual[k] -= values[p] * step;
     system.b[k] -= values[p] * value;
     values[p] = 0.0;
     const int q = int(std::lower_bound(inner + outer[k], inner + outer[k + 1], i) - inner);
@@ -116,25 +110,8 @@ struct IterationOutcome {
 
 // Gauss-Seidel on a FIFO front that grows from the seeds through every variable whose
 // scaled residual was above tolerance. Converged when the front empties.
-//
-// Most visits find the residual below tolerance and change nothing, yet cost a pass
-// over the column. So residual estimates are kept (system.residual: moved by every
-// update and fix, refreshed at every full recompute) and a visit whose estimate is
-// below half the tolerance is skipped without the pass: the estimate differs from the
-// recomputed residual by round-off only (orders of magnitude below tolerance), so the
-// recompute would have skipped too. Every update still uses the residual recomputed
-// in column order, and the front is pushed as before: the same updates in the same
-// order, bit for bit, as without the estimates.
 IterationOutcome gaussSeidelFront(WorkingSystem& system, const std::vector<int>& seeds,
                                   double tolerance, long long maxUpdates) {
-  if (!system.residualValid) {
-    system.residual = system.b - system.A * system.x;
-    system.residualValid = true;
-  }
-  const double* values = system.A.valuePtr();
-  const int* outer = system.A.outerIndexPtr();
-  const int* inner = system.A.innerIndexPtr();
-  double* estimate = system.residual.data();
   std::vector<int>& front = system.front;  // FIFO: [head, size) are queued
   front.clear();
   size_t head = 0;
@@ -149,22 +126,15 @@ IterationOutcome gaussSeidelFront(WorkingSystem& system, const std::vector<int>&
   while (head < front.size() && outcome.work < maxUpdates) {
     const int j = front[head++];
     system.inQueue[j] = 0;
-    const double diagonal = system.diagonal(j);
-    if (diagonal <= 0.0) continue;  // never updated (below: the same test after the residual)
-    if (std::abs(estimate[j]) <= 0.5 * tolerance * diagonal) continue;
     const double residual = residualAt(system, j);
-    estimate[j] = residual;
     if (scaledResidual(system, j, residual) <= tolerance) continue;
-    const double step = residual / diagonal;
-    system.x[j] += step;
+    const double diagonal = system.diagonal(j);
+    if (diagonal <= 0.0) continue;
+    system.x[j] += residual / diagonal;
     system.moved.push_back(j);
     ++outcome.work;
-    for (int p = outer[j]; p < outer[j + 1]; ++p) {
-      const int i = inner[p];
-      if (values[p] == 0.0) continue;
-      estimate[i] -= values[p] * step;
-      if (i != j) push(i);
-    }
+    for (SparseMatrix::InnerIterator it(system.A, j); it; ++it)
+      if (it.row() != j && it.value() != 0.0) push(int(it.row()));
   }
   outcome.converged = head == front.size();
   for (size_t k = head; k < front.size(); ++k) system.inQueue[size_t(front[k])] = 0;
@@ -200,7 +170,6 @@ IterationOutcome conjugateGradient(WorkingSystem& system, const SparseCholesky* 
 
   IterationOutcome outcome;
   system.allMoved = true;
-  system.residualValid = false;
   Eigen::VectorXd r = system.b - system.A * system.x;
   for (int j = 0; j < m; ++j)
     if (system.fixed[j]) r[j] = 0.0;
@@ -298,93 +267,6 @@ struct RoundingKeys {
   }
 };
 
-// The greedy choice of roundLocal without a pass over all free integers per step: the
-// free integers in a min-heap by (rounding key, index), with lazy deletion (an entry is
-// current while its stamp is the variable's and the variable is free). After a step
-// only the variables the local update moved are pushed again. The batches are exactly
-// chooseBatch's (the same order, ties to the lower index, the same budget test), at
-// O((batch + moved) log) per step instead of O(free integers): with thousands of free
-// period jumps (local fields of 10k faces) the full passes were most of the rounding.
-class RoundingQueue {
- public:
-  explicit RoundingQueue(int size) : key_(size_t(size), 0.0), stamp_(size_t(size), 0), integer_(size_t(size), 0) {}
-
-  // The heap of all candidates (all free).
-  void rebuild(WorkingSystem& system, const std::vector<int>& candidates) {
-    heap_.clear();
-    for (int i : candidates) {
-      integer_[size_t(i)] = 1;
-      key_[size_t(i)] = roundingKey(system.x[i]);
-      heap_.push_back({key_[size_t(i)], i, ++stamp_[size_t(i)]});
-    }
-    std::make_heap(heap_.begin(), heap_.end(), Later{});
-    system.moved.clear();
-    system.allMoved = false;
-  }
-
-  // After a CG or full solve everything moved; stale entries pile up with the moves:
-  // rebuild when they dominate.
-  bool needsRebuild(const WorkingSystem& system, size_t remaining) const {
-    return system.allMoved || heap_.size() > 4 * remaining + 64;
-  }
-
-  // Pushes the moved free integers again (call when needsRebuild is false).
-  void refresh(WorkingSystem& system) {
-    for (int j : system.moved) {
-      if (!integer_[size_t(j)] || system.fixed[size_t(j)]) continue;
-      const double key = roundingKey(system.x[j]);
-      if (key == key_[size_t(j)]) continue;  // its entry is still in place
-      key_[size_t(j)] = key;
-      heap_.push_back({key, j, ++stamp_[size_t(j)]});
-      std::push_heap(heap_.begin(), heap_.end(), Later{});
-    }
-    system.moved.clear();
-  }
-
-  // The batch chooseBatch would give for the free integers (none fixed since refresh).
-  std::vector<int> batch(const WorkingSystem& system, const MixedIntegerOptions& options) {
-    std::vector<int> out;
-    double summedError = 0.0;
-    while (!heap_.empty()) {
-      const Entry top = heap_.front();
-      if (top.stamp != stamp_[size_t(top.index)] || system.fixed[size_t(top.index)]) {
-        pop();
-        continue;
-      }
-      if (!out.empty()) {
-        if (options.rounding == RoundingStrategy::GreedySingle) break;
-        summedError += roundingError(system.x[top.index]);
-        if (summedError > options.multipleBudget) break;
-      } else {
-        summedError = roundingError(system.x[top.index]);
-      }
-      out.push_back(top.index);
-      pop();
-    }
-    return out;
-  }
-
- private:
-  struct Entry {
-    double key;
-    int index;
-    unsigned stamp;
-  };
-  struct Later {  // std heaps are max-heaps: "less" is "comes later"
-    bool operator()(const Entry& a, const Entry& b) const {
-      return a.key != b.key ? a.key > b.key : a.index > b.index;
-    }
-  };
-  void pop() {
-    std::pop_heap(heap_.begin(), heap_.end(), Later{});
-    heap_.pop_back();
-  }
-  std::vector<double> key_;
-  std::vector<unsigned> stamp_;
-  std::vector<char> integer_;
-  std::vector<Entry> heap_;
-};
-
 double quadraticEnergy(const SparseMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
   const Eigen::VectorXd Ax = A * x;
   return 0.5 * x.dot(Ax) - b.dot(x);
@@ -410,7 +292,6 @@ bool fullSolve(WorkingSystem& system, SparseCholesky& factor, MixedIntegerResult
   const auto start = Clock::now();
   const bool factored = factor.factorize(system.A);
   system.allMoved = true;
-  system.residualValid = false;
   if (factored) {
     system.x = factor.solve(system.b);
     for (int j = 0; j < system.size(); ++j)
@@ -441,48 +322,18 @@ bool roundLocal(WorkingSystem& system, SparseCholesky& factor, std::vector<int> 
   const bool anyIntegers = !candidates.empty();
   std::vector<int> frontSeeds;
   RoundingKeys keys;
-  // The heap's ties go to the lower index, chooseBatch's single choice to the earlier
-  // candidate: the same when the candidates ascend (the elimination's free integers do).
-  const bool useQueue = options.rounding != RoundingStrategy::Direct &&
-                        std::is_sorted(candidates.begin(), candidates.end()) &&
-                        std::adjacent_find(candidates.begin(), candidates.end()) == candidates.end();
-  RoundingQueue queue(useQueue ? system.size() : 0);
-  // With the queue the list of free candidates is compacted only when the queue is
-  // rebuilt (a pass over it per step would be O(free integers) again).
-  size_t remaining = candidates.size();
-  const auto dropFixed = [&]() {
+  system.allMoved = true;
+  while (!candidates.empty()) {
+    frontSeeds.clear();
+    keys.refresh(system, candidates);
+    const auto key = [&](int i) { return keys.key[size_t(i)]; };
+    for (int i : chooseBatch(candidates, system.x, options, key, keys.scratch))
+      fixVariable(system, i, std::round(system.x[i]), frontSeeds);
     candidates.erase(
         std::remove_if(candidates.begin(), candidates.end(), [&](int i) { return system.fixed[i] != 0; }),
         candidates.end());
-  };
-  system.allMoved = true;
-  system.residualValid = false;  // x comes from a solve: the first front computes r
-  while (remaining > 0) {
-    frontSeeds.clear();
-    if (useQueue) {
-      if (queue.needsRebuild(system, remaining)) {
-        dropFixed();
-        queue.rebuild(system, candidates);
-      } else {
-        queue.refresh(system);
-      }
-      const std::vector<int> batch = queue.batch(system, options);
-      if (batch.empty()) {  // every free integer has a current entry: cannot happen
-        result.message = "rounding queue lost its free integers";
-        return false;
-      }
-      for (int i : batch) fixVariable(system, i, std::round(system.x[i]), frontSeeds);
-      remaining -= batch.size();
-    } else {
-      keys.refresh(system, candidates);
-      const auto key = [&](int i) { return keys.key[size_t(i)]; };
-      for (int i : chooseBatch(candidates, system.x, options, key, keys.scratch))
-        fixVariable(system, i, std::round(system.x[i]), frontSeeds);
-      dropFixed();
-      remaining = candidates.size();
-    }
     ++result.roundingSteps;
-    if (remaining == 0 && options.finalFullSolve) break;  // the final solve settles it
+    if (candidates.empty() && options.finalFullSolve) break;  // the final solve settles it
 
     if (options.maxGaussSeidelUpdates > 0) {
       const IterationOutcome local =
