@@ -104,6 +104,41 @@ TEST(MiqMap, AdjacentSingularitiesNeverShareAGridPoint) {
   std::printf("[ info ] %d singular pairs separated over the runs\n", separated);
 }
 
+// Separating collapsed pairs inside the one stiffening (the default) instead of a pass
+// per separation: still seamless and integral, adjacent singularities apart, one
+// stiffening in all, and no more flips than the per-pass schedule on these samples.
+TEST(MiqMap, SeparationInStiffeningIsOnePassAndNoWorseThanPerPass) {
+  struct Case {
+    const char* file;
+    int faces;
+  };
+  int separated = 0;
+  for (const Case& c : {Case{"fertility.obj", 3000}, Case{"spot.obj", 500}, Case{"camelhead.obj", 2000}}) {
+    SCOPED_TRACE(std::string(c.file) + " @" + std::to_string(c.faces));
+    const TriMesh mesh = loadTriMesh(quadcage::test::samplePath(c.file)).mesh;
+    MiqOptions options;
+    options.targetFaces = c.faces;
+    options.separationSchedule = SeparationSchedule::PerPass;
+    MapRun perPass = runMap(mesh, options);
+    options.separationSchedule = SeparationSchedule::InStiffening;
+    MapRun inStiffening = runMap(mesh, options);
+    separated += inStiffening.map.separatedSingularPairs;
+    EXPECT_LE(inStiffening.quality.seamlessResidual, 1e-9);
+    EXPECT_LE(inStiffening.quality.integerResidual, 1e-9);
+    EXPECT_LE(inStiffening.map.seconds.passStiffening.size(), 1u);
+    EXPECT_LE(inStiffening.quality.flipped + inStiffening.quality.degenerate,
+              perPass.quality.flipped + perPass.quality.degenerate);
+    std::vector<char> singular(inStiffening.mesh.n_vertices(), 0);
+    for (int v : inStiffening.stage.singularVertices) singular[v] = 1;
+    for (auto hh : inStiffening.mesh.halfedges()) {
+      if (hh.is_boundary() || !singular[hh.from().idx()] || !singular[hh.to().idx()]) continue;
+      const Uv a = inStiffening.map.map.cornerUv[hh.prev().idx()], b = inStiffening.map.map.cornerUv[hh.idx()];
+      EXPECT_GE(std::fabs(b[0] - a[0]) + std::fabs(b[1] - a[1]), 1.0 - 1e-9);
+    }
+  }
+  EXPECT_GE(separated, 1);
+}
+
 TEST(MiqMap, FlatSquareIsTheScaledIdentity) {
   // A unit square, boundary-aligned field, edge length 1/4: u = 4x + c, v = 4y + c'
   // up to a quarter turn, zero energy, every corner on the grid. Tolerances 1e-7:

@@ -28,7 +28,8 @@ int usage() {
   std::fprintf(stderr,
                "usage: bench_param MESH [--faces N] [--rounds R] [--relaxed-rounds R] [--repeat K] [--features]\n"
                "                        [--keep-integers] [--local | --thesis] [--rounding single|multiple|direct]\n"
-               "                        [--rigid] [--list-folds] [--cancel-pairs D]\n"
+               "                        [--rigid] [--list-folds] [--cancel-pairs D] [--separate-in-stiffening | --separate-per-pass]\n"
+               "                        [--max-separations K] [--rate C]\n"
                "  --keep-integers: stiffening rounds keep the integers (one linear solve each)\n"
                "  --local: CoMISo's local updates (Gauss-Seidel, PCG, full) instead of the integer block\n"
                "  --thesis: local updates with Bommes' parametrization set (no Gauss-Seidel, CG <= 20)\n"
@@ -74,6 +75,10 @@ int main(int argc, char** argv) {
     else if (arg == "--cancel-pairs" && (value = next())) cancelDistance = std::atof(value);
     else if (arg == "--global-cancel") globalCancel = true;
     else if (arg == "--no-relaxed-separation") options.separateOnRelaxedMap = false;
+    else if (arg == "--separate-in-stiffening") options.separationSchedule = SeparationSchedule::InStiffening;
+    else if (arg == "--separate-per-pass") options.separationSchedule = SeparationSchedule::PerPass;
+    else if (arg == "--max-separations" && (value = next())) options.maxSeparations = std::atoi(value);
+    else if (arg == "--rate" && (value = next())) options.stiffeningRate = std::atof(value);
     else if (arg == "--keep-integers") options.stiffeningSolve = StiffeningSolve::KeepIntegers;
     else if (arg == "--local") options.mixedInteger = MixedIntegerOptions{};  // CoMISo defaults
     else if (arg == "--thesis") {  // Bommes' thesis parametrization set: CG only

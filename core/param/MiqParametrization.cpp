@@ -525,17 +525,95 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     return false;
   };
 
-  // Most collapses show in the first integer map: separated before the stiffening, whose
-  // rounds would otherwise be spent on a map about to be replaced; the stiffening's
-  // re-roundings may collapse other pairs, separated (and stiffened again) after it.
-  const int maxSeparationPasses = 3;
-  int passes = 0;
+  // SeparationSchedule::InStiffening: the collapsed pairs of the current map (result.map,
+  // from result.solver) get their rows and the map is solved again at the same weights.
+  // Each attempt counts against maxSeparations; undone like a refused pass when the rows make a constraint inconsistent or the solve
+  // fails or comes out fractional. True when the map was replaced.
+  auto separateInPlace = [&](int& attempts) {
+    if (attempts >= options.maxSeparations) return false;
+    std::vector<LinearConstraint> separations = collapsedSingularPairs();
+    if (separations.empty()) return false;
+    ++attempts;
+    const auto tSetup = Clock::now();
+    const size_t previousConstraints = problem.constraints.size();
+    std::unique_ptr<MixedIntegerSolver> previousSolver = std::move(solver);
+    const int pairs = int(separations.size()) / 2;
+    for (auto& row : separations) problem.constraints.push_back(std::move(row));
+    solver = std::make_unique<MixedIntegerSolver>(n, problem.constraints, problem.integerVariables, options.mixedInteger);
+    result.seconds.passSetup.push_back(since(tSetup));
+    MixedIntegerResult solved = solver->solve(problem.A, problem.b);
+    result.seconds.passSolve.push_back(since(tSetup) - result.seconds.passSetup.back());
+    if (solved.success && integral(solved) && solved.inconsistentConstraints <= result.solver.inconsistentConstraints) {
+      result.separatedSingularPairs += pairs;
+      result.solver = std::move(solved);
+      extract(result.solver.x);
+      return true;
+    }
+    ++result.refusedSeparations;
+    solver = std::move(previousSolver);
+    problem.constraints.resize(previousConstraints);
+    return false;
+  };
+
+  // One stiffening for every separation (SeparationSchedule::InStiffening): the weights
+  // grow on through the separations instead of a new pass from unit weights for each,
+  // and the map kept is the one with the fewest flips of all rounds (each is seamless
+  // and integral; the separation rows only steer the rounding off collapses).
+  auto stiffenAndSeparate = [&]() {
+    const auto t3 = Clock::now();
+    int separations = 0;
+    if (separateInPlace(separations)) result.flipped = countFlips();
+    IntegerGridMap bestMap = result.map;
+    MixedIntegerResult bestSolver = result.solver;
+    int bestFlips = result.flipped;
+    for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
+      const auto tWeights = Clock::now();
+      stiffen();
+      assemble();
+      result.seconds.stiffenWeights += since(tWeights);
+      const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
+      MixedIntegerResult solved = reround ? solver->solve(problem.A, problem.b)
+                                          : solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
+      if (!solved.success) break;
+      if (reround) ++result.stiffeningReroundings;
+      ++result.stiffeningRoundsUsed;
+      if (!integral(solved)) {
+        ++result.rejectedSolves;
+        solved = solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
+        if (!solved.success) break;
+      }
+      result.solver = std::move(solved);
+      extract(result.solver.x);
+      separateInPlace(separations);
+      const int flips = countFlips();
+      result.stiffeningFlips.push_back(flips);
+      if (flips < bestFlips) {
+        bestFlips = flips;
+        bestMap = result.map;
+        bestSolver = result.solver;
+      }
+    }
+    result.map = std::move(bestMap);
+    result.solver = std::move(bestSolver);
+    result.flipped = bestFlips;
+    result.seconds.stiffening += since(t3);
+    result.seconds.passStiffening.push_back(since(t3));
+  };
+
   firstIntegerMap(true);
-  while (options.separateBeforeStiffening && passes < maxSeparationPasses && separateAndResolve(false)) ++passes;
-  stiffenIntegerMap();
-  while (passes < maxSeparationPasses && separateAndResolve(true)) {
-    ++passes;
+  if (options.separationSchedule == SeparationSchedule::InStiffening) {
+    stiffenAndSeparate();
+  } else {
+    // Most collapses show in the first integer map: separated before the stiffening, whose
+    // rounds would otherwise be spent on a map about to be replaced; the stiffening's
+    // re-roundings may collapse other pairs, separated (and stiffened again) after it.
+    int passes = 0;
+    while (options.separateBeforeStiffening && passes < options.maxSeparations && separateAndResolve(false)) ++passes;
     stiffenIntegerMap();
+    while (passes < options.maxSeparations && separateAndResolve(true)) {
+      ++passes;
+      stiffenIntegerMap();
+    }
   }
   result.droppedConstraints = result.solver.droppedConstraints;
 

@@ -28,6 +28,18 @@ inline MixedIntegerOptions parametrizationSolverOptions() {
   return options;
 }
 
+// When collapsed singular pairs (param/SingularSeparation.h) of the rounded maps are
+// separated.
+enum class SeparationSchedule {
+  // After each stiffening, the pairs of the kept map: a new pass (first integer map from
+  // unit weights, whole stiffening) per separation, up to maxSeparations passes.
+  PerPass,
+  // Within the one stiffening: any round's map (the first integer map included) with
+  // collapsed pairs gets their rows and is solved again at that round's weights, up to
+  // maxSeparations times; the rounds go on from those weights.
+  InStiffening,
+};
+
 struct MiqOptions {
   // Scale: target quad edge length in mesh units, or (when <= 0) from targetFaces:
   // h = sqrt(total area / targetFaces).
@@ -45,7 +57,12 @@ struct MiqOptions {
   bool separateOnRelaxedMap = true;
   // Collapsed pairs of the first integer map separated before its stiffening (faster:
   // one stiffening instead of one per pass) or only after it, each pass stiffened.
+  // (PerPass only.)
   bool separateBeforeStiffening = false;
+  SeparationSchedule separationSchedule = SeparationSchedule::InStiffening;
+  // Re-eliminations with separation rows after the relaxed map's: passes (PerPass) or
+  // attempts (InStiffening).
+  int maxSeparations = 3;
   int stiffeningRounds = 5;   // then: solves with raised weights while triangles are flipped
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
