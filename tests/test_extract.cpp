@@ -338,7 +338,8 @@ struct RemeshRun {
   QuadMeshQuality quality;
 };
 
-RemeshRun remesh(const std::string& file, int faces, bool features = false) {
+RemeshRun remesh(const std::string& file, int faces, bool features = false,
+                 SeparationSchedule schedule = MiqOptions{}.separationSchedule) {
   RemeshRun run;
   run.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
   FieldStageOptions fieldOptions;
@@ -346,6 +347,7 @@ RemeshRun remesh(const std::string& file, int faces, bool features = false) {
   run.field = runFieldStage(run.mesh, fieldOptions);
   MiqOptions miq;
   miq.targetFaces = faces;
+  miq.separationSchedule = schedule;
   run.map = runMapStage(run.mesh, run.field, miq, features);
   run.quads = runQuadExtraction(run.mesh, run.map.miq.map);
   run.quality = measureQuadMeshQuality(run.quads.quads, &run.mesh, {});
@@ -422,7 +424,9 @@ TEST(Remesh, FoldedMapsGiveManifoldQuadsAndReportTheRest) {
   // pentagons) are made quads, so it is pure-quad and closed, and says where it repaired.
   // (Before the fold handling: 15 traces stopped at folds, 22 faces aborted, 4 holes;
   // before the cycle repair: 2 non-quads and 2 holes.)
-  RemeshRun run = remesh("spot.obj", 500);
+  // The input must fold: the schedule pinned to PerPass, whose map of this sample does
+  // (InStiffening's, the default, does not since commit "SeparationSchedule::InStiffening").
+  RemeshRun run = remesh("spot.obj", 500, false, SeparationSchedule::PerPass);
   const auto& report = run.quads.report;
   ASSERT_GT(run.map.miq.flipped, 0);
   EXPECT_TRUE(run.quality.topology.manifold);

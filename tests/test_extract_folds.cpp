@@ -231,7 +231,8 @@ struct FoldedRun {
   QuadMeshQuality quality;
 };
 
-FoldedRun remeshSample(const std::string& file, int faces) {
+FoldedRun remeshSample(const std::string& file, int faces,
+                       SeparationSchedule schedule = MiqOptions{}.separationSchedule) {
   FoldedRun run;
   run.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
   FieldStageOptions fieldOptions;
@@ -239,6 +240,7 @@ FoldedRun remeshSample(const std::string& file, int faces) {
   run.field = runFieldStage(run.mesh, fieldOptions);
   MiqOptions miq;
   miq.targetFaces = faces;
+  miq.separationSchedule = schedule;
   run.map = runMapStage(run.mesh, run.field, miq, false);
   run.quads = runQuadExtraction(run.mesh, run.map.miq.map);
   run.quality = measureQuadMeshQuality(run.quads.quads, &run.mesh, {});
@@ -305,7 +307,9 @@ TEST(RemeshFolds, SamplesWithFoldedMapsGiveValidCages) {
   // folds since the singular pairs are separated before the stiffening: @1000 does (1 flip).
   for (auto [file, faces] :
        {std::pair<const char*, int>{"spot.obj", 500}, {"fertility.obj", 1000}, {"camelhead.obj", 2000}}) {
-    FoldedRun run = remeshSample(file, faces);
+    // The input must fold: the schedule pinned to PerPass, whose map of this sample does
+    // (InStiffening's, the default, does not since commit "SeparationSchedule::InStiffening").
+    FoldedRun run = remeshSample(file, faces, SeparationSchedule::PerPass);
     const std::string what = std::string(file) + " @" + std::to_string(faces);
     EXPECT_GT(run.map.miq.flipped, 0) << what << ": the map no longer folds; pick another sample";
     EXPECT_FALSE(run.quads.report.repairedTriangles.empty()) << what;

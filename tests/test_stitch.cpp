@@ -31,11 +31,12 @@ struct Fixture {
   StitchableCage cage;
 };
 
-Fixture setup(TriMesh mesh, int targetFaces) {
+Fixture setup(TriMesh mesh, int targetFaces, SeparationSchedule schedule = MiqOptions{}.separationSchedule) {
   Fixture s;
   s.mesh = std::move(mesh);
   s.stage = runFieldStage(s.mesh, {});
   s.miq.targetFaces = targetFaces;
+  s.miq.separationSchedule = schedule;
   MapStage map = runMapStage(s.mesh, s.stage, s.miq, false);
   s.state = makeLocalState(s.stage, map);
   QuadExtractionStage quads = runQuadExtraction(s.mesh, s.state.map);
@@ -44,8 +45,8 @@ Fixture setup(TriMesh mesh, int targetFaces) {
   s.cage = makeStitchableCage(s.mesh, s.state.map, quads);
   return s;
 }
-Fixture setup(const char* name, int targetFaces) {
-  return setup(loadTriMesh(quadcage::test::samplePath(name)).mesh, targetFaces);
+Fixture setup(const char* name, int targetFaces, SeparationSchedule schedule = MiqOptions{}.separationSchedule) {
+  return setup(loadTriMesh(quadcage::test::samplePath(name)).mesh, targetFaces, schedule);
 }
 
 double scaleOf(const PolyMesh& m) {
@@ -224,7 +225,10 @@ TEST(Stitch, RegionTouchingTheMeshBoundaryEqualsGlobal) {
 TEST(Stitch, NearOldDefectsFallsBackToTheGlobalResult) {
   // 1000 quads: at 1200 the cage has been clean since collinear map triangles are
   // removed before extraction (extract/CollinearTriangles.h); 1000 still has defects.
-  Fixture s = setup("camelhead.obj", 1000);
+  // The global cage must have defects: the schedule pinned to PerPass, whose camelhead
+  // @1000 cage has them (InStiffening's, the default, is clean since commit
+  // "SeparationSchedule::InStiffening").
+  Fixture s = setup("camelhead.obj", 1000, SeparationSchedule::PerPass);
   ASSERT_FALSE(s.cage.clean);
   int boundaryFace = -1;
   for (auto f : s.mesh.faces())
