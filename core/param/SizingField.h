@@ -13,7 +13,7 @@
 
 namespace quadcage {
 
-// Defaults measured on kitten, fandisk and bob at 500 quads (Hausdorff 2.15 -> 1.39%,
+// Defaults measured on kitten, fandisk and bob at 500 quads (Hausdorff 2.15 -> 1.39-1.48%,
 // 2.46 -> 1.39%, 1.58 -> 1.39% at ratio 4): a wider smoothing (1.5 h, 3 h) or a lower
 // percentile (0.99) left 1.4-2.2%.
 struct SizingOptions {
