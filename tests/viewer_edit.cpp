@@ -3,7 +3,9 @@
 // of a singularity found in a screenshot by its valence colour; the sessions written
 // with --save-session are checked with core's loader. The session file holds no undo
 // stack: each replay undoes (ctrl+Z) and redoes (ctrl+shift+Z) its operation before
-// saving, so "redone" in the log says the operation went on the stack.
+// saving, so "redone" in the log says the operation went on the stack. A box drawn with
+// shift+right drag around two singularities selects them (ringed in the selection
+// colour), G merges them, ctrl+Z restores the exact state.
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imageio.h>
@@ -20,6 +22,7 @@
 #include "../viewer/Style.h"
 #include "TestPaths.h"
 #include "edit/SingularityEdit.h"
+#include "local/LocalState.h"
 #include "session/SessionFile.h"
 
 namespace {
@@ -326,6 +329,129 @@ TEST_F(ViewerEdit, AltShiftClickSelectsGMergesAndSSplits) {
   for (int v : initial.state.singularVertices) fivesBefore += indexOf(initial, v) == -1;
   EXPECT_EQ(fives, fivesBefore);
   EXPECT_EQ(sp.state.nonQuadFaces, 0);
+}
+
+// Shift+right drag from one corner to the other: the replay's events of a box selection.
+std::string boxDrag(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+  std::string e = R"({"type": "move", )" + at(from) + R"(}, {"type": "press", "button": 1, "mods": 1})";
+  for (int i = 1; i <= 4; ++i) e += R"(, {"type": "move", )" + at(from + (to - from) * (i / 4.0)) + "}";
+  return e + R"(, {"type": "release", "button": 1, "mods": 1})";
+}
+
+// Two valence-5 singularities whose box (padded 12 px) holds no other drawn singularity
+// (of any valence) are box-selected: the log names two vertices, the screenshot rings
+// both in the selection colour with their valence disc inside. G merges them (applied,
+// or refused / rolled back with the session unchanged); ctrl+Z after the merge gives
+// back the exact initial state.
+TEST_F(ViewerEdit, ShiftRightDragBoxSelectsGMergesCtrlZRestores) {
+  const std::string before = dir_ + "/before.png", selectedShot = dir_ + "/selected.png",
+                    mergedShot = dir_ + "/box-merged.png";
+  const std::string merged = dir_ + "/box-merged.qcs", undone = dir_ + "/box-undone.qcs";
+  std::string log;
+  ASSERT_EQ(runViewer(common() + shq(replay("wait.json", R"({"events": [{"type": "wait_idle"}]})")) + " --screenshot " +
+                          shq(before),
+                      &log),
+            0)
+      << log;
+  const Image png = readPng(before);
+  ASSERT_EQ(png.width, 1024);
+  const std::vector<Eigen::Vector2d> red = discCentres(png, style::kSingularity5RGB8);
+  std::vector<Eigen::Vector2d> all;
+  for (const auto& c : {style::kSingularity3RGB8, style::kSingularity5RGB8, style::kSingularity2RGB8,
+                        style::kSingularity6RGB8, style::kSingularityOtherRGB8})
+    for (const Eigen::Vector2d& p : discCentres(png, c)) all.push_back(p);
+  constexpr double kPad = 12;
+  auto boxOf = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return std::array<Eigen::Vector2d, 2>{a.cwiseMin(b) - Eigen::Vector2d(kPad, kPad),
+                                          a.cwiseMax(b) + Eigen::Vector2d(kPad, kPad)};
+  };
+  auto inBox = [](const std::array<Eigen::Vector2d, 2>& box, const Eigen::Vector2d& p) {
+    return p.x() >= box[0].x() && p.y() >= box[0].y() && p.x() <= box[1].x() && p.y() <= box[1].y();
+  };
+  int a = -1, b = -1;
+  for (size_t i = 0; i < red.size(); ++i)
+    for (size_t j = i + 1; j < red.size(); ++j) {
+      const auto box = boxOf(red[i], red[j]);
+      int inside = 0;
+      for (const Eigen::Vector2d& p : all) inside += inBox(box, p);
+      if (inside != 2) continue;
+      if (a < 0 || (red[i] - red[j]).norm() < (red[a] - red[b]).norm()) a = static_cast<int>(i), b = static_cast<int>(j);
+    }
+  ASSERT_GE(a, 0) << "no pair of valence-5 discs with a box of their own among " << red.size();
+  const auto box = boxOf(red[a], red[b]);
+  std::cout << "box " << box[0].transpose() << " - " << box[1].transpose() << "\n";
+  const std::string select = boxDrag(box[0], box[1]);
+
+  // The selection: two vertices, both drawn ringed.
+  ASSERT_EQ(runViewer(common() + shq(replay("box.json", "{\"events\": [" + select + "]}")) + " --screenshot " +
+                          shq(selectedShot),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("comb: box selection ([0-9]+), ([0-9]+)\n"))) << log;
+  const int first = std::stoi(m[1].str()), second = std::stoi(m[2].str());  // m points into log
+  const Image shot = readPng(selectedShot);
+  ASSERT_EQ(shot.width, 1024);
+  for (const Eigen::Vector2d& centre : {red[a], red[b]}) {
+    int ring = 0, disc = 0;
+    for (int y = -16; y <= 16; ++y)
+      for (int x = -16; x <= 16; ++x) {
+        const int px = static_cast<int>(std::lround(centre.x())) + x, py = static_cast<int>(std::lround(centre.y())) + y;
+        ring += shot.at(px, py) == style::kSelectionRGB8;
+        disc += shot.at(px, py) == style::kSingularity5RGB8;
+      }
+    EXPECT_GT(ring, 20) << "no selection ring at " << centre.transpose();
+    EXPECT_GT(disc, 4) << "no valence-5 disc inside the ring at " << centre.transpose();
+  }
+  int stray = 0;  // selection-coloured pixels away from both (the rings may touch)
+  for (int y = 0; y < shot.height; ++y)
+    for (int x = 0; x < shot.width; ++x)
+      if (shot.at(x, y) == style::kSelectionRGB8 &&
+          std::min((red[a] - Eigen::Vector2d(x, y)).norm(), (red[b] - Eigen::Vector2d(x, y)).norm()) > 20)
+        ++stray;
+  EXPECT_EQ(stray, 0) << "the selection colour elsewhere";
+
+  // G merges the selection.
+  ASSERT_EQ(runViewer(common() + shq(replay("box-merge.json", "{\"events\": [" + select + ", " + key("G") +
+                                                                  R"(, {"type": "wait_idle"}]})")) +
+                          " --screenshot " + shq(mergedShot) + " --save-session " + shq(merged),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  const std::string label = "merge singularities " + std::to_string(first) + ", " + std::to_string(second);
+  ASSERT_NE(log.find(label), std::string::npos) << log;
+  const quadcage::Session initial = quadcage::loadSession(session_);
+  const quadcage::Session after = quadcage::loadSession(merged);
+  EXPECT_TRUE(fileExists(mergedShot));
+  if (log.find(", applied,") != std::string::npos) {
+    EXPECT_EQ(after.state.singularVertices.size() + 1, initial.state.singularVertices.size());
+    for (int v : {first, second})
+      EXPECT_EQ(quadcage::vertexIndex4(initial.mesh, initial.geometry, initial.state.field, v), -1) << v;
+    int six = 0, sixBefore = 0;
+    for (int v : after.state.singularVertices)
+      six += quadcage::vertexIndex4(after.mesh, after.geometry, after.state.field, v) == -2;
+    for (int v : initial.state.singularVertices)
+      sixBefore += quadcage::vertexIndex4(initial.mesh, initial.geometry, initial.state.field, v) == -2;
+    EXPECT_EQ(six, sixBefore + 1) << "no new valence-6 vertex";
+    EXPECT_EQ(after.state.nonQuadFaces, 0);
+  } else {
+    // Refused or rolled back: the panel says why, the session is as it was.
+    EXPECT_TRUE(log.find("rolled back") != std::string::npos || log.find(label + ":") != std::string::npos) << log;
+    EXPECT_TRUE(quadcage::identicalStates(initial.state, after.state));
+  }
+
+  // ... and ctrl+Z after it restores the exact initial state.
+  ASSERT_EQ(runViewer(common() + shq(replay("box-undo.json", "{\"events\": [" + select + ", " + key("G") +
+                                                                 R"(, {"type": "wait_idle"}, )" + key("Z", 2) + "]}")) +
+                          " --save-session " + shq(undone),
+                      &log),
+            0)
+      << log;
+  std::cout << log;
+  EXPECT_TRUE(quadcage::identicalStates(initial.state, quadcage::loadSession(undone).state));
 }
 
 }  // namespace

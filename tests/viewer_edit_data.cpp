@@ -136,6 +136,49 @@ TEST(EditData, PickSingularityTakesTheNearestOnScreenAndSkipsHiddenOnes) {
   }
 }
 
+TEST(EditData, SingularitiesInBoxAreTheVisibleOnesInside) {
+  const TriMesh mesh = hiddenSquare();
+  const TrianglePicker picker(mesh);
+  const Eigen::Matrix4f view = Eigen::Matrix4f::Identity(), projection = perspective(1.0f);
+  const int w = 600, h = 600;
+  auto at = [&](int v) { return *projectToWindow(view, projection, point(mesh, v), w, h); };
+  const std::vector<int> all = {0, 1, 2, 3, 4, 5, 6, 7};
+  // A box around vertices 4 and 5 (the near square's bottom edge), corners in either order.
+  const Eigen::Vector2d lo = at(4).cwiseMin(at(5)) - Eigen::Vector2d(2, 2), hi = at(4).cwiseMax(at(5)) + Eigen::Vector2d(2, 2);
+  EXPECT_EQ(singularitiesInBox(mesh, all, view, projection, w, h, lo.x(), lo.y(), hi.x(), hi.y()), (std::vector<int>{4, 5}));
+  EXPECT_EQ(singularitiesInBox(mesh, all, view, projection, w, h, hi.x(), hi.y(), lo.x(), lo.y()), (std::vector<int>{4, 5}));
+  EXPECT_EQ(singularitiesInBox(mesh, {5, 7, 99, -1}, view, projection, w, h, lo.x(), lo.y(), hi.x(), hi.y()),
+            (std::vector<int>{5}));
+  // The whole window: every vertex in it without a picker (6 and 7, at y = 2, lie on
+  // the view's top edge, half a pixel above the window); with it the far square's
+  // corners (hidden by the near square) are left out.
+  EXPECT_EQ(singularitiesInBox(mesh, all, view, projection, w, h, 0, 0, w, h), (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  SingularityPickOptions visible;
+  visible.picker = &picker;
+  visible.visibleTolerance = 0.05;
+  EXPECT_EQ(singularitiesInBox(mesh, all, view, projection, w, h, 0, 0, w, h, visible), (std::vector<int>{4, 5}));
+  EXPECT_TRUE(singularitiesInBox(mesh, all, view, projection, w, h, 0, 0, 1, 1).empty());
+}
+
+TEST(EditData, SelectionPointsRingEachVertexAndKeepItsValenceColour) {
+  const TriMesh mesh = hiddenSquare();
+  const SelectionPoints p = selectionPoints(mesh, {2, 6, 99}, {-1, -2, 1});
+  ASSERT_EQ(p.ring.size(), 2 * kPointFloats);
+  ASSERT_EQ(p.centre.size(), 2 * kPointFloats);
+  for (size_t i = 0; i < 2; ++i) {
+    const int v = i == 0 ? 2 : 6;
+    const auto valence = style::singularityRGB8(i == 0 ? -1 : -2);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_FLOAT_EQ(p.ring[i * kPointFloats + k], static_cast<float>(point(mesh, v)[k]));
+      EXPECT_FLOAT_EQ(p.centre[i * kPointFloats + k], static_cast<float>(point(mesh, v)[k]));
+      EXPECT_FLOAT_EQ(p.ring[i * kPointFloats + 3 + k], style::kSelectionRGB8[k] / 255.0f);
+      EXPECT_FLOAT_EQ(p.centre[i * kPointFloats + 3 + k], valence[k] / 255.0f);
+    }
+    EXPECT_FLOAT_EQ(p.ring[i * kPointFloats + 6], kPointDisc);
+  }
+  EXPECT_TRUE(selectionPoints(mesh, {}, {}).ring.empty());
+}
+
 TEST(EditData, SampleAtVertexIsTheVertex) {
   const TriMesh mesh = hiddenSquare();
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {

@@ -29,7 +29,8 @@ add_executable(quadcage-viewer
   BakeRenderer.cpp
   BrushData.cpp
   BrushRenderer.cpp
-  EditData.cpp)
+  EditData.cpp
+  SelectionRenderer.cpp)
 target_compile_definitions(quadcage-viewer PRIVATE GL_GLEXT_PROTOTYPES)
 find_package(Threads REQUIRED)
 target_link_libraries(quadcage-viewer PRIVATE

@@ -1,6 +1,7 @@
 #include "EditData.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -59,6 +60,23 @@ std::optional<Eigen::Vector2d> projectToWindow(const Eigen::Matrix4f& view, cons
   return Eigen::Vector2d((ndc.x() + 1.0) * 0.5 * width - 0.5, (1.0 - ndc.y()) * 0.5 * height - 0.5);
 }
 
+namespace {
+
+// The vertex lies on the surface: hidden when the ray to it hits the surface farther
+// than the tolerance in front of it. (A ray through a vertex may slip between its faces
+// by rounding: a miss or a hit behind it counts as visible.)
+bool visibleAt(const Eigen::Vector3d& p, const Eigen::Vector2d& window, const Eigen::Matrix4f& view,
+               const Eigen::Matrix4f& projection, int width, int height, const SingularityPickOptions& options) {
+  if (!options.picker || options.visibleTolerance <= 0) return true;
+  const Ray ray = screenRay(view, projection, window.x(), window.y(), width, height);
+  const std::optional<PickHit> hit = options.picker->pick(ray);
+  const double length = ray.direction.norm();
+  const double tVertex = (p - ray.origin).dot(ray.direction) / (length * length);
+  return !hit || (tVertex - hit->t) * length <= options.visibleTolerance;
+}
+
+}  // namespace
+
 std::optional<int> pickSingularity(const TriMesh& mesh, const std::vector<int>& candidates, const Eigen::Matrix4f& view,
                                    const Eigen::Matrix4f& projection, int width, int height, double x, double y,
                                    const SingularityPickOptions& options) {
@@ -70,21 +88,44 @@ std::optional<int> pickSingularity(const TriMesh& mesh, const std::vector<int>& 
     const std::optional<Eigen::Vector2d> w = projectToWindow(view, projection, p, width, height);
     if (!w) continue;
     const double d = std::hypot(w->x() - x, w->y() - y);
-    if (d > bestDistance) continue;
-    if (options.picker && options.visibleTolerance > 0) {
-      // The vertex lies on the surface: hidden when the ray to it hits the surface
-      // farther than the tolerance in front of it. (A ray through a vertex may slip
-      // between its faces by rounding: a miss or a hit behind it counts as visible.)
-      const Ray ray = screenRay(view, projection, w->x(), w->y(), width, height);
-      const std::optional<PickHit> hit = options.picker->pick(ray);
-      const double length = ray.direction.norm();
-      const double tVertex = (p - ray.origin).dot(ray.direction) / (length * length);
-      if (hit && (tVertex - hit->t) * length > options.visibleTolerance) continue;
-    }
+    if (d > bestDistance || !visibleAt(p, *w, view, projection, width, height, options)) continue;
     best = v;
     bestDistance = d;
   }
   return best;
+}
+
+std::vector<int> singularitiesInBox(const TriMesh& mesh, const std::vector<int>& candidates,
+                                    const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, int width,
+                                    int height, double x0, double y0, double x1, double y1,
+                                    const SingularityPickOptions& options) {
+  const double left = std::min(x0, x1), right = std::max(x0, x1), top = std::min(y0, y1), bottom = std::max(y0, y1);
+  std::vector<int> inside;
+  for (int v : candidates) {
+    if (v < 0 || v >= static_cast<int>(mesh.n_vertices())) continue;
+    const Eigen::Vector3d p = toEigen(mesh.point(mesh.vertex_handle(static_cast<unsigned>(v))));
+    const std::optional<Eigen::Vector2d> w = projectToWindow(view, projection, p, width, height);
+    if (!w || w->x() < left || w->x() > right || w->y() < top || w->y() > bottom) continue;
+    if (visibleAt(p, *w, view, projection, width, height, options)) inside.push_back(v);
+  }
+  return inside;
+}
+
+SelectionPoints selectionPoints(const TriMesh& mesh, const std::vector<int>& vertices, const std::vector<int>& index4) {
+  SelectionPoints out;
+  auto push = [&](std::vector<float>& to, const Vec3& p, const std::array<uint8_t, 3>& rgb8) {
+    push3(to, p);
+    for (int k = 0; k < 3; ++k) to.push_back(rgb8[k] / 255.0f);
+    to.push_back(kPointDisc);
+  };
+  for (size_t i = 0; i < vertices.size() && i < index4.size(); ++i) {
+    const int v = vertices[i];
+    if (v < 0 || v >= static_cast<int>(mesh.n_vertices())) continue;
+    const Vec3 p = mesh.point(mesh.vertex_handle(static_cast<unsigned>(v)));
+    push(out.ring, p, style::kSelectionRGB8);
+    push(out.centre, p, style::singularityRGB8(index4[i]));
+  }
+  return out;
 }
 
 std::optional<SurfaceSample> sampleAtVertex(const TriMesh& mesh, int v) {

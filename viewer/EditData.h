@@ -42,6 +42,24 @@ std::optional<int> pickSingularity(const TriMesh& mesh, const std::vector<int>& 
                                    const Eigen::Matrix4f& projection, int width, int height, double x, double y,
                                    const SingularityPickOptions& options = {});
 
+// The visible vertices of `candidates` whose window position lies in the box spanned by
+// the corners (x0, y0) and (x1, y1) (either order, edges included), in candidate order;
+// maxPixels is unused. The box selection of singularities to merge.
+std::vector<int> singularitiesInBox(const TriMesh& mesh, const std::vector<int>& candidates,
+                                    const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, int width,
+                                    int height, double x0, double y0, double x1, double y1,
+                                    const SingularityPickOptions& options = {});
+
+// Draw data of the selected singularities (kPointFloats per vertex): a disc in
+// style::kSelectionRGB8 (`ring`, drawn larger) and one in the colour of the vertex's
+// valence (`centre`, drawn at the cage's disc size on top), so a selected singularity
+// shows as its valence disc inside a selection ring. index4[i] is 4 * the index of
+// vertices[i].
+struct SelectionPoints {
+  std::vector<float> ring, centre;
+};
+SelectionPoints selectionPoints(const TriMesh& mesh, const std::vector<int>& vertices, const std::vector<int>& index4);
+
 // A surface sample at vertex v (weight 1 on its corner in one of its faces), for the
 // core's path functions; nullopt for an isolated vertex.
 std::optional<SurfaceSample> sampleAtVertex(const TriMesh& mesh, int v);

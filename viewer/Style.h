@@ -67,6 +67,9 @@ inline constexpr float kBrushRegionAlpha = 0.35f;
 // singularity would move along; unlit thick lines, their centre exactly these colours.
 inline constexpr std::array<uint8_t, 3> kFeatureLineRGB8 = {255, 60, 200};
 inline constexpr std::array<uint8_t, 3> kMovePathRGB8 = {255, 235, 60};
+// The merge selection: a ring of this colour around each selected singularity's
+// valence disc (a lime no other overlay uses), and the box being dragged (on screen).
+inline constexpr std::array<uint8_t, 3> kSelectionRGB8 = {170, 255, 40};
 
 inline constexpr std::array<uint8_t, 3> singularityRGB8(int index4) {
   switch (index4) {

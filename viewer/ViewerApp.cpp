@@ -43,6 +43,7 @@
 #include "RemeshPreview.h"
 #include "Scene.h"
 #include "Screenshot.h"
+#include "SelectionRenderer.h"
 #include "Style.h"
 #include "SubdivisionPreview.h"
 #include "Window.h"
@@ -427,6 +428,7 @@ class App {
     renderer_ = std::make_unique<MeshRenderer>();
     brushRenderer_ = std::make_unique<BrushRenderer>();
     lineRenderer_ = std::make_unique<BrushRenderer>();
+    selectionRenderer_ = std::make_unique<SelectionRenderer>();
     if (bake && bakeTexture) {
       bake_ = std::move(bake);
       bakeRenderer_ = std::make_unique<BakeRenderer>();
@@ -534,6 +536,7 @@ class App {
       ImGui::NewFrame();
       handleInput();
       drawPanel();
+      drawSelectionBox();
       ImGui::Render();
       int width = 0, height = 0;
       window_.framebufferSize(&width, &height);
@@ -827,8 +830,8 @@ class App {
     window_.windowSize(&windowWidth, &windowHeight);
     if (!io.WantCaptureMouse) {
       const bool panButton = io.MouseDown[1] || io.MouseDown[2] || (io.MouseDown[0] && io.KeyShift);
-      if (brushing_ || movingFrom_ || clickConsumed_)
-        ;  // the left drag draws a stroke or moves a singularity (mouseButton / cursorMoved)
+      if (brushing_ || movingFrom_ || clickConsumed_ || boxFrom_)
+        ;  // the drag draws a stroke, moves a singularity or spans the selection box (mouseButton / cursorMoved)
       else if (panButton)
         camera_.pan(io.MouseDelta.x, io.MouseDelta.y, static_cast<float>(windowHeight));
       else if (io.MouseDown[0])
@@ -1557,6 +1560,10 @@ class App {
   double brushRadius() const { return combRadiusUi_ > 0 ? combRadiusUi_ : defaultRadius_; }
 
   void mouseButton(int button, int action, int mods) {
+    if (button == GLFW_MOUSE_BUTTON_RIGHT) {
+      boxSelectButton(action, mods);
+      return;
+    }
     if (button != GLFW_MOUSE_BUTTON_LEFT) return;
     if (action == GLFW_PRESS) {
       const bool wanted = brushMode_ || (mods & GLFW_MOD_CONTROL);
@@ -1594,6 +1601,7 @@ class App {
   void cursorMoved(double x, double y) {
     cursorX_ = x;
     cursorY_ = y;
+    if (boxFrom_) return;  // the box follows the cursor (drawSelectionBox)
     if (movingFrom_) {
       updateMoveTarget();
       return;
@@ -1698,7 +1706,7 @@ class App {
     if (!combJob_.valid() || combJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
     CombJob job = combJob_.get();
     brushRenderer_->clear();
-    mergeSelection_.clear();  // its vertices may no longer be singular
+    setMergeSelection({});  // its vertices may no longer be singular
     if (!job.created.empty()) {
       if (!job.error.empty() || !job.session) {
         combStatus_ = "session failed: " + job.error;
@@ -1748,7 +1756,7 @@ class App {
     cageUploaded_ = SubdivisionSettings{};
     cageRenderer_->upload(makeCageDrawData(session_->quads), {});
     uploadLineEdges();
-    mergeSelection_.clear();  // undo / redo / a new session: its vertices may no longer be singular
+    setMergeSelection({});  // undo / redo / a new session: its vertices may no longer be singular
   }
 
   void dropSession() {
@@ -1762,6 +1770,8 @@ class App {
     stroke_.clear();
     if (brushRenderer_) brushRenderer_->clear();
     if (lineRenderer_) lineRenderer_->clear();
+    boxFrom_.reset();
+    setMergeSelection({});
   }
 
   void startSession() {
@@ -1839,6 +1849,7 @@ class App {
     const Eigen::Matrix4f projection = camera_.projection(static_cast<float>(width) / static_cast<float>(height));
     if (showLineEdges_) lineRenderer_->draw(view, projection, width, height);
     brushRenderer_->draw(view, projection, width, height);
+    selectionRenderer_->draw(view, projection, height);
   }
 
   // The session's hard line edges (FieldConstraints::lineEdge), over the cage.
@@ -1915,15 +1926,24 @@ class App {
     int width = 0, height = 0;
     window_.windowSize(&width, &height);
     if (width <= 0 || height <= 0) return std::nullopt;
+    const float aspect = static_cast<float>(width) / static_cast<float>(height);
+    return pickSingularity(*combMesh_, interiorSingularities(), camera_.view(), camera_.projection(aspect), width, height,
+                           cursorX_, cursorY_, visiblePick());
+  }
+
+  std::vector<int> interiorSingularities() const {
     std::vector<int> interior;
     for (int v : session_->state.singularVertices)
       if (!combMesh_->is_boundary(combMesh_->vertex_handle(static_cast<unsigned>(v)))) interior.push_back(v);
+    return interior;
+  }
+
+  // Hidden singularities (behind the surface) are never picked or boxed.
+  SingularityPickOptions visiblePick() const {
     SingularityPickOptions pick;
     pick.picker = picker_.get();
     pick.visibleTolerance = 0.5 * edgeLength_;
-    const float aspect = static_cast<float>(width) / static_cast<float>(height);
-    return pickSingularity(*combMesh_, interior, camera_.view(), camera_.projection(aspect), width, height, cursorX_,
-                           cursorY_, pick);
+    return pick;
   }
 
   void beginSingularityDrag() {
@@ -1995,13 +2015,70 @@ class App {
       combFailed_ = true;
       return;
     }
-    const auto at = std::find(mergeSelection_.begin(), mergeSelection_.end(), *v);
-    if (at == mergeSelection_.end())
-      mergeSelection_.push_back(*v);
+    std::vector<int> selection = mergeSelection_;
+    const auto at = std::find(selection.begin(), selection.end(), *v);
+    if (at == selection.end())
+      selection.push_back(*v);
     else
-      mergeSelection_.erase(at);
+      selection.erase(at);
+    setMergeSelection(std::move(selection));
     combStatus_ = "merge selection: " + vertexList(mergeSelection_);
     combFailed_ = false;
+  }
+
+  // Shift+right drag spans a box on the screen; on release the visible interior
+  // singularities inside it become the merge selection (shift+ctrl: added to it).
+  void boxSelectButton(int action, int mods) {
+    if (action == GLFW_PRESS) {
+      if (!(mods & GLFW_MOD_SHIFT) || !canBrush() || ImGui::GetIO().WantCaptureMouse) return;
+      boxFrom_ = Eigen::Vector2d(cursorX_, cursorY_);
+      boxAdds_ = (mods & GLFW_MOD_CONTROL) != 0;
+      return;
+    }
+    if (action != GLFW_RELEASE || !boxFrom_) return;
+    const Eigen::Vector2d from = *boxFrom_;
+    boxFrom_.reset();
+    if (!session_ || !combMesh_ || !picker_) return;
+    int width = 0, height = 0;
+    window_.windowSize(&width, &height);
+    if (width <= 0 || height <= 0) return;
+    const float aspect = static_cast<float>(width) / static_cast<float>(height);
+    const std::vector<int> inside =
+        singularitiesInBox(*combMesh_, interiorSingularities(), camera_.view(), camera_.projection(aspect), width, height,
+                           from.x(), from.y(), cursorX_, cursorY_, visiblePick());
+    std::vector<int> selection = boxAdds_ ? mergeSelection_ : std::vector<int>{};
+    for (int v : inside)
+      if (std::find(selection.begin(), selection.end(), v) == selection.end()) selection.push_back(v);
+    setMergeSelection(std::move(selection));
+    combStatus_ = "merge selection: " + vertexList(mergeSelection_);
+    combFailed_ = false;
+    std::cout << "comb: box selection " << vertexList(mergeSelection_) << "\n";
+  }
+
+  // The box being dragged, on top of everything (ImGui's foreground list).
+  void drawSelectionBox() const {
+    if (!boxFrom_) return;
+    const auto c = style::kSelectionRGB8;
+    const ImVec2 a(static_cast<float>(boxFrom_->x()), static_cast<float>(boxFrom_->y()));
+    const ImVec2 b(static_cast<float>(cursorX_), static_cast<float>(cursorY_));
+    ImDrawList* list = ImGui::GetForegroundDrawList();
+    list->AddRectFilled(a, b, IM_COL32(c[0], c[1], c[2], 40));
+    list->AddRect(a, b, IM_COL32(c[0], c[1], c[2], 255), 0.0f, 0, 1.5f);
+  }
+
+  // The merge selection and its overlay (each selected singularity ringed, its valence
+  // disc on top) change together.
+  void setMergeSelection(std::vector<int> selection) {
+    mergeSelection_ = std::move(selection);
+    if (!selectionRenderer_) return;
+    if (mergeSelection_.empty() || !session_ || !combMesh_) {
+      selectionRenderer_->clear();
+      return;
+    }
+    std::vector<int> index4;
+    for (int v : mergeSelection_) index4.push_back(vertexIndex4(session_->mesh, session_->geometry, session_->state.field, v));
+    selectionRenderer_->upload(selectionPoints(*combMesh_, mergeSelection_, index4),
+                               static_cast<float>(0.6 * edgeLength_));
   }
 
   static std::string vertexList(const std::vector<int>& vertices) {
@@ -2013,14 +2090,14 @@ class App {
   void mergeSelection() {
     if (!canBrush()) return;
     if (mergeSelection_.size() < 2) {
-      combStatus_ = "merge: select two or more singularities (alt+shift+click)";
+      combStatus_ = "merge: select two or more singularities (alt+shift+click or shift+right drag)";
       combFailed_ = true;
       return;
     }
     SingularityEditOptions edit;
     edit.kind = SingularityEditKind::Merge;
     edit.vertices = mergeSelection_;
-    mergeSelection_.clear();
+    setMergeSelection({});
     runSingularityEdit(edit, "merge singularities " + vertexList(edit.vertices));
   }
 
@@ -2059,9 +2136,12 @@ class App {
     ImGui::SameLine();
     ImGui::Checkbox("show lines", &showLineEdges_);
     ImGui::TextColored(kGrey, "alt+drag: move a singularity; S: split the one under the cursor");
-    ImGui::TextColored(kGrey, "alt+shift+click selects, G merges: %s", vertexList(mergeSelection_).c_str());
+    ImGui::TextColored(kGrey, "alt+shift+click or shift+right drag selects: %s", vertexList(mergeSelection_).c_str());
+    ImGui::BeginDisabled(combBusy() || mergeSelection_.size() < 2);
+    if (ImGui::SmallButton("Merge (G)")) mergeSelection();
+    ImGui::EndDisabled();
     ImGui::SameLine();
-    if (ImGui::SmallButton("clear")) mergeSelection_.clear();
+    if (ImGui::SmallButton("clear")) setMergeSelection({});
   }
 
   void panelComb() {
@@ -2214,7 +2294,7 @@ class App {
     ImGui::BulletText("drop a mesh file on the window to open it");
     ImGui::BulletText("Comb: ctrl+left drag (or Brush mode) strokes; C / E / R comb / eraser / reparameterize;");
     ImGui::BulletText("L feature line (H: hard), M / alt+drag: move a singularity, S: split the one under the cursor;");
-    ImGui::BulletText("alt+shift+click: select singularities, G: merge them;");
+    ImGui::BulletText("alt+shift+click or shift+right drag: select singularities, G: merge them;");
     ImGui::BulletText("ctrl+Z undo, ctrl+shift+Z redo");
     ImGui::TextColored(kGrey, "%s", glInfo_.c_str());
   }
@@ -2301,7 +2381,10 @@ class App {
   double edgeLength_ = 0;             // the session's target edge length (1 / map scale)
   std::optional<int> movingFrom_;      // the singularity being dragged
   int moveTarget_ = -1;                // ... and the vertex under the cursor (-1: off the surface)
-  std::vector<int> mergeSelection_;    // singularities to merge (G)
+  std::vector<int> mergeSelection_;    // singularities to merge (G); set through setMergeSelection
+  std::unique_ptr<SelectionRenderer> selectionRenderer_;
+  std::optional<Eigen::Vector2d> boxFrom_;  // shift+right drag: the box's first corner
+  bool boxAdds_ = false;               // ... with ctrl: the box adds to the selection
   bool clickConsumed_ = false;         // a click selected: no orbit / pan until the release
   float combRadiusUi_ = 0;
   double defaultRadius_ = 0;
