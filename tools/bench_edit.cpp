@@ -14,6 +14,10 @@
 // the cage stitched), on a fresh copy per run, at each radius (target edge lengths),
 // printing the region faces and the per-stage seconds; --line-keep 0: lines may
 // change any singularity of their region (FeatureLineOptions::keepSingularities off).
+// --loop-sweep K: instead, hard loops (eye-like: a circle of each --radii radius in
+// target edges in the tangent plane of K interior vertices spread over the mesh) as
+// session edits on fresh copies; per loop the index its interior needs, applied or
+// rolled back (and why), then the counts.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -39,7 +43,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...]\n");
+  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K]\n");
   return 2;
 }
 
@@ -195,6 +199,72 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
   return 0;
 }
 
+// Hard loops around K spread vertices (see the header comment).
+int runLoopSweep(const TriMesh& input, int targetFaces, int count, const std::vector<double>& radii) {
+  SessionSettings settings;
+  settings.targetFaces = targetFaces;
+  auto t = Clock::now();
+  const Session base = createSession(input, settings);
+  const TriMesh& mesh = base.mesh;
+  const SurfaceGeometry& g = base.geometry;
+  const double h = 1.0 / base.state.map.scale;
+  std::printf("session: %zu faces, %zu quads, %zu singularities, target edge %.4g, %.2f s\n", size_t(mesh.n_faces()),
+              size_t(base.quads.n_faces()), base.state.singularVertices.size(), h, since(t));
+  const SurfaceProjector projector(mesh);
+  int loops = 0, applied = 0, rolledBack = 0, refused = 0, notLoops = 0, plusOne = 0, plusOneApplied = 0;
+  const int stride = std::max(1, int(mesh.n_vertices()) / std::max(1, count));
+  for (int k = 0, v = stride / 2; k < count && v < int(mesh.n_vertices()); ++k, v += stride) {
+    if (g.boundaryVertex[v]) continue;
+    auto c = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh);
+    Vec3 n(0, 0, 0);
+    for (auto f : c.faces()) n += g.frames[f.idx()].n * g.frames[f.idx()].area;
+    n.normalize();
+    const Vec3 axis = std::fabs(n[1]) < 0.9 ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
+    const Vec3 tu = cross(n, axis).normalized(), tv = cross(n, tu);
+    for (double radius : radii) {
+      std::vector<Vec3> points;
+      for (int j = 0; j <= 96; ++j) {
+        const double a = 2 * M_PI * j / 96;
+        points.push_back(mesh.point(c) + radius * h * (std::cos(a) * tu + std::sin(a) * tv) + 0.01 * h * n);
+      }
+      FeatureLinePath path;
+      try {
+        FeatureLineSnapOptions snap;
+        snap.closeDistance = h;
+        path = snapFeatureLine(mesh, projectFeatureLine(mesh, projector, points, 4 * h), snap);
+      } catch (const std::exception&) {
+      }
+      if (!path.closed) {
+        ++notLoops;
+        continue;
+      }
+      Session s = base;
+      FeatureLineOptions o;
+      o.hard = true;
+      const auto start = Clock::now();
+      FeatureLineResult r;
+      try {
+        r = applyFeatureLine(s, path, o);
+      } catch (const std::exception& e) {
+        r.loopMessage = e.what();
+      }
+      ++loops;
+      const bool solved = r.remesh.regionFaces > 0;
+      if (r.remesh.success) ++applied;
+      else if (solved) ++rolledBack;
+      else ++refused;
+      if (r.loopIndex4 == 4) plusOne += 1, plusOneApplied += r.remesh.success;
+      std::printf("loop v=%6d r=%3.1fh index %+d/4 %-11s region %6d grown %d %6.3f s | %s%s%s\n", v, radius,
+                  r.loopIndex4, r.remesh.success ? "applied" : solved ? "rolled back" : "refused",
+                  r.remesh.regionFaces, r.remesh.grown, since(start), r.remesh.message.c_str(),
+                  r.loopMessage.empty() ? "" : " / ", r.loopMessage.c_str());
+    }
+  }
+  std::printf("loops: %d (%d strokes did not close), applied %d, rolled back %d, refused %d; index +1: %d, applied %d\n",
+              loops, notLoops, applied, rolledBack, refused, plusOne, plusOneApplied);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -206,6 +276,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> ops = {"move", "merge"};
   std::vector<double> sessionRadii;
   bool lineKeep = true;
+  int loopSweep = 0;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
     const char* value = k + 1 < argc ? argv[k + 1] : nullptr;
@@ -217,6 +288,7 @@ int main(int argc, char** argv) {
     else if (arg == "--sweep") sweep = std::atoi(value);
     else if (arg == "--ops") ops = split(value);
     else if (arg == "--line-keep") lineKeep = std::atoi(value) != 0;
+    else if (arg == "--loop-sweep") loopSweep = std::atoi(value);
     else if (arg == "--session-ops")
       for (const std::string& r : split(value)) sessionRadii.push_back(std::atof(r.c_str()));
     else if (arg == "--radii") {
@@ -228,6 +300,7 @@ int main(int argc, char** argv) {
     TriMeshLoad load = loadTriMesh(path);
     const TriMesh& mesh = load.mesh;
     if (!sessionRadii.empty()) return runSessionOps(mesh, targetFaces, distance, sessionRadii, lineKeep);
+    if (loopSweep > 0) return runLoopSweep(mesh, targetFaces, loopSweep, radii);
     auto t = Clock::now();
     FieldStage stage = runFieldStage(mesh, {});
     const double fieldSeconds = since(t);
