@@ -13,6 +13,7 @@
 #include "param/Combing.h"
 #include "param/MapElement.h"
 #include "param/SingularSeparation.h"
+#include "solve/SolutionChecks.h"
 
 namespace quadcage {
 
@@ -381,20 +382,8 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     return collapsedSingularPairSeparations(input, separatedGroup);
   };
 
-  auto check = [](MixedIntegerResult solved) {
-    if (!solved.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + solved.message);
-    return solved;
-  };
-  // Integer pivots the elimination could not make integral (rows with fractional
-  // coefficients; parity relations such as 2a + 3b = c it handles with auxiliary
-  // integers) may come out fractional for some weights: such a map is not seamless and
-  // is not kept.
-  auto integral = [&](const MixedIntegerResult& solved) {
-    if (solved.integersNotGuaranteed == 0) return true;
-    for (int i : integers)
-      if (std::fabs(solved.x[i] - std::round(solved.x[i])) > 1e-6) return false;
-    return true;
-  };
+  auto check = [](MixedIntegerResult solved) { return requireSolved(std::move(solved), "parametrization"); };
+  auto integral = [&](const MixedIntegerResult& solved) { return integralSolution(solved, integers); };  // else not kept
 
   // The first integer map of the current constraints: one elimination, reduction map
   // and symbolic analysis, kept in `solver` for the stiffening rounds. With
