@@ -14,6 +14,7 @@
 #include "comb/FeatureLoop.h"
 #include "edit/SingularityEdit.h"
 #include "edit/SurfacePaths.h"
+#include "local/LocalState.h"
 #include "mesh/MeshIO.h"
 #include "quality/MapQuality.h"
 #include "session/SessionFeatureLine.h"
@@ -237,6 +238,41 @@ TEST(FeatureLoop, HardEyeLoopOnSpotIsAClosedChainOfCageEdges) {
   // Undo restores the state before the loop.
   ASSERT_TRUE(undo(s));
   EXPECT_EQ(static_cast<int>(s.state.singularVertices.size()), singularitiesBefore);
+}
+
+// A loop whose interior needs +1 (four +1/4 close together) that rolled back before the
+// local map separated singular pairs rounded onto one grid point (bench_edit
+// --loop-sweep on spot at 2000 quads: the circle of 3.5 target edges around vertex
+// 1496): now applied, every loop edge on an iso-line, pure quads, no flips.
+TEST(FeatureLoop, PlusOneLoopWithCollapsedConesIsAppliedAfterSeparation) {
+  SessionSettings settings;
+  settings.targetFaces = 2000;
+  Session s = createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
+  const double h = 1.0 / s.state.map.scale;
+  const int centre = 1496;
+  auto c = OpenMesh::make_smart(s.mesh.vertex_handle(centre), s.mesh);
+  Vec3 n(0, 0, 0);
+  for (auto f : c.faces()) n += s.geometry.frames[f.idx()].n * s.geometry.frames[f.idx()].area;
+  n.normalize();
+  const Vec3 axis = std::fabs(n[1]) < 0.9 ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
+  const Vec3 t = cross(n, axis).normalized(), b = cross(n, t);
+  const FeatureLinePath path = snapLoop(s.mesh, ellipse(s.mesh.point(c), t, b, n, 3.5 * h, 3.5 * h, 96, 0.01 * h), h);
+  ASSERT_TRUE(path.closed);
+  const LocalState before = s.state;
+  FeatureLineOptions o;
+  o.hard = true;
+  const FeatureLineResult r = applyFeatureLine(s, path, o);
+  ASSERT_TRUE(r.loop);
+  EXPECT_EQ(r.loopIndex4, 4) << r.loopMessage;
+  ASSERT_TRUE(r.remesh.success) << r.remesh.message << " / " << r.loopMessage;
+  EXPECT_EQ(r.remesh.validation.flippedInner, 0);
+  EXPECT_LE(isoLineResidual(s.mesh, s.state.map, path.edges), 1e-9);
+  EXPECT_EQ(s.state.nonQuadFaces, 0);
+  const MapQuality mq = measureMapQuality(s.mesh, s.state.map, s.state.singularVertices);
+  EXPECT_LE(mq.seamlessResidual, 1e-9);
+  EXPECT_LE(mq.integerResidual, 1e-9);
+  ASSERT_TRUE(undo(s));
+  EXPECT_TRUE(identicalStates(s.state, before));
 }
 
 TEST(FeatureLoop, FeatureLinesKeepTheSingularitiesOfTheirRegionNotNextToThem) {

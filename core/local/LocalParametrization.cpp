@@ -11,6 +11,8 @@
 
 #include "mesh/UnionFind.h"
 #include "param/MapElement.h"
+#include "param/SingularSeparation.h"
+#include "solve/SolutionChecks.h"
 
 namespace quadcage {
 
@@ -390,58 +392,122 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
   if (n > 0) {
     MixedIntegerOptions solverOptions = options.miq.mixedInteger;
     solverOptions.simplicialFactor = solverOptions.simplicialFactor || options.simplicialFactor;
-    MixedIntegerSolver solver(n, constraints, integers, solverOptions);
-    auto check = [](MixedIntegerResult solved) {
-      if (!solved.success) throw std::runtime_error("local parametrization: mixed-integer solve failed: " + solved.message);
-      return solved;
-    };
-    auto integral = [&](const MixedIntegerResult& solved) {
-      if (solved.integersNotGuaranteed == 0) return true;
-      for (int i : integers)
-        if (std::fabs(solved.x[i] - std::round(solved.x[i])) > 1e-6) return false;
-      return true;
-    };
-    if (options.miq.relaxedStiffeningRounds > 0) {
-      MixedIntegerResult relaxed = check(solver.solveRelaxed(A, b));
-      for (int round = 0; round < options.miq.relaxedStiffeningRounds; ++round) {
-        extract(relaxed.x);
-        if (countFlips() == 0) break;
+    auto check = [](MixedIntegerResult solved) { return requireSolved(std::move(solved), "local parametrization"); };
+    auto integral = [&](const MixedIntegerResult& solved) { return integralSolution(solved, integers); };
+    // The first integer map of the current constraints, then the stiffening rounds (as
+    // the global map): the round with the fewest flips, and its flip count.
+    bool firstMap = true;
+    auto integerMap = [&](bool relaxedRounds, int* flipsOut) {
+      MixedIntegerSolver solver(n, constraints, integers, solverOptions);
+      if (relaxedRounds && options.miq.relaxedStiffeningRounds > 0) {
+        MixedIntegerResult relaxed = check(solver.solveRelaxed(A, b));
+        for (int round = 0; round < options.miq.relaxedStiffeningRounds; ++round) {
+          extract(relaxed.x);
+          if (countFlips() == 0) break;
+          stiffen();
+          assemble();
+          relaxed = check(solver.solveRelaxed(A, b));
+          ++result.relaxedStiffeningRoundsUsed;
+        }
+      }
+      MixedIntegerResult solved = check(solver.solve(A, b));
+      if (!integral(solved) && result.relaxedStiffeningRoundsUsed > 0) {
+        std::fill(weight.begin(), weight.end(), 1.0);
+        assemble();
+        solved = check(solver.solve(A, b));
+      }
+      extract(solved.x);
+      int bestFlips = countFlips();
+      if (firstMap) result.flippedBeforeStiffening = bestFlips;
+      firstMap = false;
+      MixedIntegerResult best = solved;
+      for (int round = 0; round < options.miq.stiffeningRounds && bestFlips > 0; ++round) {
         stiffen();
         assemble();
-        relaxed = check(solver.solveRelaxed(A, b));
-        ++result.relaxedStiffeningRoundsUsed;
+        MixedIntegerResult next = options.miq.stiffeningSolve == StiffeningSolve::Reround
+                                      ? solver.solve(A, b)
+                                      : solver.solveWithFixedIntegers(A, b, solved.x);
+        if (!next.success) break;
+        ++result.stiffeningRoundsUsed;
+        if (!integral(next)) {
+          next = solver.solveWithFixedIntegers(A, b, solved.x);
+          if (!next.success) break;
+        }
+        extract(next.x);
+        const int flips = countFlips();
+        if (flips < bestFlips) {
+          bestFlips = flips;
+          best = next;
+        }
+        solved = std::move(next);
       }
-    }
-    MixedIntegerResult solved = check(solver.solve(A, b));
-    if (!integral(solved) && result.relaxedStiffeningRoundsUsed > 0) {
+      *flipsOut = bestFlips;
+      return best;
+    };
+    int flips = 0;
+    result.solver = integerMap(true, &flips);
+
+    // A map that still folds may have put nearby singular vertices onto one grid point
+    // (several cones close together, e.g. the +1 a hard loop's interior needs): as the
+    // global map, such pairs get separation steps (param/SingularSeparation.h) and the
+    // map is solved again from unit weights, a pass kept when it stays consistent (as
+    // the global map; also keeping only passes that fold less measured 56 instead of 58
+    // of 73 spot loops applied). A map without folds is left as it is, bit for bit.
+    UnionFind separatedGroup(mesh.n_vertices());
+    CutMeshTopology innerTopology;  // inner corners only: outer faces are never reached
+    innerTopology.cornerInstance.assign(mesh.n_halfedges(), -1);
+    for (int h : region.innerHalfedges) innerTopology.cornerInstance[h] = instanceOf(h);
+    innerTopology.instances = result.instances;
+    auto image = [&](int from, int to) -> Eigen::Vector2d {
+      const Element& el = elements[innerSlot[mesh.face_handle(mesh.halfedge_handle(from)).idx()]];
+      auto at = [&](int corner) { return el.x[std::find(el.corner.begin(), el.corner.end(), corner) - el.corner.begin()]; };
+      const Eigen::Vector2d d = at(to) - at(from);
+      return s * Eigen::Vector2d(d.dot(el.a), d.dot(el.b));
+    };
+    auto addInstance = [&](LinearConstraint& row, int i, int c, double coef) {
+      if (var[i] >= 0) row.terms.push_back({var[i] + c, coef});
+      else row.constant += coef * fixedValue(i)[c];
+    };
+    const int maxSeparationPasses = 3;
+    for (int pass = 0; pass < maxSeparationPasses && flips > 0; ++pass) {
+      extract(result.solver.x);
+      IntegerGridMap probe = currentMap;
+      for (int h : region.innerHalfedges) probe.cornerUv[h] = instanceUv[instanceOf(h)];
+      SingularSeparationInput input;
+      input.mesh = &mesh;
+      input.topology = &innerTopology;
+      input.singular = &singular;
+      input.map = &probe;
+      input.image = image;
+      const size_t previousConstraints = constraints.size();
+      for (const SingularPairStep& p : collapsedSingularPairSteps(input, separatedGroup)) {
+        if (var[p.from] < 0 && var[p.to] < 0) continue;  // both on the outer ring: nothing to move
+        for (int c = 0; c < 2; ++c) {
+          LinearConstraint row;
+          addInstance(row, p.to, c, 1.0);
+          addInstance(row, p.from, c, -1.0);
+          row.constant -= p.step[c];
+          constraints.push_back(std::move(row));
+        }
+      }
+      if (constraints.size() == previousConstraints) break;
+      const std::vector<double> previousWeight = weight;
       std::fill(weight.begin(), weight.end(), 1.0);
       assemble();
-      solved = check(solver.solve(A, b));
-    }
-    extract(solved.x);
-    int bestFlips = result.flippedBeforeStiffening = countFlips();
-    MixedIntegerResult best = solved;
-    for (int round = 0; round < options.miq.stiffeningRounds && bestFlips > 0; ++round) {
-      stiffen();
-      assemble();
-      MixedIntegerResult next = options.miq.stiffeningSolve == StiffeningSolve::Reround
-                                    ? solver.solve(A, b)
-                                    : solver.solveWithFixedIntegers(A, b, solved.x);
-      if (!next.success) break;
-      ++result.stiffeningRoundsUsed;
-      if (!integral(next)) {
-        next = solver.solveWithFixedIntegers(A, b, solved.x);
-        if (!next.success) break;
+      int separatedFlips = 0;
+      MixedIntegerResult separated = integerMap(false, &separatedFlips);
+      if (separated.inconsistentConstraints > result.solver.inconsistentConstraints) {
+        constraints.resize(previousConstraints);
+        weight = previousWeight;
+        assemble();
+        ++result.refusedSeparations;
+        break;
       }
-      extract(next.x);
-      const int flips = countFlips();
-      if (flips < bestFlips) {
-        bestFlips = flips;
-        best = next;
-      }
-      solved = std::move(next);
+      result.separatedSingularPairs += static_cast<int>(constraints.size() - previousConstraints) / 2;
+      result.solver = std::move(separated);
+      flips = separatedFlips;
     }
-    result.solver = std::move(best);
+    result.constraints = static_cast<int>(constraints.size());
     x = result.solver.x;
   }
   extract(x);

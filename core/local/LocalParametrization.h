@@ -10,7 +10,8 @@
 // translation pair per cut edge (the elimination merges the pairs along a seam),
 // singularities of free instances and mesh-boundary (and feature) iso-lines are
 // integer, a region component without outer faces gets one gauge instance. The same
-// mixed-integer solver as the global map solves it; the stiffening rounds and the fold
+// mixed-integer solver as the global map solves it, and a map that still folds gets the
+// global map's separation of singular pairs rounded onto one grid point; the stiffening rounds and the fold
 // repair touch inner faces and vertices strictly inside the region only, so every
 // corner uv of a face outside the region stays bit for bit. A region of all faces is
 // the global problem and runs computeMiqParametrization.
@@ -48,6 +49,9 @@ struct LocalParamResult {
   int nonCutRotations = 0;   // uncut region edges left with p != 0 mod 4 (the cut misses a singularity)
   int flippedBeforeStiffening = 0, flipped = 0;  // inner faces, det J <= 1e-12 s^2
   int stiffeningRoundsUsed = 0, relaxedStiffeningRoundsUsed = 0;
+  // Collapsed singular pairs separated (a map that still folded), and separation
+  // passes not kept (the steps contradict the other constraints).
+  int separatedSingularPairs = 0, refusedSeparations = 0;
   FoldoverRepairResult repair;
   MixedIntegerResult solver;
   bool global = false;       // solved by the global solver (region of all faces)

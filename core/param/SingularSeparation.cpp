@@ -5,17 +5,18 @@
 
 namespace quadcage {
 
-std::vector<LinearConstraint> collapsedSingularPairSeparations(const SingularSeparationInput& input, UnionFind& groups,
-                                                               const SingularSeparationOptions& options) {
+std::vector<SingularPairStep> collapsedSingularPairSteps(const SingularSeparationInput& input, UnionFind& groups,
+                                                         const SingularSeparationOptions& options) {
   const TriMesh& mesh = *input.mesh;
   const CutMeshTopology& topo = *input.topology;
   const std::vector<char>& singular = *input.singular;
   const IntegerGridMap& map = *input.map;
   std::vector<std::vector<int>> instanceCorners(topo.instances);
   for (auto hh : mesh.halfedges())
-    if (!hh.is_boundary()) instanceCorners[topo.cornerInstance[hh.idx()]].push_back(hh.idx());
+    if (!hh.is_boundary() && topo.cornerInstance[hh.idx()] >= 0)
+      instanceCorners[topo.cornerInstance[hh.idx()]].push_back(hh.idx());
 
-  std::vector<LinearConstraint> separations;
+  std::vector<SingularPairStep> separations;
   std::vector<int> seenBy(topo.instances, -1);
   for (int start = 0; start < topo.instances; ++start) {
     if (instanceCorners[start].empty()) continue;
@@ -41,7 +42,7 @@ std::vector<LinearConstraint> collapsedSingularPairSeparations(const SingularSep
         auto h = OpenMesh::make_smart(mesh.halfedge_handle(corner), mesh).face().halfedge();
         for (auto other : {h.prev(), h, h.next()}) {
           const int next = topo.cornerInstance[other.idx()];
-          if (seenBy[next] == start) continue;
+          if (next < 0 || seenBy[next] == start) continue;
           seenBy[next] = start;
           const Step reached{next, other.idx(), at.image + input.image(corner, other.idx()), at.depth + 1};
           queue.push_back(reached);
@@ -70,13 +71,20 @@ std::vector<LinearConstraint> collapsedSingularPairSeparations(const SingularSep
             if (!used(tried)) step = tried;
           }
           usedOffsets.push_back(step);
-          for (int c = 0; c < 2; ++c)
-            separations.push_back(LinearConstraint{{{2 * next + c, 1.0}, {2 * start + c, -1.0}}, -step[c]});
+          separations.push_back(SingularPairStep{start, next, step});
         }
       }
     }
   }
   return separations;
+}
+
+std::vector<LinearConstraint> collapsedSingularPairSeparations(const SingularSeparationInput& input, UnionFind& groups,
+                                                               const SingularSeparationOptions& options) {
+  std::vector<LinearConstraint> rows;
+  for (const SingularPairStep& p : collapsedSingularPairSteps(input, groups, options))
+    for (int c = 0; c < 2; ++c) rows.push_back(LinearConstraint{{{2 * p.to + c, 1.0}, {2 * p.from + c, -1.0}}, -p.step[c]});
+  return rows;
 }
 
 }  // namespace quadcage

@@ -30,15 +30,27 @@ using CornerImage = std::function<Eigen::Vector2d(int from, int to)>;
 
 struct SingularSeparationInput {
   const TriMesh* mesh = nullptr;
-  const CutMeshTopology* topology = nullptr;  // uv variables: 2 * instance + c
+  // cornerInstance < 0: a corner outside the problem (the local map's outer faces),
+  // never reached.
+  const CutMeshTopology* topology = nullptr;
   const std::vector<char>* singular = nullptr;  // per vertex
   const IntegerGridMap* map = nullptr;          // the rounded map to inspect
   CornerImage image;
 };
 
-// Constraint rows (two per separated pair) for pairs not yet in one group of `groups`
-// (per vertex; united here, so a cluster of three on one point gets a chain, not a
-// triangle of steps that need not add up).
+// One separated pair: uv(instance to) - uv(instance from) = step (integers).
+struct SingularPairStep {
+  int from = -1, to = -1;
+  Eigen::Vector2d step = Eigen::Vector2d::Zero();
+};
+
+// The steps for pairs not yet in one group of `groups` (per vertex; united here, so a
+// cluster of three on one point gets a chain, not a triangle of steps that need not
+// add up). The caller turns them into constraints on its own unknowns.
+std::vector<SingularPairStep> collapsedSingularPairSteps(const SingularSeparationInput& input, UnionFind& groups,
+                                                         const SingularSeparationOptions& options = {});
+
+// The steps as constraint rows (two per pair) on uv variables 2 * instance + c.
 std::vector<LinearConstraint> collapsedSingularPairSeparations(const SingularSeparationInput& input, UnionFind& groups,
                                                                const SingularSeparationOptions& options = {});
 
