@@ -27,7 +27,8 @@ add_executable(quadcage-viewer
   BrushData.cpp
   BrushRenderer.cpp
   LiveBrush.cpp
-  EditData.cpp)
+  EditData.cpp
+  SelectionRenderer.cpp)
 target_compile_definitions(quadcage-viewer PRIVATE GL_GLEXT_PROTOTYPES)
 find_package(Threads REQUIRED)
 target_link_libraries(quadcage-viewer PRIVATE
