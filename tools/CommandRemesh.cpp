@@ -200,6 +200,7 @@ int runRemesh(const RemeshOptions& o) {
                {"singularities_before_cancellation", stage.cancellation.singularitiesBefore},
                {"flipped_before_stiffening", map.flippedBeforeStiffening},
                {"separated_singular_pairs", map.separatedSingularPairs},
+               {"separated_boundary_pieces", map.separatedBoundaryPieces},
                {"flipped_before_repair", mapStage.repair.flippedBefore},
                {"repair_rounds", mapStage.repair.rounds},
                {"degenerate", mapQuality.degenerate},

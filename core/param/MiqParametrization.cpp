@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "mesh/UnionFind.h"
+#include "param/BoundarySeparation.h"
 #include "param/Combing.h"
 #include "param/MapElement.h"
 #include "param/SingularSeparation.h"
@@ -365,6 +366,12 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   // constraint (param/SingularSeparation.h; fertility at 3000 quads: an edge of 4.2
   // units at a grid spacing of 4.5; spot at 500: pairs three rings apart), with the
   // frame's image of a -> b as the step, and the map is solved again (a few passes).
+  auto cornerImage = [&](int from, int to) -> Eigen::Vector2d {
+    const MapElement& el = elements[mesh.face_handle(mesh.halfedge_handle(from)).idx()];
+    auto local = [&](int corner) { return el.x[std::find(el.corner.begin(), el.corner.end(), corner) - el.corner.begin()]; };
+    const Eigen::Vector2d d = local(to) - local(from);
+    return s * Eigen::Vector2d(d.dot(el.a), d.dot(el.b));
+  };
   UnionFind separatedGroup(mesh.n_vertices());
   auto collapsedSingularPairs = [&]() {
     SingularSeparationInput input;
@@ -372,14 +379,15 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     input.topology = &topo;
     input.singular = &singularVertex;
     input.map = &result.map;
-    input.image = [&](int from, int to) -> Eigen::Vector2d {
-      const MapElement& el = elements[mesh.face_handle(mesh.halfedge_handle(from)).idx()];
-      auto local = [&](int corner) { return el.x[std::find(el.corner.begin(), el.corner.end(), corner) - el.corner.begin()]; };
-      const Eigen::Vector2d d = local(to) - local(from);
-      return s * Eigen::Vector2d(d.dot(el.a), d.dot(el.b));
-    };
+    input.image = cornerImage;
     return collapsedSingularPairSeparations(input, separatedGroup);
   };
+  // Boundary chains facing each other on one iso-line (a small hole or a thin strip
+  // collapsed; param/BoundarySeparation.h), separated in the same passes.
+  std::unique_ptr<BoundarySeparation> boundarySeparation;
+  if (options.boundaryIsoLines && options.separateBoundaryPieces)
+    boundarySeparation = std::make_unique<BoundarySeparation>(
+        BoundarySeparationInput{&mesh, &cut, &topo, h, cornerImage});
 
   auto check = [](MixedIntegerResult solved) {
     if (!solved.success) throw std::runtime_error("parametrization: mixed-integer solve failed: " + solved.message);
@@ -499,14 +507,13 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   // as after a stiffening they belong to the old integers). A separation that
   // contradicts the other constraints (e.g. two boundary singularities on one iso-line)
   // makes the elimination drop a row: that pass is undone. True when a pass was kept.
-  auto separateAndResolve = [&](bool fromUnitWeights) {
-    std::vector<LinearConstraint> separations = collapsedSingularPairs();
-    if (separations.empty()) return false;
+  auto resolveWith = [&](std::vector<LinearConstraint> separations, int singularRows, bool fromUnitWeights) {
     MiqResult previous = result;
     std::unique_ptr<MixedIntegerSolver> previousSolver = std::move(solver);
     const size_t previousConstraints = problem.constraints.size();
     const std::vector<double> previousWeight = weight;
-    result.separatedSingularPairs += int(separations.size()) / 2;
+    result.separatedSingularPairs += singularRows / 2;
+    result.separatedBoundaryPieces += int(separations.size()) - singularRows;
     for (auto& row : separations) problem.constraints.push_back(std::move(row));
     if (fromUnitWeights) {
       std::fill(weight.begin(), weight.end(), 1.0);
@@ -523,6 +530,22 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     weight = previousWeight;
     assemble();
     return false;
+  };
+  // A pass whose boundary rows contradict the constraints (the chains can be tied through
+  // seams and boundary cones in ways the search does not see) is tried again with the
+  // singular rows alone.
+  auto separateAndResolve = [&](bool fromUnitWeights) {
+    std::vector<LinearConstraint> separations = collapsedSingularPairs();
+    const int singularRows = int(separations.size());
+    std::vector<LinearConstraint> withBoundary = separations;
+    if (boundarySeparation)
+      for (auto& row : boundarySeparation->separations({&result.solver.x, &result.firstSolver.relaxedX, &result.solver.relaxedX}).rows)
+        withBoundary.push_back(std::move(row));
+    if (int(withBoundary.size()) > singularRows) {
+      if (resolveWith(std::move(withBoundary), singularRows, fromUnitWeights)) return true;
+      ++result.refusedBoundarySeparations;
+    }
+    return !separations.empty() && resolveWith(std::move(separations), singularRows, fromUnitWeights);
   };
 
   // Most collapses show in the first integer map: separated before the stiffening, whose

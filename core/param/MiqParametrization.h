@@ -46,6 +46,10 @@ struct MiqOptions {
   // Collapsed pairs of the first integer map separated before its stiffening (faster:
   // one stiffening instead of one per pass) or only after it, each pass stiffened.
   bool separateBeforeStiffening = false;
+  // Boundary chains facing each other on one iso-line (the two sides of a small hole, or
+  // of a thin strip) constrained a grid step apart in the same passes
+  // (param/BoundarySeparation.h).
+  bool separateBoundaryPieces = true;
   int stiffeningRounds = 5;   // then: solves with raised weights while triangles are flipped
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
@@ -81,6 +85,9 @@ struct MiqResult {
   // Pairs of nearby singular vertices (up to three rings apart in the cut mesh) that
   // rounded onto one grid point and were constrained a grid step apart (then re-solved).
   int separatedSingularPairs = 0;
+  // Pairs of facing boundary chains that rounded onto one iso-line, constrained apart.
+  int separatedBoundaryPieces = 0;
+  int refusedBoundarySeparations = 0;  // passes tried again without their boundary rows
   int refusedSeparations = 0;   // separation passes undone (they made a constraint row inconsistent)
   std::vector<int> stiffeningFlips;  // flipped triangles after each stiffening round
   // Solves whose integers came out fractional (integer pivots the elimination could not

@@ -1,0 +1,92 @@
+#pragma once
+// Separation of boundary pieces that a rounded map put onto one iso-line. Every boundary
+// chain (maximal run of boundary edges along one frame axis) gets one integer for the
+// coordinate across it. Two chains facing each other closer than a grid step (the two
+// sides of a small hole, or the two borders of a thin strip between nearby holes) can
+// round to the same integer: the hole or the strip then has zero width in the map and
+// the extraction loses its faces (and a boundary loop). Each such pair gets
+//   across_b - across_a = d / |d| * max(1, round(|d|)),  d = the relaxed map's offset,
+// for the caller to add and re-solve, as for collapsed singular pairs
+// (param/SingularSeparation.h). Pairs are searched in a 3D ball of a few target edge
+// lengths around each boundary edge, without crossing a cut, where all corners share
+// one chart and their coordinates compare directly; the facing direction from the 3D
+// geometry must agree with the relaxed map's (on a curved thin part the ball can reach
+// pieces that are near in 3D but not facing in the map).
+#include <Eigen/Core>
+#include <functional>
+#include <vector>
+
+#include "cut/CutGraph.h"
+#include "mesh/MeshTypes.h"
+#include "mesh/UnionFind.h"
+#include "solve/MixedIntegerSolver.h"
+
+namespace quadcage {
+
+struct BoundarySeparationOptions {
+  double radius = 2.0;       // search ball around a boundary edge, in target edge lengths
+  double facing = 0.5;       // b faces a where its offset across a's border is at least this fraction of the distance
+  double minimumStep = 0.5;  // facing pieces closer than this (in grid units, along the facing direction) are collapsed
+  int maxBallFaces = 4000;   // a ball is cut off beyond this many faces (very fine meshes)
+};
+
+// The target map's uv offset from corner `from` to corner `to` of one face (halfedges;
+// the corner at to(h)), as in SingularSeparation.
+using BoundaryCornerImage = std::function<Eigen::Vector2d(int from, int to)>;
+
+struct BoundarySeparationInput {
+  const TriMesh* mesh = nullptr;
+  const CutGraph* cut = nullptr;
+  const CutMeshTopology* topology = nullptr;  // uv variables: 2 * instance + c
+  double edgeLength = 1.0;                    // h, the target grid step in mesh units
+  BoundaryCornerImage image;
+};
+
+// The solutions to inspect, all over the map's variables (2 * instance + c first).
+struct BoundarySeparationMaps {
+  const Eigen::VectorXd* rounded = nullptr;       // the integer map
+  const Eigen::VectorXd* firstRelaxed = nullptr;  // the relaxed map before any separation: the steps
+  // The relaxed map of the rounded one's constraints (may be empty): an offset it has
+  // exactly as the rounded map is fixed by the constraints, e.g. by an earlier
+  // separation, and is not constrained again.
+  const Eigen::VectorXd* relaxed = nullptr;
+};
+
+struct BoundarySeparationResult {
+  std::vector<LinearConstraint> rows;  // one per separated pair of chains
+  int collapsedPairs = 0;              // facing edge pairs found collapsed (before merging per chain pair)
+  int impliedPairs = 0;                // skipped: already tied (by an earlier row or the constraints)
+  int disagreeingPairs = 0;            // the relaxed map disagrees with the 3D direction (folded there): step 1
+};
+
+// Built once per map problem (the candidate pairs do not depend on the map); each call
+// of separations() inspects one rounded map and returns rows only for chain pairs not
+// yet tied by an earlier row, so the rows never contradict each other.
+class BoundarySeparation {
+ public:
+  explicit BoundarySeparation(const BoundarySeparationInput& input, const BoundarySeparationOptions& options = {});
+  BoundarySeparationResult separations(const BoundarySeparationMaps& maps);
+  int boundaryEdges() const { return int(edges_.size()); }
+  int candidatePairs() const { return int(pairs_.size()); }
+
+ private:
+  struct Edge {
+    int halfedge;  // the non-boundary halfedge; its corners prev(halfedge), halfedge
+    int across;    // the coordinate constant along the edge (0: u, 1: v)
+    int from, to;  // 2 * instance of the corners prev(halfedge), halfedge
+  };
+  struct Pair {
+    int a, b;  // edges, a < b
+    int sign;  // across_b - across_a should have this sign (3D: a hole or a strip between)
+  };
+  const TriMesh& mesh_;
+  std::vector<Edge> edges_;
+  std::vector<Pair> pairs_;
+  // Over the across variables: united when one chain (the map's own equalities) or tied
+  // by a row. A pair already in one group is left, so rows never form a cycle whose
+  // steps might not add up.
+  UnionFind groups_;
+  BoundarySeparationOptions options_;
+};
+
+}  // namespace quadcage
