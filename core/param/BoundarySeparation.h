@@ -5,13 +5,15 @@
 // sides of a small hole, or the two borders of a thin strip between nearby holes) can
 // round to the same integer: the hole or the strip then has zero width in the map and
 // the extraction loses its faces (and a boundary loop). Each such pair gets
-//   across_b - across_a = d / |d| * max(1, round(|d|)),  d = the relaxed map's offset,
+//   across_b - across_a = s * max(1, round(|d|)),
+// s the facing direction (a hole or a strip between, from the 3D geometry), d the relaxed
+// map's offset (1 where its sign disagrees: the relaxed map folds at some small holes),
 // for the caller to add and re-solve, as for collapsed singular pairs
 // (param/SingularSeparation.h). Pairs are searched in a 3D ball of a few target edge
 // lengths around each boundary edge, without crossing a cut, where all corners share
-// one chart and their coordinates compare directly; the facing direction from the 3D
-// geometry must agree with the relaxed map's (on a curved thin part the ball can reach
-// pieces that are near in 3D but not facing in the map).
+// one chart and their coordinates compare directly; only pieces straight across each
+// other count (on a thin curved part the ball also reaches pieces that are near in 3D
+// but do not face each other in the map).
 #include <Eigen/Core>
 #include <functional>
 #include <vector>
