@@ -618,10 +618,13 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       }
       result.solver = std::move(solved);
       extract(result.solver.x);
+      const int boundaryPiecesBefore = result.separatedBoundaryPieces;
       separateInPlace(separations);
       const int flips = countFlips();
       result.stiffeningFlips.push_back(flips);
-      if (flips < bestFlips) {
+      // The maps before a boundary separation had a hole or strip collapsed, which the
+      // flip count does not see (the foldover repair can fix flips, not a lost hole).
+      if (flips < bestFlips || result.separatedBoundaryPieces > boundaryPiecesBefore) {
         bestFlips = flips;
         bestMap = result.map;
         bestSolver = result.solver;
