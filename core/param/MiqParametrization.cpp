@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "mesh/UnionFind.h"
@@ -455,6 +456,28 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     result.seconds.passSolve.push_back(since(tPass) - result.seconds.passSetup.back());
   };
 
+  // One stiffening round: raised weights, then a solve that re-rounds (or keeps the
+  // integers); a re-rounding that comes out fractional is replaced by a solve with the
+  // last integral map's integers. Empty when a solve fails.
+  auto stiffeningRound = [&]() -> std::optional<MixedIntegerResult> {
+    const auto tWeights = Clock::now();
+    stiffen();
+    assemble();
+    result.seconds.stiffenWeights += since(tWeights);
+    const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
+    MixedIntegerResult solved = reround ? solver->solve(problem.A, problem.b)
+                                        : solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
+    if (!solved.success) return std::nullopt;
+    if (reround) ++result.stiffeningReroundings;
+    ++result.stiffeningRoundsUsed;
+    if (!integral(solved)) {
+      ++result.rejectedSolves;
+      solved = solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
+      if (!solved.success) return std::nullopt;
+    }
+    return solved;
+  };
+
   // Stiffening of the integer map: re-solve with raised weights while triangles fold,
   // keep the round with the fewest.
   auto stiffenIntegerMap = [&]() {
@@ -466,21 +489,9 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     MixedIntegerResult bestSolver = result.solver;
     int bestFlips = result.flipped;
     for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
-      const auto tWeights = Clock::now();
-      stiffen();
-      assemble();
-      result.seconds.stiffenWeights += since(tWeights);
-      const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
-      MixedIntegerResult solved = reround ? solver->solve(problem.A, problem.b)
-                                          : solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
-      if (!solved.success) break;
-      if (reround) ++result.stiffeningReroundings;
-      ++result.stiffeningRoundsUsed;
-      if (!integral(solved)) {  // not kept: this round keeps the last integral map's integers
-        ++result.rejectedSolves;
-        solved = solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
-        if (!solved.success) break;
-      }
+      std::optional<MixedIntegerResult> next = stiffeningRound();
+      if (!next) break;
+      MixedIntegerResult solved = std::move(*next);
       extract(solved.x);
       const int flips = countFlips();
       result.stiffeningFlips.push_back(flips);
@@ -601,21 +612,9 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     MixedIntegerResult bestSolver = result.solver;
     int bestFlips = result.flipped;
     for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
-      const auto tWeights = Clock::now();
-      stiffen();
-      assemble();
-      result.seconds.stiffenWeights += since(tWeights);
-      const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
-      MixedIntegerResult solved = reround ? solver->solve(problem.A, problem.b)
-                                          : solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
-      if (!solved.success) break;
-      if (reround) ++result.stiffeningReroundings;
-      ++result.stiffeningRoundsUsed;
-      if (!integral(solved)) {
-        ++result.rejectedSolves;
-        solved = solver->solveWithFixedIntegers(problem.A, problem.b, result.solver.x);
-        if (!solved.success) break;
-      }
+      std::optional<MixedIntegerResult> next = stiffeningRound();
+      if (!next) break;
+      MixedIntegerResult solved = std::move(*next);
       result.solver = std::move(solved);
       extract(result.solver.x);
       const int boundaryPiecesBefore = result.separatedBoundaryPieces;
