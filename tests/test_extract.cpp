@@ -299,6 +299,7 @@ TEST(QuadExtraction, KernelMovesUntangleWithoutEverAddingAFlip) {
   const int before = measureMapQuality(mesh, map, {}).flipped;
   ASSERT_GT(before, 0);
   FoldoverRepairOptions options;
+  options.untangle = false;  // the kernel moves alone
   options.sweeps = 0;
   FoldoverRepairResult repair = repairFoldovers(mesh, map, {}, options);
   EXPECT_EQ(repair.flippedBefore, before);
@@ -339,7 +340,7 @@ struct RemeshRun {
 };
 
 RemeshRun remesh(const std::string& file, int faces, bool features = false,
-                 SeparationSchedule schedule = MiqOptions{}.separationSchedule) {
+                 SeparationSchedule schedule = MiqOptions{}.separationSchedule, bool untangle = true) {
   RemeshRun run;
   run.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
   FieldStageOptions fieldOptions;
@@ -348,7 +349,9 @@ RemeshRun remesh(const std::string& file, int faces, bool features = false,
   MiqOptions miq;
   miq.targetFaces = faces;
   miq.separationSchedule = schedule;
-  run.map = runMapStage(run.mesh, run.field, miq, features);
+  FoldoverRepairOptions repair;
+  repair.untangle = untangle;
+  run.map = runMapStage(run.mesh, run.field, miq, features, repair);
   run.quads = runQuadExtraction(run.mesh, run.map.miq.map);
   run.quality = measureQuadMeshQuality(run.quads.quads, &run.mesh, {});
   return run;
@@ -426,7 +429,8 @@ TEST(Remesh, FoldedMapsGiveManifoldQuadsAndReportTheRest) {
   // before the cycle repair: 2 non-quads and 2 holes.)
   // The input must fold: the schedule pinned to PerPass, whose map of this sample does
   // (InStiffening's, the default, does not since commit "SeparationSchedule::InStiffening").
-  RemeshRun run = remesh("spot.obj", 500, false, SeparationSchedule::PerPass);
+  // Without the Newton untangler (param/MapUntangler.h), which unfolds this map.
+  RemeshRun run = remesh("spot.obj", 500, false, SeparationSchedule::PerPass, false);
   const auto& report = run.quads.report;
   ASSERT_GT(run.map.miq.flipped, 0);
   EXPECT_TRUE(run.quality.topology.manifold);

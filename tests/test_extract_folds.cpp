@@ -241,7 +241,11 @@ FoldedRun remeshSample(const std::string& file, int faces,
   MiqOptions miq;
   miq.targetFaces = faces;
   miq.separationSchedule = schedule;
-  run.map = runMapStage(run.mesh, run.field, miq, false);
+  // The folds are the point: the old smoothing repair only, not the Newton untangler
+  // (param/MapUntangler.h), which unfolds these maps (spot @500 and camelhead @2000 to 0).
+  FoldoverRepairOptions repair;
+  repair.untangle = false;
+  run.map = runMapStage(run.mesh, run.field, miq, false, repair);
   run.quads = runQuadExtraction(run.mesh, run.map.miq.map);
   run.quality = measureQuadMeshQuality(run.quads.quads, &run.mesh, {});
   return run;

@@ -31,13 +31,16 @@ struct Fixture {
   StitchableCage cage;
 };
 
-Fixture setup(TriMesh mesh, int targetFaces, SeparationSchedule schedule = MiqOptions{}.separationSchedule) {
+Fixture setup(TriMesh mesh, int targetFaces, SeparationSchedule schedule = MiqOptions{}.separationSchedule,
+              bool untangle = true) {
   Fixture s;
   s.mesh = std::move(mesh);
   s.stage = runFieldStage(s.mesh, {});
   s.miq.targetFaces = targetFaces;
   s.miq.separationSchedule = schedule;
-  MapStage map = runMapStage(s.mesh, s.stage, s.miq, false);
+  FoldoverRepairOptions repair;
+  repair.untangle = untangle;
+  MapStage map = runMapStage(s.mesh, s.stage, s.miq, false, repair);
   s.state = makeLocalState(s.stage, map);
   QuadExtractionStage quads = runQuadExtraction(s.mesh, s.state.map);
   s.state.nonQuadFaces = quads.report.stats.nonQuads;
@@ -45,8 +48,9 @@ Fixture setup(TriMesh mesh, int targetFaces, SeparationSchedule schedule = MiqOp
   s.cage = makeStitchableCage(s.mesh, s.state.map, quads);
   return s;
 }
-Fixture setup(const char* name, int targetFaces, SeparationSchedule schedule = MiqOptions{}.separationSchedule) {
-  return setup(loadTriMesh(quadcage::test::samplePath(name)).mesh, targetFaces, schedule);
+Fixture setup(const char* name, int targetFaces, SeparationSchedule schedule = MiqOptions{}.separationSchedule,
+              bool untangle = true) {
+  return setup(loadTriMesh(quadcage::test::samplePath(name)).mesh, targetFaces, schedule, untangle);
 }
 
 double scaleOf(const PolyMesh& m) {
@@ -228,7 +232,8 @@ TEST(Stitch, NearOldDefectsFallsBackToTheGlobalResult) {
   // The global cage must have defects: the schedule pinned to PerPass, whose camelhead
   // @1000 cage has them (InStiffening's, the default, is clean since commit
   // "SeparationSchedule::InStiffening").
-  Fixture s = setup("camelhead.obj", 1000, SeparationSchedule::PerPass);
+  // Without the Newton untangler (param/MapUntangler.h), which leaves a clean cage here.
+  Fixture s = setup("camelhead.obj", 1000, SeparationSchedule::PerPass, false);
   ASSERT_FALSE(s.cage.clean);
   int boundaryFace = -1;
   for (auto f : s.mesh.faces())

@@ -4,149 +4,11 @@
 #include <chrono>
 #include <cmath>
 
+#include "param/VertexFan.h"
+
 namespace quadcage {
 
 namespace {
-
-Uv rotate(const Uv& p, int k) {
-  switch (((k % 4) + 4) % 4) {
-    case 0: return p;
-    case 1: return {-p[1], p[0]};
-    case 2: return {-p[0], -p[1]};
-    default: return {p[1], -p[0]};
-  }
-}
-
-// x -> R^rotation x + translation (integer translation).
-struct GridMap {
-  int rotation = 0;
-  Uv translation{0, 0};
-  Uv apply(const Uv& p) const {
-    Uv r = rotate(p, rotation);
-    return {r[0] + translation[0], r[1] + translation[1]};
-  }
-  GridMap after(const GridMap& first) const {
-    Uv t = apply(first.translation);
-    return {(rotation + first.rotation) & 3, t};
-  }
-  GridMap inverse() const {
-    Uv t = rotate(translation, -rotation);
-    return {(4 - (rotation & 3)) & 3, {-t[0], -t[1]}};
-  }
-};
-
-// The counter-clockwise fan of v with the map from the reference chart (fan[0]'s face)
-// into each face's chart. Corner of v in face k: cornerUv[prev(fan[k])].
-struct VertexFan {
-  std::vector<OpenMesh::SmartHalfedgeHandle> out;  // v -> a, face (v, a, b)
-  std::vector<GridMap> fromReference;
-  bool open = false;
-  bool usable = true;  // false: a degenerate edge leaves a transition undetermined
-};
-
-// Transition across the edge (v, w): chart of face(h) -> chart of face(opp(h)), from
-// the corners of both endpoints.
-bool edgeMap(const IntegerGridMap& map, OpenMesh::SmartHalfedgeHandle h, GridMap& m) {
-  auto o = h.opp();
-  const Uv& l0 = map.cornerUv[h.prev().idx()];
-  const Uv& l1 = map.cornerUv[h.idx()];
-  const Uv& r0 = map.cornerUv[o.idx()];
-  const Uv& r1 = map.cornerUv[o.prev().idx()];
-  double lx = l1[0] - l0[0], ly = l1[1] - l0[1], rx = r1[0] - r0[0], ry = r1[1] - r0[1];
-  if (!(lx * lx + ly * ly > 0) || !(rx * rx + ry * ry > 0)) return false;
-  m.rotation = ((static_cast<int>(std::lround(std::atan2(lx * ry - ly * rx, lx * rx + ly * ry) / M_PI_2)) % 4) + 4) % 4;
-  Uv rl0 = rotate(l0, m.rotation);
-  m.translation = {std::round(r0[0] - rl0[0]), std::round(r0[1] - rl0[1])};
-  return true;
-}
-
-VertexFan makeFan(const TriMesh& mesh, const IntegerGridMap& map, OpenMesh::SmartVertexHandle v) {
-  VertexFan fan;
-  OpenMesh::SmartHalfedgeHandle start;
-  for (auto h : v.outgoing_halfedges()) {
-    if (h.is_boundary()) continue;
-    if (!start.is_valid()) start = h;
-    if (h.opp().is_boundary()) {
-      start = h;
-      fan.open = true;
-    }
-  }
-  if (!start.is_valid()) {
-    fan.usable = false;
-    return fan;
-  }
-  fan.fromReference.push_back({});
-  auto h = start;
-  while (true) {
-    fan.out.push_back(h);
-    auto back = h.prev();  // b -> v
-    if (back.opp().is_boundary()) break;
-    auto next = back.opp();
-    if (next == start) break;
-    GridMap step;
-    if (!edgeMap(map, back, step)) fan.usable = false;
-    fan.fromReference.push_back(step.after(fan.fromReference.back()));
-    h = next;
-    (void)mesh;
-  }
-  return fan;
-}
-
-double signedArea(const IntegerGridMap& map, OpenMesh::SmartFaceHandle f) {
-  auto h = f.halfedge();
-  const Uv& a = map.cornerUv[h.prev().idx()];
-  const Uv& b = map.cornerUv[h.idx()];
-  const Uv& c = map.cornerUv[h.next().idx()];
-  return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
-}
-
-bool hasArea(const TriMesh& mesh, OpenMesh::SmartFaceHandle f) {
-  auto h = f.halfedge();
-  Vec3 a = mesh.point(h.from()), b = mesh.point(h.to()), c = mesh.point(h.next().to());
-  return ((b - a) % (c - a)).sqrnorm() > 0;
-}
-
-bool isInteger(double x) { return x == std::round(x); }
-
-// A vertex the repair may move, with what it must keep.
-struct Free {
-  OpenMesh::SmartVertexHandle v;
-  VertexFan fan;
-  std::array<bool, 2> keep{false, false};  // coordinates (reference chart) that must not change
-};
-
-// Whether v may move: boundary and aligned (feature) edges at v keep their iso-line
-// (the shared integer coordinate, in v's reference chart, stays); an aligned edge on
-// no iso-line, two families meeting at v, or an interior grid point pin it.
-bool makeFree(const TriMesh& mesh, const IntegerGridMap& map, OpenMesh::SmartVertexHandle v,
-              const FoldoverRepairOptions& options, Free& fv) {
-  fv = Free{v, makeFan(mesh, map, v), {false, false}};
-  if (!fv.fan.usable || fv.fan.out.empty()) return false;
-  std::array<bool, 2> keep{false, false};
-  for (size_t k = 0; k < fv.fan.out.size(); ++k) {
-    const int rotation = fv.fan.fromReference[k].rotation;
-    const Uv& self = map.cornerUv[fv.fan.out[k].prev().idx()];
-    for (auto edgeHalf : {fv.fan.out[k], fv.fan.out[k].prev()}) {
-      auto e = edgeHalf.edge();
-      const bool aligned = e.is_boundary() || (!options.alignedEdges.empty() && options.alignedEdges[e.idx()]);
-      if (!aligned) continue;
-      const Uv& other = edgeHalf == fv.fan.out[k] ? map.cornerUv[fv.fan.out[k].idx()]
-                                                  : map.cornerUv[fv.fan.out[k].next().idx()];
-      bool onIsoLine = false;
-      for (int c = 0; c < 2; ++c)
-        if (self[c] == other[c] && isInteger(self[c])) {
-          keep[rotation % 2 == 0 ? c : 1 - c] = true;
-          onIsoLine = true;
-        }
-      if (!onIsoLine) return false;
-    }
-  }
-  const Uv& self = map.cornerUv[fv.fan.out[0].prev().idx()];
-  if (keep[0] && keep[1]) return false;
-  if (!keep[0] && !keep[1] && isInteger(self[0]) && isInteger(self[1])) return false;
-  fv.keep = keep;
-  return true;
-}
 
 // The fan's far edges (a_k, b_k) in v's reference chart: face k is positive iff v lies
 // strictly left of a_k -> b_k.
@@ -224,10 +86,6 @@ bool kernelPoint(const std::vector<std::array<Uv, 2>>& link, const Uv& self, con
   return true;
 }
 
-void placeVertex(IntegerGridMap& map, const VertexFan& fan, const Uv& p) {
-  for (size_t k = 0; k < fan.out.size(); ++k) map.cornerUv[fan.out[k].prev().idx()] = fan.fromReference[k].apply(p);
-}
-
 }  // namespace
 
 FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, const std::vector<int>& fixedVertices,
@@ -237,12 +95,23 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
   auto flippedFaces = [&]() {
     std::vector<int> faces;
     for (auto f : mesh.faces())
-      if (hasArea(mesh, f) && !(signedArea(map, f) > 0)) faces.push_back(f.idx());
+      if (faceHasArea(mesh, f) && !(cornerSignedArea(map, f) > 0)) faces.push_back(f.idx());
     return faces;
   };
   std::vector<int> flipped = flippedFaces();
   result.flippedBefore = result.flippedAfter = static_cast<int>(flipped.size());
   if (flipped.empty()) return result;
+  if (options.untangle) {
+    MapUntangleOptions untangler = options.untangler;
+    untangler.alignedEdges = options.alignedEdges;
+    result.untangle = untangleMap(mesh, map, fixedVertices, untangler);
+    flipped = flippedFaces();
+    result.flippedAfter = static_cast<int>(flipped.size());
+    if (flipped.empty()) {
+      result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return result;
+    }
+  }
 
   std::vector<char> pinned(mesh.n_vertices(), 0);
   for (int v : fixedVertices)
@@ -269,17 +138,17 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
             }
       front.swap(next);
     }
-    std::vector<Free> free;
+    std::vector<MovableVertex> free;
     for (auto v : mesh.vertices()) {
       if (pinned[v.idx()]) continue;
       bool inside = true;
       for (auto f : v.faces()) inside = inside && inRegion[f.idx()];
       if (!inside) continue;
-      Free fv;
-      if (makeFree(mesh, map, v, options, fv)) free.push_back(std::move(fv));
+      MovableVertex fv;
+      if (makeMovableVertex(mesh, map, v, options.alignedEdges, fv)) free.push_back(std::move(fv));
     }
     for (int sweep = 0; sweep < options.sweeps; ++sweep) {
-      for (Free& fv : free) {
+      for (MovableVertex& fv : free) {
         const auto& fan = fv.fan;
         Uv sum{0, 0};
         int count = 0;
@@ -328,8 +197,8 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
       }
     for (auto v : mesh.vertices()) {
       if (!candidate[v.idx()] || pinned[v.idx()]) continue;
-      Free fv;
-      if (!makeFree(mesh, map, v, options, fv)) continue;
+      MovableVertex fv;
+      if (!makeMovableVertex(mesh, map, v, options.alignedEdges, fv)) continue;
       const auto link = linkEdges(map, fv.fan);
       Uv target{0, 0};
       double count = 0;

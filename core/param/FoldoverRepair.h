@@ -10,10 +10,15 @@
 
 #include "mesh/MeshTypes.h"
 #include "param/IntegerGridMap.h"
+#include "param/MapUntangler.h"
 
 namespace quadcage {
 
 struct FoldoverRepairOptions {
+  // First the Newton untangler (param/MapUntangler.h; its alignedEdges are these); the
+  // smoothing and kernel moves below then work on the folds it leaves.
+  bool untangle = true;
+  MapUntangleOptions untangler;
   int growthRounds = 5;   // region = flipped triangles grown by 2, 3, ... rings
   int sweeps = 200;       // Gauss-Seidel sweeps per round
   int kernelSweeps = 20;  // then: sweeps moving vertices of flipped faces into their link's kernel
@@ -23,9 +28,10 @@ struct FoldoverRepairOptions {
 
 struct FoldoverRepairResult {
   int flippedBefore = 0, flippedAfter = 0;  // uv signed area <= 0 (faces with 3D area)
+  MapUntangleResult untangle;
   int rounds = 0;
   int kernelSweeps = 0;
-  int movedVertices = 0;
+  int movedVertices = 0;  // by the smoothing and kernel moves
   double seconds = 0;
 };
 

@@ -1,0 +1,403 @@
+// The Newton untangler of integer-grid maps (param/MapUntangler.h): its per-triangle
+// energy and the region problem against finite differences, and what it must keep
+// (seamlessness, singularities, boundary iso-lines) while it removes folds.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
+#include <cmath>
+#include <random>
+
+#include "TestMeshes.h"
+#include "TestPaths.h"
+#include "mesh/MeshIO.h"
+#include "param/MapUntangler.h"
+#include "param/UntangleEnergy.h"
+#include "param/UntangleProblem.h"
+#include "param/VertexFan.h"
+#include "quality/MapQuality.h"
+#include "session/Pipeline.h"
+
+using namespace quadcage;
+
+namespace {
+
+Eigen::Matrix2d mat(const Eigen::Vector4d& x) {
+  Eigen::Matrix2d J;
+  J << x[0], x[1], x[2], x[3];
+  return J;
+}
+
+// A sample's MIQ map (cones, seams with quarter turns) and its singular vertices.
+struct SampleMap {
+  TriMesh mesh;
+  IntegerGridMap map;
+  std::vector<int> singular;
+};
+
+SampleMap sampleMap(const std::string& file, int faces) {
+  SampleMap s;
+  s.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
+  FieldStage field = runFieldStage(s.mesh, {});
+  MiqOptions options;
+  options.targetFaces = faces;
+  s.map = runMapStage(s.mesh, field, options, false).miq.map;
+  s.singular = field.singularVertices;
+  return s;
+}
+
+std::vector<MovableVertex> movableNear(const SampleMap& s, int centre, int rings) {
+  std::vector<char> near(s.mesh.n_vertices(), 0), pinned(s.mesh.n_vertices(), 0);
+  for (int v : s.singular) pinned[v] = 1;
+  std::vector<int> front{centre};
+  near[centre] = 1;
+  for (int r = 0; r < rings; ++r) {
+    std::vector<int> next;
+    for (int v : front)
+      for (auto w : OpenMesh::make_smart(s.mesh.vertex_handle(v), s.mesh).vertices())
+        if (!near[w.idx()]) {
+          near[w.idx()] = 1;
+          next.push_back(w.idx());
+        }
+    front.swap(next);
+  }
+  std::vector<MovableVertex> movable;
+  for (auto v : s.mesh.vertices()) {
+    MovableVertex mv;
+    if (near[v.idx()] && !pinned[v.idx()] && makeMovableVertex(s.mesh, s.map, v, {}, mv)) movable.push_back(mv);
+  }
+  return movable;
+}
+
+int folds(const TriMesh& mesh, const IntegerGridMap& map) {
+  int count = 0;
+  for (auto f : mesh.faces()) count += faceHasArea(mesh, f) && !(cornerSignedArea(map, f) > 0);
+  return count;
+}
+
+}  // namespace
+
+TEST(UntangleEnergy, GradientAndHessianMatchFiniteDifferences) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> entry(-2, 2);
+  for (double eps : {1.0, 1e-1, 1e-3})
+    for (double theta : {1.0 / 128, 0.3})
+      for (int trial = 0; trial < 20; ++trial) {
+        Eigen::Vector4d x(entry(random), entry(random), entry(random), entry(random));
+        if (trial == 0) x = {1, 0.2, 0.1, -0.8};  // folded
+        const JacobianEnergy e = untangleEnergy(mat(x), eps, theta, true);
+        const double step = 1e-5 * eps;  // the curvature near det = 0 varies on the scale of eps
+        for (int k = 0; k < 4; ++k) {
+          Eigen::Vector4d d = Eigen::Vector4d::Zero();
+          d[k] = step;
+          const JacobianEnergy plus = untangleEnergy(mat(x + d), eps, theta, true);
+          const JacobianEnergy minus = untangleEnergy(mat(x - d), eps, theta, true);
+          const double fd = (plus.value - minus.value) / (2 * step);
+          EXPECT_NEAR(e.gradient[k], fd, 1e-6 * (1 + std::abs(fd))) << "eps " << eps << " k " << k;
+          const Eigen::Vector4d fdColumn = (plus.gradient - minus.gradient) / (2 * step);
+          for (int r = 0; r < 4; ++r)
+            EXPECT_NEAR(e.hessian(r, k), fdColumn[r], 1e-5 * (1 + std::abs(fdColumn[r]))) << "eps " << eps;
+        }
+      }
+}
+
+TEST(UntangleEnergy, RotationsAreCriticalAndFoldsStayFinite) {
+  for (double angle : {0.0, 0.7, 2.5}) {
+    Eigen::Matrix2d R;
+    R << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    const JacobianEnergy e = untangleEnergy(R, 1e-12, 1.0 / 128, false);
+    EXPECT_NEAR(e.value, 2.0, 1e-12);
+    EXPECT_LT(e.gradient.norm(), 1e-10);
+    // A stretch or a shrink costs more.
+    EXPECT_GT(untangleEnergy(1.3 * R, 1e-12, 1.0 / 128, false).value, e.value);
+    EXPECT_GT(untangleEnergy(R * Eigen::Vector2d(1.5, 1 / 1.5).asDiagonal(), 1e-12, 1.0 / 128, false).value,
+              e.value);
+  }
+  // A reflection: finite while eps > 0, and far above the minimum; worse as eps shrinks.
+  const Eigen::Matrix2d mirror = Eigen::Vector2d(1, -1).asDiagonal();
+  const double at3 = untangleEnergy(mirror, 1e-3, 1.0 / 128, false).value;
+  EXPECT_TRUE(std::isfinite(at3));
+  EXPECT_GT(at3, 1e3);
+  EXPECT_GT(untangleEnergy(mirror, 1e-4, 1.0 / 128, false).value, at3);
+  EXPECT_GT(regularizedDeterminant(-1, 1e-3), 0.0);
+  EXPECT_NEAR(regularizedDeterminant(2, 1e-9), 2.0, 1e-12);
+}
+
+TEST(UntangleEnergy, ProjectionIsPositiveSemidefiniteAndKeepsSuchMatrices) {
+  const JacobianEnergy folded = untangleEnergy(Eigen::Vector2d(1, -0.5).asDiagonal(), 0.1, 1.0 / 128, true);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> exact(folded.hessian);
+  ASSERT_LT(exact.eigenvalues().minCoeff(), 0.0);  // the case that needs the projection
+  const Eigen::Matrix4d projected = projectToPositiveSemidefinite(folded.hessian);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> after(projected);
+  EXPECT_GE(after.eigenvalues().minCoeff(), -1e-12);
+  Eigen::Matrix4d A = Eigen::Matrix4d::Random();
+  const Eigen::Matrix4d psd = A * A.transpose();
+  EXPECT_LT((projectToPositiveSemidefinite(psd) - psd).norm(), 1e-12 * psd.norm());
+}
+
+TEST(UntangleEnergy, CornerJacobianIsTheMapsDifferential) {
+  // Reference triangle (0,0), (2,0), (0.5,1.5); uv = A p + b.
+  Eigen::Matrix2d B;
+  B << 2, 0.5, 0, 1.5;
+  Eigen::Matrix2d A;
+  A << 0.3, -1.1, 0.7, 0.4;
+  const Eigen::Vector2d b(5, -3);
+  Eigen::Matrix<double, 6, 1> corners;
+  const Eigen::Vector2d p[3] = {{0, 0}, {2, 0}, {0.5, 1.5}};
+  for (int m = 0; m < 3; ++m) corners.segment<2>(2 * m) = A * p[m] + b;
+  const Eigen::Vector4d J = jacobianOfCorners(B.inverse()) * corners;
+  EXPECT_LT((mat(J) - A).norm(), 1e-14);
+}
+
+TEST(UntangleProblem, DerivativesMatchFiniteDifferencesAcrossSeamsAndCones) {
+  SampleMap s = sampleMap("spot.obj", 300);
+  ASSERT_FALSE(s.singular.empty());
+  // Vertices around a cone: their fans cross cut edges with quarter turns.
+  std::vector<MovableVertex> movable = movableNear(s, s.singular.front(), 3);
+  ASSERT_GT(movable.size(), 10u);
+  int rotated = 0;
+  for (const auto& mv : movable)
+    for (const auto& g : mv.fan.fromReference) rotated += g.rotation != 0;
+  ASSERT_GT(rotated, 0) << "the region must cross a seam with a quarter turn";
+  UntangleProblem problem(s.mesh, s.map, movable, 1.0 / 128);
+  const int n = problem.unknowns();
+  std::mt19937 random(3);
+  std::normal_distribution<double> normal(0, 0.05);
+  Eigen::VectorXd x(n);
+  for (int k = 0; k < n; ++k) x[k] = normal(random);
+  Eigen::VectorXd direction(n);
+  for (int k = 0; k < n; ++k) direction[k] = normal(random);
+  const double eps = 0.05, step = 1e-6;
+  IntegerGridMap map = s.map;
+  problem.place(map, x);
+  EXPECT_LE(measureMapQuality(s.mesh, map, s.singular).seamlessResidual, 1e-12);
+  Eigen::VectorXd gradient;
+  std::vector<Eigen::Triplet<double>> triplets;
+  problem.derivatives(map, eps, gradient, triplets, true);
+  Eigen::SparseMatrix<double> lower(n, n);
+  lower.setFromTriplets(triplets.begin(), triplets.end());
+  const Eigen::SparseMatrix<double> H = lower.selfadjointView<Eigen::Lower>();
+  auto energyAt = [&](const Eigen::VectorXd& y) {
+    IntegerGridMap m = s.map;
+    problem.place(m, y);
+    return problem.energy(m, eps);
+  };
+  auto gradientAt = [&](const Eigen::VectorXd& y) {
+    IntegerGridMap m = s.map;
+    problem.place(m, y);
+    Eigen::VectorXd g;
+    std::vector<Eigen::Triplet<double>> t;
+    problem.derivatives(m, eps, g, t, true);
+    return g;
+  };
+  const double fd = (energyAt(x + step * direction) - energyAt(x - step * direction)) / (2 * step);
+  EXPECT_NEAR(gradient.dot(direction), fd, 1e-6 * (1 + std::abs(fd)));
+  const Eigen::VectorXd fdHessian = (gradientAt(x + step * direction) - gradientAt(x - step * direction)) / (2 * step);
+  const Eigen::VectorXd Hd = H * direction;
+  EXPECT_LT((Hd - fdHessian).norm(), 1e-5 * (1 + fdHessian.norm()));
+  // The projected Hessian is positive semi-definite: d^T H d >= 0.
+  problem.derivatives(map, eps, gradient, triplets, false);
+  lower.setFromTriplets(triplets.begin(), triplets.end());
+  const Eigen::SparseMatrix<double> Hp = lower.selfadjointView<Eigen::Lower>();
+  EXPECT_GE(direction.dot(Hp * direction), 0.0);
+}
+
+TEST(MapUntangler, UntanglesAFoldedGridPatchAndKeepsGridPoints) {
+  TriMesh mesh = quadcage::test::makeGridPatch(8);
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    map.cornerUv[h.idx()] = {2.5 * p[0], 2.5 * p[1]};
+    if (std::fabs(p[0] - 0.5) < 1e-9 && std::fabs(p[1] - 0.5) < 1e-9) map.cornerUv[h.idx()] = {1.25 + 0.45, 1.25 + 0.1};
+  }
+  const std::vector<Uv> before = map.cornerUv;
+  ASSERT_GT(folds(mesh, map), 0);
+  MapUntangleResult r = untangleMap(mesh, map, {});
+  EXPECT_GT(r.flippedBefore, 0);
+  EXPECT_EQ(r.flippedAfter, 0);
+  EXPECT_EQ(folds(mesh, map), 0);
+  EXPECT_GT(r.newtonSteps, 0);
+  MapQuality q = measureMapQuality(mesh, map, {});
+  EXPECT_EQ(q.flipped + q.degenerate, 0);
+  // Boundary vertices slide on their iso-lines; the corners (grid points) stay.
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    const bool onX = std::fabs(p[0]) < 1e-9 || std::fabs(p[0] - 1) < 1e-9;
+    const bool onY = std::fabs(p[1]) < 1e-9 || std::fabs(p[1] - 1) < 1e-9;
+    if (onX) {
+      EXPECT_EQ(map.cornerUv[h.idx()][0], before[h.idx()][0]);
+    }
+    if (onY) {
+      EXPECT_EQ(map.cornerUv[h.idx()][1], before[h.idx()][1]);
+    }
+  }
+}
+
+TEST(MapUntangler, UntanglesFoldsAroundAConeAndKeepsSeamsAndIntegers) {
+  SampleMap s = sampleMap("spot.obj", 300);
+  ASSERT_FALSE(s.singular.empty());
+  // A cone whose map turns positively around it (a cone the map winds the wrong way,
+  // angle sum <= 0, cannot be unfolded by moving vertices) and with no fold nearby.
+  auto angleSum = [&](OpenMesh::SmartVertexHandle v) {
+    double total = 0;
+    for (auto h : v.outgoing_halfedges()) {
+      if (h.is_boundary()) continue;
+      const Uv& a = s.map.cornerUv[h.prev().idx()];
+      const Uv& b = s.map.cornerUv[h.idx()];
+      const Uv& c = s.map.cornerUv[h.next().idx()];
+      const double x1 = b[0] - a[0], y1 = b[1] - a[1], x2 = c[0] - a[0], y2 = c[1] - a[1];
+      total += std::atan2(x1 * y2 - y1 * x2, x1 * x2 + y1 * y2);
+    }
+    return total;
+  };
+  auto foldNear = [&](OpenMesh::SmartVertexHandle v) {
+    for (auto w : v.vertices())
+      for (auto f : w.faces())
+        if (faceHasArea(s.mesh, f) && !(cornerSignedArea(s.map, f) > 0)) return true;
+    return false;
+  };
+  OpenMesh::SmartVertexHandle coneVertex;
+  for (int c : s.singular) {
+    auto v = OpenMesh::make_smart(s.mesh.vertex_handle(c), s.mesh);
+    if (!v.is_boundary() && angleSum(v) > 1.0 && !foldNear(v)) {
+      coneVertex = v;
+      break;
+    }
+  }
+  ASSERT_TRUE(coneVertex.is_valid());
+  const int foldsBefore = folds(s.mesh, s.map);
+  // Throw two movable neighbours of the cone over one of their other neighbours, away
+  // from the cone (in the thrown vertex's own chart), so no vertex passes over the cone.
+  const IntegerGridMap original = s.map;
+  std::vector<char> singular(s.mesh.n_vertices(), 0);
+  for (int v : s.singular) singular[v] = 1;
+  int thrown = 0;
+  for (auto w : coneVertex.vertices()) {
+    if (singular[w.idx()]) continue;
+    MovableVertex mv;
+    if (!makeMovableVertex(s.mesh, s.map, w, {}, mv)) continue;
+    for (size_t k = 0; k < mv.fan.out.size(); ++k) {
+      if (mv.fan.out[k].to() == coneVertex || singular[mv.fan.out[k].to().idx()]) continue;
+      bool nextToCone = false;
+      for (auto u : mv.fan.out[k].to().vertices()) nextToCone = nextToCone || u == coneVertex;
+      if (nextToCone) continue;
+      const Uv c = mv.fan.fromReference[k].inverse().apply(s.map.cornerUv[mv.fan.out[k].idx()]);
+      const Uv p = referencePoint(s.map, mv.fan);
+      placeVertex(s.map, mv.fan, {c[0] + 0.6 * (c[0] - p[0]), c[1] + 0.6 * (c[1] - p[1])});
+      ++thrown;
+      break;
+    }
+    if (thrown == 2) break;
+  }
+  ASSERT_EQ(thrown, 2);
+  ASSERT_TRUE(foldNear(coneVertex));
+  const int before = folds(s.mesh, s.map);
+  ASSERT_GT(before, foldsBefore);
+  MapUntangleResult r = untangleMap(s.mesh, s.map, s.singular);
+  EXPECT_EQ(r.flippedBefore, before);
+  EXPECT_LE(r.flippedAfter, foldsBefore);
+  EXPECT_FALSE(foldNear(coneVertex));
+  MapQuality q = measureMapQuality(s.mesh, s.map, s.singular);
+  EXPECT_LE(q.seamlessResidual, 1e-9);
+  EXPECT_LE(q.integerResidual, 1e-9);
+  // Singular corners are exactly where they were.
+  for (int v : s.singular)
+    for (auto h : OpenMesh::make_smart(s.mesh.vertex_handle(v), s.mesh).incoming_halfedges())
+      if (!h.is_boundary()) {
+        EXPECT_EQ(s.map.cornerUv[h.idx()], original.cornerUv[h.idx()]);
+      }
+}
+
+TEST(MapUntangler, NeverChangesTheTurningAroundAFixedCone) {
+  SampleMap s = sampleMap("spot.obj", 300);
+  ASSERT_FALSE(s.singular.empty());
+  // A cone whose map turns positively around it (a cone the map winds the wrong way,
+  // angle sum <= 0, cannot be unfolded by moving vertices) and with no fold nearby.
+  auto angleSum = [&](OpenMesh::SmartVertexHandle v) {
+    double total = 0;
+    for (auto h : v.outgoing_halfedges()) {
+      if (h.is_boundary()) continue;
+      const Uv& a = s.map.cornerUv[h.prev().idx()];
+      const Uv& b = s.map.cornerUv[h.idx()];
+      const Uv& c = s.map.cornerUv[h.next().idx()];
+      const double x1 = b[0] - a[0], y1 = b[1] - a[1], x2 = c[0] - a[0], y2 = c[1] - a[1];
+      total += std::atan2(x1 * y2 - y1 * x2, x1 * x2 + y1 * y2);
+    }
+    return total;
+  };
+  auto foldNear = [&](OpenMesh::SmartVertexHandle v) {
+    for (auto w : v.vertices())
+      for (auto f : w.faces())
+        if (faceHasArea(s.mesh, f) && !(cornerSignedArea(s.map, f) > 0)) return true;
+    return false;
+  };
+  OpenMesh::SmartVertexHandle coneVertex;
+  for (int c : s.singular) {
+    auto v = OpenMesh::make_smart(s.mesh.vertex_handle(c), s.mesh);
+    if (!v.is_boundary() && angleSum(v) > 1.0 && !foldNear(v)) {
+      coneVertex = v;
+      break;
+    }
+  }
+  ASSERT_TRUE(coneVertex.is_valid());
+  const int foldsBefore = folds(s.mesh, s.map);
+  // Throw two movable neighbours of the cone across it (in the neighbour's own chart):
+  // the map now turns around the cone by a different multiple of 2 pi. Unfolding it by
+  // moving vertices would keep that wrong turning (a cone of another index) or pass a
+  // vertex over the cone; the untangler does neither and leaves those folds.
+  const IntegerGridMap original = s.map;
+  std::vector<char> singular(s.mesh.n_vertices(), 0);
+  for (int v : s.singular) singular[v] = 1;
+  int thrown = 0;
+  for (auto w : coneVertex.vertices()) {
+    if (singular[w.idx()]) continue;
+    MovableVertex mv;
+    if (!makeMovableVertex(s.mesh, s.map, w, {}, mv)) continue;
+    for (size_t k = 0; k < mv.fan.out.size(); ++k) {
+      if (mv.fan.out[k].to() != coneVertex) continue;
+      const Uv c = mv.fan.fromReference[k].inverse().apply(s.map.cornerUv[mv.fan.out[k].idx()]);
+      const Uv p = referencePoint(s.map, mv.fan);
+      placeVertex(s.map, mv.fan, {c[0] + 0.6 * (c[0] - p[0]), c[1] + 0.6 * (c[1] - p[1])});
+      ++thrown;
+      break;
+    }
+    if (thrown == 2) break;
+  }
+  ASSERT_EQ(thrown, 2);
+  ASSERT_TRUE(foldNear(coneVertex));
+  const int before = folds(s.mesh, s.map);
+  ASSERT_GT(before, foldsBefore);
+  const double turning = cornerAngleSum(s.map, coneVertex);
+  const IntegerGridMap thrownMap = s.map;
+  MapUntangleResult r = untangleMap(s.mesh, s.map, s.singular);
+  EXPECT_GE(r.rejectedTurning, 1);
+  EXPECT_TRUE(foldNear(coneVertex));
+  EXPECT_NEAR(cornerAngleSum(s.map, coneVertex), turning, 1e-9);
+  for (auto w : coneVertex.vertices())
+    for (auto h : w.incoming_halfedges())
+      if (!h.is_boundary()) {
+        EXPECT_EQ(s.map.cornerUv[h.idx()], thrownMap.cornerUv[h.idx()]);
+      }
+}
+
+TEST(MapUntangler, LeavesTheMapExactlyAsItWasWhenNothingMayMove) {
+  TriMesh mesh = quadcage::test::makeGridPatch(4);
+  IntegerGridMap map;
+  map.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  for (auto h : mesh.halfedges()) {
+    if (h.is_boundary()) continue;
+    const Vec3& p = mesh.point(h.to());
+    map.cornerUv[h.idx()] = {1.7 * p[0], 1.7 * p[1]};
+    if (std::fabs(p[0] - 0.5) < 1e-9 && std::fabs(p[1] - 0.5) < 1e-9) map.cornerUv[h.idx()] = {1.3, 1.2};
+  }
+  std::vector<int> all;
+  for (auto v : mesh.vertices()) all.push_back(v.idx());
+  const std::vector<Uv> before = map.cornerUv;
+  MapUntangleResult r = untangleMap(mesh, map, all);
+  EXPECT_GT(r.flippedBefore, 0);
+  EXPECT_EQ(r.flippedAfter, r.flippedBefore);
+  EXPECT_EQ(map.cornerUv, before);
+}
