@@ -142,6 +142,7 @@ bool operateAndCompare(Fixture& s, const std::vector<int>& faces, const std::vec
   EXPECT_EQ(r.quads.report.stats.nonQuads, global.report.stats.nonQuads) << what;
   EXPECT_EQ(r.quads.report.stats.faces, global.report.stats.faces) << what;
   EXPECT_EQ(r.quads.report.defectTriangles, global.report.defectTriangles) << what;
+  EXPECT_EQ(s.cage.repairedTriangles, global.report.repairedTriangles) << what;
   if (global.report.clean()) EXPECT_TRUE(manifoldQuads(stitched)) << what;
   if (!p.global) {
     // Outside the patch the old quads are kept: same slots, same vertices, same positions.
@@ -242,4 +243,33 @@ TEST(Stitch, ForcedFallbackEqualsGlobal) {
   EXPECT_FALSE(operateAndCompare(s, growFaces(s.mesh, {center}, 8), turned(s, center, 2, 0.5), "spot forced", true));
   // After the fallback the cage is rebuilt and stitching works again.
   EXPECT_TRUE(operateAndCompare(s, growFaces(s.mesh, {center}, 8), turned(s, center, 2, -0.4), "spot after fallback"));
+}
+
+TEST(Stitch, OldRepairsInTheRegionAreReplacedAsTheGlobalExtraction) {
+  // Maps that fold under PerPass (test_extract_folds.cpp), so their cages have fold
+  // repairs. A reparameterization of a region holding a repair gives a map without the
+  // fold there: the repaired quads are replaced by the patch (was: always the global
+  // fallback), the rest of the cage is kept, and the result is the global extraction's.
+  int stitched = 0;
+  // (Measured: fertility 3 of 4 regions of 8 rings stitched, spot 1 of 4 of 12 rings;
+  // the others roll back or their patch is most of the mesh.)
+  struct Case {
+    const char* file;
+    int faces, rings;
+  };
+  for (const Case& c : {Case{"fertility.obj", 1000, 8}, Case{"spot.obj", 500, 12}}) {
+    const char* file = c.file;
+    const int rings = c.rings;
+    Fixture s = setup(file, c.faces, SeparationSchedule::PerPass);
+    ASSERT_FALSE(s.cage.repairedTriangles.empty()) << file << " no longer repairs; pick another sample";
+    const std::vector<int> repaired = s.cage.repairedTriangles;
+    for (size_t k = 0; k < repaired.size(); k += std::max<size_t>(1, repaired.size() / 3)) {
+      const size_t before = s.cage.repairedTriangles.size();
+      const bool ok = operateAndCompare(s, growFaces(s.mesh, {repaired[k]}, rings), {},
+                                        std::string(file) + " repaired " + std::to_string(repaired[k]) + " rings " +
+                                            std::to_string(rings));
+      if (ok && s.cage.repairedTriangles.size() < before) ++stitched;
+    }
+  }
+  EXPECT_GT(stitched, 0) << "no region holding an old repair was stitched";
 }

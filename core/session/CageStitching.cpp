@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -38,6 +39,65 @@ using EdgeKey = std::pair<long long, long long>;
 struct EdgeKeyHash {
   size_t operator()(const EdgeKey& e) const { return std::hash<long long>()(e.first * 1000003LL ^ e.second); }
 };
+
+// Whether a quad of an old fold repair is kept while another quad of the same repair is
+// removed. A repair (PolygonRepair: spurs cut, odd polygons merged across the quads
+// between them, diagonals) rewrites connected quads whose corners lie on its repaired
+// triangles, so its quads are the faces with a corner whose ball holds a repaired
+// triangle, connected through shared corners; a patch must replace such a group whole.
+bool oldRepairCut(const StitchableCage& cage, const std::unordered_set<int>& removedFaces) {
+  std::vector<char> repairVertex(cage.key.size(), 0);
+  for (int t : cage.repairedTriangles)
+    if (t >= 0 && t < static_cast<int>(cage.ballsOnTriangle.size()))
+      for (int v : cage.ballsOnTriangle[t]) repairVertex[v] = 1;
+  auto repairFace = [&](int f) {
+    for (int v : cage.faces[f])
+      if (repairVertex[v]) return true;
+    return false;
+  };
+  std::vector<char> seen(cage.faces.size(), 0);
+  std::vector<int> queue;
+  for (int f : removedFaces)
+    if (repairFace(f)) seen[f] = 1, queue.push_back(f);
+  for (size_t k = 0; k < queue.size(); ++k)
+    for (int v : cage.faces[queue[k]])
+      for (int g : cage.vertexFaces[v])
+        if (!seen[g] && repairFace(g)) {
+          if (!removedFaces.count(g)) return true;
+          seen[g] = 1;
+          queue.push_back(g);
+        }
+  return false;
+}
+
+// Whether a quad of an old repair on unchanged triangles lies within `steps` quads
+// (through shared corners) of the removed ones. The repair that made it may reach that
+// far (odd polygons are paired across at most 8 quads), so such a repair could come
+// out differently next to the new quads; farther away it is the same in a global
+// extraction and the patch may hold its (unrepaired) triangles.
+bool repairNear(const StitchableCage& cage, const std::unordered_set<int>& removedFaces,
+                const std::vector<char>& changed, int steps) {
+  std::vector<char> keptRepairVertex(cage.key.size(), 0);
+  for (int t : cage.repairedTriangles)
+    if (t >= 0 && t < static_cast<int>(cage.ballsOnTriangle.size()) && !changed[t])
+      for (int v : cage.ballsOnTriangle[t]) keptRepairVertex[v] = 1;
+  std::vector<char> seen(cage.faces.size(), 0);
+  std::vector<int> front(removedFaces.begin(), removedFaces.end());
+  for (int f : front) seen[f] = 1;
+  for (int step = 0; step <= steps && !front.empty(); ++step) {
+    std::vector<int> next;
+    for (int f : front) {
+      for (int v : cage.faces[f])
+        if (keptRepairVertex[v]) return true;
+      if (step == steps) continue;
+      for (int v : cage.faces[f])
+        for (int g : cage.vertexFaces[v])
+          if (!seen[g]) seen[g] = 1, next.push_back(g);
+    }
+    front.swap(next);
+  }
+  return false;
+}
 
 }  // namespace
 
@@ -107,6 +167,8 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
           dirtyList.push_back(g.idx());
         }
   patch.dirtyTriangles = static_cast<int>(dirtyList.size());
+  std::vector<char> changedSet(triangles, 0);
+  for (int f : changed) changedSet[f] = 1;
 
   // Old quads with a corner ball meeting D.
   std::unordered_set<int> touchedOld;
@@ -117,6 +179,9 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     for (int f : cage.vertexFaces[v]) removedFaces.insert(f);
   for (int f : removedFaces)
     if (cage.faces[f].size() != 4) return global("the old cage has a non-quad near the change");
+  bool repairTouched = false;  // a removed quad comes from an old fold repair
+  for (int t : cage.repairedTriangles)
+    if (t >= 0 && t < triangles && changedSet[t]) repairTouched = true;
   // Vertices of removed faces, by key; the seam ones also have a kept face.
   std::unordered_map<CageVertexKey, int, CageVertexKeyHash> oldByKey;
   std::vector<int> seam, keptSeamFaces;
@@ -206,8 +271,16 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     std::sort(patchList.begin(), patchList.end());
     for (int f : cage.defectTriangles)
       if (f >= 0 && f < triangles && inPatch[f]) return global("the old cage has extraction defects near the change");
+    // Old fold repairs in the patch are allowed only where the map changed (the new map
+    // there is extracted without repairs below, so a fold left shows as a non-quad); the
+    // quads of such a repair are then all removed (see oldRepairCut).
+    bool keptRepairInPatch = false;
     for (int f : cage.repairedTriangles)
-      if (f >= 0 && f < triangles && inPatch[f]) return global("the old cage was repaired near the change");
+      if (f >= 0 && f < triangles && inPatch[f] && !changedSet[f]) keptRepairInPatch = true;
+    if (keptRepairInPatch && repairNear(cage, removedFaces, changedSet, options.repairClearance))
+      return global("the old cage was repaired near the change");
+    if (repairTouched && oldRepairCut(cage, removedFaces))
+      return global("an old repair reaches beyond the removed quads");
     // E: patch triangles whose three vertices have their whole fan in the patch (per
     // vertex once: 1 whole fan, 2 not).
     int exactCount = 0;
@@ -393,6 +466,8 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
         patch.newFaces.push_back(std::move(face));
       }
       patch.seamVertices = seamMatched;
+      for (int t : cage.repairedTriangles)
+        if (t >= 0 && t < triangles && changedSet[t]) patch.replacedRepairs.push_back(t);
       return patch;
     }
     lastProblem = problem;
@@ -477,6 +552,13 @@ void applyCagePatch(const TriMesh& mesh, const IntegerGridMap& newMap, const Cag
     for (int r : face) slot.push_back(r >= 0 ? r : newId[-1 - r]);
     for (int v : slot) cage.vertexFaces[v].push_back(f);
     ++cage.aliveFaces;
+  }
+  // The repairs the patch replaced are gone (its quads were extracted without any).
+  if (!patch.replacedRepairs.empty()) {
+    std::vector<int> kept;
+    std::set_difference(cage.repairedTriangles.begin(), cage.repairedTriangles.end(), patch.replacedRepairs.begin(),
+                        patch.replacedRepairs.end(), std::back_inserter(kept));
+    cage.repairedTriangles = std::move(kept);
   }
   cage.largestCoordinate = patch.largestCoordinate;
   cage.stats.faces = cage.aliveFaces;

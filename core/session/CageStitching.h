@@ -18,7 +18,11 @@
 // input boundary), every vertex meeting D must get all its faces, and every dirty
 // triangle must be covered. Otherwise, or when the fixed-point unit changes, the old
 // cage is not clean near the change, or the patch would be most of the mesh, the
-// global extraction is used.
+// global extraction is used. Old fold repairs (their quads depend on more than their
+// balls) may lie in the patch on changed triangles, their quads then replaced as a
+// whole (the new quads there are extracted without repairs, so a fold the change left
+// shows as a non-quad and the global extraction takes over), or on unchanged ones more
+// than repairClearance quads from the removed quads (out of any repair's reach).
 #include <string>
 #include <vector>
 
@@ -33,6 +37,9 @@ struct StitchOptions {
   int maxGrowRounds = 3;          // patch growths before the global fallback
   double growFactor = 1.6;
   double maxPatchFraction = 0.6;  // a larger patch extracts globally
+  // Old repairs on unchanged triangles in the patch: allowed this many quads away from
+  // the removed ones (PolygonRepair pairs odd polygons across at most 8 quads).
+  int repairClearance = 10;
 };
 
 struct CagePatch {
@@ -53,6 +60,9 @@ struct CagePatch {
   };
   std::vector<NewVertex> newVertices;
   std::vector<std::vector<int>> newFaces;
+  // Triangles of old fold repairs whose quads the patch replaced with plain ones (the
+  // map changed there and no longer folds), ascending: no longer repaired afterwards.
+  std::vector<int> replacedRepairs;
   double largestCoordinate = 1;
   // Diagnostics.
   int changedTriangles = 0, dirtyTriangles = 0, patchTriangles = 0, exactTriangles = 0, rings = 0, rounds = 0;
