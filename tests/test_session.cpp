@@ -154,6 +154,46 @@ TEST(Session, BrushPreviewLeavesTheSessionAndItsCommitEqualsApplyBrush) {
   EXPECT_TRUE(sameQuads(live.quads, initialQuads));
 }
 
+// Live update cancel (viewer): a preview cancelled at any of its checks (before every
+// attempt and between the stages of each) gives no result and leaves the session
+// byte-identical; committing it changes nothing.
+TEST(Session, CancelledBrushPreviewGivesNoResultAndLeavesTheSession) {
+  Session s = spotSession();
+  const std::string bytes = serializeSession(s);
+  const double h = 1.0 / s.state.map.scale;
+  const std::vector<SurfaceSample> stroke = strokeAt(s, static_cast<int>(s.mesh.n_vertices() / 2), 0.5, 6 * h);
+  int checks = 0;
+  const BrushPreview full = previewBrush(s, stroke, {}, [&] {
+    ++checks;
+    return false;
+  });
+  ASSERT_TRUE(full.result.remesh.success) << full.result.remesh.message;
+  EXPECT_FALSE(full.cancelled);
+  // Before the brush, before the attempt, after field, cut and map, before the
+  // extraction and before the result is kept.
+  ASSERT_GE(checks, 7);
+  for (int at = 1; at <= checks; ++at) {
+    int calls = 0;
+    BrushPreview p = previewBrush(s, stroke, {}, [&] { return ++calls >= at; });
+    const std::string what = "cancelled at check " + std::to_string(at);
+    EXPECT_EQ(calls, at) << what << ": the preview went on after the cancel";
+    EXPECT_TRUE(p.cancelled) << what;
+    EXPECT_TRUE(p.result.remesh.cancelled) << what;
+    EXPECT_FALSE(p.result.remesh.success) << what;
+    EXPECT_FALSE(p.result.remesh.rolledBack) << what;
+    EXPECT_TRUE(p.result.remesh.cagePatch.newFaces.empty()) << what;
+    EXPECT_EQ(p.result.remesh.quads.quads.n_faces(), 0u) << what;
+    EXPECT_FALSE(previewQuads(s, p).has_value()) << what;
+    commitBrushPreview(s, std::move(p));
+    EXPECT_TRUE(s.undo.empty()) << what;
+    EXPECT_EQ(serializeSession(s), bytes) << what << ": the session changed";
+  }
+  // The same session then brushes as before.
+  const BrushResult applied = applyBrush(s, stroke, {});
+  ASSERT_TRUE(applied.remesh.success);
+  EXPECT_TRUE(identicalStates(s.state, full.state));
+}
+
 TEST(SessionFile, SaveLoadSaveIsByteIdenticalAndEditsTheSame) {
   Session s = spotSession();
   const double h = 1.0 / s.state.map.scale;

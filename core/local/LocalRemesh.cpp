@@ -74,10 +74,32 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
   std::vector<std::string>& failures = result.failures;
   int firstRegionSingularities = -1;
   bool targetsRefused = false;
+  // A cancelled operation ends at once: nothing of the attempt is kept, state untouched.
+  auto cancelled = [&]() {
+    if (!options.cancel || !options.cancel()) return false;
+    result.cancelled = true;
+    result.success = false;
+    result.message = "cancelled";
+    result.field = LocalFieldResult{};
+    result.cut = LocalCutResult{};
+    result.param = LocalParamResult{};
+    result.cagePatch = CagePatch{};
+    result.quads = QuadExtractionStage{};
+    result.seconds.total = since(start);
+    return true;
+  };
   for (int attempt = 0; attempt <= std::max(0, options.maxGrowRounds); ++attempt) {
+    if (cancelled()) return result;
     LocalRemeshTimings t;
     auto t0 = Clock::now();
     if (attempt > 0) faces = growFaces(mesh, faces, options.ringWidth);
+    if (options.absorbFolds) {
+      static const std::vector<int> none;
+      FoldAbsorption a = absorbNearbyFolds(mesh, geometry, state.map, faces,
+                                           options.cage ? options.cage->repairedTriangles : none, options.folds);
+      faces = std::move(a.faces);
+      result.absorbedFaces += a.addedFaces;
+    }
     Region region = makeRegion(mesh, faces);
     result.grown = attempt;
     result.regionFaces = static_cast<int>(faces.size());
@@ -97,6 +119,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       next.singularVertices = result.field.singularVertices;
       if (attempt == 0) firstRegionSingularities = result.field.regionSingularitiesBefore;
       t.field = since(t1);
+      if (cancelled()) return result;
       // Cut graph.
       auto t2 = Clock::now();
       result.cut = computeLocalCutGraph(mesh, geometry, region, state.cut, next.singularVertices);
@@ -114,6 +137,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
         for (auto h : vh.outgoing_halfedges()) on = on || next.cut.isCut(h.edge().idx());
         check.cutValid = check.cutValid && on;
       }
+      if (cancelled()) return result;
       // Map.
       auto t3 = Clock::now();
       LocalParamOptions param = options.param;
@@ -123,6 +147,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       next.combed = std::move(result.param.combed);
       next.map = std::move(result.param.map);
       t.param = since(t3);
+      if (cancelled()) return result;
       // Validation of the map in the region.
       auto t4 = Clock::now();
       for (int f : region.innerFaces) {
@@ -173,6 +198,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
         why << "hard feature line edges off their iso-line by " << check.lineResidual << "; ";
       // Extraction (global; the map outside is unchanged, so its defects are too).
       if (why.str().empty() && options.extract) {
+        if (cancelled()) return result;
         auto t5 = Clock::now();
         if (options.cage) {
           StitchOptions stitch = options.stitch;
@@ -227,6 +253,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
     result.seconds.extraction += t.extraction;
     result.seconds.validation += t.validation;
     if (check.valid) {
+      if (cancelled()) return result;
       result.success = true;
       state = std::move(next);
       std::ostringstream msg;

@@ -7,10 +7,12 @@
 // regions without the freedom the change needs); when all attempts fail the state is
 // left exactly as it was and the message says why (e.g. Peng et al. 2011: a region with
 // a single singularity cannot move it; two singularities in a region cannot cancel).
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "QuadExtraction.h"
+#include "local/FoldAbsorption.h"
 #include "local/LocalCutGraph.h"
 #include "local/LocalField.h"
 #include "local/LocalParametrization.h"
@@ -46,6 +48,10 @@ struct LocalRemeshOptions {
   // state's line edges (old and new) are iso-lines of the map (added to
   // param.miq.featureEdges).
   std::vector<int> lineEdges;
+  // Old folds of state.map (and the cage's repaired triangles) near the region are taken
+  // into it before each attempt (local/FoldAbsorption.h).
+  bool absorbFolds = true;
+  FoldAbsorptionOptions folds;
   int maxGrowRounds = 3;    // retries on a grown region
   int ringWidth = 2;        // face rings added per retry
   LocalFieldOptions field;
@@ -58,6 +64,9 @@ struct LocalRemeshOptions {
   StitchOptions stitch;  // its extraction options are `extraction`
   double seamlessTolerance = 1e-9;
   double integerTolerance = 1e-9;
+  // Cooperative cancel (the viewer's live previews): asked before every attempt and
+  // between its stages; true stops the operation with `cancelled` set, state untouched.
+  std::function<bool()> cancel;
 };
 
 // What one attempt gave.
@@ -83,8 +92,10 @@ struct LocalRemeshTimings {
 struct LocalRemeshResult {
   bool success = false;
   bool rolledBack = false;
+  bool cancelled = false;   // options.cancel stopped it (not success, not rolled back)
   int grown = 0;            // grow rounds used (0: the requested region worked)
   int regionFaces = 0;      // inner faces of the last attempt
+  int absorbedFaces = 0;    // of them, faces added around old folds (all attempts)
   std::vector<int> innerFaces;  // ... themselves, ascending
   std::string message;
   LocalValidation validation;   // of the last attempt

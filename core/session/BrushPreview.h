@@ -4,6 +4,7 @@
 // only reads the session, so a worker thread can run it while the viewer keeps the
 // session. Committing a preview is exactly applyBrush(Session&) of the same samples:
 // applyBrush(Session&) itself is previewBrush + commitBrushPreview.
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -17,10 +18,14 @@ struct BrushPreview {
   LocalState state;                    // the session's state after the operation
   BrushResult result;                  // result.remesh.success: whether it applied
   bool stitched = false;               // its cage patch is for the session's cage
+  bool cancelled = false;              // stopped by `cancel`: no result (state is the session's)
 };
 
-// Runs the brush on a copy of session.state (session is only read).
-BrushPreview previewBrush(const Session& session, const std::vector<SurfaceSample>& samples, BrushOptions options);
+// Runs the brush on a copy of session.state (session is only read). `cancel` (optional)
+// is asked between the stages (LocalRemeshOptions::cancel); a cancelled preview has
+// `cancelled` set and result.remesh.success false, so it previews and commits nothing.
+BrushPreview previewBrush(const Session& session, const std::vector<SurfaceSample>& samples, BrushOptions options,
+                          std::function<bool()> cancel = {});
 
 // The quad mesh a successful preview gives (the session's cage with the preview's patch
 // stitched in, or its global extraction); nullopt when the preview rolled back.
