@@ -42,6 +42,15 @@ using namespace quadcage;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// --no-absorb / --fold-reach U / --fold-margin U: LocalRemeshOptions::absorbFolds and
+// its reach and margin (grid units) for the session operations.
+bool gAbsorb = true;
+FoldAbsorptionOptions gFolds;
+void foldOptions(LocalRemeshOptions& o) {
+  o.absorbFolds = gAbsorb;
+  o.folds = gFolds;
+}
+
 int usage() {
   std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K]\n");
   return 2;
@@ -60,7 +69,17 @@ void printRun(const char* name, double radius, const LocalRemeshResult& m, doubl
   std::printf("%-12s r=%4.1fh %7d %4s %5d | %6.3f %6.3f %6.3f %6.3f %7.3f %6.3f | %7.3f | %s\n", name, radius,
               m.regionFaces, m.success ? "yes" : "no", m.grown, s.region, s.field, s.cut, s.param, s.extraction,
               s.validation, total, m.message.c_str());
-  if (m.success && m.cagePatch.global) std::printf("             (the stitch fell back to the global extraction)\n");
+  std::printf("             %d faces added around old folds\n", m.absorbedFaces);
+  std::printf("             localRemesh %.3f s, the rest (operation set-up, session record) %.3f s\n", m.seconds.total,
+              total - m.seconds.total);
+  if (m.success && m.cagePatch.global)
+    std::printf("             (the stitch fell back to the global extraction: %s; %.3f s)\n",
+                m.cagePatch.fallbackReason.c_str(), m.cagePatch.secondsGlobal);
+  if (m.success && !m.cagePatch.global)
+    std::printf("             (stitched: patch %d triangles, %d rounds; s: patch %.4f, extraction %.4f, balls+seam %.4f)\n",
+                m.cagePatch.patchTriangles, m.cagePatch.rounds, m.cagePatch.secondsPatch,
+                m.cagePatch.secondsExtraction, m.cagePatch.secondsBalls);
+  for (size_t k = 0; k < m.failures.size(); ++k) std::printf("             attempt %zu failed: %s\n", k + 1, m.failures[k].c_str());
 }
 
 // The session operations at each radius (see the header comment).
@@ -143,6 +162,7 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
     auto edit = [&](const char* name, SingularityEditOptions o, Session* keep = nullptr) {
       Session s = base;
       o.corridorRadius = radius * h;
+      foldOptions(o.remesh);
       auto start = Clock::now();
       SingularityEditResult r = editSingularities(s, o);
       printRun(name, radius, r.remesh, since(start));
@@ -167,6 +187,7 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
         sp.kind = SingularityEditKind::Split;
         sp.vertices = {m.mergeAt};
         sp.corridorRadius = radius * h;
+        foldOptions(sp.remesh);
         auto start = Clock::now();
         SingularityEditResult r = editSingularities(merged, sp);
         printRun("split", radius, r.remesh, since(start));
@@ -191,6 +212,7 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
         o.hard = hard;
         o.radius = radius * h;
         o.keepSingularities = keepSingularities;
+        foldOptions(o.remesh);
         auto start = Clock::now();
         FeatureLineResult r = applyFeatureLine(s, line, o);
         printRun(hard ? "hard line" : "soft line", radius, r.remesh, since(start));
@@ -289,6 +311,9 @@ int main(int argc, char** argv) {
     else if (arg == "--ops") ops = split(value);
     else if (arg == "--line-keep") lineKeep = std::atoi(value) != 0;
     else if (arg == "--loop-sweep") loopSweep = std::atoi(value);
+    else if (arg == "--fold-reach") gFolds.reachGridUnits = std::atof(value);
+    else if (arg == "--fold-margin") gFolds.marginGridUnits = std::atof(value);
+    else if (arg == "--absorb") gAbsorb = std::atoi(value) != 0;
     else if (arg == "--session-ops")
       for (const std::string& r : split(value)) sessionRadii.push_back(std::atof(r.c_str()));
     else if (arg == "--radii") {

@@ -16,6 +16,8 @@
 // operation (perf record --control=fifo:CTL -D -1), to profile the local path only.
 // --centre F: the regions grow around face F instead of the automatic centre.
 // --supernodal: the local solves factor supernodally (as before simplicialFactor).
+// --no-absorb: old folds next to the region are not taken in before the first attempt
+// (LocalRemeshOptions::absorbFolds); --fold-reach U / --fold-margin U: its grid units.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -101,7 +103,8 @@ unsigned long long decisionHash(const LocalState& state, const LocalRemeshResult
 int usage() {
   std::fprintf(stderr,
                "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n"
-               "                   [--complex | --warm] [--grow R] [--centre F] [--supernodal]\n"
+               "                   [--complex | --warm] [--grow R] [--centre F] [--supernodal] [--no-absorb]\n"
+               "                   [--fold-reach U] [--fold-margin U]\n"
                "  --complex: the local field by the Dirichlet complex solve (Knoppel et al.), --warm: MIQ warm-started\n");
   return 2;
 }
@@ -118,6 +121,8 @@ int main(int argc, char** argv) {
   int centreFace = -1;
   bool supernodal = false;
   int growRounds = 3;
+  bool absorb = true;
+  FoldAbsorptionOptions folds;
   std::vector<int> sizes = {2800, 5500, 11000, 22000};
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
@@ -133,6 +138,9 @@ int main(int argc, char** argv) {
     else if (arg == "--perf-fifo" && (value = next())) perfFifo = value;
     else if (arg == "--centre" && (value = next())) centreFace = std::atoi(value);
     else if (arg == "--supernodal") supernodal = true;
+    else if (arg == "--no-absorb") absorb = false;
+    else if (arg == "--fold-reach" && (value = next())) folds.reachGridUnits = std::atof(value);
+    else if (arg == "--fold-margin" && (value = next())) folds.marginGridUnits = std::atof(value);
     else if (arg == "--grow" && (value = next())) growRounds = std::atoi(value);
     else if (arg == "--regions" && (value = next())) {
       sizes.clear();
@@ -214,6 +222,8 @@ int main(int argc, char** argv) {
         options.param.miq = miq;
         options.extract = extract;
         options.maxGrowRounds = growRounds;
+        options.absorbFolds = absorb;
+        options.folds = folds;
         if (stitch) options.cage = &cage;
         if (complexField) options.field.field.solver = FieldSolverKind::Complex;
         options.field.field.warmStart = warmStart;
@@ -297,6 +307,7 @@ int main(int argc, char** argv) {
         }
         for (size_t k = 0; k < result.failures.size(); ++k)
           std::printf("  attempt %zu failed: %s\n", k + 1, result.failures[k].c_str());
+        if (result.absorbedFaces > 0) std::printf("  %d faces added around old folds\n", result.absorbedFaces);
         std::printf("%7zu %5s %5d | %7.3f %7.3f %7.3f (%6.3f %6.3f %6.3f %6.3f) %7.3f %7.3f | %7.3f | %5d %8.1e %8.1e  %s\n",
                     faces.size(), result.success ? "yes" : "no", result.grown, s.field, s.cut, s.param,
                     p.secondsCombing, p.secondsAssembly, p.secondsSolve, p.secondsRepair, s.extraction,
