@@ -150,6 +150,17 @@ FieldOutput computeFieldView(const TriMesh& mesh, const FieldSettings& settings,
   return makeFieldView(mesh, settings, runFieldStage(mesh, fieldStageOptions(settings)), crossBudget);
 }
 
+FieldDrawData makeSessionFieldDraw(const TriMesh& mesh, const SurfaceGeometry& geometry, const LocalState& state,
+                                   size_t crossBudget) {
+  FieldStage stage;
+  stage.geometry = geometry;
+  stage.constraints = state.constraints;
+  stage.field.field = state.field;
+  stage.field.indices = computeFieldIndicesAt(mesh, geometry, state.field, state.singularVertices);
+  stage.cut = state.cut;
+  return makeFieldView(mesh, FieldSettings{}, stage, crossBudget).draw;
+}
+
 FieldOutput makeFieldView(const TriMesh& mesh, const FieldSettings& settings, const FieldStage& stage,
                           size_t crossBudget) {
   const auto start = std::chrono::steady_clock::now();

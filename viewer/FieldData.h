@@ -11,6 +11,7 @@
 #include "field/CrossFieldSolver.h"
 #include "field/FieldConstraints.h"
 #include "mesh/MeshTypes.h"
+#include "local/LocalState.h"
 #include "session/Pipeline.h"
 
 namespace quadcage::viewer {
@@ -88,6 +89,11 @@ FieldStageOptions fieldStageOptions(const FieldSettings& settings);
 // seconds + this.
 FieldOutput makeFieldView(const TriMesh& mesh, const FieldSettings& settings, const FieldStage& stage,
                           size_t crossBudget = 20000);
+
+// The overlay of an editing session's state (its field, cut graph, singularities and
+// constraints), e.g. of a live brush preview: makeFieldView of a stage holding them.
+FieldDrawData makeSessionFieldDraw(const TriMesh& mesh, const SurfaceGeometry& geometry, const LocalState& state,
+                                   size_t crossBudget = 20000);
 
 // Synchronous (runFieldStage, then makeFieldView); throws what core throws. Level 0 of the crosses has at most crossBudget:
 // all faces on small meshes, else one face per cell of a spatial hash over the

@@ -22,18 +22,35 @@ bool sameBrush(const BrushOptions& a, const BrushOptions& b) {
 
 }  // namespace
 
-LiveBrush::~LiveBrush() { wait(); }
+LiveBrush::~LiveBrush() {
+  cancel();
+  wait();
+}
 
 bool LiveBrush::maybeStart(const Session& session, const std::vector<SurfaceSample>& samples,
                            const BrushOptions& options) {
-  if (busy() || samples.size() <= startedSamples_) return false;
+  if (busy()) {
+    const size_t grown = samples.size() > startedSamples_ ? samples.size() - startedSamples_ : 0;
+    if (grown >= options_.cancelMinSamples && grown >= options_.cancelGrowth * static_cast<double>(startedSamples_))
+      cancel();
+    return false;
+  }
+  if (samples.size() <= startedSamples_) return false;
   startedSamples_ = samples.size();
-  job_ = std::async(std::launch::async, [&session, samples, options]() {
+  cancel_ = std::make_shared<std::atomic<bool>>(false);
+  job_ = std::async(std::launch::async, [&session, samples, options, flag = cancel_, field = options_.field]() {
     LivePreview live;
     const auto start = std::chrono::steady_clock::now();
+    auto stop = [&flag] { return flag->load(std::memory_order_relaxed); };
     try {
-      live.preview = previewBrush(session, samples, options);
-      if (std::optional<PolyMesh> quads = previewQuads(session, live.preview)) live.draw = makeCageDrawData(*quads);
+      live.preview = previewBrush(session, samples, options, stop);
+      live.cancelled = live.preview.cancelled;
+      if (!live.cancelled && !stop())
+        if (std::optional<PolyMesh> quads = previewQuads(session, live.preview)) {
+          live.draw = makeCageDrawData(*quads);
+          if (field && !stop()) live.field = makeSessionFieldDraw(session.mesh, session.geometry, live.preview.state);
+        }
+      live.cancelled = live.cancelled || stop();
     } catch (const std::exception& e) {
       live.preview.samples = samples;
       live.preview.options = options;
@@ -47,7 +64,14 @@ bool LiveBrush::maybeStart(const Session& session, const std::vector<SurfaceSamp
 
 const LivePreview* LiveBrush::poll() {
   if (!job_.valid() || job_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return nullptr;
-  last_ = job_.get();
+  LivePreview done = job_.get();
+  cancel_.reset();
+  if (done.cancelled) {
+    ++cancelledPreviews_;
+    startedSamples_ = 0;  // the next preview may start on any stroke
+    return nullptr;
+  }
+  last_ = std::move(done);
   ++strokePreviews_;
   ++totalPreviews_;
   return &*last_;
@@ -57,8 +81,16 @@ void LiveBrush::wait() {
   if (job_.valid()) job_.wait();
 }
 
+void LiveBrush::cancel() {
+  if (cancel_) cancel_->store(true, std::memory_order_relaxed);
+}
+
 void LiveBrush::reset() {
-  if (job_.valid()) job_.get();
+  cancel();
+  if (job_.valid()) {
+    if (job_.get().cancelled) ++cancelledPreviews_;
+  }
+  cancel_.reset();
   last_.reset();
   startedSamples_ = 0;
   strokePreviews_ = 0;

@@ -1595,11 +1595,14 @@ class App {
       refreshStrokePreview();
     } else if (action == GLFW_RELEASE && brushing_) {
       brushing_ = false;
-      // A running preview still reads the session: the release waits for it (pollLive).
-      if (live_.busy())
+      // A running preview still reads the session: the release waits for it (pollLive),
+      // cancelled unless it runs on the final stroke (then it is the one committed).
+      if (live_.busy()) {
+        if (live_.runningSamples() != stroke_.size()) live_.cancel();
         releasePending_ = true;
-      else
+      } else {
         finishStroke();
+      }
     } else if (action == GLFW_RELEASE && movingFrom_) {
       endSingularityDrag();
     } else if (action == GLFW_RELEASE) {
@@ -1656,12 +1659,27 @@ class App {
   // starts if the stroke has grown, and a release that waited for it goes ahead.
   void pollLive() {
     const LivePreview* done = live_.poll();
-    if (!done) return;
+    if (!done) {
+      // A cancelled preview ended (or none runs): the next one starts on the stroke as
+      // it is now, and a release that waited goes ahead.
+      if (live_.busy()) return;
+      if (brushing_) startLivePreview();
+      if (releasePending_ && !live_.busy()) {
+        releasePending_ = false;
+        finishStroke();
+      }
+      return;
+    }
     const LocalRemeshResult& m = done->preview.result.remesh;
     const bool applied = done->error.empty() && m.success;
     if (done->draw && brushing_) {
       cageRenderer_->upload(*done->draw, {});
       livePreviewShown_ = true;
+    }
+    // The field overlay, when one is shown, follows the preview too.
+    if (done->field && brushing_ && (liveFieldShown_ || !fieldRenderer_->empty())) {
+      fieldRenderer_->upload(*done->field);
+      liveFieldShown_ = true;
     }
     liveStatus_ = !done->error.empty() ? done->error
                   : applied           ? "region " + std::to_string(m.regionFaces) + " faces"
@@ -1809,7 +1827,14 @@ class App {
     } else if (livePreviewShown_) {
       cageRenderer_->upload(makeCageDrawData(session_->quads), {});  // the preview's cage goes
     }
+    if (liveFieldShown_) {  // the overlay a preview drew: the session's field, or as before the stroke
+      if (m.success)
+        fieldRenderer_->upload(makeSessionFieldDraw(session_->mesh, session_->geometry, session_->state));
+      else
+        uploadField();
+    }
     livePreviewShown_ = false;
+    liveFieldShown_ = false;
     std::cout << "comb: " << job.label << " region " << m.regionFaces
               << " faces, grown " << m.grown << ", " << (m.success ? "applied" : "rolled back") << ", "
               << m.seconds.total << " s (" << m.message << ")" << (job.reusedPreview ? " [live preview committed]" : "")
@@ -2376,6 +2401,7 @@ class App {
     }
     if (!combStatus_.empty()) std::cout << "comb status: " << combStatus_ << "\n";
     std::cout << "live previews: " << live_.totalPreviews() << "\n";
+    std::cout << "live previews cancelled: " << live_.cancelledPreviews() << "\n";
     return code;
   }
 
@@ -2487,6 +2513,7 @@ class App {
   LiveBrush live_;
   bool releasePending_ = false;    // the stroke ended while a preview ran: finish it after
   bool livePreviewShown_ = false;  // the cage drawn is a preview's, not the session's
+  bool liveFieldShown_ = false;    // the field overlay drawn is a preview's
   std::string liveStatus_;
   int combFacesUi_ = 2500;
   std::string sessionPathUi_ = "session.qcs";
