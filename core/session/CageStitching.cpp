@@ -271,9 +271,10 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     std::sort(patchList.begin(), patchList.end());
     for (int f : cage.defectTriangles)
       if (f >= 0 && f < triangles && inPatch[f]) return global("the old cage has extraction defects near the change");
-    // Old fold repairs in the patch are allowed only where the map changed (the new map
-    // there is extracted without repairs below, so a fold left shows as a non-quad); the
-    // quads of such a repair are then all removed (see oldRepairCut).
+    // Old fold repairs in the patch: on changed triangles (the new map there is
+    // extracted without repairs below, so a fold left shows as a non-quad) their quads
+    // must all be removed (oldRepairCut); on unchanged ones they must be out of any
+    // repair's reach of the removed quads (repairNear).
     bool keptRepairInPatch = false;
     for (int f : cage.repairedTriangles)
       if (f >= 0 && f < triangles && inPatch[f] && !changedSet[f]) keptRepairInPatch = true;
