@@ -172,6 +172,27 @@ TEST(FeatureLoop, InteriorIndexOfASmoothLoopIsOneAndOfAGridSquareZero) {
   for (const IndexTarget& t : targets.targets) sum4 += t.index4;
   EXPECT_EQ(sum4, 4);
   EXPECT_GT(targets.bandVertices, 0);
+
+  // The placements to try: the circle first, the same four quarters spread at least as
+  // far apart, then two +1/2 (the same index sum, as far from the line as the band says).
+  LoopTargets circleTargets;
+  const std::vector<LoopTargets> tries = loopTargetAlternatives(mesh, geometry, circle, along, o, &circleTargets);
+  ASSERT_GE(tries.size(), 2u);
+  EXPECT_EQ(tries.front().placement, LoopPlacement::Circle);
+  EXPECT_EQ(tries.front().singularVertices, targets.singularVertices);
+  EXPECT_EQ(circleTargets.singularVertices, targets.singularVertices);
+  for (const LoopTargets& t : tries) {
+    ASSERT_TRUE(t.valid) << t.message;
+    int cones4 = 0, targets4 = 0;
+    for (int i4 : t.singularIndex4) cones4 += i4;
+    for (const IndexTarget& x : t.targets) targets4 += x.index4;
+    EXPECT_EQ(cones4, 4) << toString(t.placement);
+    EXPECT_EQ(targets4, 4) << toString(t.placement);
+    EXPECT_GT(t.spacing, o.edgeLength) << t.message;
+    if (t.placement == LoopPlacement::Spread) EXPECT_GE(t.spacing, tries.front().spacing) << t.message;
+  }
+  EXPECT_EQ(tries.back().placement, LoopPlacement::Merged);
+  EXPECT_EQ(tries.back().singularIndex4, std::vector<int>({2, 2}));
 }
 
 TEST(FeatureLoop, HardEyeLoopOnSpotIsAClosedChainOfCageEdges) {
@@ -273,6 +294,62 @@ TEST(FeatureLoop, PlusOneLoopWithCollapsedConesIsAppliedAfterSeparation) {
   EXPECT_LE(mq.integerResidual, 1e-9);
   ASSERT_TRUE(undo(s));
   EXPECT_TRUE(identicalStates(s.state, before));
+}
+
+// A hard loop as bench_edit --loop-sweep draws it: a circle of `radius` target edges in
+// the tangent plane at vertex `centre`.
+static FeatureLinePath sweepLoop(const Session& s, int centre, double radius) {
+  const double h = 1.0 / s.state.map.scale;
+  auto c = OpenMesh::make_smart(s.mesh.vertex_handle(centre), s.mesh);
+  Vec3 n(0, 0, 0);
+  for (auto f : c.faces()) n += s.geometry.frames[f.idx()].n * s.geometry.frames[f.idx()].area;
+  n.normalize();
+  const Vec3 axis = std::fabs(n[1]) < 0.9 ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
+  const Vec3 t = cross(n, axis).normalized(), b = cross(n, t);
+  return snapLoop(s.mesh, ellipse(s.mesh.point(c), t, b, n, radius * h, radius * h, 96, 0.01 * h), h);
+}
+
+// Small loops (3.5 target edges, bench_edit --loop-sweep 40 on spot at 2000 quads) that
+// the circle placement of their four quarters could not take: around vertex 2591 the
+// quarters 1.07 edge lengths apart folded (rolled back), around 2372 only three vertices
+// lie beyond the band (refused). Now the cones are spread (2591) or merged into two
+// +1/2 (2372): applied, the loop on iso-lines, pure quads, the cones where the targets
+// put them, and undo restores the state exactly.
+TEST(FeatureLoop, SmallLoopsTheCircleCannotTakeApplyWithSpreadOrMergedCones) {
+  SessionSettings settings;
+  settings.targetFaces = 2000;
+  const Session base = createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
+  for (const auto& [centre, placement] : {std::pair<int, const char*>{2591, "spread"}, {2372, "merged"}}) {
+    SCOPED_TRACE("loop around vertex " + std::to_string(centre));
+    Session s = base;
+    const FeatureLinePath path = sweepLoop(s, centre, 3.5);
+    ASSERT_TRUE(path.closed);
+    const LocalState before = s.state;
+    FeatureLineOptions o;
+    o.hard = true;
+    const FeatureLineResult r = applyFeatureLine(s, path, o);
+    ASSERT_TRUE(r.loop);
+    EXPECT_EQ(r.loopIndex4, 4) << r.loopMessage;
+    ASSERT_TRUE(r.remesh.success) << r.remesh.message << " / " << r.loopMessage;
+    EXPECT_EQ(r.loopPlacement, placement) << r.loopMessage;
+    EXPECT_EQ(r.remesh.validation.flippedInner, 0);
+    EXPECT_LE(isoLineResidual(s.mesh, s.state.map, path.edges), 1e-9) << "every loop edge on an integer iso-line";
+    EXPECT_EQ(s.state.nonQuadFaces, 0);
+    for (auto f : s.quads.faces()) EXPECT_EQ(s.quads.valence(f), 4u);
+    const MapQuality mq = measureMapQuality(s.mesh, s.state.map, s.state.singularVertices);
+    EXPECT_LE(mq.seamlessResidual, 1e-9);
+    EXPECT_LE(mq.integerResidual, 1e-9);
+    EXPECT_EQ(mq.flipped, 0);
+    const FieldIndices indices = computeFieldIndices(s.mesh, s.geometry, s.state.field);
+    ASSERT_EQ(r.loopSingularities.size(), r.loopSingularIndex4.size());
+    for (size_t i = 0; i < r.loopSingularities.size(); ++i)
+      EXPECT_EQ(indices.index4[r.loopSingularities[i]], r.loopSingularIndex4[i]) << "vertex " << r.loopSingularities[i];
+    int inside4 = 0;
+    for (int v : loopInterior(s.mesh, path).vertices) inside4 += indices.index4[v];
+    EXPECT_EQ(inside4, 4);
+    ASSERT_TRUE(undo(s));
+    EXPECT_TRUE(identicalStates(s.state, before));
+  }
 }
 
 TEST(FeatureLoop, FeatureLinesKeepTheSingularitiesOfTheirRegionNotNextToThem) {

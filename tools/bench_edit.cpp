@@ -17,7 +17,7 @@
 // --loop-sweep K: instead, hard loops (eye-like: a circle of each --radii radius in
 // target edges in the tangent plane of K interior vertices spread over the mesh) as
 // session edits on fresh copies; per loop the index its interior needs, applied or
-// rolled back (and why), then the counts.
+// rolled back (and why), the placements of its cones tried, then the counts.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,6 +25,7 @@
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -212,6 +213,7 @@ int runLoopSweep(const TriMesh& input, int targetFaces, int count, const std::ve
               size_t(base.quads.n_faces()), base.state.singularVertices.size(), h, since(t));
   const SurfaceProjector projector(mesh);
   int loops = 0, applied = 0, rolledBack = 0, refused = 0, notLoops = 0, plusOne = 0, plusOneApplied = 0;
+  std::map<std::string, int> appliedWith;  // placement kind -> loops applied with it
   const int stride = std::max(1, int(mesh.n_vertices()) / std::max(1, count));
   for (int k = 0, v = stride / 2; k < count && v < int(mesh.n_vertices()); ++k, v += stride) {
     if (g.boundaryVertex[v]) continue;
@@ -254,14 +256,18 @@ int runLoopSweep(const TriMesh& input, int targetFaces, int count, const std::ve
       else if (solved) ++rolledBack;
       else ++refused;
       if (r.loopIndex4 == 4) plusOne += 1, plusOneApplied += r.remesh.success;
-      std::printf("loop v=%6d r=%3.1fh index %+d/4 %-11s region %6d grown %d %6.3f s | %s%s%s\n", v, radius,
-                  r.loopIndex4, r.remesh.success ? "applied" : solved ? "rolled back" : "refused",
-                  r.remesh.regionFaces, r.remesh.grown, since(start), r.remesh.message.c_str(),
+      if (r.remesh.success) ++appliedWith[r.loopPlacement];
+      std::printf("loop v=%6d r=%3.1fh index %+d/4 %-11s placements %d (%-6s) region %6d grown %d %6.3f s | %s%s%s\n", v,
+                  radius, r.loopIndex4, r.remesh.success ? "applied" : solved ? "rolled back" : "refused",
+                  r.loopPlacements, r.loopPlacement.c_str(), r.remesh.regionFaces, r.remesh.grown, since(start), r.remesh.message.c_str(),
                   r.loopMessage.empty() ? "" : " / ", r.loopMessage.c_str());
     }
   }
   std::printf("loops: %d (%d strokes did not close), applied %d, rolled back %d, refused %d; index +1: %d, applied %d\n",
               loops, notLoops, applied, rolledBack, refused, plusOne, plusOneApplied);
+  std::printf("applied with placement:");
+  for (const auto& [kind, n] : appliedWith) std::printf(" %s %d", kind.empty() ? "(no cones)" : kind.c_str(), n);
+  std::printf("\n");
   return 0;
 }
 

@@ -296,42 +296,61 @@ FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& g
     remesh.indexMayChange.assign(mesh.n_vertices(), 0);
     for (size_t v = 0; v < toPath.size(); ++v) remesh.indexMayChange[v] = toPath[v] <= near;
   }
+  // The remesh options of each try: for a hard loop one per placement of its cones.
+  std::vector<LocalRemeshOptions> tries{remesh};
+  std::vector<LoopTargets> placements;
   if (hardLoop) {
     std::vector<double> theta = state.field.theta;  // the line's directions where it holds them
     for (const FaceDirection& d : result.directions) theta[d.face] = d.theta;
     LoopTargetOptions loopOptions;
     loopOptions.edgeLength = h;
     loopOptions.band = options.loopBand;
-    LoopTargets loop = loopIndexTargets(mesh, geometry, path, theta, loopOptions);
+    LoopTargets refusal;
+    placements = loopTargetAlternatives(mesh, geometry, path, theta, loopOptions, &refusal);
     result.loop = true;
-    result.loopIndex4 = loop.index4;
-    result.loopMessage = loop.message;
-    if (!loop.valid && loop.interior.valid) {  // a real loop whose interior cannot take its singularities
+    result.loopIndex4 = refusal.index4;
+    result.loopMessage = refusal.message;
+    if (placements.empty() && refusal.interior.valid) {  // a real loop whose interior cannot take its singularities
       result.remesh.rolledBack = true;
-      result.remesh.message = "hard loop refused: " + loop.message;
+      result.remesh.message = "hard loop refused: " + refusal.message;
       return result;
     }
-    if (loop.valid) {
-      result.loopTargets = loop.targets;
-      result.loopSingularities = loop.singularVertices;
-      remesh.indexTargets = mergeIndexTargets(remesh.indexTargets, loop.targets);
+    if (!placements.empty()) tries.clear();
+    for (const LoopTargets& loop : placements) {
+      LocalRemeshOptions o = remesh;
+      o.indexTargets = mergeIndexTargets(remesh.indexTargets, loop.targets);
       // The whole interior is solved: its index sum changes.
       std::vector<int> faces = result.region.faces;
       faces.insert(faces.end(), loop.interior.faces.begin(), loop.interior.faces.end());
       std::sort(faces.begin(), faces.end());
       faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-      remesh.innerFaces = faces;
+      o.innerFaces = faces;
+      tries.push_back(std::move(o));
     }
-  }
-  if (options.keepConstraints) {
-    result.remesh = localRemesh(mesh, geometry, state, remesh);
-    return result;
   }
   // Clearing on a copy: a rolled-back operation leaves `state` exactly as it was.
   LocalState next = state;
-  result.clearedConstraints = clearBrushConstraints(mesh, next.constraints, result.region.faces);
-  result.remesh = localRemesh(mesh, geometry, next, remesh);
-  if (result.remesh.success) state = std::move(next);
+  if (!options.keepConstraints) result.clearedConstraints = clearBrushConstraints(mesh, next.constraints, result.region.faces);
+  std::string failures;
+  for (size_t k = 0; k < tries.size(); ++k) {
+    LocalState attempt = next;
+    result.remesh = localRemesh(mesh, geometry, attempt, tries[k]);
+    result.loopPlacements = static_cast<int>(k) + 1;
+    if (k < placements.size()) {
+      result.loopTargets = placements[k].targets;
+      result.loopSingularities = placements[k].singularVertices;
+      result.loopSingularIndex4 = placements[k].singularIndex4;
+      result.loopMessage = placements[k].message;
+      result.loopPlacement = toString(placements[k].placement);
+    }
+    if (result.remesh.success) {
+      state = std::move(attempt);
+      break;
+    }
+    if (tries.size() > 1) failures += std::string(failures.empty() ? "" : "; ") + toString(placements[k].placement) + ": " + result.remesh.message;
+  }
+  if (!result.remesh.success && tries.size() > 1)
+    result.remesh.message = "every placement of the loop's cones rolled back (" + failures + ")";
   return result;
 }
 

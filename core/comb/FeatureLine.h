@@ -100,14 +100,18 @@ struct FeatureLineResult {
   int newLineEdges = 0;                   // hard: path edges that were not line edges yet
   bool loop = false;                      // a closed hard line: loopTargets / loopMessage hold
   std::vector<IndexTarget> loopTargets;   // the interior's quarters, 0 inside and on the band
-  std::vector<int> loopSingularities;     // where the quarters were put
+  std::vector<int> loopSingularities;     // where the cones were put (the last placement tried)
+  std::vector<int> loopSingularIndex4;    // 4 * the index of each
   int loopIndex4 = 0;                     // 4 * the index sum the interior needs
+  int loopPlacements = 0;                 // placements tried (loopTargetAlternatives; the last one applied, if any)
+  std::string loopPlacement;              // the last one's kind (toString(LoopPlacement))
   std::string loopMessage;                // what was placed, or why not (then nothing was solved)
   LocalRemeshResult remesh;
 };
 
-// `state` changes only when the operation succeeded. Throws std::invalid_argument for
-// an empty path.
+// `state` changes only when the operation succeeded. A hard loop tries the placements
+// of loopTargetAlternatives in turn (each a full local remeshing with its growing) and
+// keeps the first that applies. Throws std::invalid_argument for an empty path.
 FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
                                    const FeatureLinePath& path, const FeatureLineOptions& options);
 

@@ -131,9 +131,109 @@ int loopInteriorIndex4(const LoopInterior& interior, const std::vector<int>& cor
   return sum;
 }
 
+const char* toString(LoopPlacement placement) {
+  switch (placement) {
+    case LoopPlacement::Circle: return "circle";
+    case LoopPlacement::Spread: return "spread";
+    case LoopPlacement::Merged: return "merged";
+  }
+  return "?";
+}
+
+namespace {
+
+// The cones' charges (4 * index each): |index4| quarters, or for Merged as many +-1/2
+// as fit in index4 and a quarter for the odd rest (empty for an index of +-1/4).
+std::vector<int> coneCharges(int index4, LoopPlacement placement) {
+  const int sign = index4 > 0 ? 1 : -1, pieces = std::abs(index4);
+  if (placement != LoopPlacement::Merged) return std::vector<int>(pieces, sign);
+  if (pieces < 2) return {};
+  std::vector<int> charges(pieces / 2, 2 * sign);
+  if (pieces % 2) charges.push_back(sign);
+  return charges;
+}
+
+// `count` free vertices on a circle around `deepest` of radius rho / (1 + 2 sin(pi / k)):
+// as far from each other (2 r sin(pi / k)) as from the loop (rho - r). For four the
+// circle's points are on the field's diagonals at the centre (the corners of the grid
+// square the concentric loops go around).
+std::vector<int> circlePlacement(const TriMesh& mesh, const SurfaceGeometry& geometry, const std::vector<double>& theta,
+                                 const std::vector<int>& free, int deepest, double rho, int count) {
+  if (count == 1) return {deepest};
+  std::vector<int> chosen;
+  const double radius = rho / (1 + 2 * std::sin(M_PI / count));
+  auto c = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(deepest)), mesh);
+  Vec3 normal(0, 0, 0);
+  for (auto f : c.faces()) normal += geometry.frames[f.idx()].n;
+  normal.normalize();
+  const int f0 = c.faces().begin()->idx();
+  Vec3 t = directionInFace(geometry.frames[f0], theta[f0]);
+  t = (t - dot(t, normal) * normal).normalized();
+  const Vec3 b = cross(normal, t);
+  for (int j = 0; j < count; ++j) {
+    const double a = M_PI / count + 2 * M_PI * j / count;
+    const Vec3 goal = mesh.point(c) + radius * (std::cos(a) * t + std::sin(a) * b);
+    int best = -1;
+    for (int v : free) {
+      if (std::find(chosen.begin(), chosen.end(), v) != chosen.end()) continue;
+      if (best < 0 || (point(mesh, v) - goal).sqrnorm() < (point(mesh, best) - goal).sqrnorm()) best = v;
+    }
+    chosen.push_back(best);
+  }
+  return chosen;
+}
+
+// Farthest-point ascent from `cones`: each cone in turn moves to the free vertex that
+// maximises its least distance to the loop and to the other cones, until no cone moves
+// (a few sweeps; the lowest vertex on a tie, so the result is deterministic).
+std::vector<int> spreadPlacement(const TriMesh& mesh, const std::vector<double>& toLoop, const std::vector<int>& free,
+                                 std::vector<int> cones, double bound) {
+  for (int sweep = 0; sweep < 6; ++sweep) {
+    bool moved = false;
+    for (size_t i = 0; i < cones.size(); ++i) {
+      std::vector<std::vector<double>> others;
+      for (size_t j = 0; j < cones.size(); ++j)
+        if (j != i) others.push_back(edgeDistances(mesh, cones[j], bound));
+      auto clearance = [&](int v) {
+        double c = toLoop[v];
+        for (const auto& d : others) c = std::min(c, d[v]);
+        return c;
+      };
+      int best = cones[i];
+      double bestClearance = clearance(best);
+      for (int v : free) {
+        const double c = clearance(v);
+        if (c > bestClearance || (c == bestClearance && v < best)) best = v, bestClearance = c;
+      }
+      if (best != cones[i]) cones[i] = best, moved = true;
+    }
+    if (!moved) break;
+  }
+  return cones;
+}
+
+// The free vertex nearest the area-weighted centroid of D's faces.
+int centroidVertex(const TriMesh& mesh, const SurfaceGeometry& geometry, const LoopInterior& d,
+                   const std::vector<int>& free) {
+  Vec3 c(0, 0, 0);
+  double area = 0;
+  for (int f : d.faces) {
+    c += mesh.calc_face_centroid(mesh.face_handle(static_cast<unsigned>(f))) * geometry.frames[f].area;
+    area += geometry.frames[f].area;
+  }
+  c /= area;
+  int best = free.front();
+  for (int v : free)
+    if ((point(mesh, v) - c).sqrnorm() < (point(mesh, best) - c).sqrnorm()) best = v;
+  return best;
+}
+
+}  // namespace
+
 LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
                              const std::vector<double>& theta, const LoopTargetOptions& options) {
   LoopTargets r;
+  r.placement = options.placement;
   r.interior = loopInterior(mesh, path);
   if (!r.interior.valid) {
     r.message = r.interior.why;
@@ -145,60 +245,48 @@ LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometr
   const double h = options.edgeLength;
   const double band = options.band > 0 ? options.band : h;
   const std::vector<double> toLoop = edgeDistances(mesh, path.vertices, kInfinity);
-  std::vector<int> free;  // interior vertices beyond the band: where quarters may go
+  std::vector<int> free;  // interior vertices beyond the band: where cones may go
   int deepest = -1;
   for (int v : d.vertices) {
     if (toLoop[v] > band) free.push_back(v);
     if (deepest < 0 || toLoop[v] > toLoop[deepest]) deepest = v;
   }
-  const int pieces = std::abs(r.index4);
+  const std::vector<int> charges = coneCharges(r.index4, options.placement);
+  const int cones = static_cast<int>(charges.size());
   std::ostringstream msg;
-  if (pieces > 0 && static_cast<int>(free.size()) < pieces) {
-    msg << "the loop is too small: its interior needs index " << quarterIndexString(r.index4) << " (" << pieces
-        << " singularities of " << (r.index4 > 0 ? "+" : "-") << "1/4) farther than " << band
-        << " from the line, and has " << free.size() << " such vertices";
+  if (r.index4 != 0 && cones == 0) {
+    r.message = "an index of " + quarterIndexString(r.index4) + " is one quarter: nothing to merge";
+    return r;
+  }
+  if (cones > 0 && static_cast<int>(free.size()) < cones) {
+    msg << "the loop is too small: its interior needs index " << quarterIndexString(r.index4) << " (" << cones
+        << " singularities";
+    if (options.placement != LoopPlacement::Merged) msg << " of " << (r.index4 > 0 ? "+" : "-") << "1/4";
+    msg << ") farther than " << band << " from the line, and has " << free.size() << " such vertices";
     r.message = msg.str();
     return r;
   }
-  // On a circle around the deepest vertex, radius rho / (1 + 2 sin(pi / k)): as far
-  // from each other (2 r sin(pi / k)) as from the loop (rho - r). For four quarters the
-  // circle's points are on the field's diagonals at the centre (the corners of the grid
-  // square the concentric loops go around).
-  if (pieces == 1) {
-    r.singularVertices = {deepest};
-  } else if (pieces > 1) {
-    const double rho = toLoop[deepest];
-    const double radius = rho / (1 + 2 * std::sin(M_PI / pieces));
-    auto c = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(deepest)), mesh);
-    Vec3 normal(0, 0, 0);
-    for (auto f : c.faces()) normal += geometry.frames[f.idx()].n;
-    normal.normalize();
-    const int f0 = c.faces().begin()->idx();
-    Vec3 t = directionInFace(geometry.frames[f0], theta[f0]);
-    t = (t - dot(t, normal) * normal).normalized();
-    const Vec3 b = cross(normal, t);
-    for (int j = 0; j < pieces; ++j) {
-      const double a = M_PI / pieces + 2 * M_PI * j / pieces;
-      const Vec3 goal = mesh.point(c) + radius * (std::cos(a) * t + std::sin(a) * b);
-      int best = -1;
-      for (int v : free) {
-        if (std::find(r.singularVertices.begin(), r.singularVertices.end(), v) != r.singularVertices.end()) continue;
-        if (best < 0 || (point(mesh, v) - goal).sqrnorm() < (point(mesh, best) - goal).sqrnorm()) best = v;
-      }
-      r.singularVertices.push_back(best);
-    }
+  const double rho = toLoop[deepest];
+  if (cones > 0) {
+    if (options.placement == LoopPlacement::Circle)
+      r.singularVertices = circlePlacement(mesh, geometry, theta, free, deepest, rho, cones);
+    else if (cones == 1)
+      r.singularVertices = {centroidVertex(mesh, geometry, d, free)};
+    else
+      r.singularVertices = spreadPlacement(mesh, toLoop, free, circlePlacement(mesh, geometry, theta, free, deepest, rho, cones),
+                                           4 * rho + h);
+    r.singularIndex4 = charges;
   }
   r.spacing = kInfinity;
   for (size_t i = 0; i < r.singularVertices.size(); ++i) {
     const int v = r.singularVertices[i];
     r.spacing = std::min(r.spacing, toLoop[v]);
-    const std::vector<double> from = edgeDistances(mesh, v, toLoop[deepest] * 4 + h);
+    const std::vector<double> from = edgeDistances(mesh, v, rho * 4 + h);
     for (size_t j = i + 1; j < r.singularVertices.size(); ++j) r.spacing = std::min(r.spacing, from[r.singularVertices[j]]);
   }
-  const int quarter = r.index4 > 0 ? 1 : -1;
   for (int v : d.vertices) {
-    const bool singular = std::find(r.singularVertices.begin(), r.singularVertices.end(), v) != r.singularVertices.end();
-    r.targets.push_back({v, singular ? quarter : 0});
+    const auto at = std::find(r.singularVertices.begin(), r.singularVertices.end(), v);
+    r.targets.push_back({v, at == r.singularVertices.end() ? 0 : r.singularIndex4[at - r.singularVertices.begin()]});
   }
   std::vector<char> inside(mesh.n_vertices(), 0);
   for (int v : d.vertices) inside[v] = 1;
@@ -210,11 +298,37 @@ LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometr
   std::sort(r.targets.begin(), r.targets.end(), [](const IndexTarget& a, const IndexTarget& b) { return a.vertex < b.vertex; });
   r.valid = true;
   msg << "loop interior: " << d.faces.size() << " faces, chi " << d.euler << ", index " << quarterIndexString(r.index4);
-  if (pieces > 0)
-    msg << " as " << pieces << " x " << (quarter > 0 ? "+" : "-") << "1/4 (spacing " << r.spacing / h << " edge lengths)";
+  if (cones > 0) {
+    msg << " as";
+    for (size_t i = 0; i < charges.size(); ++i) msg << (i ? " " : " ") << (charges[i] > 0 ? "+" : "") << quarterIndexString(charges[i]);
+    msg << " (" << toString(options.placement) << ", spacing " << r.spacing / h << " edge lengths)";
+  }
   msg << "; no singularity within " << band / h << " edge lengths of the line (" << r.bandVertices << " vertices)";
   r.message = msg.str();
   return r;
+}
+
+std::vector<LoopTargets> loopTargetAlternatives(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                                const FeatureLinePath& path, const std::vector<double>& theta,
+                                                const LoopTargetOptions& options, LoopTargets* refusal) {
+  std::vector<LoopTargets> result;
+  for (LoopPlacement p : {LoopPlacement::Circle, LoopPlacement::Spread, LoopPlacement::Merged}) {
+    LoopTargetOptions o = options;
+    o.placement = p;
+    LoopTargets t = loopIndexTargets(mesh, geometry, path, theta, o);
+    if (p == LoopPlacement::Circle && refusal) *refusal = t;
+    if (!t.valid) continue;
+    auto cones = [](const LoopTargets& x) {
+      std::vector<std::pair<int, int>> c;
+      for (size_t i = 0; i < x.singularVertices.size(); ++i) c.push_back({x.singularVertices[i], x.singularIndex4[i]});
+      std::sort(c.begin(), c.end());
+      return c;
+    };
+    const bool seen = std::any_of(result.begin(), result.end(), [&](const LoopTargets& e) { return cones(e) == cones(t); });
+    if (!seen) result.push_back(std::move(t));
+    if (!result.empty() && result.front().index4 == 0) break;  // no cone: one placement
+  }
+  return result;
 }
 
 }  // namespace quadcage

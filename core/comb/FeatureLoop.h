@@ -12,7 +12,12 @@
 // next to the line, where rounding the map collapses them onto it. So the loop's
 // targets place the quarters themselves, spread over the interior (on a circle around
 // its deepest vertex, as far from each other as from the loop), and forbid every other
-// singularity inside D and on a band along both sides of the line.
+// singularity inside D and on a band along both sides of the line. A small interior
+// (a few target edges across) often folds with that placement: the quarters end up
+// less than a grid unit apart or next to the line. loopTargetAlternatives gives the
+// placements to try in turn before rolling back: the circle, the cones spread by
+// farthest-point ascent, and fewer cones of higher index (+-1/2, valence 2 or 6), as
+// an artist would accept in a small eye socket.
 #include <string>
 #include <vector>
 
@@ -44,16 +49,27 @@ std::vector<int> loopCornerQuarters(const TriMesh& mesh, const SurfaceGeometry& 
 // 4 * the index sum D's vertices need (the formula above).
 int loopInteriorIndex4(const LoopInterior& interior, const std::vector<int>& cornerQuarters);
 
+// Circle: |index4| quarters on the circle above. Spread: the same quarters moved by
+// farthest-point ascent (each in turn to the free vertex farthest from the line and the
+// others; one quarter: the free vertex nearest D's centroid). Merged: +-1/2 cones (and
+// one quarter for an odd index) spread alike: half as many cones, so each has twice
+// the room; refused for an index of +-1/4.
+enum class LoopPlacement { Circle, Spread, Merged };
+const char* toString(LoopPlacement placement);
+
 struct LoopTargetOptions {
   double edgeLength = 0;  // the map's target edge length (> 0)
   double band = 0;        // no singularity within this edge distance of the loop (<= 0: one edge length)
+  LoopPlacement placement = LoopPlacement::Circle;
 };
 
 struct LoopTargets {
   LoopInterior interior;
   std::vector<int> cornerQuarters;
   int index4 = 0;                     // 4 * index sum inside
-  std::vector<int> singularVertices;  // the interior's quarters (|index4| of them, each sign(index4) / 4)
+  LoopPlacement placement = LoopPlacement::Circle;
+  std::vector<int> singularVertices;  // the interior's cones (Circle, Spread: |index4| quarters)
+  std::vector<int> singularIndex4;    // 4 * the index of each (sum index4)
   double spacing = 0;                 // least edge distance between them and from them to the loop
   int bandVertices = 0;               // vertices with target 0 within the band (both sides, loop included)
   std::vector<IndexTarget> targets;   // sorted: the quarters, 0 on every other vertex of D and the band
@@ -63,5 +79,12 @@ struct LoopTargets {
 
 LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
                              const std::vector<double>& theta, const LoopTargetOptions& options);
+
+// The valid placements in the order to try them (Circle, Spread, Merged; options.placement
+// is ignored), each with a set of cones none of the earlier ones has. Empty when none is
+// valid: then `refusal` (when given) is the Circle's result, saying why.
+std::vector<LoopTargets> loopTargetAlternatives(const TriMesh& mesh, const SurfaceGeometry& geometry,
+                                                const FeatureLinePath& path, const std::vector<double>& theta,
+                                                const LoopTargetOptions& options, LoopTargets* refusal = nullptr);
 
 }  // namespace quadcage
