@@ -7,6 +7,7 @@
 
 #include "TestPaths.h"
 #include "mesh/MeshIO.h"
+#include "session/SessionFile.h"
 
 using namespace quadcage::test;
 
@@ -127,4 +128,32 @@ TEST(CliComb, BadInputFailsCleanly) {
   // After all the refused runs, the same session and a good stroke write -o.
   EXPECT_EQ(comb(session, stroke, "-q"), 0) << text;
   EXPECT_TRUE(fileExists(out));
+}
+
+// remesh --cancel-pairs with --save-session: the session holds the cancelled field (the
+// report's singularities), the distance and the zero targets, which a comb then keeps.
+TEST(CliComb, RemeshSaveSessionKeepsThePairCancellation) {
+  const std::string dir = scratchDir("CliCombCancel");
+  const std::string session = dir + "/spot.qcs", cage = dir + "/spot.obj", report = dir + "/r.json";
+  std::string text;
+  ASSERT_EQ(cli("remesh " + quote(samplePath("spot.obj")) + " -o " + quote(cage) +
+                    " --faces 2500 --cancel-pairs 3 -q --report " + quote(report) + " --save-session " + quote(session),
+                &text),
+            0)
+      << text;
+  const nlohmann::json j = nlohmann::json::parse(readFile(report));
+  ASSERT_GT(j["map"]["cancelled_pairs"].get<int>(), 0);
+  const quadcage::Session s = quadcage::loadSession(session);
+  EXPECT_EQ(s.settings.cancelPairs, 3);
+  EXPECT_FALSE(s.cancellationTargets.empty());
+  EXPECT_EQ(static_cast<int>(s.state.singularVertices.size()), j["singularities"].get<int>());
+  for (const quadcage::IndexTarget& t : s.cancellationTargets)
+    EXPECT_NE(quadcage::findIndexTarget(s.state.constraints.indexTargets, t.vertex), nullptr) << t.vertex;
+  // The same pipeline as a session created in the library with the same settings.
+  quadcage::SessionSettings settings;
+  settings.targetFaces = 2500;
+  settings.cancelPairs = 3;
+  const quadcage::Session created = quadcage::createSession(quadcage::loadTriMesh(samplePath("spot.obj")).mesh, settings);
+  EXPECT_EQ(created.state.singularVertices, s.state.singularVertices);
+  EXPECT_EQ(quadcage::serializeSession(created), readFile(session));
 }

@@ -335,7 +335,7 @@ TEST(Edit, PinKeepsSingularitiesUnderACombUnpinClears) {
     deserializeSession(old, "old.qcs");
     ADD_FAILURE() << "a version-1 file loaded";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("version 1, this build reads version 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("version 1, this build reads versions 2 to 3"), std::string::npos) << e.what();
   }
   // Unpin clears them (and undoes exactly).
   const LocalState beforeUnpin = s.state;

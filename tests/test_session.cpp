@@ -220,3 +220,69 @@ TEST(SessionFile, DamagedForeignAndOtherVersionFilesAreRefused) {
   std::memcpy(&lie[28 + 14 + 8 + 24 * s.points.size() + 8], &badIndex, 4);  // the first triangle's first vertex
   expectRefused(path, withHash(lie), "out of range");
 }
+
+// Pair cancellation (field/PairCancellation.h) in a session: the zero targets are kept
+// (in the constraints, so local operations keep the pairs cancelled, and as the
+// session's own list), the file stores them with the distance, save -> load -> save is
+// byte-identical, the loaded session has the same singularities and edits the same.
+TEST(SessionFile, PairCancellationTargetsRoundTrip) {
+  SessionSettings settings;
+  settings.targetFaces = 2500;
+  settings.cancelPairs = 3;
+  const TriMesh mesh = loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh;
+  Session s = createSession(mesh, settings);
+  const Session plain = spotSession();
+  ASSERT_FALSE(s.cancellationTargets.empty()) << "spot at 2500 quads has opposite pairs closer than 3 h";
+  EXPECT_LT(s.state.singularVertices.size(), plain.state.singularVertices.size());
+  const FieldIndices indices = computeFieldIndices(s.mesh, s.geometry, s.state.field);
+  for (const IndexTarget& t : s.cancellationTargets) {
+    EXPECT_EQ(t.index4, 0);
+    const IndexTarget* c = findIndexTarget(s.state.constraints.indexTargets, t.vertex);
+    ASSERT_NE(c, nullptr) << "vertex " << t.vertex;
+    EXPECT_EQ(c->index4, 0);
+    EXPECT_EQ(indices.index4[t.vertex], 0) << "vertex " << t.vertex;
+  }
+  const std::string dir = quadcage::test::scratchDir("SessionFileCancel");
+  const std::string a = dir + "/a.qcs", b = dir + "/b.qcs";
+  saveSession(s, a);
+  Session loaded = loadSession(a);
+  EXPECT_EQ(loaded.settings.cancelPairs, 3);
+  ASSERT_EQ(loaded.cancellationTargets.size(), s.cancellationTargets.size());
+  for (size_t i = 0; i < s.cancellationTargets.size(); ++i)
+    EXPECT_EQ(loaded.cancellationTargets[i].vertex, s.cancellationTargets[i].vertex);
+  EXPECT_TRUE(identicalStates(loaded.state, s.state));
+  EXPECT_EQ(loaded.state.singularVertices, s.state.singularVertices);
+  saveSession(loaded, b);
+  EXPECT_EQ(quadcage::test::readFile(a), quadcage::test::readFile(b));
+  // A comb stroke through the first cancelled pair's ball: the same on both, and the
+  // ball stays free of singularities (the targets hold in the local re-solve).
+  const double h = 1.0 / s.state.map.scale;
+  auto stroke = strokeAt(s, s.cancellationTargets.front().vertex, 0.4, 4 * h);
+  BrushResult r1 = applyBrush(s, stroke, {});
+  BrushResult r2 = applyBrush(loaded, stroke, {});
+  ASSERT_EQ(r1.remesh.success, r2.remesh.success) << r1.remesh.message;
+  EXPECT_TRUE(identicalStates(loaded.state, s.state));
+  const FieldIndices after = computeFieldIndices(s.mesh, s.geometry, s.state.field);
+  for (const IndexTarget& t : s.cancellationTargets) EXPECT_EQ(after.index4[t.vertex], 0) << "vertex " << t.vertex;
+}
+
+// A version-2 file (before the pair cancellation block) still loads: no cancellation,
+// the same state, and it is saved as version 3.
+TEST(SessionFile, Version2FilesStillLoad) {
+  const Session s = spotSession();
+  const std::string v3 = serializeSession(s);
+  std::string v2 = v3.substr(0, v3.size() - 16);  // without cancelPairs (f64) and an empty target list (u64)
+  const uint32_t version = 2;
+  const uint64_t size = v2.size() - 28;
+  uint64_t hash = 1469598103934665603ull;
+  for (size_t i = 28; i < v2.size(); ++i) hash = (hash ^ static_cast<unsigned char>(v2[i])) * 1099511628211ull;
+  std::memcpy(&v2[8], &version, 4);
+  std::memcpy(&v2[12], &size, 8);
+  std::memcpy(&v2[20], &hash, 8);
+  const Session loaded = deserializeSession(v2, "v2.qcs");
+  EXPECT_EQ(loaded.settings.cancelPairs, 0);
+  EXPECT_TRUE(loaded.cancellationTargets.empty());
+  EXPECT_TRUE(identicalStates(loaded.state, s.state));
+  EXPECT_TRUE(sameQuads(loaded.quads, s.quads));
+  EXPECT_EQ(serializeSession(loaded), v3);
+}

@@ -262,6 +262,7 @@ int runRemesh(const RemeshOptions& o) {
     settings.targetFaces = o.scale.faces;
     settings.edgeLength = o.scale.edgeLength;
     settings.features = o.scale.features;
+    settings.cancelPairs = o.scale.cancelPairs;
     Session session = sessionFromStages(std::move(sessionPoints), std::move(sessionTriangles), load.mesh, settings,
                                         *sessionField, *sessionMap, quads);
     saveSession(session, o.session);

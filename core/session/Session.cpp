@@ -65,6 +65,11 @@ Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 
   s.mesh = std::move(mesh);
   s.geometry = field.geometry;
   s.state = makeLocalState(field, map);
+  if (field.cancellation.applied) {
+    // The field was solved with these targets: the caller's win on a common vertex, as in the solve.
+    s.cancellationTargets = field.cancellation.plan.zeroTargets;
+    s.state.constraints.indexTargets = mergeIndexTargets(s.cancellationTargets, s.state.constraints.indexTargets);
+  }
   s.state.nonQuadFaces = quads.report.stats.nonQuads;
   s.state.extractionClean = quads.report.clean();
   s.cage = makeStitchableCage(s.mesh, s.state.map, quads);
@@ -84,6 +89,11 @@ Session createSession(const TriMesh& input, const SessionSettings& settings) {
   miq.targetFaces = settings.targetFaces;
   miq.edgeLength = settings.edgeLength;
   miq.boundaryIsoLines = settings.boundaryIsoLines;
+  if (settings.cancelPairs > 0) {
+    PairCancellationOptions cancel;
+    cancel.distance = settings.cancelPairs;
+    cancelCloseSingularPairs(mesh, field, fieldOptions, miq, cancel);
+  }
   MapStage map = runMapStage(mesh, field, miq, settings.features);
   QuadExtractionStage quads = runQuadExtraction(mesh, map.miq.map);
   return sessionFromStages(std::move(points), std::move(triangles), std::move(mesh), settings, field, map,

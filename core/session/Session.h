@@ -22,6 +22,9 @@ struct SessionSettings {
   double edgeLength = 0;
   bool features = false;        // feature edges on iso-lines
   bool boundaryIsoLines = true;
+  // Opposite singular pairs closer than this many target edge lengths are cancelled in
+  // the global field before the map (field/PairCancellation.h); 0: off (remesh --cancel-pairs).
+  double cancelPairs = 0;
 };
 
 // What an entry of the undo stack did (for the history display and replay logs).
@@ -43,6 +46,10 @@ struct Session {
   TriMesh mesh;                 // built from points / triangles
   SurfaceGeometry geometry;     // of mesh
   SessionSettings settings;
+  // The zero index targets the pair cancellation put (sorted by vertex; empty when off
+  // or nothing was cancelled). They are also in state.constraints.indexTargets, so every
+  // local operation keeps the pairs cancelled, until an operation replaces one there.
+  std::vector<IndexTarget> cancellationTargets;
   LocalState state;
   PolyMesh quads;
   // quads with what local re-extraction stitches into (not saved; rebuilt by the next
@@ -60,12 +67,14 @@ TriMesh buildSessionMesh(const std::vector<Vec3>& points, const std::vector<std:
 // again gives the same numbering of edges and halfedges.
 void sessionMeshLists(const TriMesh& mesh, std::vector<Vec3>& points, std::vector<std::array<int, 3>>& triangles);
 
-// Global pipeline (field stage with feature alignment, as `quadcage remesh`, map stage,
-// extraction) on a copy of `mesh` rebuilt from its lists.
+// Global pipeline (field stage with feature alignment, as `quadcage remesh`, the pair
+// cancellation of settings.cancelPairs, map stage, extraction) on a copy of `mesh`
+// rebuilt from its lists.
 Session createSession(const TriMesh& mesh, const SessionSettings& settings);
 
 // A session from pipeline results computed elsewhere (quadcage remesh): `mesh` must be
-// buildSessionMesh(points, triangles) and the stages computed on it.
+// buildSessionMesh(points, triangles) and the stages computed on it. An applied pair
+// cancellation of the field stage (field.cancellation) gives cancellationTargets.
 Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 3>> triangles, TriMesh mesh,
                           const SessionSettings& settings, const FieldStage& field, const MapStage& map,
                           QuadExtractionStage quads);

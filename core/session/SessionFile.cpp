@@ -1,5 +1,6 @@
 #include "session/SessionFile.h"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -117,6 +118,9 @@ std::string serializeSession(const Session& s) {
     w.put<uint32_t>(static_cast<uint32_t>(f.valence()));
     for (auto v : f.vertices()) w.put<int32_t>(v.idx());
   }
+  w.put<double>(s.settings.cancelPairs);
+  w.put<uint64_t>(s.cancellationTargets.size());
+  for (const IndexTarget& t : s.cancellationTargets) w.put<int32_t>(t.vertex);
   std::string file(kMagic, 8);
   Writer h;
   h.put<uint32_t>(kSessionFormatVersion);
@@ -131,9 +135,11 @@ Session deserializeSession(const std::string& bytes, const std::string& name) {
   if (bytes.size() < kHeaderSize) throw InputFileError(name, "truncated session file (ends inside the header)");
   Reader header{bytes, 8, name};
   const uint32_t version = header.get<uint32_t>();
-  if (version != kSessionFormatVersion)
-    throw InputFileError(name, "session format version " + std::to_string(version) + ", this build reads version " +
-                                   std::to_string(kSessionFormatVersion) + " (re-create it with quadcage remesh --save-session)");
+  if (version < kOldestSessionFormatVersion || version > kSessionFormatVersion)
+    throw InputFileError(name, "session format version " + std::to_string(version) + ", this build reads versions " +
+                                   std::to_string(kOldestSessionFormatVersion) + " to " +
+                                   std::to_string(kSessionFormatVersion) +
+                                   " (re-create it with quadcage remesh --save-session)");
   const uint64_t size = header.get<uint64_t>();
   const uint64_t hash = header.get<uint64_t>();
   if (bytes.size() - kHeaderSize < size)
@@ -231,6 +237,19 @@ Session deserializeSession(const std::string& bytes, const std::string& name) {
       face.push_back(handles[v]);
     }
     if (!s.quads.add_face(face).is_valid()) r.fail("damaged session file: quad face " + std::to_string(i) + " is not manifold");
+  }
+  if (version >= 3) {
+    s.settings.cancelPairs = r.get<double>();
+    if (!(s.settings.cancelPairs >= 0) || !std::isfinite(s.settings.cancelPairs))
+      r.fail("damaged session file: pair cancellation distance " + std::to_string(s.settings.cancelPairs));
+    s.cancellationTargets.resize(r.count(4, "cancellation target"));
+    for (size_t i = 0; i < s.cancellationTargets.size(); ++i) {
+      IndexTarget& t = s.cancellationTargets[i];
+      t.vertex = r.get<int32_t>();
+      t.index4 = 0;
+      if (t.vertex < 0 || static_cast<size_t>(t.vertex) >= nv || (i > 0 && s.cancellationTargets[i - 1].vertex >= t.vertex))
+        r.fail("damaged session file: cancellation target " + std::to_string(i) + " out of range or out of order");
+    }
   }
   if (r.at != bytes.size()) r.fail("damaged session file (payload longer than its content)");
   s.geometry = computeSurfaceGeometry(s.mesh);

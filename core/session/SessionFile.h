@@ -15,8 +15,12 @@
 namespace quadcage {
 
 // Version 2: the constraints hold the index targets (issue 9) and, after them, the hard
-// feature line edges (FieldConstraints::lineEdge).
-constexpr unsigned kSessionFormatVersion = 2;
+// feature line edges (FieldConstraints::lineEdge). Version 3 appends, after the quad
+// mesh, the pair cancellation: settings.cancelPairs (f64) and cancellationTargets (u64
+// count, i32 vertex each; their index is 0). Version 2 files still load (no
+// cancellation) and are saved as version 3; other versions are refused.
+constexpr unsigned kSessionFormatVersion = 3;
+constexpr unsigned kOldestSessionFormatVersion = 2;
 
 // Throws std::runtime_error when the file cannot be written (nothing is left behind).
 void saveSession(const Session& session, const std::string& path);
