@@ -151,4 +151,48 @@ TEST(ViewerFieldData, ConstraintSwitchesReachCore) {
   EXPECT_EQ(without.draw.featureSegments(), 0u);
 }
 
+// The field panel's "cancel close pairs": spot at 2500 quads has opposite pairs closer
+// than 3 target edges; the preview shows the field core's remesh --cancel-pairs 3
+// computes (fewer singularities, the same ones), the complex solver cancels nothing,
+// and the map's scale is part of the settings only with cancellation on.
+TEST(ViewerFieldData, CancelClosePairsReachesCore) {
+  const quadcage::TriMeshLoad load = quadcage::loadTriMesh(quadcage::test::samplePath("spot.obj"));
+  quadcage::viewer::FieldSettings settings;
+  settings.mapFaces = 2500;
+  const FieldOutput plain = computeFieldView(load.mesh, settings, 2000);
+  EXPECT_EQ(plain.cancelledPairs, 0);
+  EXPECT_EQ(plain.singularitiesBeforeCancellation, plain.singularities);
+  settings.cancelPairs = 3;
+  const FieldOutput cancelled = computeFieldView(load.mesh, settings, 2000);
+  EXPECT_GT(cancelled.cancelledPairs, 0);
+  EXPECT_EQ(cancelled.singularitiesBeforeCancellation, plain.singularities);
+  // Fewer, not exactly 2 per pair fewer: the re-solve may move a cone next to a ball.
+  EXPECT_LT(cancelled.singularities, plain.singularities);
+  EXPECT_EQ(cancelled.draw.singularityCount(), static_cast<size_t>(cancelled.singularities));
+  EXPECT_TRUE(cancelled.cancellationMessage.empty()) << cancelled.cancellationMessage;
+  quadcage::FieldStageOptions options = quadcage::viewer::fieldStageOptions(settings);
+  quadcage::FieldStage core = quadcage::runFieldStage(load.mesh, options);
+  quadcage::MiqOptions miq;
+  miq.targetFaces = 2500;
+  quadcage::PairCancellationOptions cancel;
+  cancel.distance = 3;
+  quadcage::cancelCloseSingularPairs(load.mesh, core, options, miq, cancel);
+  EXPECT_EQ(cancelled.singularities, static_cast<int>(core.singularVertices.size()));
+  EXPECT_EQ(cancelled.cancelledPairs, static_cast<int>(core.cancellation.plan.pairs.size()));
+  EXPECT_EQ(cancelled.energy, core.field.energy);
+
+  quadcage::viewer::FieldSettings other = settings;
+  other.mapFaces = 1000;
+  EXPECT_NE(other, settings) << "the scale sets h";
+  other.cancelPairs = 0;
+  quadcage::viewer::FieldSettings off = settings;
+  off.cancelPairs = 0;
+  EXPECT_EQ(other, off) << "without cancellation the scale does not matter";
+
+  settings.solver = quadcage::FieldSolverKind::Complex;
+  const FieldOutput complex = computeFieldView(load.mesh, settings, 2000);
+  EXPECT_EQ(complex.cancelledPairs, 0);
+  EXPECT_EQ(complex.singularitiesBeforeCancellation, complex.singularities);
+}
+
 }  // namespace

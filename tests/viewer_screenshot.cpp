@@ -234,6 +234,36 @@ TEST_F(ViewerScreenshot, FieldOverlayShowsCrossesCutAndSingularitiesOnSpot) {
   EXPECT_GE(countColour(b, cutRGB8, 24), 20u) << "no cut line visible";
 }
 
+// --cancel-pairs (the field panel's "cancel close pairs"): the preview's summary names
+// the cancelled pairs at the map's scale, the singularities before (the plain field's)
+// and fewer after.
+TEST_F(ViewerScreenshot, FieldWithCancelledPairsOnSpot) {
+  const std::string out = dir_ + "/cancel.png";
+  std::string plain, cancelled;
+  const std::string common = quoted(samplePath("spot.obj")) + " --size 320x240 --field --screenshot " + quoted(out);
+  ASSERT_EQ(runViewer(common, &plain), 0) << plain;
+  ASSERT_EQ(runViewer(common + " --cancel-pairs 3", &cancelled), 0) << cancelled;
+  expectMeshScreenshot(out, 320, 240);
+  EXPECT_EQ(plain.find("cancelled"), std::string::npos) << plain;
+  auto count = [](const std::string& log, const std::string& before) {
+    const size_t at = log.find(before);
+    return at == std::string::npos ? -1 : std::atoi(log.c_str() + at + before.size());
+  };
+  const int pairs = count(cancelled, "h at 2000 quads) cancelled: ");
+  EXPECT_GT(pairs, 0) << cancelled;
+  auto singularitiesOf = [](const std::string& log) {
+    const size_t at = log.find(" singularities, index sum");  // "..., energy E, N singularities, index sum"
+    if (at == std::string::npos || at == 0) return -1;
+    const size_t from = log.rfind(' ', at - 1);
+    return std::atoi(log.c_str() + from + 1);
+  };
+  ASSERT_GT(singularitiesOf(plain), 0) << plain;
+  EXPECT_LT(singularitiesOf(cancelled), singularitiesOf(plain)) << cancelled;
+  EXPECT_EQ(count(cancelled, "cancelled: " + std::to_string(pairs) + " ("), singularitiesOf(plain)) << "singularities before";
+  EXPECT_EQ(runViewer(quoted(samplePath("spot.obj")) + " --cancel-pairs 3 --screenshot " + quoted(out), &plain), 2)
+      << "needs --field, --param or --remesh: " << plain;
+}
+
 TEST_F(ViewerScreenshot, ComplexFieldWithoutConstraintsAlsoRenders) {
   const std::string out = dir_ + "/out.png";
   std::string log;

@@ -84,8 +84,8 @@ RemeshOutput computeRemeshView(const TriMesh& mesh, const FieldSettings& fieldSe
   out.settings = settings;
   out.inputFaces = mesh.n_faces();
 
-  const FieldStage stage = runFieldStage(mesh, fieldStageOptions(fieldSettings));
-  out.secondsField = stage.secondsGeometry + stage.secondsConstraints + stage.secondsField;
+  const FieldStage stage = runFieldStageWithCancellation(mesh, fieldSettings, settings.targetFaces, settings.edgeLength);
+  out.secondsField = stage.secondsGeometry + stage.secondsConstraints + stage.secondsField + stage.cancellation.seconds;
   out.secondsCut = stage.secondsCut;
   out.singularities = static_cast<int>(stage.singularVertices.size());
 

@@ -146,8 +146,25 @@ FieldStageOptions fieldStageOptions(const FieldSettings& settings) {
   return options;
 }
 
+FieldStage runFieldStageWithCancellation(const TriMesh& mesh, const FieldSettings& settings, int targetFaces,
+                                         double edgeLength) {
+  const FieldStageOptions options = fieldStageOptions(settings);
+  FieldStage stage = runFieldStage(mesh, options);
+  if (settings.cancelPairs > 0) {
+    MiqOptions miq;
+    miq.targetFaces = targetFaces;
+    miq.edgeLength = edgeLength > 0 ? edgeLength : 0.0;
+    PairCancellationOptions cancel;
+    cancel.distance = settings.cancelPairs;
+    cancelCloseSingularPairs(mesh, stage, options, miq, cancel);
+  }
+  return stage;
+}
+
 FieldOutput computeFieldView(const TriMesh& mesh, const FieldSettings& settings, size_t crossBudget) {
-  return makeFieldView(mesh, settings, runFieldStage(mesh, fieldStageOptions(settings)), crossBudget);
+  return makeFieldView(mesh, settings,
+                       runFieldStageWithCancellation(mesh, settings, settings.mapFaces, settings.mapEdgeLength),
+                       crossBudget);
 }
 
 FieldOutput makeFieldView(const TriMesh& mesh, const FieldSettings& settings, const FieldStage& stage,
@@ -173,6 +190,9 @@ FieldOutput makeFieldView(const TriMesh& mesh, const FieldSettings& settings, co
   out.diskCutEdges = cut.diskCutEdges;
   out.singularityCutEdges = cut.singularityCutEdges;
   out.integerVariables = field.integerVariables;
+  out.cancelledPairs = stage.cancellation.applied ? static_cast<int>(stage.cancellation.plan.pairs.size()) : 0;
+  out.singularitiesBeforeCancellation = stage.cancellation.singularitiesBefore;
+  out.cancellationMessage = stage.cancellation.message;
   out.fieldSeconds = field.seconds;
 
   FieldDrawData& draw = out.draw;

@@ -5,6 +5,7 @@
 // (cross centroids and arm lengths are drawing positions, like the fan triangulation
 // of RenderData, not geometry the pipeline uses).
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "OverlayData.h"
@@ -23,10 +24,18 @@ struct FieldSettings {
   float featureAngleDegrees = static_cast<float>(FieldConstraintOptions{}.featureAngleDegrees);
   bool curvature = FieldConstraintOptions{}.useCurvature;
   float curvatureThreshold = static_cast<float>(FieldConstraintOptions{}.curvatureThreshold);
+  // Opposite singular pairs closer than this many target edge lengths cancelled
+  // (field/PairCancellation.h; MIQ solver only); 0: off. The target edge is the map's:
+  // mapFaces / mapEdgeLength as ParamSettings (the Parametrization panel's values).
+  float cancelPairs = 0.0f;
+  int mapFaces = 2000;
+  double mapEdgeLength = 0.0;
   bool operator==(const FieldSettings& o) const {
+    // The map's scale matters only with cancellation on.
+    const bool sameScale = cancelPairs == 0.0f || (mapFaces == o.mapFaces && mapEdgeLength == o.mapEdgeLength);
     return solver == o.solver && boundary == o.boundary && features == o.features &&
            featureAngleDegrees == o.featureAngleDegrees && curvature == o.curvature &&
-           curvatureThreshold == o.curvatureThreshold;
+           curvatureThreshold == o.curvatureThreshold && cancelPairs == o.cancelPairs && sameScale;
   }
   bool operator!=(const FieldSettings& o) const { return !(*this == o); }
 };
@@ -76,6 +85,9 @@ struct FieldOutput {
   int featureEdges = 0;
   int diskCutEdges = 0, singularityCutEdges = 0;
   int integerVariables = 0;
+  int cancelledPairs = 0;                  // by settings.cancelPairs (0 when off)
+  int singularitiesBeforeCancellation = 0; // = singularities when nothing was cancelled
+  std::string cancellationMessage;         // why core refused the cancellation, if it did
   double fieldSeconds = 0;  // core's CrossFieldResult::seconds
   double totalSeconds = 0;  // geometry + constraints + field + cut graph + draw data
 };
@@ -83,13 +95,20 @@ struct FieldOutput {
 // Core's pipeline options for these settings (the rest are core's defaults).
 FieldStageOptions fieldStageOptions(const FieldSettings& settings);
 
+// runFieldStage, then the pair cancellation of settings.cancelPairs measured in the
+// target edge of a map of targetFaces quads (or edgeLength when > 0), as remesh
+// --cancel-pairs does. The map and cage views pass their own scale.
+FieldStage runFieldStageWithCancellation(const TriMesh& mesh, const FieldSettings& settings, int targetFaces,
+                                         double edgeLength);
+
 // The draw data and summary of a field stage core has already computed (the MIQ map
 // view builds its overlay from the stage under the map). totalSeconds = the stage's
 // seconds + this.
 FieldOutput makeFieldView(const TriMesh& mesh, const FieldSettings& settings, const FieldStage& stage,
                           size_t crossBudget = 20000);
 
-// Synchronous (runFieldStage, then makeFieldView); throws what core throws. Level 0 of the crosses has at most crossBudget:
+// Synchronous (runFieldStageWithCancellation at settings.mapFaces / mapEdgeLength, then
+// makeFieldView); throws what core throws. Level 0 of the crosses has at most crossBudget:
 // all faces on small meshes, else one face per cell of a spatial hash over the
 // centroids (the face nearest the cell centre), the cell size grown until the budget
 // holds, so the subset is deterministic and evenly spread.

@@ -85,7 +85,7 @@ ParamOutput computeParamView(const TriMesh& mesh, const FieldSettings& fieldSett
   out.settings = settings;
   out.faces = mesh.n_faces();
 
-  const FieldStage stage = runFieldStage(mesh, fieldStageOptions(fieldSettings));
+  const FieldStage stage = runFieldStageWithCancellation(mesh, fieldSettings, settings.targetFaces, settings.edgeLength);
   MiqOptions miq;
   miq.targetFaces = settings.targetFaces;
   miq.edgeLength = settings.edgeLength > 0 ? settings.edgeLength : 0.0;

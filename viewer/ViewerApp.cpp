@@ -96,7 +96,15 @@ std::string fieldSummary(const std::string& path, const FieldOutput& f) {
                 "; constraints: boundary %d, feature %d, curvature %d; cut: %d disk + %d singularity edges; %.2f s",
                 f.constraintBoundary, f.constraintFeature, f.constraintCurvature, f.diskCutEdges,
                 f.singularityCutEdges, f.totalSeconds);
-  return line + text;
+  line += text;
+  if (f.settings.cancelPairs > 0) {
+    std::snprintf(text, sizeof text, "; close pairs (< %g h at %d quads) cancelled: %d (%d singularities before)",
+                  static_cast<double>(f.settings.cancelPairs), f.settings.mapFaces, f.cancelledPairs,
+                  f.singularitiesBeforeCancellation);
+    line += text;
+    if (!f.cancellationMessage.empty()) line += " (refused: " + f.cancellationMessage + ")";
+  }
+  return line;
 }
 
 // One line for the terminal after a --param screenshot.
@@ -440,6 +448,7 @@ class App {
     paramRenderer_ = std::make_unique<ParamRenderer>();
     cageRenderer_ = std::make_unique<CageRenderer>();
     fieldUi_ = options.fieldSettings;
+    if (fieldUi_.cancelPairs > 0) cancelPairsUi_ = fieldUi_.cancelPairs;
     draw_.shading = options.shading;
     draw_.wireframe = options.wireframe;
     draw_.paramStyle = options.paramStyle;
@@ -701,7 +710,16 @@ class App {
     }
   }
 
+  // The pair cancellation measures in the map's target edge: the Parametrization
+  // panel's scale goes with every field request.
+  void syncFieldScale() {
+    const ParamSettings p = paramSettingsUi();
+    fieldUi_.mapFaces = p.targetFaces;
+    fieldUi_.mapEdgeLength = p.edgeLength;
+  }
+
   void requestField() {
+    syncFieldScale();
     if (field_) field_->request(fieldUi_);
   }
 
@@ -728,6 +746,7 @@ class App {
   }
 
   void requestParam() {
+    syncFieldScale();
     if (param_) param_->request({fieldUi_, paramSettingsUi()});
   }
 
@@ -757,6 +776,7 @@ class App {
   }
 
   void requestRemesh() {
+    syncFieldScale();
     if (remesh_) remesh_->request({fieldUi_, paramSettingsUi()});
   }
 
@@ -1070,6 +1090,22 @@ class App {
       ImGui::SetNextItemWidth(-FLT_MIN);
       ImGui::SliderFloat("##threshold", &fieldUi_.curvatureThreshold, 0.05f, 3.0f, "threshold %.2f");
     }
+    // Pair cancellation (remesh --cancel-pairs): a change re-runs the preview at once.
+    bool cancel = fieldUi_.cancelPairs > 0;
+    bool cancelChanged = ImGui::Checkbox("cancel close pairs", &cancel);
+    if (cancelChanged) fieldUi_.cancelPairs = cancel ? cancelPairsUi_ : 0.0f;
+    if (cancel) {
+      ImGui::SameLine();
+      ImGui::SetNextItemWidth(-FLT_MIN);
+      if (ImGui::SliderFloat("##cancel", &cancelPairsUi_, 0.5f, 6.0f, "closer than %.1f h")) {
+        cancelPairsUi_ = std::max(cancelPairsUi_, 0.5f);
+        fieldUi_.cancelPairs = cancelPairsUi_;
+        cancelChanged = true;
+      }
+      if (fieldUi_.solver != FieldSolverKind::Miq) ImGui::TextColored(kGrey, "cancellation needs the MIQ solver");
+      else ImGui::TextColored(kGrey, "h: the target edge of the map at %d quads (Parametrization)", paramSettingsUi().targetFaces);
+    }
+    if (cancelChanged) requestField();
     if (ImGui::Button("Compute field")) requestField();
     const FieldOutput* result = shownFieldOutput();
     if (field_->busy()) {
@@ -1086,17 +1122,26 @@ class App {
       if (fieldFromMap_) ImGui::TextColored(kGrey, "shown: the field under the map (Parametrization)");
       const FieldSettings& shown = result->settings;
       if (shown != fieldUi_) {
-        char text[160];
-        std::snprintf(text, sizeof text, "shown: %s, boundary %s, features %s, curvature %s", toString(shown.solver),
-                      shown.boundary ? "on" : "off",
+        char text[200];
+        std::snprintf(text, sizeof text, "shown: %s, boundary %s, features %s, curvature %s, cancel pairs %s",
+                      toString(shown.solver), shown.boundary ? "on" : "off",
                       shown.features ? (std::to_string(static_cast<int>(shown.featureAngleDegrees)) + " deg").c_str()
                                      : "off",
-                      shown.curvature ? formatDouble(shown.curvatureThreshold).c_str() : "off");
+                      shown.curvature ? formatDouble(shown.curvatureThreshold).c_str() : "off",
+                      shown.cancelPairs > 0 ? (formatDouble(shown.cancelPairs) + " h").c_str() : "off");
         ImGui::TextColored(kGrey, "%s", text);
       }
       ImGui::Text("%.2f s (field %.2f s), energy %s", result->totalSeconds, result->fieldSeconds,
                   formatDouble(result->energy).c_str());
       ImGui::Text("%d singularities, index sum %s", result->singularities, formatDouble(result->indexSum).c_str());
+      if (shown.cancelPairs > 0)
+        ImGui::Text("close pairs cancelled: %d (%d singularities before)", result->cancelledPairs,
+                    result->singularitiesBeforeCancellation);
+      if (!result->cancellationMessage.empty()) {
+        ImGui::PushTextWrapPos(0.0f);
+        ImGui::TextColored(kYellow, "cancellation refused: %s", result->cancellationMessage.c_str());
+        ImGui::PopTextWrapPos();
+      }
       ImGui::Text("constraints: boundary %d, feature %d, curvature %d", result->constraintBoundary,
                   result->constraintFeature, result->constraintCurvature);
       if (result->draw.crossFaces < result->faces)
@@ -1862,6 +1907,8 @@ class App {
     dropSession();
     SessionSettings settings;
     settings.targetFaces = combFacesUi_;
+    // The field panel's pair cancellation goes into the session (and its file).
+    if (fieldUi_.solver == FieldSolverKind::Miq) settings.cancelPairs = fieldUi_.cancelPairs;
     combStatus_ = "creating a session at " + std::to_string(combFacesUi_) + " faces ...";
     combFailed_ = false;
     startCombJob([mesh = *mesh_->tri, settings]() {
@@ -2412,6 +2459,7 @@ class App {
   SubdivisionSettings uploaded_;
   std::unique_ptr<FieldPreview> field_;  // null for polygon meshes
   FieldSettings fieldUi_;
+  float cancelPairsUi_ = 3.0f;  // the slider's distance, kept while the checkbox is off
   std::unique_ptr<ParamRenderer> paramRenderer_;
   std::unique_ptr<ParamPreview> param_;  // null for polygon meshes
   std::unique_ptr<SmoothOptimizer> smooth_;  // null for polygon meshes

@@ -121,6 +121,12 @@ int main(int argc, char** argv) {
           ->check(CLI::NonNegativeNumber)
           ->type_name("T"));
   fieldSwitches.push_back(app.add_flag("--no-boundary", noBoundary, "field: do not align to mesh boundaries"));
+  fieldSwitches.push_back(
+      app.add_option("--cancel-pairs", options.fieldSettings.cancelPairs,
+                     "field: cancel opposite singularity pairs closer than D target edge lengths of the map "
+                     "(--param / --remesh N or --param-edge-length; default 2000 quads), as remesh --cancel-pairs; MIQ only")
+          ->check(CLI::NonNegativeNumber)
+          ->type_name("D"));
   CLI::Option* param =
       app.add_option("--param", paramFaces,
                      "compute and show core's MIQ integer-grid map at about N quads (default 2000) on the field "
@@ -276,6 +282,10 @@ int main(int argc, char** argv) {
     options.remeshSettings.features = paramFeatures;
     options.cageMode = cageMode == "alone" ? quadcage::viewer::CageMode::Alone : quadcage::viewer::CageMode::Over;
   }
+  // The cancellation's target edge: the map's or the cage's scale.
+  const quadcage::viewer::ParamSettings& scale = options.remesh && !options.param ? options.remeshSettings : options.paramSettings;
+  options.fieldSettings.mapFaces = scale.targetFaces;
+  options.fieldSettings.mapEdgeLength = scale.edgeLength;
   if (bake->count() > 0) {
     if (!options.meshPath.empty()) return usageError(app, "--bake shows the folder's own cage.obj: give no MESH");
     if (field->count() > 0 || param->count() > 0 || wantRemesh || smooth->count() > 0 || options.subdivLevel > 0 ||
