@@ -174,7 +174,8 @@ TEST(FeatureLoop, InteriorIndexOfASmoothLoopIsOneAndOfAGridSquareZero) {
   EXPECT_GT(targets.bandVertices, 0);
 
   // The placements to try: the circle first, the same four quarters spread at least as
-  // far apart, then two +1/2 (the same index sum, as far from the line as the band says).
+  // far apart, two +1/2 (the same index sum), last the quarters spread inside a band
+  // widened by half.
   LoopTargets circleTargets;
   const std::vector<LoopTargets> tries = loopTargetAlternatives(mesh, geometry, circle, along, o, &circleTargets);
   ASSERT_GE(tries.size(), 2u);
@@ -191,8 +192,12 @@ TEST(FeatureLoop, InteriorIndexOfASmoothLoopIsOneAndOfAGridSquareZero) {
     EXPECT_GT(t.spacing, o.edgeLength) << t.message;
     if (t.placement == LoopPlacement::Spread) EXPECT_GE(t.spacing, tries.front().spacing) << t.message;
   }
-  EXPECT_EQ(tries.back().placement, LoopPlacement::Merged);
-  EXPECT_EQ(tries.back().singularIndex4, std::vector<int>({2, 2}));
+  const auto merged = std::find_if(tries.begin(), tries.end(), [](const LoopTargets& t) { return t.placement == LoopPlacement::Merged; });
+  ASSERT_NE(merged, tries.end());
+  EXPECT_EQ(merged->singularIndex4, std::vector<int>({2, 2}));
+  EXPECT_EQ(tries.back().placement, LoopPlacement::Inset);
+  EXPECT_DOUBLE_EQ(tries.back().band, 1.5 * o.edgeLength);
+  EXPECT_GT(tries.back().bandVertices, targets.bandVertices) << "a wider band";
 }
 
 TEST(FeatureLoop, HardEyeLoopOnSpotIsAClosedChainOfCageEdges) {
@@ -309,46 +314,57 @@ static FeatureLinePath sweepLoop(const Session& s, int centre, double radius) {
   return snapLoop(s.mesh, ellipse(s.mesh.point(c), t, b, n, radius * h, radius * h, 96, 0.01 * h), h);
 }
 
-// Small loops (3.5 target edges, bench_edit --loop-sweep 40 on spot at 2000 quads) that
-// the circle placement of their four quarters could not take: around vertex 2591 the
-// quarters 1.07 edge lengths apart folded (rolled back), around 2372 only three vertices
-// lie beyond the band (refused). Now the cones are spread (2591) or merged into two
-// +1/2 (2372): applied, the loop on iso-lines, pure quads, the cones where the targets
-// put them, and undo restores the state exactly.
-TEST(FeatureLoop, SmallLoopsTheCircleCannotTakeApplyWithSpreadOrMergedCones) {
+// Small loops (3.5 target edges, bench_edit --loop-sweep 40 at 2000 quads) that the
+// circle placement of their quarters could not take: on spot around vertex 2591 four
+// quarters 1.07 edge lengths apart folded (rolled back), around 2372 only three
+// vertices lie beyond the band (refused); on kitten around 1449 three quarters folded
+// next to the line. Now the cones are spread (2591), merged into two +1/2 (2372), or
+// spread inside a wider band (1449): applied, the loop on iso-lines, pure quads, the
+// cones where the targets put them, and undo restores the state exactly.
+TEST(FeatureLoop, SmallLoopsTheCircleCannotTakeApplyWithOtherPlacements) {
+  struct Case {
+    const char* mesh;
+    int centre;
+    int index4;
+    const char* placement;
+  };
   SessionSettings settings;
   settings.targetFaces = 2000;
-  const Session base = createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
-  for (const auto& [centre, placement] : {std::pair<int, const char*>{2591, "spread"}, {2372, "merged"}}) {
-    SCOPED_TRACE("loop around vertex " + std::to_string(centre));
-    Session s = base;
-    const FeatureLinePath path = sweepLoop(s, centre, 3.5);
-    ASSERT_TRUE(path.closed);
-    const LocalState before = s.state;
-    FeatureLineOptions o;
-    o.hard = true;
-    const FeatureLineResult r = applyFeatureLine(s, path, o);
-    ASSERT_TRUE(r.loop);
-    EXPECT_EQ(r.loopIndex4, 4) << r.loopMessage;
-    ASSERT_TRUE(r.remesh.success) << r.remesh.message << " / " << r.loopMessage;
-    EXPECT_EQ(r.loopPlacement, placement) << r.loopMessage;
-    EXPECT_EQ(r.remesh.validation.flippedInner, 0);
-    EXPECT_LE(isoLineResidual(s.mesh, s.state.map, path.edges), 1e-9) << "every loop edge on an integer iso-line";
-    EXPECT_EQ(s.state.nonQuadFaces, 0);
-    for (auto f : s.quads.faces()) EXPECT_EQ(s.quads.valence(f), 4u);
-    const MapQuality mq = measureMapQuality(s.mesh, s.state.map, s.state.singularVertices);
-    EXPECT_LE(mq.seamlessResidual, 1e-9);
-    EXPECT_LE(mq.integerResidual, 1e-9);
-    EXPECT_EQ(mq.flipped, 0);
-    const FieldIndices indices = computeFieldIndices(s.mesh, s.geometry, s.state.field);
-    ASSERT_EQ(r.loopSingularities.size(), r.loopSingularIndex4.size());
-    for (size_t i = 0; i < r.loopSingularities.size(); ++i)
-      EXPECT_EQ(indices.index4[r.loopSingularities[i]], r.loopSingularIndex4[i]) << "vertex " << r.loopSingularities[i];
-    int inside4 = 0;
-    for (int v : loopInterior(s.mesh, path).vertices) inside4 += indices.index4[v];
-    EXPECT_EQ(inside4, 4);
-    ASSERT_TRUE(undo(s));
-    EXPECT_TRUE(identicalStates(s.state, before));
+  for (const char* mesh : {"spot.obj", "kitten.obj"}) {
+    const Session base = createSession(loadTriMesh(quadcage::test::samplePath(mesh)).mesh, settings);
+    for (const Case& c : {Case{"spot.obj", 2591, 4, "spread"}, Case{"spot.obj", 2372, 4, "merged"},
+                          Case{"kitten.obj", 1449, 3, "inset"}}) {
+      if (std::string(c.mesh) != mesh) continue;
+      SCOPED_TRACE(std::string(mesh) + ": loop around vertex " + std::to_string(c.centre));
+      Session s = base;
+      const FeatureLinePath path = sweepLoop(s, c.centre, 3.5);
+      ASSERT_TRUE(path.closed);
+      const LocalState before = s.state;
+      FeatureLineOptions o;
+      o.hard = true;
+      const FeatureLineResult r = applyFeatureLine(s, path, o);
+      ASSERT_TRUE(r.loop);
+      EXPECT_EQ(r.loopIndex4, c.index4) << r.loopMessage;
+      ASSERT_TRUE(r.remesh.success) << r.remesh.message << " / " << r.loopMessage;
+      EXPECT_EQ(r.loopPlacement, c.placement) << r.loopMessage;
+      EXPECT_EQ(r.remesh.validation.flippedInner, 0);
+      EXPECT_LE(isoLineResidual(s.mesh, s.state.map, path.edges), 1e-9) << "every loop edge on an integer iso-line";
+      EXPECT_EQ(s.state.nonQuadFaces, 0);
+      for (auto f : s.quads.faces()) EXPECT_EQ(s.quads.valence(f), 4u);
+      const MapQuality mq = measureMapQuality(s.mesh, s.state.map, s.state.singularVertices);
+      EXPECT_LE(mq.seamlessResidual, 1e-9);
+      EXPECT_LE(mq.integerResidual, 1e-9);
+      EXPECT_EQ(mq.flipped, 0);
+      const FieldIndices indices = computeFieldIndices(s.mesh, s.geometry, s.state.field);
+      ASSERT_EQ(r.loopSingularities.size(), r.loopSingularIndex4.size());
+      for (size_t i = 0; i < r.loopSingularities.size(); ++i)
+        EXPECT_EQ(indices.index4[r.loopSingularities[i]], r.loopSingularIndex4[i]) << "vertex " << r.loopSingularities[i];
+      int inside4 = 0;
+      for (int v : loopInterior(s.mesh, path).vertices) inside4 += indices.index4[v];
+      EXPECT_EQ(inside4, c.index4);
+      ASSERT_TRUE(undo(s));
+      EXPECT_TRUE(identicalStates(s.state, before));
+    }
   }
 }
 

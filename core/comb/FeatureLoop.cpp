@@ -136,6 +136,7 @@ const char* toString(LoopPlacement placement) {
     case LoopPlacement::Circle: return "circle";
     case LoopPlacement::Spread: return "spread";
     case LoopPlacement::Merged: return "merged";
+    case LoopPlacement::Inset: return "inset";
   }
   return "?";
 }
@@ -243,7 +244,8 @@ LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometr
   r.cornerQuarters = loopCornerQuarters(mesh, geometry, path, d, theta);
   r.index4 = loopInteriorIndex4(d, r.cornerQuarters);
   const double h = options.edgeLength;
-  const double band = options.band > 0 ? options.band : h;
+  const double band = (options.band > 0 ? options.band : h) * (options.placement == LoopPlacement::Inset ? 1.5 : 1.0);
+  r.band = band;
   const std::vector<double> toLoop = edgeDistances(mesh, path.vertices, kInfinity);
   std::vector<int> free;  // interior vertices beyond the band: where cones may go
   int deepest = -1;
@@ -312,7 +314,7 @@ std::vector<LoopTargets> loopTargetAlternatives(const TriMesh& mesh, const Surfa
                                                 const FeatureLinePath& path, const std::vector<double>& theta,
                                                 const LoopTargetOptions& options, LoopTargets* refusal) {
   std::vector<LoopTargets> result;
-  for (LoopPlacement p : {LoopPlacement::Circle, LoopPlacement::Spread, LoopPlacement::Merged}) {
+  for (LoopPlacement p : {LoopPlacement::Circle, LoopPlacement::Spread, LoopPlacement::Merged, LoopPlacement::Inset}) {
     LoopTargetOptions o = options;
     o.placement = p;
     LoopTargets t = loopIndexTargets(mesh, geometry, path, theta, o);
@@ -324,7 +326,8 @@ std::vector<LoopTargets> loopTargetAlternatives(const TriMesh& mesh, const Surfa
       std::sort(c.begin(), c.end());
       return c;
     };
-    const bool seen = std::any_of(result.begin(), result.end(), [&](const LoopTargets& e) { return cones(e) == cones(t); });
+    const bool seen = std::any_of(result.begin(), result.end(),
+                                  [&](const LoopTargets& e) { return cones(e) == cones(t) && e.band == t.band; });
     if (!seen) result.push_back(std::move(t));
     if (!result.empty() && result.front().index4 == 0) break;  // no cone: one placement
   }

@@ -54,7 +54,9 @@ int loopInteriorIndex4(const LoopInterior& interior, const std::vector<int>& cor
 // others; one quarter: the free vertex nearest D's centroid). Merged: +-1/2 cones (and
 // one quarter for an odd index) spread alike: half as many cones, so each has twice
 // the room; refused for an index of +-1/4.
-enum class LoopPlacement { Circle, Spread, Merged };
+// Inset: Spread with the band widened by half (no singularity within 1.5 band of the
+// line, on both sides): for cones or a field that fold next to the line.
+enum class LoopPlacement { Circle, Spread, Merged, Inset };
 const char* toString(LoopPlacement placement);
 
 struct LoopTargetOptions {
@@ -71,6 +73,7 @@ struct LoopTargets {
   std::vector<int> singularVertices;  // the interior's cones (Circle, Spread: |index4| quarters)
   std::vector<int> singularIndex4;    // 4 * the index of each (sum index4)
   double spacing = 0;                 // least edge distance between them and from them to the loop
+  double band = 0;                    // the band used (mesh units)
   int bandVertices = 0;               // vertices with target 0 within the band (both sides, loop included)
   std::vector<IndexTarget> targets;   // sorted: the quarters, 0 on every other vertex of D and the band
   bool valid = false;
@@ -80,8 +83,9 @@ struct LoopTargets {
 LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
                              const std::vector<double>& theta, const LoopTargetOptions& options);
 
-// The valid placements in the order to try them (Circle, Spread, Merged; options.placement
-// is ignored), each with a set of cones none of the earlier ones has. Empty when none is
+// The valid placements in the order to try them (Circle, Spread, Merged, Inset;
+// options.placement is ignored), each with a set of cones and band none of the earlier
+// ones has. Empty when none is
 // valid: then `refusal` (when given) is the Circle's result, saying why.
 std::vector<LoopTargets> loopTargetAlternatives(const TriMesh& mesh, const SurfaceGeometry& geometry,
                                                 const FeatureLinePath& path, const std::vector<double>& theta,
