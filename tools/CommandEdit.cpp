@@ -217,6 +217,9 @@ Outcome runFeatureLineEdit(Session& session, const EditOptions& o, const Stroke&
   if (r.loop)
     out.details["loop"] = {{"index", quarterIndexString(r.loopIndex4)},
                            {"singularities", r.loopSingularities},
+                           {"singularity_index4", r.loopSingularIndex4},
+                           {"placement", r.loopPlacement},
+                           {"placements_tried", r.loopPlacements},
                            {"index_targets", r.loopTargets.size()},
                            {"message", r.loopMessage}};
   out.snapSeconds = secondsSnap;
