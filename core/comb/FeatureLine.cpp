@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 #include <string>
@@ -296,61 +297,69 @@ FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& g
     remesh.indexMayChange.assign(mesh.n_vertices(), 0);
     for (size_t v = 0; v < toPath.size(); ++v) remesh.indexMayChange[v] = toPath[v] <= near;
   }
-  // The remesh options of each try: for a hard loop one per placement of its cones.
-  std::vector<LocalRemeshOptions> tries{remesh};
-  std::vector<LoopTargets> placements;
+  // A hard loop: its cones' placements, computed one at a time (loopTargetAlternatives).
+  std::vector<double> theta;
+  std::optional<LoopPlacements> placements;
   if (hardLoop) {
-    std::vector<double> theta = state.field.theta;  // the line's directions where it holds them
+    theta = state.field.theta;  // the line's directions where it holds them
     for (const FaceDirection& d : result.directions) theta[d.face] = d.theta;
     LoopTargetOptions loopOptions;
     loopOptions.edgeLength = h;
     loopOptions.band = options.loopBand;
-    LoopTargets refusal;
-    placements = loopTargetAlternatives(mesh, geometry, path, theta, loopOptions, &refusal);
+    placements.emplace(mesh, geometry, path, theta, loopOptions);
     result.loop = true;
-    result.loopIndex4 = refusal.index4;
-    result.loopMessage = refusal.message;
-    if (placements.empty() && refusal.interior.valid) {  // a real loop whose interior cannot take its singularities
-      result.remesh.rolledBack = true;
-      result.remesh.message = "hard loop refused: " + refusal.message;
-      return result;
-    }
-    if (!placements.empty()) tries.clear();
-    for (const LoopTargets& loop : placements) {
-      LocalRemeshOptions o = remesh;
-      o.indexTargets = mergeIndexTargets(remesh.indexTargets, loop.targets);
-      // The whole interior is solved: its index sum changes.
-      std::vector<int> faces = result.region.faces;
-      faces.insert(faces.end(), loop.interior.faces.begin(), loop.interior.faces.end());
-      std::sort(faces.begin(), faces.end());
-      faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-      o.innerFaces = faces;
-      tries.push_back(std::move(o));
-    }
+    result.loopIndex4 = placements->circle().index4;
+    result.loopMessage = placements->circle().message;
+    if (!placements->circle().interior.valid) placements.reset();  // not a disc: solved as a line
   }
-  // Clearing on a copy: a rolled-back operation leaves `state` exactly as it was.
-  LocalState next = state;
-  if (!options.keepConstraints) result.clearedConstraints = clearBrushConstraints(mesh, next.constraints, result.region.faces);
+  // The remesh options for one placement: its targets, and the whole interior solved
+  // (its index sum changes).
+  auto withLoop = [&](const LoopTargets& loop) {
+    LocalRemeshOptions o = remesh;
+    o.indexTargets = mergeIndexTargets(remesh.indexTargets, loop.targets);
+    std::vector<int> faces = result.region.faces;
+    faces.insert(faces.end(), loop.interior.faces.begin(), loop.interior.faces.end());
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    o.innerFaces = faces;
+    return o;
+  };
+  LoopTargets loop;
+  const bool firstPlacement = placements && placements->next(loop);
+  if (placements && !firstPlacement) {  // a real loop whose interior cannot take its singularities
+    result.remesh.rolledBack = true;
+    result.remesh.message = "hard loop refused: " + placements->circle().message;
+    return result;
+  }
+  // localRemesh changes its state only on success, so every try runs on the same one;
+  // clearing runs on a copy: a rolled-back operation leaves `state` exactly as it was.
+  std::optional<LocalState> cleared;
+  if (!options.keepConstraints) {
+    cleared = state;
+    result.clearedConstraints = clearBrushConstraints(mesh, cleared->constraints, result.region.faces);
+  }
+  LocalState& target = cleared ? *cleared : state;
+  auto commit = [&] {
+    if (result.remesh.success && cleared) state = std::move(*cleared);
+    return result;
+  };
+  if (!placements) {
+    result.remesh = localRemesh(mesh, geometry, target, remesh);
+    return commit();
+  }
   std::string failures;
-  for (size_t k = 0; k < tries.size(); ++k) {
-    LocalState attempt = next;
-    result.remesh = localRemesh(mesh, geometry, attempt, tries[k]);
-    result.loopPlacements = static_cast<int>(k) + 1;
-    if (k < placements.size()) {
-      result.loopTargets = placements[k].targets;
-      result.loopSingularities = placements[k].singularVertices;
-      result.loopSingularIndex4 = placements[k].singularIndex4;
-      result.loopMessage = placements[k].message;
-      result.loopPlacement = toString(placements[k].placement);
-    }
-    if (result.remesh.success) {
-      state = std::move(attempt);
-      break;
-    }
-    if (tries.size() > 1) failures += std::string(failures.empty() ? "" : "; ") + toString(placements[k].placement) + ": " + result.remesh.message;
-  }
-  if (!result.remesh.success && tries.size() > 1)
-    result.remesh.message = "every placement of the loop's cones rolled back (" + failures + ")";
+  do {
+    result.remesh = localRemesh(mesh, geometry, target, withLoop(loop));
+    ++result.loopPlacements;
+    result.loopTargets = loop.targets;
+    result.loopSingularities = loop.singularVertices;
+    result.loopSingularIndex4 = loop.singularIndex4;
+    result.loopMessage = loop.message;
+    result.loopPlacement = toString(loop.placement);
+    if (result.remesh.success) return commit();
+    failures += std::string(failures.empty() ? "" : "; ") + result.loopPlacement + ": " + result.remesh.message;
+  } while (placements->next(loop));
+  if (result.loopPlacements > 1) result.remesh.message = "every placement of the loop's cones rolled back (" + failures + ")";
   return result;
 }
 

@@ -310,27 +310,54 @@ LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometr
   return r;
 }
 
+LoopPlacements::LoopPlacements(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
+                               const std::vector<double>& theta, const LoopTargetOptions& options)
+    : mesh_(mesh), geometry_(geometry), path_(path), theta_(theta), options_(options) {
+  options_.placement = LoopPlacement::Circle;
+  circle_ = loopIndexTargets(mesh, geometry, path, theta, options_);
+}
+
+bool LoopPlacements::next(LoopTargets& out) {
+  constexpr LoopPlacement kOrder[] = {LoopPlacement::Circle, LoopPlacement::Spread, LoopPlacement::Merged,
+                                      LoopPlacement::Inset};
+  auto cones = [](const LoopTargets& x) {
+    std::vector<std::pair<int, int>> c;
+    for (size_t i = 0; i < x.singularVertices.size(); ++i) c.push_back({x.singularVertices[i], x.singularIndex4[i]});
+    std::sort(c.begin(), c.end());
+    return c;
+  };
+  while (kind_ < 4) {
+    const LoopPlacement p = kOrder[kind_++];
+    if (p != LoopPlacement::Circle && circle_.interior.valid && circle_.index4 == 0) return false;  // no cone: one placement
+    LoopTargets t;
+    if (p == LoopPlacement::Circle) {
+      t = circle_;
+    } else {
+      LoopTargetOptions o = options_;
+      o.placement = p;
+      t = loopIndexTargets(mesh_, geometry_, path_, theta_, o);
+    }
+    if (!t.valid) continue;
+    const bool seen = std::any_of(given_.begin(), given_.end(),
+                                  [&](const LoopTargets& e) { return cones(e) == cones(t) && e.band == t.band; });
+    if (seen) continue;
+    LoopTargets key;
+    key.singularVertices = t.singularVertices, key.singularIndex4 = t.singularIndex4, key.band = t.band;
+    given_.push_back(std::move(key));
+    out = std::move(t);
+    return true;
+  }
+  return false;
+}
+
 std::vector<LoopTargets> loopTargetAlternatives(const TriMesh& mesh, const SurfaceGeometry& geometry,
                                                 const FeatureLinePath& path, const std::vector<double>& theta,
                                                 const LoopTargetOptions& options, LoopTargets* refusal) {
+  LoopPlacements placements(mesh, geometry, path, theta, options);
+  if (refusal) *refusal = placements.circle();
   std::vector<LoopTargets> result;
-  for (LoopPlacement p : {LoopPlacement::Circle, LoopPlacement::Spread, LoopPlacement::Merged, LoopPlacement::Inset}) {
-    LoopTargetOptions o = options;
-    o.placement = p;
-    LoopTargets t = loopIndexTargets(mesh, geometry, path, theta, o);
-    if (p == LoopPlacement::Circle && refusal) *refusal = t;
-    if (!t.valid) continue;
-    auto cones = [](const LoopTargets& x) {
-      std::vector<std::pair<int, int>> c;
-      for (size_t i = 0; i < x.singularVertices.size(); ++i) c.push_back({x.singularVertices[i], x.singularIndex4[i]});
-      std::sort(c.begin(), c.end());
-      return c;
-    };
-    const bool seen = std::any_of(result.begin(), result.end(),
-                                  [&](const LoopTargets& e) { return cones(e) == cones(t) && e.band == t.band; });
-    if (!seen) result.push_back(std::move(t));
-    if (!result.empty() && result.front().index4 == 0) break;  // no cone: one placement
-  }
+  LoopTargets t;
+  while (placements.next(t)) result.push_back(std::move(t));
   return result;
 }
 

@@ -83,6 +83,28 @@ struct LoopTargets {
 LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
                              const std::vector<double>& theta, const LoopTargetOptions& options);
 
+// The placements in the order to try them, computed one at a time: most loops apply
+// with the circle, and the spread ones cost a few distance sweeps each.
+class LoopPlacements {
+ public:
+  LoopPlacements(const TriMesh& mesh, const SurfaceGeometry& geometry, const FeatureLinePath& path,
+                 const std::vector<double>& theta, const LoopTargetOptions& options);
+  const LoopTargets& circle() const { return circle_; }  // valid or saying why not
+  // The next valid placement whose cones and band no earlier one has (the circle
+  // first); false when none is left.
+  bool next(LoopTargets& out);
+
+ private:
+  const TriMesh& mesh_;
+  const SurfaceGeometry& geometry_;
+  const FeatureLinePath& path_;
+  const std::vector<double>& theta_;
+  LoopTargetOptions options_;
+  LoopTargets circle_;
+  int kind_ = 0;                      // the next LoopPlacement to compute
+  std::vector<LoopTargets> given_;    // for the duplicate check (without their targets)
+};
+
 // The valid placements in the order to try them (Circle, Spread, Merged, Inset;
 // options.placement is ignored), each with a set of cones and band none of the earlier
 // ones has. Empty when none is
