@@ -139,6 +139,55 @@ TEST(MiqMap, SeparationInStiffeningIsOnePassAndNoWorseThanPerPass) {
   EXPECT_GE(separated, 1);
 }
 
+// Separation rows solved on the factor of the system without them give the map a new
+// elimination and factorisation give: the same integers and the map to 1e-9. The
+// diagonal shift (MixedIntegerOptions::regularization) lands on other variables when the
+// elimination picks other pivots, and the greedy rounding can amplify a 1e-10 change
+// into other integers, so both run with a negligible shift (and the final PCG polish to
+// round-off instead of 1e-10).
+TEST(MiqMap, SeparationsOnTheKeptFactorGiveTheReEliminatedMap) {
+  struct Case {
+    const char* file;
+    int faces;
+  };
+  int onKeptFactor = 0, separated = 0;
+  for (const Case& c : {Case{"spot.obj", 500}, Case{"fertility.obj", 3000}, Case{"camelhead.obj", 2000}}) {
+    SCOPED_TRACE(std::string(c.file) + " @" + std::to_string(c.faces));
+    const TriMesh mesh = loadTriMesh(quadcage::test::samplePath(c.file)).mesh;
+    MiqOptions options;
+    options.targetFaces = c.faces;
+    options.mixedInteger.regularization = 1e-15;
+    options.mixedInteger.settleTolerance = 1e-14;
+    MapRun kept = runMap(mesh, options);
+    options.separationsOnKeptFactor = false;
+    MapRun rebuilt = runMap(mesh, options);
+    EXPECT_EQ(rebuilt.map.separationsOnKeptFactor, 0);
+    onKeptFactor += kept.map.separationsOnKeptFactor;
+    separated += kept.map.separatedSingularPairs + kept.map.separatedBoundaryPieces;
+    EXPECT_EQ(kept.map.separatedSingularPairs, rebuilt.map.separatedSingularPairs);
+    EXPECT_EQ(kept.map.separatedBoundaryPieces, rebuilt.map.separatedBoundaryPieces);
+    EXPECT_EQ(kept.map.refusedSeparations, rebuilt.map.refusedSeparations);
+    EXPECT_EQ(kept.map.flipped, rebuilt.map.flipped);
+    ASSERT_EQ(kept.map.map.cornerUv.size(), rebuilt.map.map.cornerUv.size());
+    double difference = 0, extent = 1;
+    for (size_t k = 0; k < kept.map.map.cornerUv.size(); ++k)
+      for (int d = 0; d < 2; ++d) {
+        difference = std::max(difference, std::fabs(kept.map.map.cornerUv[k][d] - rebuilt.map.map.cornerUv[k][d]));
+        extent = std::max(extent, std::fabs(rebuilt.map.map.cornerUv[k][d]));
+      }
+    // Relative to the map's extent: stiffening rounds carry the round-off on (spot @500,
+    // five rounds after three row sets: 1.3e-9 at an extent of tens of grid units).
+    EXPECT_LE(difference, 1e-9 * extent);
+    std::printf("[ info ] %s @%d: %d row sets on the kept factor, map difference %.2g (extent %.3g), energy %.17g vs %.17g, rounds %d\n", c.file, c.faces,
+                kept.map.separationsOnKeptFactor, difference, extent, kept.map.energy, rebuilt.map.energy, kept.map.stiffeningRoundsUsed);
+    EXPECT_NEAR(kept.map.energy, rebuilt.map.energy, 1e-9 * rebuilt.map.energy);
+    EXPECT_LE(kept.quality.seamlessResidual, 1e-9);
+    EXPECT_EQ(kept.quality.integerResidual, 0.0);
+  }
+  EXPECT_GE(separated, 1);
+  EXPECT_GE(onKeptFactor, 1);
+}
+
 TEST(MiqMap, FlatSquareIsTheScaledIdentity) {
   // A unit square, boundary-aligned field, edge length 1/4: u = 4x + c, v = 4y + c'
   // up to a quarter turn, zero energy, every corner on the grid. Tolerances 1e-7:

@@ -822,6 +822,105 @@ TEST(MixedIntegerSolverObject, FixedIntegersKeepTheValuesAndReSolveTheRest) {
   EXPECT_FALSE(solver.solveWithFixedIntegers(heavier.A, heavier.b, Eigen::VectorXd::Zero(2)).success);
 }
 
+// Rows appended on integers (separation rows) are solved on the kept factor: every
+// result equals a new solver's with all rows (the same integers, the map to round-off),
+// the integers stay exactly integral, and truncating gives the base solver's results.
+TEST(MixedIntegerSolverObject, AppendedIntegerRowsOnTheKeptFactorEqualANewElimination) {
+  const MixedIntegerProblem problem = gridProblem(30, 6);
+  const int n = int(problem.b.size());
+  const int nodes = 30 * 30;
+  // Node integers tied in pairs (a free pair, and one through a seam translation: node
+  // 3 + 6 * 5 = 33 and the translation of seam 1, whose right column is a pivot), and a
+  // chain of three.
+  std::vector<LinearConstraint> rows = {
+      LinearConstraint{{{15, 1.0}, {9, -1.0}}, -2.0},
+      LinearConstraint{{{33, 1.0}, {nodes + 1, 1.0}}, 1.0},
+      LinearConstraint{{{105, 1.0}, {99, -1.0}}, 0.0},
+      LinearConstraint{{{111, 1.0}, {105, -1.0}}, 3.0},
+      LinearConstraint{{{9, 1.0}, {15, -1.0}}, 2.0},  // dependent (the first one again)
+  };
+  for (RoundingStrategy strategy : kAllStrategies) {
+    SCOPED_TRACE(int(strategy));
+    MixedIntegerOptions options = blockOptions(strategy);
+    // The diagonal shift lands on other variables when the elimination picks other
+    // pivots, which on this nearly singular grid moves the answer by ~1e-8: tiny here, so
+    // the comparison is at round-off.
+    options.regularization = 1e-15;
+    MixedIntegerSolver solver(n, problem.constraints, problem.integerVariables, options);
+    const MixedIntegerResult base = solver.solve(problem.A, problem.b);
+    ASSERT_TRUE(base.success) << base.message;
+    EXPECT_TRUE(solver.appendConstraints(rows));
+    EXPECT_TRUE(solver.onKeptFactor());
+    std::vector<LinearConstraint> all = problem.constraints;
+    all.insert(all.end(), rows.begin(), rows.end());
+    MixedIntegerSolver fresh(n, all, problem.integerVariables, options);
+    for (double weight : {1.0, 2.5}) {
+      const MixedIntegerProblem p = reweighted(problem, weight);
+      const MixedIntegerResult kept = solver.solve(p.A, p.b);
+      const MixedIntegerResult reference = fresh.solve(p.A, p.b);
+      ASSERT_TRUE(kept.success && reference.success) << kept.message << reference.message;
+      if (weight == 1.0) EXPECT_EQ(kept.fullSolves, 0);  // the base solve's relaxed factor
+      EXPECT_TRUE(kept.reusedAnalysis);
+      EXPECT_EQ(kept.freeIntegers, reference.freeIntegers);
+      EXPECT_EQ(kept.droppedConstraints, reference.droppedConstraints);
+      EXPECT_EQ(kept.inconsistentConstraints, 0);
+      EXPECT_EQ(kept.roundingSteps, reference.roundingSteps);
+      for (int i : problem.integerVariables) {
+        EXPECT_TRUE(isExactInteger(kept.x[i])) << i;
+        EXPECT_EQ(kept.x[i], reference.x[i]) << i;
+      }
+      EXPECT_LE((kept.x - reference.x).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + reference.x.lpNorm<Eigen::Infinity>()));
+      EXPECT_LE((kept.relaxedX - reference.relaxedX).lpNorm<Eigen::Infinity>(),
+                1e-9 * (1.0 + reference.relaxedX.lpNorm<Eigen::Infinity>()));
+      EXPECT_NEAR(kept.energy, reference.energy, 1e-9 * std::abs(reference.energy));
+      EXPECT_NEAR(kept.relaxedEnergy, reference.relaxedEnergy, 1e-9 * std::abs(reference.relaxedEnergy));
+      EXPECT_LE(kept.maxConstraintResidual, 1e-12);
+      EXPECT_EQ(maxConstraintResidual(rows, kept.x), 0.0);  // integer rows on exact integers
+      // The relaxed solve and a solve with fixed integers match too.
+      const MixedIntegerResult relaxed = solver.solveRelaxed(p.A, p.b);
+      const MixedIntegerResult relaxedReference = fresh.solveRelaxed(p.A, p.b);
+      ASSERT_TRUE(relaxed.success && relaxedReference.success);
+      EXPECT_LE((relaxed.x - relaxedReference.x).lpNorm<Eigen::Infinity>(),
+                1e-9 * (1.0 + relaxedReference.x.lpNorm<Eigen::Infinity>()));
+      EXPECT_LE(relaxed.maxConstraintResidual, 1e-9);
+      Eigen::VectorXd source = reference.x;
+      for (int i : problem.integerVariables) source[i] += 1.0;  // off the rows: the free ones are read
+      const MixedIntegerResult fixed = solver.solveWithFixedIntegers(p.A, p.b, source);
+      const MixedIntegerResult fixedReference = fresh.solveWithFixedIntegers(p.A, p.b, source);
+      ASSERT_TRUE(fixed.success && fixedReference.success);
+      for (int i : problem.integerVariables) EXPECT_EQ(fixed.x[i], fixedReference.x[i]) << i;
+      EXPECT_LE((fixed.x - fixedReference.x).lpNorm<Eigen::Infinity>(),
+                1e-9 * (1.0 + fixedReference.x.lpNorm<Eigen::Infinity>()));
+      EXPECT_EQ(maxConstraintResidual(rows, fixed.x), 0.0);
+    }
+    // Undone: the base solver's answer again.
+    solver.truncateConstraints(problem.constraints.size());
+    EXPECT_FALSE(solver.onKeptFactor());
+    const MixedIntegerResult undone = solver.solve(problem.A, problem.b);
+    ASSERT_TRUE(undone.success);
+    EXPECT_LE((undone.x - base.x).lpNorm<Eigen::Infinity>(), 1e-12 * (1.0 + base.x.lpNorm<Eigen::Infinity>()));
+    // A row on a continuous variable cannot ride on the factor: rebuilt, still the same as new.
+    const LinearConstraint continuousRow{{{16, 1.0}, {9, -1.0}}, -0.25};
+    EXPECT_FALSE(solver.appendConstraints({continuousRow}));
+    std::vector<LinearConstraint> withContinuous = problem.constraints;
+    withContinuous.push_back(continuousRow);
+    const MixedIntegerResult rebuilt = solver.solve(problem.A, problem.b);
+    const MixedIntegerResult rebuiltReference = solveMixedInteger(
+        MixedIntegerProblem{problem.A, problem.b, withContinuous, problem.integerVariables}, options);
+    ASSERT_TRUE(rebuilt.success && rebuiltReference.success);
+    EXPECT_FALSE(rebuilt.reusedAnalysis);
+    EXPECT_LE((rebuilt.x - rebuiltReference.x).lpNorm<Eigen::Infinity>(),
+              1e-9 * (1.0 + rebuiltReference.x.lpNorm<Eigen::Infinity>()));
+  }
+  // An inconsistent appended row is counted as a new solver counts it.
+  MixedIntegerSolver solver(n, problem.constraints, problem.integerVariables, blockOptions(RoundingStrategy::GreedySingle));
+  ASSERT_TRUE(solver.solve(problem.A, problem.b).success);
+  EXPECT_TRUE(solver.appendConstraints({rows[0], LinearConstraint{{{9, 1.0}, {15, -1.0}}, 1.0}}));
+  const MixedIntegerResult inconsistent = solver.solve(problem.A, problem.b);
+  ASSERT_TRUE(inconsistent.success);
+  EXPECT_EQ(inconsistent.inconsistentConstraints, 1);
+}
+
 TEST(MixedIntegerSolver, ParityRelationsStayIntegral) {
   // Integer rows without a +-1 coefficient (2a + 3b - 5c = 0; 6a + 10b - 15c = 0: gcd 1
   // overall, > 1 pairwise): before the unimodular change of variables the pivot came out

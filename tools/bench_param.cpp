@@ -29,7 +29,8 @@ int usage() {
                "usage: bench_param MESH [--faces N] [--rounds R] [--relaxed-rounds R] [--repeat K] [--features]\n"
                "                        [--keep-integers] [--local | --thesis] [--rounding single|multiple|direct]\n"
                "                        [--rigid] [--list-folds] [--cancel-pairs D] [--separate-in-stiffening | --separate-per-pass]\n"
-               "                        [--max-separations K] [--rate C]\n"
+               "                        [--max-separations K] [--rate C] [--separation-refactor] [--regularization R]\n"
+               "  --separation-refactor: separation rows by a new elimination and factorisation (not on the kept factor)\n"
                "  --keep-integers: stiffening rounds keep the integers (one linear solve each)\n"
                "  --local: CoMISo's local updates (Gauss-Seidel, PCG, full) instead of the integer block\n"
                "  --thesis: local updates with Bommes' parametrization set (no Gauss-Seidel, CG <= 20)\n"
@@ -79,6 +80,8 @@ int main(int argc, char** argv) {
     else if (arg == "--separate-per-pass") options.separationSchedule = SeparationSchedule::PerPass;
     else if (arg == "--max-separations" && (value = next())) options.maxSeparations = std::atoi(value);
     else if (arg == "--rate" && (value = next())) options.stiffeningRate = std::atof(value);
+    else if (arg == "--separation-refactor") options.separationsOnKeptFactor = false;
+    else if (arg == "--regularization" && (value = next())) options.mixedInteger.regularization = std::atof(value);
     else if (arg == "--keep-integers") options.stiffeningSolve = StiffeningSolve::KeepIntegers;
     else if (arg == "--local") options.mixedInteger = MixedIntegerOptions{};  // CoMISo defaults
     else if (arg == "--thesis") {  // Bommes' thesis parametrization set: CG only

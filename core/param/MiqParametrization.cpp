@@ -407,9 +407,33 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   // stiffened on it first, so that the rounding works in a metric in which the
   // continuous map is fold-free; flips left after rounding come from the integers.
   std::unique_ptr<MixedIntegerSolver> solver;
-  auto firstIntegerMap = [&](bool relaxedRounds) {
-    const auto tPass = Clock::now();
+  auto newSolver = [&]() {
     solver = std::make_unique<MixedIntegerSolver>(n, problem.constraints, problem.integerVariables, options.mixedInteger);
+  };
+  // Rows for the solver (moved into problem.constraints): on its kept factor, or a new
+  // solver. Returns the constraint count before them and the solver they replaced (null
+  // on the kept factor), for undoRows.
+  auto appendRows = [&](std::vector<LinearConstraint> rows) {
+    const size_t before = problem.constraints.size();
+    for (auto& row : rows) problem.constraints.push_back(std::move(row));
+    std::unique_ptr<MixedIntegerSolver> replaced;
+    if (options.separationsOnKeptFactor && solver) {
+      if (solver->appendConstraints({problem.constraints.begin() + std::ptrdiff_t(before), problem.constraints.end()}))
+        ++result.separationsOnKeptFactor;
+    } else {
+      replaced = std::move(solver);
+      newSolver();
+    }
+    return std::make_pair(before, std::move(replaced));
+  };
+  auto undoRows = [&](std::pair<size_t, std::unique_ptr<MixedIntegerSolver>> appended) {
+    problem.constraints.resize(appended.first);
+    if (appended.second) solver = std::move(appended.second);
+    else solver->truncateConstraints(appended.first);
+  };
+  auto firstIntegerMap = [&](bool relaxedRounds, bool freshSolver = true) {
+    const auto tPass = Clock::now();
+    if (freshSolver || !solver) newSolver();
     result.seconds.passSetup.push_back(since(tPass));
     Eigen::VectorXd lastRelaxed;
     if (relaxedRounds && options.relaxedStiffeningRounds > 0) {
@@ -436,9 +460,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       std::vector<LinearConstraint> separations = collapsedSingularPairs();
       if (!separations.empty()) {
         result.separatedSingularPairs += int(separations.size()) / 2;
-        for (auto& row : separations) problem.constraints.push_back(std::move(row));
-        solver = std::make_unique<MixedIntegerSolver>(n, problem.constraints, problem.integerVariables,
-                                                      options.mixedInteger);
+        appendRows(std::move(separations));
       }
     }
     result.solver = check(solver->solve(problem.A, problem.b));
@@ -516,24 +538,21 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   // makes the elimination drop a row: that pass is undone. True when a pass was kept.
   auto resolveWith = [&](std::vector<LinearConstraint> separations, int singularRows, bool fromUnitWeights) {
     MiqResult previous = result;
-    std::unique_ptr<MixedIntegerSolver> previousSolver = std::move(solver);
-    const size_t previousConstraints = problem.constraints.size();
     const std::vector<double> previousWeight = weight;
     result.separatedSingularPairs += singularRows / 2;
     result.separatedBoundaryPieces += int(separations.size()) - singularRows;
-    for (auto& row : separations) problem.constraints.push_back(std::move(row));
+    auto appended = appendRows(std::move(separations));
     if (fromUnitWeights) {
       std::fill(weight.begin(), weight.end(), 1.0);
       assemble();
     }
-    firstIntegerMap(false);
+    firstIntegerMap(false, false);
     if (result.solver.inconsistentConstraints <= previous.solver.inconsistentConstraints) return true;
     const MiqTimings seconds = result.seconds;
     result = std::move(previous);
     result.seconds = seconds;
     ++result.refusedSeparations;
-    solver = std::move(previousSolver);
-    problem.constraints.resize(previousConstraints);
+    undoRows(std::move(appended));
     weight = previousWeight;
     assemble();
     return false;
@@ -570,11 +589,8 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     auto attempt = [&](std::vector<LinearConstraint> rows) {
       ++attempts;
       const auto tSetup = Clock::now();
-      const size_t previousConstraints = problem.constraints.size();
-      std::unique_ptr<MixedIntegerSolver> previousSolver = std::move(solver);
       const int boundaryRows = int(rows.size()) - singularRows;
-      for (auto& row : rows) problem.constraints.push_back(std::move(row));
-      solver = std::make_unique<MixedIntegerSolver>(n, problem.constraints, problem.integerVariables, options.mixedInteger);
+      auto appended = appendRows(std::move(rows));
       result.seconds.passSetup.push_back(since(tSetup));
       MixedIntegerResult solved = solver->solve(problem.A, problem.b);
       result.seconds.passSolve.push_back(since(tSetup) - result.seconds.passSetup.back());
@@ -586,8 +602,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
         return true;
       }
       ++result.refusedSeparations;
-      solver = std::move(previousSolver);
-      problem.constraints.resize(previousConstraints);
+      undoRows(std::move(appended));
       return false;
     };
     // Boundary rows that contradict the constraints (chains tied through seams and

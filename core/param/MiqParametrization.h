@@ -66,6 +66,10 @@ struct MiqOptions {
   // Re-eliminations with separation rows after the relaxed map's: passes (PerPass) or
   // attempts (InStiffening).
   int maxSeparations = 3;
+  // Separation rows (singular and boundary) solved on the factor of the system without
+  // them (MixedIntegerSolver::appendConstraints: the same map up to round-off, without a
+  // new reduction, analysis and factorisation); false: a new solver for every row set.
+  bool separationsOnKeptFactor = true;
   // Boundary chains facing each other on one iso-line (the two sides of a small hole, or
   // of a thin strip) constrained a grid step apart in the same passes
   // (param/BoundarySeparation.h).
@@ -109,6 +113,7 @@ struct MiqResult {
   int separatedBoundaryPieces = 0;
   int refusedBoundarySeparations = 0;  // passes tried again without their boundary rows
   int refusedSeparations = 0;   // separation passes undone (they made a constraint row inconsistent)
+  int separationsOnKeptFactor = 0;  // row sets solved on the factor without them (not re-eliminated)
   std::vector<int> stiffeningFlips;  // flipped triangles after each stiffening round
   // Solves whose integers came out fractional (integer pivots the elimination could not
   // guarantee integral), replaced: the first by rounding at unit weights, a stiffening

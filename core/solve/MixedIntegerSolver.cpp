@@ -366,19 +366,18 @@ bool roundLocal(WorkingSystem& system, SparseCholesky& factor, std::vector<int> 
   return true;
 }
 
-// Greedy rounding with exact updates through H = (A^-1)_II (IntegerUpdate::IntegerBlock).
-// Fixing x_i = z conditions the relaxed optimum: x_I += (z - x_i) H_:i / H_ii and
-// H -= H_:i H_i: / H_ii. Fixed integers move to the back of H, so the updates work on the
-// leading free block only. `factor` holds the relaxed factorisation of system.A.
-bool roundIntegerBlock(WorkingSystem& system, SparseCholesky& factor, const std::vector<int>& integers,
-                       const MixedIntegerOptions& options, MixedIntegerResult& result) {
-  const int k = int(integers.size());
-  const int m = system.size();
-  result.integerBlock = true;
-  const auto blockStart = Clock::now();
+// The relaxed integers' Gaussian (IntegerUpdate::IntegerBlock): H = (A^-1)_II and its
+// LDLT. `factor` holds the relaxed factorisation of the m x m working system.
+struct IntegerGaussian {
   Eigen::MatrixXd H;
-  if (!factor.inverseOfTrailing(integers, H)) {  // else one solve per integer, in blocks
-    H.resize(k, k);
+  Eigen::LDLT<Eigen::MatrixXd> ldlt;
+};
+
+IntegerGaussian integerGaussian(const SparseCholesky& factor, const std::vector<int>& integers, int m) {
+  const int k = int(integers.size());
+  IntegerGaussian g;
+  if (!factor.inverseOfTrailing(integers, g.H)) {  // else one solve per integer, in blocks
+    g.H.resize(k, k);
     constexpr int kBlockColumns = 64;
     Eigen::MatrixXd rhs;
     for (int c0 = 0; c0 < k; c0 += kBlockColumns) {
@@ -387,19 +386,74 @@ bool roundIntegerBlock(WorkingSystem& system, SparseCholesky& factor, const std:
       for (int c = 0; c < columns; ++c) rhs(integers[size_t(c0 + c)], c) = 1.0;
       const Eigen::MatrixXd solution = factor.solve(rhs);
       for (int c = 0; c < columns; ++c)
-        for (int r = 0; r < k; ++r) H(r, c0 + c) = solution(integers[size_t(r)], c);
+        for (int r = 0; r < k; ++r) g.H(r, c0 + c) = solution(integers[size_t(r)], c);
     }
   }
-  H = (0.5 * (H + H.transpose())).eval();
-  const Eigen::LDLT<Eigen::MatrixXd> initial(H);  // for the final correction
-  result.secondsIntegerBlock += since(blockStart);
+  g.H = (0.5 * (g.H + g.H.transpose())).eval();
+  g.ldlt.compute(g.H);
+  return g;
+}
 
-  const Eigen::VectorXd relaxed = system.x;
-  std::vector<int> slotOf(size_t(m), -1), atSlot(integers);
-  Eigen::VectorXd xs(k);
+// The free integers of the working elimination as an integral affine function of the
+// free integers of an elimination with more rows (rows on integers only, see
+// MixedIntegerSolver::appendConstraints): y_I = M w + m, w the outer free integers.
+struct IntegerCoupling {
+  std::vector<int> outerIntegers;  // y indices in the outer elimination: the rounding's candidates
+  int outerSize = 0;               // the outer elimination's number of free variables
+  Eigen::MatrixXd M;               // k x k_outer, integral
+  Eigen::VectorXd m;               // k, integral
+};
+
+// The relaxed optimum under the coupling, in the outer integers: the integers' marginal
+// energy is 1/2 (y_I - x_I)^T H^-1 (y_I - x_I), so with y_I = M w + m the covariance of w
+// is P^-1, P = M^T H^-1 M, and its mean P^-1 M^T H^-1 (x_I - m). Exactly the integer block
+// of the outer elimination's own relaxed solve (its A_r^-1 restricted to w), without
+// factorising that system.
+struct CoupledGaussian {
+  Eigen::MatrixXd H;
+  Eigen::VectorXd mean;
+  bool valid = false;
+};
+
+CoupledGaussian coupledGaussian(const IntegerGaussian& g, const IntegerCoupling& coupling, const Eigen::VectorXd& relaxedI) {
+  CoupledGaussian c;
+  const Eigen::MatrixXd HinvM = g.ldlt.solve(coupling.M);
+  const Eigen::MatrixXd P = coupling.M.transpose() * HinvM;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(0.5 * (P + P.transpose()));
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return c;
+  const int k = int(P.rows());
+  c.H = ldlt.solve(Eigen::MatrixXd::Identity(k, k));
+  c.H = (0.5 * (c.H + c.H.transpose())).eval();
+  c.mean = ldlt.solve(HinvM.transpose() * (relaxedI - coupling.m));
+  c.valid = c.H.allFinite() && c.mean.allFinite();
+  return c;
+}
+
+// The working solution with the integers at zI and the continuous part re-solved: the
+// KKT system of "y_I = zI" on the relaxed factor, y = y0 + A^-1 E_I H^-1 (zI - y0_I).
+Eigen::VectorXd withIntegersAt(const SparseCholesky& factor, const IntegerGaussian& g, const std::vector<int>& integers,
+                               const Eigen::VectorXd& relaxed, const Eigen::VectorXd& zI) {
+  Eigen::VectorXd delta(zI.size());
+  for (Eigen::Index r = 0; r < zI.size(); ++r) delta[r] = zI[r] - relaxed[integers[size_t(r)]];
+  const Eigen::VectorXd mu = g.ldlt.solve(delta);
+  Eigen::VectorXd spread = Eigen::VectorXd::Zero(relaxed.size());
+  for (Eigen::Index r = 0; r < zI.size(); ++r) spread[integers[size_t(r)]] = mu[r];
+  return relaxed + factor.solve(spread);
+}
+
+// Greedy rounding with exact updates of a Gaussian (covariance H, mean xs; slot r is
+// variable ids[r] of an index space of idSpace, which orders the choice as in a full
+// re-solve after every batch). Fixing slot i at z conditions the rest:
+// xs += (z - xs_i) H_:i / H_ii and H -= H_:i H_i: / H_ii. Fixed slots move to the back of
+// H, so the updates work on the leading free block only. Returns the integers per slot.
+Eigen::VectorXd greedyConditioned(Eigen::MatrixXd H, Eigen::VectorXd xs, const std::vector<int>& ids, int idSpace,
+                                  const MixedIntegerOptions& options, MixedIntegerResult& result) {
+  const int k = int(ids.size());
+  Eigen::VectorXd values = Eigen::VectorXd::Zero(idSpace);
+  std::vector<int> slotOf(size_t(idSpace), -1), atSlot(ids);
   for (int r = 0; r < k; ++r) {
-    xs[r] = relaxed[integers[size_t(r)]];
-    slotOf[size_t(integers[size_t(r)])] = r;
+    values[ids[size_t(r)]] = xs[r];
+    slotOf[size_t(ids[size_t(r)])] = r;
   }
   auto swapSlots = [&](int a, int b) {
     if (a == b) return;
@@ -410,15 +464,14 @@ bool roundIntegerBlock(WorkingSystem& system, SparseCholesky& factor, const std:
     slotOf[size_t(atSlot[size_t(a)])] = a;
     slotOf[size_t(atSlot[size_t(b)])] = b;
   };
-
   int active = k;  // slots [0, active) are still free
-  std::vector<int> candidates = integers;
-  std::vector<char> done(size_t(m), 0);
+  std::vector<int> candidates = ids;
+  std::vector<char> done(size_t(idSpace), 0);
   std::vector<std::pair<int, double>> batch;
   Eigen::VectorXd column;
   while (!candidates.empty()) {
     batch.clear();
-    for (int i : chooseBatch(candidates, system.x, options)) batch.emplace_back(i, std::round(system.x[i]));
+    for (int i : chooseBatch(candidates, values, options)) batch.emplace_back(i, std::round(values[i]));
     for (const auto& [i, z] : batch) {
       const int slot = slotOf[size_t(i)];
       const double h = H(slot, slot);
@@ -432,25 +485,43 @@ bool roundIntegerBlock(WorkingSystem& system, SparseCholesky& factor, const std:
       --active;
       done[size_t(i)] = 1;
     }
-    for (int r = 0; r < k; ++r) system.x[atSlot[size_t(r)]] = xs[r];
+    for (int r = 0; r < k; ++r) values[atSlot[size_t(r)]] = xs[r];
     candidates.erase(std::remove_if(candidates.begin(), candidates.end(), [&](int i) { return done[size_t(i)] != 0; }),
                      candidates.end());
     ++result.roundingSteps;
   }
+  Eigen::VectorXd z(k);
+  for (int r = 0; r < k; ++r) z[r] = values[ids[size_t(r)]];
+  return z;
+}
 
-  // The continuous part for the chosen integers: x = x_relaxed + A^-1 E_I mu with
-  // H mu = z - x_relaxed,I (the KKT system of "x_I = z"), then PCG on the system with
-  // the integers fixed polishes the round-off (a full solve if it does not converge).
-  Eigen::VectorXd delta(k);
-  for (int r = 0; r < k; ++r) delta[r] = system.x[integers[size_t(r)]] - relaxed[integers[size_t(r)]];
+// Greedy rounding through the integer block (IntegerUpdate::IntegerBlock): every step
+// sees exactly re-solved values. With a coupling, the candidates are its outer integers
+// and the Gaussian is the coupled one. Then the continuous part for the chosen integers
+// on the relaxed factor, polished by PCG on the system with the integers fixed (a full
+// solve if it does not converge). `factor` holds the relaxed factorisation of system.A.
+bool roundIntegerBlock(WorkingSystem& system, SparseCholesky& factor, const std::vector<int>& integers,
+                       const IntegerGaussian& gauss, const IntegerCoupling* coupling, const CoupledGaussian* coupled,
+                       const MixedIntegerOptions& options, MixedIntegerResult& result) {
+  const int k = int(integers.size());
+  const int m = system.size();
+  result.integerBlock = true;
+  const Eigen::VectorXd relaxed = system.x;
+  Eigen::VectorXd relaxedI(k);
+  for (int r = 0; r < k; ++r) relaxedI[r] = relaxed[integers[size_t(r)]];
+  Eigen::VectorXd zI;
+  if (coupling) {
+    const Eigen::VectorXd w = greedyConditioned(coupled->H, coupled->mean, coupling->outerIntegers, coupling->outerSize,
+                                                options, result);
+    zI = coupling->M * w + coupling->m;  // integral entries: exact
+  } else {
+    zI = greedyConditioned(gauss.H, relaxedI, integers, m, options, result);
+  }
   const auto correctionStart = Clock::now();
-  const Eigen::VectorXd mu = initial.solve(delta);
-  Eigen::VectorXd spread = Eigen::VectorXd::Zero(m);
-  for (int r = 0; r < k; ++r) spread[integers[size_t(r)]] = mu[r];
-  Eigen::VectorXd corrected = relaxed + factor.solve(spread);
+  const Eigen::VectorXd corrected = withIntegersAt(factor, gauss, integers, relaxed, zI);
   result.secondsIntegerBlock += since(correctionStart);
   std::vector<int> seeds;
-  for (int i : integers) fixVariable(system, i, system.x[i], seeds);
+  for (int r = 0; r < k; ++r) fixVariable(system, integers[size_t(r)], zI[r], seeds);
   for (int j = 0; j < m; ++j)
     if (!system.fixed[j]) system.x[j] = corrected[j];
   if (corrected.allFinite()) {
@@ -693,10 +764,10 @@ void mappedWorkingSystem(const ReductionMap& map, const SparseMatrix& A, const E
 }
 
 // Back substitution, energy, residuals and warnings into result.
-void finishResult(const ConstraintElimination& elimination, const WorkingSystem& system,
+void finishResult(const ConstraintElimination& elimination, const Eigen::VectorXd& freeValues,
                   const std::vector<LinearConstraint>& constraints, const SparseMatrix& A, const Eigen::VectorXd& b,
                   MixedIntegerResult& result) {
-  result.x = backSubstitute(elimination, system.x);
+  result.x = backSubstitute(elimination, freeValues);
   result.energy = quadraticEnergy(A, b, result.x);
   result.maxConstraintResidual = maxConstraintResidual(constraints, result.x);
   if (!result.x.allFinite()) {
@@ -730,33 +801,117 @@ std::vector<int> blockIntegers(const ConstraintElimination& elimination, const M
   return useIntegerBlock(elimination, options) ? elimination.freeIntegers : std::vector<int>{};
 }
 
+// The system a relaxed factorisation was computed for: a following solve of the same
+// system starts from it (fullSolves: the count right after it, so that a later
+// refactorisation shows).
+struct RelaxedSnapshot {
+  std::vector<double> values;
+  Eigen::VectorXd b, x;
+  int fullSolves = 0;
+};
+
 // Relaxed solve, rounding, back substitution. `factor` has analysed system.A's pattern.
+// With a coupling (rows appended on integers), the relaxed optimum and the rounding are
+// those of the coupled problem, on this factor.
 void roundAndFinish(const ConstraintElimination& elimination, WorkingSystem& system, SparseCholesky& factor,
                     double shift, double diagonalScale, const std::vector<LinearConstraint>& constraints,
                     const SparseMatrix& A, const Eigen::VectorXd& b, const MixedIntegerOptions& options,
                     MixedIntegerResult& result, bool relaxedOnly = false,
-                    const Eigen::VectorXd* knownRelaxed = nullptr) {
+                    const Eigen::VectorXd* knownRelaxed = nullptr, const IntegerCoupling* coupling = nullptr,
+                    RelaxedSnapshot* snapshot = nullptr) {
   if (knownRelaxed) {
     system.x = *knownRelaxed;  // `factor` already holds this system's factorisation
   } else if (system.size() > 0 && !shiftedFullSolve(system, factor, shift, diagonalScale, result)) {
     result.message = "sparse Cholesky failed on the relaxed system (not positive definite?)";
     return;
   }
-  result.relaxedX = backSubstitute(elimination, system.x);
+  if (snapshot) {
+    snapshot->values.assign(system.A.valuePtr(), system.A.valuePtr() + system.A.nonZeros());
+    snapshot->b = system.b;
+    snapshot->x = system.x;
+    snapshot->fullSolves = result.fullSolves;
+  }
+  const std::vector<int>& integers = elimination.freeIntegers;
+  const bool block = useIntegerBlock(elimination, options);
+  IntegerGaussian gauss;
+  CoupledGaussian coupled;
+  Eigen::VectorXd relaxedY = system.x;
+  if (block && !(relaxedOnly && !coupling)) {
+    const auto blockStart = Clock::now();
+    gauss = integerGaussian(factor, integers, system.size());
+    if (coupling) {
+      Eigen::VectorXd relaxedI(integers.size());
+      for (size_t r = 0; r < integers.size(); ++r) relaxedI[Eigen::Index(r)] = system.x[integers[r]];
+      coupled = coupledGaussian(gauss, *coupling, relaxedI);
+      if (!coupled.valid) {
+        result.message = "the appended rows make the integer block singular";
+        return;
+      }
+      relaxedY = withIntegersAt(factor, gauss, integers, system.x, coupling->M * coupled.mean + coupling->m);
+    }
+    result.secondsIntegerBlock += since(blockStart);
+  } else if (coupling) {
+    result.message = "appended rows need the integer block";
+    return;
+  }
+  result.relaxedX = backSubstitute(elimination, relaxedY);
   result.relaxedEnergy = quadraticEnergy(A, b, result.relaxedX);
   if (relaxedOnly) {
-    finishResult(elimination, system, constraints, A, b, result);
+    finishResult(elimination, relaxedY, constraints, A, b, result);
     return;
   }
   const auto roundingStart = Clock::now();
-  const double factorizationBefore = result.secondsFactorization;
-  const std::vector<int>& integers = elimination.freeIntegers;
-  const bool block = useIntegerBlock(elimination, options);
-  const bool rounded = block ? roundIntegerBlock(system, factor, integers, options, result)
+  const double factorizationBefore = result.secondsFactorization, blockBefore = result.secondsIntegerBlock;
+  const bool rounded = block ? roundIntegerBlock(system, factor, integers, gauss, coupling, &coupled, options, result)
                              : roundLocal(system, factor, integers, options, result);
   result.secondsRounding = since(roundingStart) - (result.secondsFactorization - factorizationBefore) -
-                           result.secondsIntegerBlock;
-  if (rounded) finishResult(elimination, system, constraints, A, b, result);
+                           (result.secondsIntegerBlock - blockBefore);
+  if (rounded) finishResult(elimination, system.x, constraints, A, b, result);
+}
+
+// The coupling of `inner`'s free integers to the free integers of `outer` (the
+// elimination of inner's rows plus `appended`), or false when the appended rows do not
+// fit it: they must involve inner's free integers only (through its T), and every free
+// integer of inner must be an integral combination of outer's free integers (no
+// continuous variable, no auxiliary). Then the outer problem is the inner one restricted
+// to y_I = M w + m, and a solve on inner's factor is the outer solve.
+bool coupleIntegers(const ConstraintElimination& inner, const std::vector<LinearConstraint>& appended,
+                    const ConstraintElimination& outer, IntegerCoupling& coupling) {
+  const int n = inner.variableCount;
+  std::vector<int> innerSlot(inner.freeToOriginal.size(), -1);
+  for (size_t r = 0; r < inner.freeIntegers.size(); ++r) {
+    if (inner.freeToOriginal[size_t(inner.freeIntegers[r])] >= n) return false;
+    innerSlot[size_t(inner.freeIntegers[r])] = int(r);
+  }
+  using RowMajor = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  const RowMajor innerRows = inner.T;
+  for (const LinearConstraint& row : appended)
+    for (const auto& [variable, coefficient] : row.terms) {
+      if (variable < 0 || variable >= n) return false;
+      for (RowMajor::InnerIterator it(innerRows, variable); it; ++it)
+        if (it.value() != 0.0 && innerSlot[size_t(it.col())] < 0) return false;
+    }
+  std::vector<int> outerSlot(outer.freeToOriginal.size(), -1);
+  for (size_t s = 0; s < outer.freeIntegers.size(); ++s) outerSlot[size_t(outer.freeIntegers[s])] = int(s);
+  const RowMajor outerRows = outer.T;
+  auto integral = [](double v) { return std::abs(v - std::round(v)) <= 1e-12 * std::max(1.0, std::abs(v)); };
+  const int k = int(inner.freeIntegers.size()), kOuter = int(outer.freeIntegers.size());
+  coupling.M = Eigen::MatrixXd::Zero(k, kOuter);
+  coupling.m = Eigen::VectorXd::Zero(k);
+  for (int r = 0; r < k; ++r) {
+    const int original = inner.freeToOriginal[size_t(inner.freeIntegers[size_t(r)])];
+    if (!integral(outer.t0[original])) return false;
+    coupling.m[r] = std::round(outer.t0[original]);
+    for (RowMajor::InnerIterator it(outerRows, original); it; ++it) {
+      if (it.value() == 0.0) continue;
+      const int s = outerSlot[size_t(it.col())];
+      if (s < 0 || !integral(it.value())) return false;
+      coupling.M(r, s) = std::round(it.value());
+    }
+  }
+  coupling.outerIntegers = outer.freeIntegers;
+  coupling.outerSize = int(outer.freeToOriginal.size());
+  return true;
 }
 
 }  // namespace
@@ -807,8 +962,16 @@ MixedIntegerResult solveMixedInteger(const MixedIntegerProblem& problem, const M
 struct MixedIntegerSolver::Impl {
   int variableCount = 0;
   std::vector<LinearConstraint> constraints;
+  std::vector<int> integerVariables;
   MixedIntegerOptions options;
+  // The elimination the reduction map, the analysis and the factor are for: of the first
+  // baseCount constraints. Rows appended after them on integers only are carried by
+  // `outer` (the elimination of all rows) through `coupling`.
   ConstraintElimination elimination;
+  size_t baseCount = 0;
+  bool coupled = false;
+  ConstraintElimination outer;
+  IntegerCoupling coupling;
   std::string eliminationError;  // the elimination threw: every solve reports it
   double secondsElimination = 0.0;
   bool eliminationReported = false;
@@ -817,25 +980,70 @@ struct MixedIntegerSolver::Impl {
   SparseCholesky factor;  // analysed for map.pattern when haveMap
   bool analysedWithBlock = false;  // the analysis put the free integers last
   WorkingSystem work;              // the last working system, reused for its pattern
-  // After solveRelaxed: the factor holds that system's factorisation; a solve() of the
-  // same system rounds from it instead of factorising again.
+  // The factor holds the relaxed factorisation of `relaxed` (after solveRelaxed, or a
+  // solve() that did not factorise again): a solve() of the same system rounds from it.
   bool relaxedCached = false;
+  RelaxedSnapshot relaxed;
   bool fixedCached = false;  // the same after solveWithFixedIntegers (matrix with the integers fixed)
   std::vector<double> fixedValues;
-  std::vector<double> relaxedValues;
-  Eigen::VectorXd relaxedB, relaxedWorkingX;
   std::vector<double> productBuffer, lowerBuffer;
+
+  const ConstraintElimination& counted() const { return coupled ? outer : elimination; }
+  const IntegerCoupling* activeCoupling() const { return coupled ? &coupling : nullptr; }
+
+  // Everything from the elimination of all constraints on: map, analysis and caches dropped.
+  void rebuild() {
+    const auto start = Clock::now();
+    coupled = false;
+    outer = ConstraintElimination{};
+    eliminationError.clear();
+    try {
+      elimination = eliminateConstraints(variableCount, constraints, integerVariables,
+                                         EliminationOptions{options.constraintEpsilon});
+    } catch (const std::exception& error) {
+      eliminationError = error.what();
+    }
+    baseCount = constraints.size();
+    map = ReductionMap{};
+    haveMap = false;
+    factor = SparseCholesky{};
+    work = WorkingSystem{};
+    relaxedCached = fixedCached = false;
+    secondsElimination = since(start);
+    eliminationReported = false;
+  }
+
+  // The rows after baseCount as a coupling on the kept factor, when they tie free
+  // integers of the base elimination only (and the integer block rounds); else rebuild().
+  void reeliminate() {
+    if (constraints.size() < baseCount || !eliminationError.empty()) return rebuild();
+    coupled = false;
+    if (constraints.size() == baseCount) return;
+    const auto start = Clock::now();
+    try {
+      outer = eliminateConstraints(variableCount, constraints, integerVariables,
+                                   EliminationOptions{options.constraintEpsilon});
+    } catch (const std::exception& error) {
+      return rebuild();  // reports the error
+    }
+    const std::vector<LinearConstraint> appended(constraints.begin() + std::ptrdiff_t(baseCount), constraints.end());
+    coupled = useIntegerBlock(elimination, options) && coupleIntegers(elimination, appended, outer, coupling);
+    if (!coupled) return rebuild();
+    secondsElimination = since(start);
+    eliminationReported = false;
+  }
 
   // Validation, the map (rebuilt for a new pattern) and the working system.
   // anyOrdering: the kept analysis will do whatever it put last (fixed integers).
   bool prepare(const SparseMatrix& input, const Eigen::VectorXd& b, bool anyOrdering, SparseMatrix& compressed,
                const SparseMatrix*& A, double& shift, double& diagonalScale, MixedIntegerResult& result) {
+    if (coupled && !useIntegerBlock(elimination, options)) rebuild();  // options changed to local updates
     result.message = !eliminationError.empty() ? eliminationError : validate(input, b);
     if (result.message.empty() && b.size() != variableCount)
       result.message = "b has " + std::to_string(b.size()) + " entries, the solver was set up for " +
                        std::to_string(variableCount) + " variables";
     if (!result.message.empty()) return false;
-    copyEliminationCounts(elimination, result);
+    copyEliminationCounts(counted(), result);
     if (!eliminationReported) {
       result.secondsElimination = secondsElimination;
       eliminationReported = true;
@@ -866,23 +1074,24 @@ struct MixedIntegerSolver::Impl {
     }
     return true;
   }
+
+  // The factor already holds the relaxed factorisation of the prepared working system.
+  bool relaxedFactorKept(const MixedIntegerResult& prepared) const {
+    return relaxedCached && prepared.reusedAnalysis && work.b == relaxed.b &&
+           relaxed.values.size() == size_t(work.A.nonZeros()) &&
+           std::equal(relaxed.values.begin(), relaxed.values.end(), work.A.valuePtr());
+  }
 };
 
 MixedIntegerSolver::MixedIntegerSolver(int variableCount, std::vector<LinearConstraint> constraints,
                                        std::vector<int> integerVariables, const MixedIntegerOptions& options)
     : impl_(std::make_unique<Impl>()) {
   applyDenseThreadPolicy();
-  const auto start = Clock::now();
   impl_->variableCount = variableCount;
   impl_->constraints = std::move(constraints);
+  impl_->integerVariables = std::move(integerVariables);
   impl_->options = options;
-  try {
-    impl_->elimination = eliminateConstraints(variableCount, impl_->constraints, integerVariables,
-                                              EliminationOptions{options.constraintEpsilon});
-  } catch (const std::exception& error) {
-    impl_->eliminationError = error.what();
-  }
-  impl_->secondsElimination = since(start);
+  impl_->rebuild();
 }
 
 MixedIntegerSolver::~MixedIntegerSolver() = default;
@@ -896,6 +1105,21 @@ void MixedIntegerSolver::setOptions(const MixedIntegerOptions& options) {
   impl_->options.constraintEpsilon = epsilon;
 }
 
+bool MixedIntegerSolver::appendConstraints(const std::vector<LinearConstraint>& rows) {
+  impl_->constraints.insert(impl_->constraints.end(), rows.begin(), rows.end());
+  impl_->reeliminate();
+  return impl_->coupled;
+}
+
+void MixedIntegerSolver::truncateConstraints(size_t count) {
+  if (count >= impl_->constraints.size()) return;
+  impl_->constraints.resize(count);
+  impl_->reeliminate();
+}
+
+size_t MixedIntegerSolver::constraintCount() const { return impl_->constraints.size(); }
+bool MixedIntegerSolver::onKeptFactor() const { return impl_->coupled; }
+
 MixedIntegerResult MixedIntegerSolver::solve(const SparseMatrix& A, const Eigen::VectorXd& b) {
   const auto start = Clock::now();
   MixedIntegerResult result;
@@ -905,14 +1129,21 @@ MixedIntegerResult MixedIntegerSolver::solve(const SparseMatrix& A, const Eigen:
     WorkingSystem& system = impl_->work;
     double shift = 0.0, diagonalScale = 1.0;
     const bool cached = impl_->relaxedCached;
-    impl_->relaxedCached = impl_->fixedCached = false;
+    impl_->fixedCached = false;
     if (impl_->prepare(A, b, false, compressed, matrix, shift, diagonalScale, result)) {
-      const bool sameSystem = cached && result.reusedAnalysis && system.b == impl_->relaxedB &&
-                              std::equal(impl_->relaxedValues.begin(), impl_->relaxedValues.end(), system.A.valuePtr());
+      const bool sameSystem = cached && impl_->relaxedFactorKept(result);
+      impl_->relaxedCached = false;
+      const Eigen::VectorXd known = sameSystem ? impl_->relaxed.x : Eigen::VectorXd();
       roundAndFinish(impl_->elimination, system, impl_->factor, shift, diagonalScale, impl_->constraints, *matrix, b,
-                     impl_->options, result, false, sameSystem ? &impl_->relaxedWorkingX : nullptr);
+                     impl_->options, result, false, sameSystem ? &known : nullptr, impl_->activeCoupling(),
+                     sameSystem ? nullptr : &impl_->relaxed);
+      // The rounding did not factorise again: the factor is still the relaxed one.
+      impl_->relaxedCached = result.success && result.fullSolves == (sameSystem ? 0 : impl_->relaxed.fullSolves);
+    } else {
+      impl_->relaxedCached = false;
     }
   } catch (const std::exception& error) {
+    impl_->relaxedCached = false;
     result.success = false;
     result.message = error.what();
   }
@@ -931,15 +1162,11 @@ MixedIntegerResult MixedIntegerSolver::solveRelaxed(const SparseMatrix& A, const
     impl_->relaxedCached = impl_->fixedCached = false;
     if (impl_->prepare(A, b, false, compressed, matrix, shift, diagonalScale, result)) {
       roundAndFinish(impl_->elimination, system, impl_->factor, shift, diagonalScale, impl_->constraints, *matrix, b,
-                     impl_->options, result, true);
-      if (result.success) {
-        impl_->relaxedValues.assign(system.A.valuePtr(), system.A.valuePtr() + system.A.nonZeros());
-        impl_->relaxedB = system.b;
-        impl_->relaxedWorkingX = system.x;
-        impl_->relaxedCached = true;
-      }
+                     impl_->options, result, true, nullptr, impl_->activeCoupling(), &impl_->relaxed);
+      impl_->relaxedCached = result.success && system.size() > 0;
     }
   } catch (const std::exception& error) {
+    impl_->relaxedCached = false;
     result.success = false;
     result.message = error.what();
   }
@@ -967,24 +1194,37 @@ MixedIntegerResult MixedIntegerSolver::solveWithFixedIntegers(const SparseMatrix
     } else if (impl_->prepare(A, b, true, compressed, matrix, shift, diagonalScale, result)) {
       const ConstraintElimination& elimination = impl_->elimination;
       std::vector<int> seeds;
-      const Eigen::VectorXd source = freeValuesOf(elimination, integerSource);
-      for (int i : elimination.freeIntegers) fixVariable(system, i, std::round(source[i]), seeds);
+      const std::vector<int>& integers = elimination.freeIntegers;
+      Eigen::VectorXd values(integers.size());
+      if (const IntegerCoupling* coupling = impl_->activeCoupling()) {
+        // The outer free integers are read; the working ones follow from them exactly.
+        const Eigen::VectorXd source = freeValuesOf(impl_->outer, integerSource);
+        Eigen::VectorXd w(coupling->outerIntegers.size());
+        for (size_t s = 0; s < coupling->outerIntegers.size(); ++s)
+          w[Eigen::Index(s)] = std::round(source[coupling->outerIntegers[s]]);
+        values = coupling->M * w + coupling->m;
+      } else {
+        const Eigen::VectorXd source = freeValuesOf(elimination, integerSource);
+        for (size_t r = 0; r < integers.size(); ++r) values[Eigen::Index(r)] = std::round(source[integers[r]]);
+      }
+      for (size_t r = 0; r < integers.size(); ++r) fixVariable(system, integers[r], values[Eigen::Index(r)], seeds);
       // With the integers fixed the matrix no longer depends on their values: the same
       // A as the last call needs the triangular solves only (other integers, other b).
       const bool sameMatrix = fixedCached && result.reusedAnalysis &&
+                              impl_->fixedValues.size() == size_t(system.A.nonZeros()) &&
                               std::equal(impl_->fixedValues.begin(), impl_->fixedValues.end(), system.A.valuePtr());
       if (sameMatrix) {
         system.x = impl_->factor.solve(system.b);
         for (int j = 0; j < system.size(); ++j)
           if (system.fixed[size_t(j)]) system.x[j] = system.b[j];
         impl_->fixedCached = true;
-        finishResult(elimination, system, impl_->constraints, *matrix, b, result);
+        finishResult(elimination, system.x, impl_->constraints, *matrix, b, result);
       } else if (system.size() > 0 && !shiftedFullSolve(system, impl_->factor, shift, diagonalScale, result)) {
         result.message = "sparse Cholesky failed with the integers fixed (not positive definite?)";
       } else {
         impl_->fixedValues.assign(system.A.valuePtr(), system.A.valuePtr() + system.A.nonZeros());
         impl_->fixedCached = system.size() > 0;
-        finishResult(elimination, system, impl_->constraints, *matrix, b, result);
+        finishResult(elimination, system.x, impl_->constraints, *matrix, b, result);
       }
     }
   } catch (const std::exception& error) {

@@ -138,6 +138,21 @@ class MixedIntegerSolver {
   MixedIntegerResult solveWithFixedIntegers(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
                                             const Eigen::VectorXd& integerSource);
 
+  // More rows (e.g. separation rows between integers). The rows are eliminated with all
+  // the others (cheap), so every result is the one a new solver with all rows gives, up to
+  // round-off. When the new rows involve free integers of the current elimination only
+  // (through its substitution) and the integer block rounds, the reduction map, the
+  // symbolic analysis and the factor are kept: the integers' Gaussian from that factor is
+  // restricted to the rows (a dense k x k step) and the continuous part re-solved on it,
+  // and a factorisation still held for the same A and b is not redone. True then; false
+  // when everything was rebuilt from the new elimination (as a new solver would).
+  bool appendConstraints(const std::vector<LinearConstraint>& rows);
+  // Back to the first `count` constraints (undoes appendConstraints; count below the
+  // constraints of the kept factor rebuilds).
+  void truncateConstraints(size_t count);
+  size_t constraintCount() const;
+  bool onKeptFactor() const;  // appended rows are carried on the kept factor
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
