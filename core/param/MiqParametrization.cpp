@@ -413,11 +413,14 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   // Rows for the solver (moved into problem.constraints): on its kept factor, or a new
   // solver. Returns the constraint count before them and the solver they replaced (null
   // on the kept factor), for undoRows.
+  // PerPass keeps the re-elimination (see MiqOptions::separationsOnKeptFactor).
+  const bool keptFactor =
+      options.separationsOnKeptFactor && options.separationSchedule == SeparationSchedule::InStiffening;
   auto appendRows = [&](std::vector<LinearConstraint> rows) {
     const size_t before = problem.constraints.size();
     for (auto& row : rows) problem.constraints.push_back(std::move(row));
     std::unique_ptr<MixedIntegerSolver> replaced;
-    if (options.separationsOnKeptFactor && solver) {
+    if (keptFactor && solver) {
       if (solver->appendConstraints({problem.constraints.begin() + std::ptrdiff_t(before), problem.constraints.end()}))
         ++result.separationsOnKeptFactor;
     } else {

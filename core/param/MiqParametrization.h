@@ -67,8 +67,14 @@ struct MiqOptions {
   // attempts (InStiffening).
   int maxSeparations = 3;
   // Separation rows (singular and boundary) solved on the factor of the system without
-  // them (MixedIntegerSolver::appendConstraints: the same map up to round-off, without a
-  // new reduction, analysis and factorisation); false: a new solver for every row set.
+  // them (MixedIntegerSolver::appendConstraints: no new reduction, analysis and
+  // factorisation); false: a new solver for every row set. The same map up to round-off
+  // and the diagonal shift (MixedIntegerOptions::regularization, 1e-10 relative), which
+  // lands on other variables when the new elimination picks other pivots; the greedy
+  // rounding can turn that into other integers (armadillo @2000: 66 instead of 72 flips
+  // after the repair, igea 242 instead of 217). InStiffening only: PerPass, the slower
+  // comparison schedule whose samples are pinned (camelhead @2000 in RemeshFolds), keeps
+  // the re-elimination and its maps.
   bool separationsOnKeptFactor = true;
   // Boundary chains facing each other on one iso-line (the two sides of a small hole, or
   // of a thin strip) constrained a grid step apart in the same passes
