@@ -120,3 +120,45 @@ TEST(BoundarySeparation, BeetleKeepsEveryBoundaryLoopAt2000) {
   std::printf("[ known ] beetle @2000, default schedule: %d of 11 boundary loops, %d non-quads, %d boundary rows\n",
               byDefault.topology.boundaryLoops, byDefault.nonQuads, mapDefault.separatedBoundaryPieces);
 }
+
+// Golden: the default (in-stiffening) schedule on beetle at 3000 quads. The small hole's
+// two sides were kept apart, then an interior cone rounded onto the hole's boundary edge
+// (a seam of the cone ends there): a zero-width sliver between the cone and the hole the
+// extraction cannot build, so the hole merged with the outer boundary (10 of 11 loops).
+// The cone rows keep such cones a grid step inside.
+TEST(BoundarySeparation, BeetleDefaultScheduleKeepsEveryBoundaryLoopAt3000) {
+  TriMesh mesh = loadTriMesh(quadcage::test::samplePath("beetle.obj")).mesh;
+  const FieldStage field = runFieldStage(mesh, {});
+  MiqOptions options;
+  options.targetFaces = 3000;
+  ASSERT_EQ(options.separationSchedule, SeparationSchedule::InStiffening);
+  const MiqResult map = runMiqStage(mesh, field, options, false);
+  const QuadMeshQuality quality = measureQuadMeshQuality(runQuadExtraction(mesh, map.map).quads, &mesh, {});
+  ASSERT_EQ(quality.referenceTopology.boundaryLoops, 11);
+  EXPECT_EQ(quality.topology.boundaryLoops, 11);
+  EXPECT_LE(quality.nonQuads, 5);
+  EXPECT_TRUE(quality.topology.manifold);
+  EXPECT_EQ(quality.topology.genus, 0);
+  EXPECT_LT(quality.hausdorff, 0.02);
+}
+
+// Golden: at 2000 quads the small hole's sides (at an angle, about 2.3 grid steps apart,
+// outside the 2-step ball) round onto one iso-line under the default schedule; searching
+// loops shorter than 12 target edges whole finds the pair, and with the cone rows the
+// hole is kept (10 of 11 loops without the whole-loop search, the default for now: under
+// PerPass it loses the hole again).
+TEST(BoundarySeparation, BeetleWholeLoopSearchKeepsTheSmallHoleAt2000) {
+  TriMesh mesh = loadTriMesh(quadcage::test::samplePath("beetle.obj")).mesh;
+  const FieldStage field = runFieldStage(mesh, {});
+  MiqOptions options;
+  options.targetFaces = 2000;
+  options.boundarySeparation.wholeLoopPerimeter = 12.0;
+  const MiqResult map = runMiqStage(mesh, field, options, false);
+  const QuadMeshQuality quality = measureQuadMeshQuality(runQuadExtraction(mesh, map.map).quads, &mesh, {});
+  ASSERT_EQ(quality.referenceTopology.boundaryLoops, 11);
+  EXPECT_EQ(quality.topology.boundaryLoops, 11);
+  EXPECT_LE(quality.nonQuads, 9);
+  EXPECT_TRUE(quality.topology.manifold);
+  EXPECT_EQ(quality.topology.genus, 0);
+  EXPECT_LT(quality.hausdorff, 0.02);
+}

@@ -5,6 +5,31 @@
 
 namespace quadcage {
 
+namespace {
+
+// Per boundary halfedge: half the perimeter of its loop if the loop is shorter than
+// `perimeter`, else 0.
+std::vector<double> smallLoopRadii(const TriMesh& mesh, double perimeter) {
+  std::vector<double> radius(mesh.n_halfedges(), 0.0);
+  std::vector<char> seen(mesh.n_halfedges(), 0);
+  std::vector<int> loop;
+  for (auto hh : mesh.halfedges()) {
+    if (!hh.is_boundary() || seen[hh.idx()]) continue;
+    loop.clear();
+    double length = 0;
+    for (auto g = hh; !seen[g.idx()]; g = g.next()) {
+      seen[g.idx()] = 1;
+      loop.push_back(g.idx());
+      length += mesh.calc_edge_length(g);
+    }
+    if (length < perimeter)
+      for (int g : loop) radius[g] = 0.5 * length;
+  }
+  return radius;
+}
+
+}  // namespace
+
 BoundarySeparation::BoundarySeparation(const BoundarySeparationInput& input, const BoundarySeparationOptions& options)
     : mesh_(*input.mesh), groups_(2 * size_t(input.topology->instances)), options_(options) {
   const TriMesh& mesh = mesh_;
@@ -33,6 +58,9 @@ BoundarySeparation::BoundarySeparation(const BoundarySeparationInput& input, con
   // Candidate pairs: edges in one chart within the ball, across the same coordinate, with
   // opposite interior sides (they face each other across a hole or a strip).
   const double radius = options.radius * input.edgeLength;
+  // A small hole can collapse whole, its sides at any angle and distance (the map shrinks
+  // it): its edges search a ball holding the whole loop (half its perimeter).
+  const std::vector<double> loopRadius = smallLoopRadii(mesh, options.wholeLoopPerimeter * input.edgeLength);
   std::vector<int> seen(mesh.n_faces(), -1);
   std::vector<int> queue;
   for (int a = 0; a < int(edges_.size()); ++a) {
@@ -46,11 +74,19 @@ BoundarySeparation::BoundarySeparation(const BoundarySeparationInput& input, con
     if (!(inwardLength > 0)) continue;
     inward /= inwardLength;
     const size_t rootA = groups_.find(size_t(edges_[a].from + edges_[a].across));
+    const double ballRadius = std::max(radius, loopRadius[ha.opp().idx()]);
+    const size_t conesOfA = cones_.size();
     queue.assign(1, ha.face().idx());
     seen[ha.face().idx()] = a;
     for (size_t q = 0; q < queue.size() && int(q) < options.maxBallFaces; ++q) {
       auto f = OpenMesh::make_smart(mesh.face_handle(unsigned(queue[q])), mesh);
       for (auto h : f.halfedges()) {
+        // An interior cone in a's chart: it can round onto a's iso-line.
+        if (input.singular && (*input.singular)[h.to().idx()] && !h.to().is_boundary()) {
+          const int cone = 2 * topo.cornerInstance[h.idx()];
+          if (std::none_of(cones_.begin() + conesOfA, cones_.end(), [&](const Cone& k) { return k.variable == cone; }))
+            cones_.push_back({a, cone, interiorSide[a]});
+        }
         const int b = edgeOf[h.idx()];
         if (b > a && edges_[b].across == edges_[a].across && interiorSide[b] == -interiorSide[a] &&
             groups_.find(size_t(edges_[b].from + edges_[b].across)) != rootA) {
@@ -69,11 +105,33 @@ BoundarySeparation::BoundarySeparation(const BoundarySeparationInput& input, con
         if (seen[g.idx()] == a) continue;
         seen[g.idx()] = a;
         bool inside = false;
-        for (auto v : g.vertices()) inside = inside || (mesh.point(v) - center).norm() <= radius;
+        for (auto v : g.vertices()) inside = inside || (mesh.point(v) - center).norm() <= ballRadius;
         if (inside) queue.push_back(g.idx());
       }
     }
   }
+}
+
+bool BoundarySeparation::pairCollapsed(const Pair& pair, const Eigen::VectorXd& x) const {
+  const Edge& a = edges_[pair.a];
+  const Edge& b = edges_[pair.b];
+  const int c = a.across, along = 1 - c;
+  if ((x[b.from + c] - x[a.from + c]) * pair.sign >= options_.minimumStep) return false;
+  // Collapsed only where the two edges overlap along the iso-line (closed intervals:
+  // a hole collapsed to a point still counts).
+  const double lo = std::max(std::min(x[a.from + along], x[a.to + along]), std::min(x[b.from + along], x[b.to + along]));
+  const double hi = std::min(std::max(x[a.from + along], x[a.to + along]), std::max(x[b.from + along], x[b.to + along]));
+  return lo <= hi;
+}
+
+bool BoundarySeparation::coneCollapsed(const Cone& cone, const Eigen::VectorXd& x) const {
+  const Edge& a = edges_[cone.edge];
+  const int c = a.across, along = 1 - c;
+  const double offset = x[cone.variable + c] - x[a.from + c];
+  // On the iso-line (a cone outside the boundary is a fold, not a collapse), within the extent.
+  if (offset * cone.side >= options_.minimumStep || std::fabs(offset) >= options_.minimumStep) return false;
+  const double t = x[cone.variable + along];
+  return t >= std::min(x[a.from + along], x[a.to + along]) && t <= std::max(x[a.from + along], x[a.to + along]);
 }
 
 BoundarySeparationResult BoundarySeparation::separations(const BoundarySeparationMaps& maps) {
@@ -82,16 +140,9 @@ BoundarySeparationResult BoundarySeparation::separations(const BoundarySeparatio
   const Eigen::VectorXd& first = *maps.firstRelaxed;
   const bool haveRelaxed = maps.relaxed && maps.relaxed->size() == x.size();
   for (const Pair& pair : pairs_) {
-    const Edge& a = edges_[pair.a];
-    const Edge& b = edges_[pair.b];
-    const int c = a.across, along = 1 - c;
-    const int va = a.from + c, vb = b.from + c;
-    if ((x[vb] - x[va]) * pair.sign >= options_.minimumStep) continue;
-    // Collapsed only where the two edges overlap along the iso-line (closed intervals:
-    // a hole collapsed to a point still counts).
-    const double lo = std::max(std::min(x[a.from + along], x[a.to + along]), std::min(x[b.from + along], x[b.to + along]));
-    const double hi = std::min(std::max(x[a.from + along], x[a.to + along]), std::max(x[b.from + along], x[b.to + along]));
-    if (lo > hi) continue;
+    const int c = edges_[pair.a].across;
+    const int va = edges_[pair.a].from + c, vb = edges_[pair.b].from + c;
+    if (!pairCollapsed(pair, x)) continue;
     ++result.collapsedPairs;
     // The step: the relaxed map's offset where it agrees (it may fold at a small hole).
     const double offset = first[vb] - first[va];
@@ -106,6 +157,23 @@ BoundarySeparationResult BoundarySeparation::separations(const BoundarySeparatio
     }
     const double step = pair.sign * std::max(1.0, offset * pair.sign > 0 ? std::round(std::fabs(offset)) : 1.0);
     result.rows.push_back(LinearConstraint{{{vb, 1.0}, {va, -1.0}}, -step});
+  }
+  // Interior cones on a boundary edge (on its iso-line, within its extent): a grid step
+  // inside, the side the cone lies on in the surface.
+  for (const Cone& cone : cones_) {
+    const Edge& a = edges_[cone.edge];
+    const int va = a.from + a.across, vc = cone.variable + a.across;
+    if (!coneCollapsed(cone, x)) continue;
+    ++result.collapsedCones;
+    if (haveRelaxed && std::fabs(((*maps.relaxed)[vc] - (*maps.relaxed)[va]) - (x[vc] - x[va])) < 1e-6) {
+      ++result.impliedPairs;
+      continue;
+    }
+    if (!groups_.unite(size_t(va), size_t(vc))) {
+      ++result.impliedPairs;
+      continue;
+    }
+    result.coneRows.push_back(LinearConstraint{{{vc, 1.0}, {va, -1.0}}, -double(cone.side)});
   }
   return result;
 }

@@ -13,7 +13,13 @@
 // lengths around each boundary edge, without crossing a cut, where all corners share
 // one chart and their coordinates compare directly; only pieces straight across each
 // other count (on a thin curved part the ball also reaches pieces that are near in 3D
-// but do not face each other in the map).
+// but do not face each other in the map). Small loops (a few target edges around) are
+// searched whole, as a small hole can collapse with sides at an angle, further apart than
+// the ball. Interior cones that round onto a boundary edge (on its iso-line, within its
+// extent) leave a zero-width sliver the extraction cannot build: they get
+//   across_cone - across_edge = (interior side of the edge),
+// returned apart (coneRows), as they can contradict the constraints through the cone's
+// seams where the pair rows do not.
 #include <Eigen/Core>
 #include <functional>
 #include <vector>
@@ -27,6 +33,12 @@ namespace quadcage {
 
 struct BoundarySeparationOptions {
   double radius = 2.0;       // search ball around a boundary edge, in target edge lengths
+  // Boundary loops shorter than this (in target edge lengths) are searched whole: their
+  // edges' ball holds the loop (a small hole can collapse with sides further apart than
+  // the ball, e.g. two sides at an angle). Off by default: at 12 beetle @2000 keeps its
+  // small hole under the in-stiffening schedule but loses it under PerPass (the other
+  // rows move the rounding; see the beetle tests).
+  double wholeLoopPerimeter = 0.0;
   double facing = 0.5;       // b faces a where its offset across a's border is at least this fraction of the distance
   double minimumStep = 0.5;  // facing pieces closer than this (in grid units, along the facing direction) are collapsed
   int maxBallFaces = 4000;   // a ball is cut off beyond this many faces (very fine meshes)
@@ -42,6 +54,10 @@ struct BoundarySeparationInput {
   const CutMeshTopology* topology = nullptr;  // uv variables: 2 * instance + c
   double edgeLength = 1.0;                    // h, the target grid step in mesh units
   BoundaryCornerImage image;
+  // Per vertex (may be null): interior cones near a boundary edge that round onto its
+  // iso-line are kept a grid step inside too (a cone on the boundary line leaves a
+  // zero-width sliver between it and the boundary, which the extraction cannot build).
+  const std::vector<char>* singular = nullptr;
 };
 
 // The solutions to inspect, all over the map's variables (2 * instance + c first).
@@ -56,9 +72,11 @@ struct BoundarySeparationMaps {
 
 struct BoundarySeparationResult {
   std::vector<LinearConstraint> rows;  // one per separated pair of chains
+  std::vector<LinearConstraint> coneRows;  // one per interior cone moved off a boundary edge
   int collapsedPairs = 0;              // facing edge pairs found collapsed (before merging per chain pair)
   int impliedPairs = 0;                // skipped: already tied (by an earlier row or the constraints)
   int disagreeingPairs = 0;            // the relaxed map disagrees with the 3D direction (folded there): step 1
+  int collapsedCones = 0;              // interior cones found on a boundary edge
 };
 
 // Built once per map problem (the candidate pairs do not depend on the map); each call
@@ -84,6 +102,14 @@ class BoundarySeparation {
   const TriMesh& mesh_;
   std::vector<Edge> edges_;
   std::vector<Pair> pairs_;
+  struct Cone {
+    int edge;      // the boundary edge
+    int variable;  // 2 * instance of the cone's corner in the edge's chart
+    int side;      // the interior side of the edge: across(cone) - across(edge) should have this sign
+  };
+  std::vector<Cone> cones_;
+  bool pairCollapsed(const Pair& pair, const Eigen::VectorXd& x) const;
+  bool coneCollapsed(const Cone& cone, const Eigen::VectorXd& x) const;
   // Over the across variables: united when one chain (the map's own equalities) or tied
   // by a row. A pair already in one group is left, so rows never form a cycle whose
   // steps might not add up.

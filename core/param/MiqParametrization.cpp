@@ -396,7 +396,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   std::unique_ptr<BoundarySeparation> boundarySeparation;
   if (options.boundaryIsoLines && options.separateBoundaryPieces)
     boundarySeparation = std::make_unique<BoundarySeparation>(
-        BoundarySeparationInput{&mesh, &cut, &topo, h, cornerImage});
+        BoundarySeparationInput{&mesh, &cut, &topo, h, cornerImage, &singularVertex}, options.boundarySeparation);
 
   auto check = [](MixedIntegerResult solved) { return requireSolved(std::move(solved), "parametrization"); };
   auto integral = [&](const MixedIntegerResult& solved) { return integralSolution(solved, integers); };  // else not kept
@@ -540,14 +540,19 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   };
   // A pass whose boundary rows contradict the constraints (the chains can be tied through
   // seams and boundary cones in ways the search does not see) is tried again with the
-  // singular rows alone.
+  // singular rows alone; cone rows first with all of them, then without (as below).
   auto separateAndResolve = [&](bool fromUnitWeights) {
     std::vector<LinearConstraint> separations = collapsedSingularPairs();
     const int singularRows = int(separations.size());
-    std::vector<LinearConstraint> withBoundary = separations;
-    if (boundarySeparation)
-      for (auto& row : boundarySeparation->separations({&result.solver.x, &result.firstSolver.relaxedX, &result.solver.relaxedX}).rows)
-        withBoundary.push_back(std::move(row));
+    std::vector<LinearConstraint> withBoundary = separations, withCones;
+    if (boundarySeparation) {
+      BoundarySeparationResult found =
+          boundarySeparation->separations({&result.solver.x, &result.firstSolver.relaxedX, &result.solver.relaxedX});
+      for (auto& row : found.rows) withBoundary.push_back(std::move(row));
+      if (!found.coneRows.empty()) withCones = withBoundary;
+      for (auto& row : found.coneRows) withCones.push_back(std::move(row));
+    }
+    if (!withCones.empty() && resolveWith(std::move(withCones), singularRows, fromUnitWeights)) return true;
     if (int(withBoundary.size()) > singularRows) {
       if (resolveWith(std::move(withBoundary), singularRows, fromUnitWeights)) return true;
       ++result.refusedBoundarySeparations;
@@ -563,10 +568,14 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     if (attempts >= options.maxSeparations) return false;
     std::vector<LinearConstraint> separations = collapsedSingularPairs();
     const int singularRows = int(separations.size());
-    std::vector<LinearConstraint> withBoundary = separations;
-    if (boundarySeparation)
-      for (auto& row : boundarySeparation->separations({&result.solver.x, &result.firstSolver.relaxedX, &result.solver.relaxedX}).rows)
-        withBoundary.push_back(std::move(row));
+    std::vector<LinearConstraint> withBoundary = separations, withCones;
+    if (boundarySeparation) {
+      BoundarySeparationResult found =
+          boundarySeparation->separations({&result.solver.x, &result.firstSolver.relaxedX, &result.solver.relaxedX});
+      for (auto& row : found.rows) withBoundary.push_back(std::move(row));
+      if (!found.coneRows.empty()) withCones = withBoundary;
+      for (auto& row : found.coneRows) withCones.push_back(std::move(row));
+    }
     auto attempt = [&](std::vector<LinearConstraint> rows) {
       ++attempts;
       const auto tSetup = Clock::now();
@@ -592,8 +601,11 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     };
     // Boundary rows that contradict the constraints (chains tied through seams and
     // boundary cones in ways the search does not see): tried again with the singular
-    // rows alone.
-    if (int(withBoundary.size()) > singularRows) {
+    // rows alone. Rows moving interior cones off a boundary iso-line go first with all
+    // the others, then the others without them (a cone's offset to the boundary can be
+    // tied through its seams).
+    if (!withCones.empty() && attempt(std::move(withCones))) return true;
+    if (int(withBoundary.size()) > singularRows && attempts < options.maxSeparations) {
       if (attempt(std::move(withBoundary))) return true;
       ++result.refusedBoundarySeparations;
     }

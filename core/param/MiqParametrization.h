@@ -8,6 +8,7 @@
 #include "field/CrossField.h"
 #include "field/SurfaceGeometry.h"
 #include "mesh/MeshTypes.h"
+#include "param/BoundarySeparation.h"
 #include "param/IntegerGridMap.h"
 #include "solve/MixedIntegerSolver.h"
 
@@ -70,6 +71,7 @@ struct MiqOptions {
   // of a thin strip) constrained a grid step apart in the same passes
   // (param/BoundarySeparation.h).
   bool separateBoundaryPieces = true;
+  BoundarySeparationOptions boundarySeparation;
   int stiffeningRounds = 5;   // then: solves with raised weights while triangles are flipped
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
