@@ -125,12 +125,13 @@ TEST(BoundarySeparation, BeetleKeepsEveryBoundaryLoopAt2000) {
 // two sides were kept apart, then an interior cone rounded onto the hole's boundary edge
 // (a seam of the cone ends there): a zero-width sliver between the cone and the hole the
 // extraction cannot build, so the hole merged with the outer boundary (10 of 11 loops).
-// The cone rows keep such cones a grid step inside.
-TEST(BoundarySeparation, BeetleDefaultScheduleKeepsEveryBoundaryLoopAt3000) {
+// The cone rows (opt-in for now) keep such cones a grid step inside.
+TEST(BoundarySeparation, BeetleDefaultScheduleWithConeRowsKeepsEveryBoundaryLoopAt3000) {
   TriMesh mesh = loadTriMesh(quadcage::test::samplePath("beetle.obj")).mesh;
   const FieldStage field = runFieldStage(mesh, {});
   MiqOptions options;
   options.targetFaces = 3000;
+  options.boundarySeparation.separateCones = true;
   ASSERT_EQ(options.separationSchedule, SeparationSchedule::InStiffening);
   const MiqResult map = runMiqStage(mesh, field, options, false);
   const QuadMeshQuality quality = measureQuadMeshQuality(runQuadExtraction(mesh, map.map).quads, &mesh, {});
@@ -153,6 +154,7 @@ TEST(BoundarySeparation, BeetleWholeLoopSearchKeepsTheSmallHoleAt2000) {
   MiqOptions options;
   options.targetFaces = 2000;
   options.boundarySeparation.wholeLoopPerimeter = 12.0;
+  options.boundarySeparation.separateCones = true;
   const MiqResult map = runMiqStage(mesh, field, options, false);
   const QuadMeshQuality quality = measureQuadMeshQuality(runQuadExtraction(mesh, map.map).quads, &mesh, {});
   ASSERT_EQ(quality.referenceTopology.boundaryLoops, 11);

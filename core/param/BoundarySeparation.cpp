@@ -82,7 +82,7 @@ BoundarySeparation::BoundarySeparation(const BoundarySeparationInput& input, con
       auto f = OpenMesh::make_smart(mesh.face_handle(unsigned(queue[q])), mesh);
       for (auto h : f.halfedges()) {
         // An interior cone in a's chart: it can round onto a's iso-line.
-        if (input.singular && (*input.singular)[h.to().idx()] && !h.to().is_boundary()) {
+        if (options.separateCones && input.singular && (*input.singular)[h.to().idx()] && !h.to().is_boundary()) {
           const int cone = 2 * topo.cornerInstance[h.idx()];
           if (std::none_of(cones_.begin() + conesOfA, cones_.end(), [&](const Cone& k) { return k.variable == cone; }))
             cones_.push_back({a, cone, interiorSide[a]});
@@ -128,10 +128,12 @@ bool BoundarySeparation::coneCollapsed(const Cone& cone, const Eigen::VectorXd& 
   const Edge& a = edges_[cone.edge];
   const int c = a.across, along = 1 - c;
   const double offset = x[cone.variable + c] - x[a.from + c];
-  // On the iso-line (a cone outside the boundary is a fold, not a collapse), within the extent.
+  // On the iso-line (a cone outside the boundary is a fold, not a collapse), strictly
+  // inside the edge's extent (a cone on a boundary vertex's point is a collinear
+  // triangle, which the extraction flips away or drops).
   if (offset * cone.side >= options_.minimumStep || std::fabs(offset) >= options_.minimumStep) return false;
-  const double t = x[cone.variable + along];
-  return t >= std::min(x[a.from + along], x[a.to + along]) && t <= std::max(x[a.from + along], x[a.to + along]);
+  const double t = x[cone.variable + along], eps = 1e-9;
+  return t > std::min(x[a.from + along], x[a.to + along]) + eps && t < std::max(x[a.from + along], x[a.to + along]) - eps;
 }
 
 BoundarySeparationResult BoundarySeparation::separations(const BoundarySeparationMaps& maps) {

@@ -39,6 +39,10 @@ struct BoundarySeparationOptions {
   // small hole under the in-stiffening schedule but loses it under PerPass (the other
   // rows move the rounding; see the beetle tests).
   double wholeLoopPerimeter = 0.0;
+  // Interior cones rounded onto a boundary edge get cone rows (see above). Off by default:
+  // on, beetle @3000 keeps all 11 loops (10 off) but camelhead @2000 keeps 3 flips
+  // instead of 1 under the default schedule (worse than PerPass).
+  bool separateCones = false;
   double facing = 0.5;       // b faces a where its offset across a's border is at least this fraction of the distance
   double minimumStep = 0.5;  // facing pieces closer than this (in grid units, along the facing direction) are collapsed
   int maxBallFaces = 4000;   // a ball is cut off beyond this many faces (very fine meshes)
