@@ -211,8 +211,8 @@ int main(int argc, char** argv) {
       }
       std::printf("  cones the map winds by a non-positive angle: %d of %zu\n", wrongWinding, stage.singularVertices.size());
       const MapUntangleResult& u = mapStage.repair.untangle;
-      std::printf("  untangler: %d -> %d folds, %d rounds, %d eps updates, %d Newton steps, %d movable vertices, %.3f s\n",
-                  u.flippedBefore, u.flippedAfter, u.rounds, u.outerIterations, u.newtonSteps, u.movableVertices, u.seconds);
+      std::printf("  untangler: %d -> %d folds, %d rounds, %d eps updates, %d Newton steps, %d movable vertices, %d groups undone for a changed turning, %.3f s\n",
+                  u.flippedBefore, u.flippedAfter, u.rounds, u.outerIterations, u.newtonSteps, u.movableVertices, u.rejectedTurning, u.seconds);
       std::printf("  energy %.15g before stiffening, %.15g after; seamless %.2g, integer %.2g\n",
                   map.energyBeforeStiffening, map.energy, quality.seamlessResidual, quality.integerResidual);
     }

@@ -142,6 +142,9 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       auto t3 = Clock::now();
       LocalParamOptions param = options.param;
       param.miq.featureEdges = withLineEdges(param.miq.featureEdges, next.constraints);
+      // The untangler checks the map's turning at the region's cones against these.
+      if (result.field.solve.indices.index4.size() == mesh.n_vertices())
+        param.repair.vertexIndex4 = result.field.solve.indices.index4;
       result.param = computeLocalParametrization(mesh, geometry, region, next.field, next.cut, next.singularVertices,
                                                  state.combed, state.map, param);
       next.combed = std::move(result.param.combed);

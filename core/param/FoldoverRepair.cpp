@@ -104,6 +104,7 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
   if (options.untangle) {
     MapUntangleOptions untangler = options.untangler;
     untangler.alignedEdges = options.alignedEdges;
+    untangler.vertexIndex4 = options.vertexIndex4;
     result.untangle = untangleMap(mesh, map, fixedVertices, untangler);
     flipped = flippedFaces();
     result.flippedAfter = static_cast<int>(flipped.size());

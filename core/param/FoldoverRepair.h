@@ -24,6 +24,8 @@ struct FoldoverRepairOptions {
   int kernelSweeps = 20;  // then: sweeps moving vertices of flipped faces into their link's kernel
   // Per edge: must stay on its iso-line (sharp features); boundary edges always do.
   std::vector<char> alignedEdges;
+  // Per vertex: 4 x the field's index, for the untangler (empty: unknown).
+  std::vector<int> vertexIndex4;
 };
 
 struct FoldoverRepairResult {

@@ -177,21 +177,40 @@ MapUntangleResult untangleMap(const TriMesh& mesh, IntegerGridMap& map, const st
       const int folds = problem.foldedTriangles(map);
       if (problem.empty() || folds == 0) continue;
       const auto before = problem.corners(map);
-      // While eps is large a neighbour can pass over a fixed vertex, which changes the
-      // map's index there by a full turn (a cone of index -1/2, 3 pi, unfolded as one of
-      // +1/2, pi): the result must keep every fixed vertex's turning.
-      const std::vector<int> fixedHere = problem.fixedVertices(mesh);
+      // While eps is large a neighbour can pass over a vertex, which changes the map's
+      // turning there by a full turn: a cone of index -1/2 (3 pi) unfolded as one of
+      // +1/2 (pi), or a regular vertex covered twice, both without a fold. The caller's
+      // fixed vertices (singularities) end unfolded with the turning of their field index
+      // when it is known, else keep their turning unless it was not positive (a cone the
+      // map winds the wrong way, which only such a pass unfolds); any other vertex whose faces
+      // end unfolded must turn once (2 pi) unless it is on the boundary.
+      std::vector<int> touched = problem.fixedVertices(mesh);
+      for (const MovableVertex& mv : problem.movable()) touched.push_back(mv.v.idx());
       std::vector<double> turning;
-      for (int v : fixedHere) turning.push_back(cornerAngleSum(map, OpenMesh::make_smart(mesh.vertex_handle(v), mesh)));
+      for (int v : touched) turning.push_back(cornerAngleSum(map, OpenMesh::make_smart(mesh.vertex_handle(v), mesh)));
       const SolveCounts counts = untangleRegion(problem, map, options);
       result.outerIterations += counts.outer;
       result.newtonSteps += counts.newton;
+      auto unfoldedAt = [&](OpenMesh::SmartVertexHandle v) {
+        for (auto f : v.faces())
+          if (folded(mesh, map, f)) return false;
+        return true;
+      };
       bool keepsTurning = true;
-      for (size_t k = 0; k < fixedHere.size() && keepsTurning; ++k)
-        keepsTurning = std::abs(cornerAngleSum(map, OpenMesh::make_smart(mesh.vertex_handle(fixedHere[k]), mesh)) - turning[k]) < M_PI;
-      // A free interior vertex is regular: one full turn (a double cover has no folds).
-      for (const MovableVertex& mv : problem.movable())
-        if (keepsTurning && !mv.fan.open) keepsTurning = std::abs(cornerAngleSum(map, mv.v) - 2 * M_PI) < M_PI;
+      for (size_t k = 0; k < touched.size() && keepsTurning; ++k) {
+        auto v = OpenMesh::make_smart(mesh.vertex_handle(touched[k]), mesh);
+        const double after = cornerAngleSum(map, v);
+        const bool known = !options.vertexIndex4.empty() && !v.is_boundary();
+        if (pinned[v.idx()] && known && unfoldedAt(v)) {
+          // The turning of the field's index there: (4 - index4) quarter turns.
+          keepsTurning = std::abs(after - (4 - options.vertexIndex4[v.idx()]) * M_PI_2) < M_PI_4;
+        } else if (pinned[v.idx()]) {
+          // Unchanged, or (from a turning no unfolded map has) the first positive one.
+          keepsTurning = std::abs(after - turning[k]) < M_PI || (turning[k] < M_PI / 4 && after > 0 && after < 2.5 * M_PI);
+        } else if (!v.is_boundary() && unfoldedAt(v)) {
+          keepsTurning = std::abs(after - 2 * M_PI) < M_PI;
+        }
+      }
       if (!keepsTurning) ++result.rejectedTurning;
       if (!keepsTurning || problem.foldedTriangles(map) >= folds)
         UntangleProblem::restore(map, before);  // no better: exactly as it was

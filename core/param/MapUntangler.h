@@ -23,6 +23,9 @@ struct MapUntangleOptions {
   int patience = 3;          // eps updates without fewer folds before giving up on a group
   double theta = 1.0 / 128;  // weight of the area term (the rest: shape)
   std::vector<char> alignedEdges;  // per edge: sharp features that keep their iso-line
+  // Per vertex: 4 x the field's index (empty: unknown). A fixed interior vertex left
+  // unfolded must turn by (4 - index4) quarter turns, as its cone in the cage has.
+  std::vector<int> vertexIndex4;
 };
 
 struct MapUntangleResult {

@@ -53,6 +53,8 @@ MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions op
     // Singularities stay; vertices on feature iso-lines slide along them.
     FoldoverRepairOptions repairOptions = repair;
     if (repairOptions.alignedEdges.empty()) repairOptions.alignedEdges = options.featureEdges;
+    if (repairOptions.vertexIndex4.empty() && stage.field.indices.index4.size() == mesh.n_vertices())
+      repairOptions.vertexIndex4 = stage.field.indices.index4;
     result.repair = repairFoldovers(mesh, result.miq.map, stage.singularVertices, repairOptions);
     result.miq.flipped = result.repair.flippedAfter;
   }
