@@ -236,54 +236,52 @@ TEST(MapUntangler, UntanglesAFoldedGridPatchAndKeepsGridPoints) {
   }
 }
 
-TEST(MapUntangler, UntanglesFoldsAroundAConeAndKeepsSeamsAndIntegers) {
-  SampleMap s = sampleMap("spot.obj", 300);
-  ASSERT_FALSE(s.singular.empty());
-  // A cone whose map turns positively around it (a cone the map winds the wrong way,
-  // angle sum <= 0, cannot be unfolded by moving vertices) and with no fold nearby.
-  auto angleSum = [&](OpenMesh::SmartVertexHandle v) {
-    double total = 0;
-    for (auto h : v.outgoing_halfedges()) {
-      if (h.is_boundary()) continue;
-      const Uv& a = s.map.cornerUv[h.prev().idx()];
-      const Uv& b = s.map.cornerUv[h.idx()];
-      const Uv& c = s.map.cornerUv[h.next().idx()];
-      const double x1 = b[0] - a[0], y1 = b[1] - a[1], x2 = c[0] - a[0], y2 = c[1] - a[1];
-      total += std::atan2(x1 * y2 - y1 * x2, x1 * x2 + y1 * y2);
-    }
-    return total;
-  };
-  auto foldNear = [&](OpenMesh::SmartVertexHandle v) {
-    for (auto w : v.vertices())
-      for (auto f : w.faces())
-        if (faceHasArea(s.mesh, f) && !(cornerSignedArea(s.map, f) > 0)) return true;
-    return false;
-  };
-  OpenMesh::SmartVertexHandle coneVertex;
+namespace {
+
+bool foldNear(const SampleMap& s, OpenMesh::SmartVertexHandle v) {
+  for (auto w : v.vertices())
+    for (auto f : w.faces())
+      if (faceHasArea(s.mesh, f) && !(cornerSignedArea(s.map, f) > 0)) return true;
+  return false;
+}
+
+// Spot's map with two movable neighbours of a cone thrown: across the cone (so the map
+// turns around it by another multiple of 2 pi), or over one of their other neighbours
+// away from the cone. The cone is one the map turns around positively (a cone it winds
+// the wrong way cannot be unfolded by moving vertices), with no fold nearby.
+struct ThrownCone {
+  SampleMap s;
+  IntegerGridMap original;  // before the throw
+  OpenMesh::SmartVertexHandle cone;
+  int foldsBefore = 0, foldsThrown = 0;
+};
+
+ThrownCone throwNextToACone(bool acrossTheCone) {
+  ThrownCone t;
+  t.s = sampleMap("spot.obj", 300);
+  SampleMap& s = t.s;
   for (int c : s.singular) {
     auto v = OpenMesh::make_smart(s.mesh.vertex_handle(c), s.mesh);
-    if (!v.is_boundary() && angleSum(v) > 1.0 && !foldNear(v)) {
-      coneVertex = v;
+    if (!v.is_boundary() && cornerAngleSum(s.map, v) > 1.0 && !foldNear(s, v)) {
+      t.cone = v;
       break;
     }
   }
-  ASSERT_TRUE(coneVertex.is_valid());
-  const int foldsBefore = folds(s.mesh, s.map);
-  // Throw two movable neighbours of the cone over one of their other neighbours, away
-  // from the cone (in the thrown vertex's own chart), so no vertex passes over the cone.
-  const IntegerGridMap original = s.map;
+  if (!t.cone.is_valid()) return t;
+  t.foldsBefore = folds(s.mesh, s.map);
+  t.original = s.map;
   std::vector<char> singular(s.mesh.n_vertices(), 0);
   for (int v : s.singular) singular[v] = 1;
   int thrown = 0;
-  for (auto w : coneVertex.vertices()) {
-    if (singular[w.idx()]) continue;
+  for (auto w : t.cone.vertices()) {
     MovableVertex mv;
-    if (!makeMovableVertex(s.mesh, s.map, w, {}, mv)) continue;
+    if (singular[w.idx()] || !makeMovableVertex(s.mesh, s.map, w, {}, mv)) continue;
     for (size_t k = 0; k < mv.fan.out.size(); ++k) {
-      if (mv.fan.out[k].to() == coneVertex || singular[mv.fan.out[k].to().idx()]) continue;
+      auto over = mv.fan.out[k].to();
       bool nextToCone = false;
-      for (auto u : mv.fan.out[k].to().vertices()) nextToCone = nextToCone || u == coneVertex;
-      if (nextToCone) continue;
+      for (auto u : over.vertices()) nextToCone = nextToCone || u == t.cone;
+      if (acrossTheCone ? over != t.cone : (over == t.cone || singular[over.idx()] || nextToCone)) continue;
+      // `over`'s corner in w's reference chart; w goes 0.6 of the way beyond it.
       const Uv c = mv.fan.fromReference[k].inverse().apply(s.map.cornerUv[mv.fan.out[k].idx()]);
       const Uv p = referencePoint(s.map, mv.fan);
       placeVertex(s.map, mv.fan, {c[0] + 0.6 * (c[0] - p[0]), c[1] + 0.6 * (c[1] - p[1])});
@@ -292,94 +290,48 @@ TEST(MapUntangler, UntanglesFoldsAroundAConeAndKeepsSeamsAndIntegers) {
     }
     if (thrown == 2) break;
   }
-  ASSERT_EQ(thrown, 2);
-  ASSERT_TRUE(foldNear(coneVertex));
-  const int before = folds(s.mesh, s.map);
-  ASSERT_GT(before, foldsBefore);
-  MapUntangleResult r = untangleMap(s.mesh, s.map, s.singular);
-  EXPECT_EQ(r.flippedBefore, before);
-  EXPECT_LE(r.flippedAfter, foldsBefore);
-  EXPECT_FALSE(foldNear(coneVertex));
-  MapQuality q = measureMapQuality(s.mesh, s.map, s.singular);
+  t.foldsThrown = thrown == 2 ? folds(s.mesh, s.map) : 0;
+  return t;
+}
+
+}  // namespace
+
+TEST(MapUntangler, UntanglesFoldsAroundAConeAndKeepsSeamsAndIntegers) {
+  ThrownCone t = throwNextToACone(false);
+  ASSERT_TRUE(t.cone.is_valid());
+  ASSERT_GT(t.foldsThrown, t.foldsBefore);
+  ASSERT_TRUE(foldNear(t.s, t.cone));
+  MapUntangleResult r = untangleMap(t.s.mesh, t.s.map, t.s.singular);
+  EXPECT_EQ(r.flippedBefore, t.foldsThrown);
+  EXPECT_LE(r.flippedAfter, t.foldsBefore);
+  EXPECT_FALSE(foldNear(t.s, t.cone));
+  MapQuality q = measureMapQuality(t.s.mesh, t.s.map, t.s.singular);
   EXPECT_LE(q.seamlessResidual, 1e-9);
   EXPECT_LE(q.integerResidual, 1e-9);
-  // Singular corners are exactly where they were.
-  for (int v : s.singular)
-    for (auto h : OpenMesh::make_smart(s.mesh.vertex_handle(v), s.mesh).incoming_halfedges())
+  for (int v : t.s.singular)  // singular corners are exactly where they were
+    for (auto h : OpenMesh::make_smart(t.s.mesh.vertex_handle(v), t.s.mesh).incoming_halfedges())
       if (!h.is_boundary()) {
-        EXPECT_EQ(s.map.cornerUv[h.idx()], original.cornerUv[h.idx()]);
+        EXPECT_EQ(t.s.map.cornerUv[h.idx()], t.original.cornerUv[h.idx()]);
       }
 }
 
 TEST(MapUntangler, NeverChangesTheTurningAroundAFixedCone) {
-  SampleMap s = sampleMap("spot.obj", 300);
-  ASSERT_FALSE(s.singular.empty());
-  // A cone whose map turns positively around it (a cone the map winds the wrong way,
-  // angle sum <= 0, cannot be unfolded by moving vertices) and with no fold nearby.
-  auto angleSum = [&](OpenMesh::SmartVertexHandle v) {
-    double total = 0;
-    for (auto h : v.outgoing_halfedges()) {
-      if (h.is_boundary()) continue;
-      const Uv& a = s.map.cornerUv[h.prev().idx()];
-      const Uv& b = s.map.cornerUv[h.idx()];
-      const Uv& c = s.map.cornerUv[h.next().idx()];
-      const double x1 = b[0] - a[0], y1 = b[1] - a[1], x2 = c[0] - a[0], y2 = c[1] - a[1];
-      total += std::atan2(x1 * y2 - y1 * x2, x1 * x2 + y1 * y2);
-    }
-    return total;
-  };
-  auto foldNear = [&](OpenMesh::SmartVertexHandle v) {
-    for (auto w : v.vertices())
-      for (auto f : w.faces())
-        if (faceHasArea(s.mesh, f) && !(cornerSignedArea(s.map, f) > 0)) return true;
-    return false;
-  };
-  OpenMesh::SmartVertexHandle coneVertex;
-  for (int c : s.singular) {
-    auto v = OpenMesh::make_smart(s.mesh.vertex_handle(c), s.mesh);
-    if (!v.is_boundary() && angleSum(v) > 1.0 && !foldNear(v)) {
-      coneVertex = v;
-      break;
-    }
-  }
-  ASSERT_TRUE(coneVertex.is_valid());
-  const int foldsBefore = folds(s.mesh, s.map);
-  // Throw two movable neighbours of the cone across it (in the neighbour's own chart):
-  // the map now turns around the cone by a different multiple of 2 pi. Unfolding it by
-  // moving vertices would keep that wrong turning (a cone of another index) or pass a
-  // vertex over the cone; the untangler does neither and leaves those folds.
-  const IntegerGridMap original = s.map;
-  std::vector<char> singular(s.mesh.n_vertices(), 0);
-  for (int v : s.singular) singular[v] = 1;
-  int thrown = 0;
-  for (auto w : coneVertex.vertices()) {
-    if (singular[w.idx()]) continue;
-    MovableVertex mv;
-    if (!makeMovableVertex(s.mesh, s.map, w, {}, mv)) continue;
-    for (size_t k = 0; k < mv.fan.out.size(); ++k) {
-      if (mv.fan.out[k].to() != coneVertex) continue;
-      const Uv c = mv.fan.fromReference[k].inverse().apply(s.map.cornerUv[mv.fan.out[k].idx()]);
-      const Uv p = referencePoint(s.map, mv.fan);
-      placeVertex(s.map, mv.fan, {c[0] + 0.6 * (c[0] - p[0]), c[1] + 0.6 * (c[1] - p[1])});
-      ++thrown;
-      break;
-    }
-    if (thrown == 2) break;
-  }
-  ASSERT_EQ(thrown, 2);
-  ASSERT_TRUE(foldNear(coneVertex));
-  const int before = folds(s.mesh, s.map);
-  ASSERT_GT(before, foldsBefore);
-  const double turning = cornerAngleSum(s.map, coneVertex);
-  const IntegerGridMap thrownMap = s.map;
-  MapUntangleResult r = untangleMap(s.mesh, s.map, s.singular);
+  // Thrown across the cone: unfolding it by moving vertices would keep the wrong
+  // turning (a cone of another index) or pass a vertex over the cone; the untangler
+  // does neither and leaves those folds exactly as they are.
+  ThrownCone t = throwNextToACone(true);
+  ASSERT_TRUE(t.cone.is_valid());
+  ASSERT_GT(t.foldsThrown, t.foldsBefore);
+  const double turning = cornerAngleSum(t.s.map, t.cone);
+  const IntegerGridMap thrownMap = t.s.map;
+  MapUntangleResult r = untangleMap(t.s.mesh, t.s.map, t.s.singular);
   EXPECT_GE(r.rejectedTurning, 1);
-  EXPECT_TRUE(foldNear(coneVertex));
-  EXPECT_NEAR(cornerAngleSum(s.map, coneVertex), turning, 1e-9);
-  for (auto w : coneVertex.vertices())
+  EXPECT_TRUE(foldNear(t.s, t.cone));
+  EXPECT_NEAR(cornerAngleSum(t.s.map, t.cone), turning, 1e-9);
+  for (auto w : t.cone.vertices())
     for (auto h : w.incoming_halfedges())
       if (!h.is_boundary()) {
-        EXPECT_EQ(s.map.cornerUv[h.idx()], thrownMap.cornerUv[h.idx()]);
+        EXPECT_EQ(t.s.map.cornerUv[h.idx()], thrownMap.cornerUv[h.idx()]);
       }
 }
 

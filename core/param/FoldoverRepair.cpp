@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "mesh/FaceRings.h"
 #include "param/VertexFan.h"
 
 namespace quadcage {
@@ -125,20 +126,7 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
   for (int round = 0; round < options.growthRounds && !flipped.empty(); ++round) {
     ++result.rounds;
     // Region: the flipped faces grown by round + 2 rings of faces.
-    std::vector<char> inRegion(mesh.n_faces(), 0);
-    std::vector<int> front = flipped;
-    for (int f : front) inRegion[f] = 1;
-    for (int ring = 0; ring < round + 2; ++ring) {
-      std::vector<int> next;
-      for (int fi : front)
-        for (auto v : OpenMesh::make_smart(mesh.face_handle(fi), mesh).vertices())
-          for (auto g : v.faces())
-            if (!inRegion[g.idx()]) {
-              inRegion[g.idx()] = 1;
-              next.push_back(g.idx());
-            }
-      front.swap(next);
-    }
+    const std::vector<char> inRegion = facesWithinVertexRings(mesh, flipped, round + 2);
     std::vector<MovableVertex> free;
     for (auto v : mesh.vertices()) {
       if (pinned[v.idx()]) continue;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "mesh/FaceRings.h"
 #include "param/UntangleEnergy.h"
 #include "param/UntangleProblem.h"
 #include "param/VertexFan.h"
@@ -144,24 +145,10 @@ MapUntangleResult untangleMap(const TriMesh& mesh, IntegerGridMap& map, const st
   for (int round = 0; round < options.growthRounds && result.flippedAfter > 0; ++round, rings *= 2) {
     ++result.rounds;
     // Region: the folded faces grown by `rings` vertex rings.
-    std::vector<char> inRegion(mesh.n_faces(), 0);
-    std::vector<int> front;
+    std::vector<int> foldedFaces;
     for (auto f : mesh.faces())
-      if (folded(mesh, map, f)) {
-        inRegion[f.idx()] = 1;
-        front.push_back(f.idx());
-      }
-    for (int ring = 0; ring < rings && !front.empty(); ++ring) {
-      std::vector<int> next;
-      for (int fi : front)
-        for (auto v : OpenMesh::make_smart(mesh.face_handle(fi), mesh).vertices())
-          for (auto g : v.faces())
-            if (!inRegion[g.idx()]) {
-              inRegion[g.idx()] = 1;
-              next.push_back(g.idx());
-            }
-      front.swap(next);
-    }
+      if (folded(mesh, map, f)) foldedFaces.push_back(f.idx());
+    const std::vector<char> inRegion = facesWithinVertexRings(mesh, foldedFaces, rings);
     std::vector<MovableVertex> movable;
     for (auto v : mesh.vertices()) {
       if (pinned[v.idx()]) continue;
