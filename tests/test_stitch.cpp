@@ -32,7 +32,7 @@ struct Fixture {
 };
 
 Fixture setup(TriMesh mesh, int targetFaces, SeparationSchedule schedule = MiqOptions{}.separationSchedule,
-              bool untangle = true) {
+              bool untangle = true, MapSizeOptions size = {}) {
   Fixture s;
   s.mesh = std::move(mesh);
   s.stage = runFieldStage(s.mesh, {});
@@ -40,7 +40,7 @@ Fixture setup(TriMesh mesh, int targetFaces, SeparationSchedule schedule = MiqOp
   s.miq.separationSchedule = schedule;
   FoldoverRepairOptions repair;
   repair.untangle = untangle;
-  MapStage map = runMapStage(s.mesh, s.stage, s.miq, false, repair);
+  MapStage map = runMapStage(s.mesh, s.stage, s.miq, false, repair, size);
   s.state = makeLocalState(s.stage, map);
   QuadExtractionStage quads = runQuadExtraction(s.mesh, s.state.map);
   s.state.nonQuadFaces = quads.report.stats.nonQuads;
@@ -49,8 +49,8 @@ Fixture setup(TriMesh mesh, int targetFaces, SeparationSchedule schedule = MiqOp
   return s;
 }
 Fixture setup(const char* name, int targetFaces, SeparationSchedule schedule = MiqOptions{}.separationSchedule,
-              bool untangle = true) {
-  return setup(loadTriMesh(quadcage::test::samplePath(name)).mesh, targetFaces, schedule, untangle);
+              bool untangle = true, MapSizeOptions size = {}) {
+  return setup(loadTriMesh(quadcage::test::samplePath(name)).mesh, targetFaces, schedule, untangle, size);
 }
 
 double scaleOf(const PolyMesh& m) {
@@ -233,8 +233,12 @@ TEST(Stitch, NearOldDefectsFallsBackToTheGlobalResult) {
   // The global cage must have defects: the schedule pinned to PerPass, whose camelhead
   // @1000 cage has them (InStiffening's, the default, is clean since commit
   // "SeparationSchedule::InStiffening").
-  // Without the Newton untangler (param/MapUntangler.h), which leaves a clean cage here.
-  Fixture s = setup("camelhead.obj", 1000, SeparationSchedule::PerPass, false);
+  // Without the Newton untangler (param/MapUntangler.h), which leaves a clean cage here,
+  // and at the first map's size: its area misses 1000 by more than 10%, and the second
+  // solve (param/MapSize.h) at a smaller edge length gives a clean cage too.
+  MapSizeOptions firstMap;
+  firstMap.tolerance = 0;
+  Fixture s = setup("camelhead.obj", 1000, SeparationSchedule::PerPass, false, firstMap);
   ASSERT_FALSE(s.cage.clean);
   int boundaryFace = -1;
   for (auto f : s.mesh.faces())

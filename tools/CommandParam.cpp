@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "CagePipeline.h"
+#include "MapSizeReport.h"
 #include "Commands.h"
 #include "mesh/MeshIO.h"
 #include "param/MapIO.h"
@@ -51,6 +52,7 @@ int runParam(const ParamOptions& o) {
                     {"largest_edge_factor", cage.sizing.largestEdgeFactor}}},
       {"flipped_before_stiffening", map.flippedBeforeStiffening},
       {"separated_singular_pairs", map.separatedSingularPairs},
+      {"size", toJson(cage.map.size)},
       {"degenerate", quality.degenerate},
       {"stiffening_rounds", map.stiffeningRoundsUsed},
       {"seamless_residual", quality.seamlessResidual},

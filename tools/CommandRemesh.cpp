@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "CagePipeline.h"
+#include "MapSizeReport.h"
 #include "Commands.h"
 #include "io/AtomicFile.h"
 #include "mesh/MeshIO.h"
@@ -208,6 +209,7 @@ int runRemesh(const RemeshOptions& o) {
                {"singularities_before_cancellation", stage.cancellation.singularitiesBefore},
                {"flipped_before_stiffening", map.flippedBeforeStiffening},
                {"separated_singular_pairs", map.separatedSingularPairs},
+               {"size", toJson(mapStage.size)},
                {"separated_boundary_pieces", map.separatedBoundaryPieces},
                {"flipped_before_repair", mapStage.repair.flippedBefore},
                {"repair_rounds", mapStage.repair.rounds},

@@ -1,6 +1,7 @@
 #include "session/Pipeline.h"
 
 #include <chrono>
+#include <cmath>
 
 namespace quadcage {
 
@@ -42,10 +43,11 @@ PairCancellationResult cancelCloseSingularPairs(const TriMesh& mesh, FieldStage&
   return stage.cancellation;
 }
 
-MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features,
-                     const FoldoverRepairOptions& repair) {
-  if (features && options.featureEdges.empty()) options.featureEdges = stage.constraints.featureEdge;
-  if (!features) options.featureEdges.clear();
+namespace {
+
+// The map, then the fold repair of what the stiffening left flipped.
+MapStage solveMapStage(const TriMesh& mesh, const FieldStage& stage, const MiqOptions& options,
+                       const FoldoverRepairOptions& repair) {
   MapStage result;
   result.miq = computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut, stage.singularVertices,
                                          options);
@@ -58,6 +60,36 @@ MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions op
     result.repair = repairFoldovers(mesh, result.miq.map, stage.singularVertices, repairOptions);
     result.miq.flipped = result.repair.flippedAfter;
   }
+  return result;
+}
+
+}  // namespace
+
+MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features,
+                     const FoldoverRepairOptions& repair, const MapSizeOptions& size) {
+  if (features && options.featureEdges.empty()) options.featureEdges = stage.constraints.featureEdge;
+  if (!features) options.featureEdges.clear();
+  MapStage result = solveMapStage(mesh, stage, options, repair);
+  MapSizeCorrection correction;
+  correction.requestedArea = requestedMapArea(stage.geometry, options);
+  correction.firstArea = mapAreaInCells(mesh, result.miq.map);
+  correction.firstEdgeLength = result.miq.edgeLength;
+  if (mapSizeMisses(correction.firstArea, correction.requestedArea, size)) {
+    // The area scales with 1/h^2 up to the rounding: one more solve at the edge length
+    // that moves the first map's area onto the request.
+    const auto t = Clock::now();
+    MiqOptions corrected = options;
+    corrected.edgeLength = edgeLengthForArea(result.miq.edgeLength, correction.firstArea, correction.requestedArea);
+    MapStage second = solveMapStage(mesh, stage, corrected, repair);
+    correction.solved = true;
+    correction.correctedArea = mapAreaInCells(mesh, second.miq.map);
+    correction.correctedEdgeLength = second.miq.edgeLength;
+    correction.kept = std::fabs(correction.correctedArea - correction.requestedArea) <
+                      std::fabs(correction.firstArea - correction.requestedArea);
+    correction.seconds = since(t);
+    if (correction.kept) result = std::move(second);
+  }
+  result.size = correction;
   return result;
 }
 

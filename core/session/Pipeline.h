@@ -10,6 +10,7 @@
 #include "field/SurfaceGeometry.h"
 #include "mesh/MeshTypes.h"
 #include "param/FoldoverRepair.h"
+#include "param/MapSize.h"
 #include "param/MiqParametrization.h"
 
 namespace quadcage {
@@ -41,12 +42,16 @@ PairCancellationResult cancelCloseSingularPairs(const TriMesh& mesh, FieldStage&
 // MIQ map on top of a field stage; with options.featureEdges empty and `features`
 // set, the stage's detected feature edges are used. Triangles the stiffening left
 // flipped are then untangled locally (the map's `flipped` counts what remains).
+// When the map's area misses the request by more than size.tolerance, the map is solved
+// once more at a corrected edge length and the one closer to the request is kept
+// (param/MapSize.h); `size` says what was done.
 struct MapStage {
   MiqResult miq;
   FoldoverRepairResult repair;
+  MapSizeCorrection size;
 };
 MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features,
-                     const FoldoverRepairOptions& repair = {});
+                     const FoldoverRepairOptions& repair = {}, const MapSizeOptions& size = {});
 MiqResult runMiqStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions options, bool features);
 
 }  // namespace quadcage
