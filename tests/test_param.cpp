@@ -64,11 +64,16 @@ INSTANTIATE_TEST_SUITE_P(Samples, SampleMap,
                          ::testing::Values(SampleExpectation{"bob_small.obj", 0}, SampleExpectation{"torus.obj", 0},
                                            SampleExpectation{"kitten.obj", 0}, SampleExpectation{"spot.obj", 0},
                                            SampleExpectation{"fandisk.obj", 0},
-                                           // Stiffening leaves a few flips next to close singularity pairs
-                                           // (fertility: 2) and at camelhead's boundary kinks (18 + 1
-                                           // degenerate of 22704 faces on this machine):
-                                           SampleExpectation{"fertility.obj", 3},
-                                           SampleExpectation{"camelhead.obj", 30}),
+                                           // After the fold repair (runMapStage: the Newton untangler,
+                                           // param/MapUntangler.h) and at the corrected size
+                                           // (param/MapSize.h: camelhead's first map is 14% small):
+                                           SampleExpectation{"fertility.obj", 0},
+                                           SampleExpectation{"camelhead.obj", 0},
+                                           // Beetle's small holes: sides and interior cones that round
+                                           // onto one iso-line leave zero-width slivers (degenerate) and
+                                           // folds beside them that no vertex move undoes (20 flipped +
+                                           // 51 degenerate of 38.7k faces; issue 5's note).
+                                           SampleExpectation{"beetle.obj", 75}),
                          [](const auto& info) {
                            std::string name = info.param.file;
                            return name.substr(0, name.find('.'));
