@@ -11,6 +11,7 @@
 #include "Commands.h"
 #include "mesh/MeshIO.h"
 #include "param/MapIO.h"
+#include "quality/ConeTurning.h"
 #include "quality/MapQuality.h"
 #include "session/Pipeline.h"
 
@@ -52,6 +53,7 @@ int runParam(const ParamOptions& o) {
                     {"largest_edge_factor", cage.sizing.largestEdgeFactor}}},
       {"flipped_before_stiffening", map.flippedBeforeStiffening},
       {"separated_singular_pairs", map.separatedSingularPairs},
+      {"wrong_turning_cones", measureConeTurning(load.mesh, map.map, stage.singularVertices, stage.field.indices.index4).wrongTurning.size()},
       {"size", toJson(cage.map.size)},
       {"degenerate", quality.degenerate},
       {"stiffening_rounds", map.stiffeningRoundsUsed},

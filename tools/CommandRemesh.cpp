@@ -13,6 +13,7 @@
 #include "Commands.h"
 #include "io/AtomicFile.h"
 #include "mesh/MeshIO.h"
+#include "quality/ConeTurning.h"
 #include "quality/MapQuality.h"
 #include "quality/QuadMeshQuality.h"
 #include "session/Pipeline.h"
@@ -209,6 +210,7 @@ int runRemesh(const RemeshOptions& o) {
                {"singularities_before_cancellation", stage.cancellation.singularitiesBefore},
                {"flipped_before_stiffening", map.flippedBeforeStiffening},
                {"separated_singular_pairs", map.separatedSingularPairs},
+               {"wrong_turning_cones", measureConeTurning(load.mesh, map.map, stage.singularVertices, stage.field.indices.index4).wrongTurning.size()},
                {"size", toJson(mapStage.size)},
                {"separated_boundary_pieces", map.separatedBoundaryPieces},
                {"flipped_before_repair", mapStage.repair.flippedBefore},
