@@ -1,6 +1,6 @@
 // quadcage edit SESSION --move-singularity A B | --merge V1,V2,... [--at V] |
 // --split V [--to A,B] | --delete-pair A B | --pin | --unpin | --feature-line LINE.json
-// [--hard] [--free-singularities]: one operation on a saved session (issue 9): on its singularities, each a
+// [--hard] [--free-singularities] [--loop-placements circle,spread,...]: one operation on a saved session (issue 9): on its singularities, each a
 // local remeshing operation with index targets (edit/SingularityEdit.h), or a drawn
 // feature line (comb/FeatureLine.h), that validates, grows and retries, or rolls back. A vertex is an id or a point "x,y,z" snapped to the nearest mesh vertex (in a
 // list, points are separated by ';'). Every input is read and checked before any
@@ -36,7 +36,7 @@ struct EditOptions {
   std::vector<std::string> move, deletePair;
   std::string merge, at, split, to;
   bool pin = false, unpin = false;
-  std::string featureLine;
+  std::string featureLine, loopPlacements;
   bool hard = false, clear = false, freeSingularities = false;
   double radius = 0;
   bool json = false, quiet = false;
@@ -197,6 +197,11 @@ Outcome runFeatureLineEdit(Session& session, const EditOptions& o, const Stroke&
   options.radius = o.radius > 0 ? o.radius : line.radius;
   options.keepConstraints = !o.clear;
   options.keepSingularities = !o.freeSingularities;
+  if (!o.loopPlacements.empty()) {
+    std::string why;
+    if (!parseLoopPlacements(o.loopPlacements, options.loopPlacements, why))
+      throw std::invalid_argument("--loop-placements " + o.loopPlacements + ": " + why);
+  }
   FeatureLineResult r = applyFeatureLine(session, path, options);
   Outcome out;
   out.kind = EditKind::FeatureLine;
@@ -214,8 +219,11 @@ Outcome runFeatureLineEdit(Session& session, const EditOptions& o, const Stroke&
                  {"line_residual", r.remesh.validation.lineResidual},
                  {"line_edges", session.state.constraints.lineEdges()},
                  {"feature_line_constraints", session.state.constraints.count(ConstraintSource::FeatureLine)}};
+  nlohmann::json allowed = nlohmann::json::array();
+  for (LoopPlacement p : options.loopPlacements) allowed.push_back(toString(p));
   if (r.loop)
-    out.details["loop"] = {{"index", quarterIndexString(r.loopIndex4)},
+    out.details["loop"] = {{"placements_allowed", allowed},
+                           {"index", quarterIndexString(r.loopIndex4)},
                            {"singularities", r.loopSingularities},
                            {"singularity_index4", r.loopSingularIndex4},
                            {"placement", r.loopPlacement},
@@ -239,6 +247,14 @@ int runEdit(const EditOptions& o) {
   if (o.hard && o.featureLine.empty()) throw std::invalid_argument("--hard goes with --feature-line");
   if (o.clear && o.featureLine.empty()) throw std::invalid_argument("--clear goes with --feature-line");
   if (o.freeSingularities && o.featureLine.empty()) throw std::invalid_argument("--free-singularities goes with --feature-line");
+  if (!o.loopPlacements.empty() && (o.featureLine.empty() || !o.hard))
+    throw std::invalid_argument("--loop-placements goes with --feature-line --hard");
+  if (!o.loopPlacements.empty()) {  // checked before the heavy load
+    std::vector<LoopPlacement> placements;
+    std::string why;
+    if (!parseLoopPlacements(o.loopPlacements, placements, why))
+      throw std::invalid_argument("--loop-placements " + o.loopPlacements + ": " + why);
+  }
   if (!o.at.empty() && o.merge.empty()) throw std::invalid_argument("--at goes with --merge");
   if (!o.to.empty() && o.split.empty()) throw std::invalid_argument("--to goes with --split");
   if (!o.exportPath.empty() && !isSupportedMeshExtension(o.exportPath))
@@ -309,6 +325,10 @@ void addEditCommand(CLI::App& app, RunFunction& run) {
   cmd->add_flag("--free-singularities", o->freeSingularities,
                 "--feature-line: the line may move or cancel any singularity of its region (default: only those within one "
                 "target edge of it)");
+  cmd->add_option("--loop-placements", o->loopPlacements,
+                  "--feature-line --hard, a loop: where its interior's singularities may go, tried in this order "
+                  "(circle, spread, merged, inset; default circle,spread,inset: merged puts valence-2 or valence-6 "
+                  "vertices in the cage)");
   std::vector<CLI::Option*> ops = {move, merge, split, pair, pin, unpin, line};
   for (CLI::Option* a : ops)
     for (CLI::Option* b : ops)

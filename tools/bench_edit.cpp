@@ -18,6 +18,8 @@
 // target edges in the tangent plane of K interior vertices spread over the mesh) as
 // session edits on fresh copies; per loop the index its interior needs, applied or
 // rolled back (and why), the placements of its cones tried, then the counts.
+// --loop-placements circle,spread,merged,inset: the placements the loops try
+// (FeatureLineOptions::loopPlacements; default: defaultLoopPlacements(), no merged).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -30,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "comb/FeatureLoop.h"
 #include "edit/SingularityEdit.h"
 #include "edit/SurfacePaths.h"
 #include "mesh/MeshIO.h"
@@ -47,13 +50,14 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // its reach and margin (grid units) for the session operations.
 bool gAbsorb = true;
 FoldAbsorptionOptions gFolds;
+std::vector<LoopPlacement> gLoopPlacements = defaultLoopPlacements();
 void foldOptions(LocalRemeshOptions& o) {
   o.absorbFolds = gAbsorb;
   o.folds = gFolds;
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K]\n");
+  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K] [--loop-placements circle,spread,merged,inset]\n");
   return 2;
 }
 
@@ -222,6 +226,43 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
   return 0;
 }
 
+// Why a loop rolled back, in numbers: the path's sharpest turn between consecutive
+// edges and its grid corners (q != 2), then per inner face the last attempt's map left
+// flipped: its edge distance (target edges) to the loop and to the nearest cone placed.
+void printLoopFailure(const Session& s, const FeatureLinePath& path, const FeatureLineResult& r, double h) {
+  const TriMesh& mesh = s.mesh;
+  const size_t n = path.vertices.size();
+  double sharpest = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3 a = mesh.point(mesh.vertex_handle(path.vertices[(i + n - 1) % n]));
+    const Vec3 b = mesh.point(mesh.vertex_handle(path.vertices[i]));
+    const Vec3 c = mesh.point(mesh.vertex_handle(path.vertices[(i + 1) % n]));
+    const double cosine = dot((b - a).normalized(), (c - b).normalized());
+    sharpest = std::max(sharpest, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / M_PI);
+  }
+  const LoopInterior d = loopInterior(mesh, path);
+  int corners = 0;
+  if (d.valid) {
+    std::vector<double> theta = s.state.field.theta;
+    for (const FaceDirection& x : r.directions) theta[x.face] = x.theta;
+    for (int q : loopCornerQuarters(mesh, s.geometry, path, d, theta)) corners += q != 2;
+  }
+  const std::vector<double> toLoop = edgeDistances(mesh, path.vertices, 20 * h);
+  const std::vector<double> toCone =
+      r.loopSingularities.empty() ? std::vector<double>(mesh.n_vertices(), -h) : edgeDistances(mesh, r.loopSingularities, 20 * h);
+  std::printf("             path %zu edges, sharpest turn %.0f deg, %d grid corners; flipped (to loop, to cone):", n,
+              sharpest, corners);
+  int shown = 0;
+  for (int f : r.remesh.innerFaces) {
+    auto fh = mesh.face_handle(static_cast<unsigned>(f));
+    if (!(s.geometry.frames[f].area > 0) || uvSignedArea(mesh, r.remesh.param.map, fh) > 0) continue;
+    double l = 1e300, c = 1e300;
+    for (auto v : OpenMesh::make_smart(fh, mesh).vertices()) l = std::min(l, toLoop[v.idx()]), c = std::min(c, toCone[v.idx()]);
+    if (shown++ < 8) std::printf(" f%d (%.1f, %.1f)", f, l / h, c / h);
+  }
+  std::printf("\n");
+}
+
 // Hard loops around K spread vertices (see the header comment).
 int runLoopSweep(const TriMesh& input, int targetFaces, int count, const std::vector<double>& radii) {
   SessionSettings settings;
@@ -265,6 +306,7 @@ int runLoopSweep(const TriMesh& input, int targetFaces, int count, const std::ve
       Session s = base;
       FeatureLineOptions o;
       o.hard = true;
+      o.loopPlacements = gLoopPlacements;
       const auto start = Clock::now();
       FeatureLineResult r;
       try {
@@ -283,6 +325,7 @@ int runLoopSweep(const TriMesh& input, int targetFaces, int count, const std::ve
                   radius, r.loopIndex4, r.remesh.success ? "applied" : solved ? "rolled back" : "refused",
                   r.loopPlacements, r.loopPlacement.c_str(), r.remesh.regionFaces, r.remesh.grown, since(start), r.remesh.message.c_str(),
                   r.loopMessage.empty() ? "" : " / ", r.loopMessage.c_str());
+      if (solved && !r.remesh.success) printLoopFailure(s, path, r, h);
     }
   }
   std::printf("loops: %d (%d strokes did not close), applied %d, rolled back %d, refused %d; index +1: %d, applied %d\n",
@@ -320,6 +363,13 @@ int main(int argc, char** argv) {
     else if (arg == "--fold-reach") gFolds.reachGridUnits = std::atof(value);
     else if (arg == "--fold-margin") gFolds.marginGridUnits = std::atof(value);
     else if (arg == "--absorb") gAbsorb = std::atoi(value) != 0;
+    else if (arg == "--loop-placements") {
+      std::string why;
+      if (!parseLoopPlacements(value, gLoopPlacements, why)) {
+        std::fprintf(stderr, "bench_edit: %s\n", why.c_str());
+        return 2;
+      }
+    }
     else if (arg == "--session-ops")
       for (const std::string& r : split(value)) sessionRadii.push_back(std::atof(r.c_str()));
     else if (arg == "--radii") {

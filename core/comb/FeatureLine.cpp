@@ -299,13 +299,21 @@ FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& g
   }
   // A hard loop: its cones' placements, computed one at a time (loopTargetAlternatives).
   std::vector<double> theta;
+  std::vector<char> loopFixed;
   std::optional<LoopPlacements> placements;
   if (hardLoop) {
     theta = state.field.theta;  // the line's directions where it holds them
     for (const FaceDirection& d : result.directions) theta[d.face] = d.theta;
+    // Faces whose direction the solve cannot change: the line's and the kept constraints'.
+    loopFixed.assign(mesh.n_faces(), 0);
+    for (const FaceDirection& d : result.directions) loopFixed[d.face] = 1;
+    if (options.keepConstraints)
+      for (const FaceDirection& d : state.constraints.directions) loopFixed[d.face] = 1;
     LoopTargetOptions loopOptions;
     loopOptions.edgeLength = h;
     loopOptions.band = options.loopBand;
+    loopOptions.fixedFaces = &loopFixed;
+    loopOptions.tryOrder = options.loopPlacements;
     placements.emplace(mesh, geometry, path, theta, loopOptions);
     result.loop = true;
     result.loopIndex4 = placements->circle().index4;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "comb/LoopPlacement.h"
 #include "comb/StrokeRegion.h"
 #include "comb/StrokeSamples.h"
 #include "field/FieldConstraints.h"
@@ -88,6 +89,9 @@ struct FeatureLineOptions {
   // A hard loop: its interior gets the singularities it needs as index targets, none
   // within loopBand of the line (<= 0: one target edge length); comb/FeatureLoop.h.
   double loopBand = 0;
+  // The placements of a hard loop's cones to try, in order (comb/LoopPlacement.h); the
+  // default leaves out Merged (valence-2 / valence-6 cage vertices).
+  std::vector<LoopPlacement> loopPlacements = defaultLoopPlacements();
   // param.miq: the global map's options; innerFaces / directions / lineEdges are set here.
   LocalRemeshOptions remesh;
 };
@@ -110,7 +114,7 @@ struct FeatureLineResult {
 };
 
 // `state` changes only when the operation succeeded. A hard loop tries the placements
-// of loopTargetAlternatives in turn (each a full local remeshing with its growing) and
+// of options.loopPlacements in turn (each a full local remeshing with its growing) and
 // keeps the first that applies. Throws std::invalid_argument for an empty path.
 FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
                                    const FeatureLinePath& path, const FeatureLineOptions& options);

@@ -13,6 +13,7 @@ namespace quadcage {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr int kNotFixed = std::numeric_limits<int>::min();
 
 // Faces reachable from `seed` without crossing a loop edge (or a mesh boundary).
 std::vector<char> floodSide(const TriMesh& mesh, int seed, const std::vector<char>& loopEdge) {
@@ -131,14 +132,14 @@ int loopInteriorIndex4(const LoopInterior& interior, const std::vector<int>& cor
   return sum;
 }
 
-const char* toString(LoopPlacement placement) {
-  switch (placement) {
-    case LoopPlacement::Circle: return "circle";
-    case LoopPlacement::Spread: return "spread";
-    case LoopPlacement::Merged: return "merged";
-    case LoopPlacement::Inset: return "inset";
+int fixedVertexIndex4(const TriMesh& mesh, const SurfaceGeometry& geometry, const std::vector<double>& theta, int v) {
+  int sum = 0;
+  for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).outgoing_halfedges()) {
+    const auto e = h.edge();
+    const int f = e.h0().face().idx(), g = e.h1().face().idx();
+    sum += acrossSign(h) * static_cast<int>(std::lround((theta[g] - theta[f] - geometry.kappa[e.idx()]) / M_PI_2));
   }
-  return "?";
+  return geometry.baseIndex4[v] - sum;
 }
 
 namespace {
@@ -247,28 +248,46 @@ LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometr
   const double band = (options.band > 0 ? options.band : h) * (options.placement == LoopPlacement::Inset ? 1.5 : 1.0);
   r.band = band;
   const std::vector<double> toLoop = edgeDistances(mesh, path.vertices, kInfinity);
+  // The index of every vertex (D or band) whose faces are all fixed: known already.
+  std::vector<int> fixed4(mesh.n_vertices(), kNotFixed);
+  if (options.fixedFaces)
+    for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
+      if (!(toLoop[v] <= band) && !std::binary_search(d.vertices.begin(), d.vertices.end(), v)) continue;
+      if (geometry.boundaryVertex[v]) continue;
+      bool all = true;
+      for (auto f : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).faces())
+        all = all && (*options.fixedFaces)[f.idx()];
+      if (!all) continue;
+      fixed4[v] = fixedVertexIndex4(mesh, geometry, theta, v);
+      if (fixed4[v] != 0) r.fixedSingular.push_back(v);
+    }
   std::vector<int> free;  // interior vertices beyond the band: where cones may go
   int deepest = -1;
   for (int v : d.vertices) {
+    if (fixed4[v] != kNotFixed) {
+      r.fixedIndex4 += fixed4[v];
+      continue;
+    }
     if (toLoop[v] > band) free.push_back(v);
     if (deepest < 0 || toLoop[v] > toLoop[deepest]) deepest = v;
   }
-  const std::vector<int> charges = coneCharges(r.index4, options.placement);
+  const int cone4 = r.index4 - r.fixedIndex4;  // what the cones carry
+  const std::vector<int> charges = coneCharges(cone4, options.placement);
   const int cones = static_cast<int>(charges.size());
   std::ostringstream msg;
-  if (r.index4 != 0 && cones == 0) {
-    r.message = "an index of " + quarterIndexString(r.index4) + " is one quarter: nothing to merge";
+  if (cone4 != 0 && cones == 0) {
+    r.message = "an index of " + quarterIndexString(cone4) + " is one quarter: nothing to merge";
     return r;
   }
   if (cones > 0 && static_cast<int>(free.size()) < cones) {
-    msg << "the loop is too small: its interior needs index " << quarterIndexString(r.index4) << " (" << cones
+    msg << "the loop is too small: its interior needs index " << quarterIndexString(cone4) << " (" << cones
         << " singularities";
-    if (options.placement != LoopPlacement::Merged) msg << " of " << (r.index4 > 0 ? "+" : "-") << "1/4";
+    if (options.placement != LoopPlacement::Merged) msg << " of " << (cone4 > 0 ? "+" : "-") << "1/4";
     msg << ") farther than " << band << " from the line, and has " << free.size() << " such vertices";
     r.message = msg.str();
     return r;
   }
-  const double rho = toLoop[deepest];
+  const double rho = deepest >= 0 ? toLoop[deepest] : 0.0;  // no free vertex: no cone either (refused above)
   if (cones > 0) {
     if (options.placement == LoopPlacement::Circle)
       r.singularVertices = circlePlacement(mesh, geometry, theta, free, deepest, rho, cones);
@@ -288,13 +307,14 @@ LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometr
   }
   for (int v : d.vertices) {
     const auto at = std::find(r.singularVertices.begin(), r.singularVertices.end(), v);
-    r.targets.push_back({v, at == r.singularVertices.end() ? 0 : r.singularIndex4[at - r.singularVertices.begin()]});
+    const int other = fixed4[v] != kNotFixed ? fixed4[v] : 0;
+    r.targets.push_back({v, at == r.singularVertices.end() ? other : r.singularIndex4[at - r.singularVertices.begin()]});
   }
   std::vector<char> inside(mesh.n_vertices(), 0);
   for (int v : d.vertices) inside[v] = 1;
   for (int v = 0; v < static_cast<int>(mesh.n_vertices()); ++v) {
     if (inside[v] || !(toLoop[v] <= band) || geometry.boundaryVertex[v]) continue;
-    r.targets.push_back({v, 0});
+    r.targets.push_back({v, fixed4[v] != kNotFixed ? fixed4[v] : 0});
     ++r.bandVertices;
   }
   std::sort(r.targets.begin(), r.targets.end(), [](const IndexTarget& a, const IndexTarget& b) { return a.vertex < b.vertex; });
@@ -306,6 +326,12 @@ LoopTargets loopIndexTargets(const TriMesh& mesh, const SurfaceGeometry& geometr
     msg << " (" << toString(options.placement) << ", spacing " << r.spacing / h << " edge lengths)";
   }
   msg << "; no singularity within " << band / h << " edge lengths of the line (" << r.bandVertices << " vertices)";
+  if (!r.fixedSingular.empty()) {
+    msg << " but at";
+    for (int v : r.fixedSingular) msg << " " << v << " (" << quarterIndexString(fixed4[v]) << ")";
+    msg << ", whose faces all have fixed directions";
+    if (r.fixedIndex4 != 0) msg << " (" << quarterIndexString(r.fixedIndex4) << " of the interior's index)";
+  }
   r.message = msg.str();
   return r;
 }
@@ -318,17 +344,18 @@ LoopPlacements::LoopPlacements(const TriMesh& mesh, const SurfaceGeometry& geome
 }
 
 bool LoopPlacements::next(LoopTargets& out) {
-  constexpr LoopPlacement kOrder[] = {LoopPlacement::Circle, LoopPlacement::Spread, LoopPlacement::Merged,
-                                      LoopPlacement::Inset};
   auto cones = [](const LoopTargets& x) {
     std::vector<std::pair<int, int>> c;
     for (size_t i = 0; i < x.singularVertices.size(); ++i) c.push_back({x.singularVertices[i], x.singularIndex4[i]});
     std::sort(c.begin(), c.end());
     return c;
   };
-  while (kind_ < 4) {
-    const LoopPlacement p = kOrder[kind_++];
-    if (p != LoopPlacement::Circle && circle_.interior.valid && circle_.index4 == 0) return false;  // no cone: one placement
+  // No cone to place: the circle's targets are the one placement, whatever the list.
+  const bool noCone = circle_.valid && circle_.singularVertices.empty();
+  const std::vector<LoopPlacement>& order = options_.tryOrder;
+  while (kind_ < (noCone ? 1 : order.size())) {
+    const LoopPlacement p = noCone ? LoopPlacement::Circle : order[kind_];
+    ++kind_;
     LoopTargets t;
     if (p == LoopPlacement::Circle) {
       t = circle_;

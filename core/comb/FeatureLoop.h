@@ -18,10 +18,17 @@
 // placements to try in turn before rolling back: the circle, the cones spread by
 // farthest-point ascent, and fewer cones of higher index (+-1/2, valence 2 or 6), as
 // an artist would accept in a small eye socket.
+// A vertex all of whose faces hold fixed directions (the line's, or earlier
+// constraints: on the loop or next to it, where the fan around it is two faces a side)
+// has its index already, whatever the solve does: the line's directions turn by a
+// quarter there when the path zigzags sharply or the surface is curved. Such a vertex
+// is targeted with that index (a target 0 would be refused by the field solver), and
+// inside D it counts toward the index sum, so the cones carry only the rest.
 #include <string>
 #include <vector>
 
 #include "comb/FeatureLine.h"
+#include "comb/LoopPlacement.h"
 
 namespace quadcage {
 
@@ -56,19 +63,32 @@ int loopInteriorIndex4(const LoopInterior& interior, const std::vector<int>& cor
 // the room; refused for an index of +-1/4.
 // Inset: Spread with the band widened by half (no singularity within 1.5 band of the
 // line, on both sides): for cones or a field that fold next to the line.
-enum class LoopPlacement { Circle, Spread, Merged, Inset };
-const char* toString(LoopPlacement placement);
+// (LoopPlacement: comb/LoopPlacement.h.)
 
 struct LoopTargetOptions {
   double edgeLength = 0;  // the map's target edge length (> 0)
   double band = 0;        // no singularity within this edge distance of the loop (<= 0: one edge length)
   LoopPlacement placement = LoopPlacement::Circle;
+  // Per face: its direction is fixed in the solve (the line's and the kept constraints);
+  // null: none (then no vertex has its index already).
+  const std::vector<char>* fixedFaces = nullptr;
+  // The placements loopTargetAlternatives / LoopPlacements try, in this order (Circle
+  // is always computed, for the refusal message). A loop whose interior needs no cone
+  // has one placement, whatever the list.
+  std::vector<LoopPlacement> tryOrder = {LoopPlacement::Circle, LoopPlacement::Spread, LoopPlacement::Merged,
+                                         LoopPlacement::Inset};
 };
+
+// The index (times 4) of interior vertex v when every face around it has the direction
+// `theta` fixed (the MIQ jumps of fixed pairs: the nearest quarter turn); ALGORITHMS.md 1.4.
+int fixedVertexIndex4(const TriMesh& mesh, const SurfaceGeometry& geometry, const std::vector<double>& theta, int v);
 
 struct LoopTargets {
   LoopInterior interior;
   std::vector<int> cornerQuarters;
   int index4 = 0;                     // 4 * index sum inside
+  int fixedIndex4 = 0;                // 4 * the part of it D's vertices with every face fixed already have
+  std::vector<int> fixedSingular;     // vertices (D or band) with every face fixed and an index != 0, ascending
   LoopPlacement placement = LoopPlacement::Circle;
   std::vector<int> singularVertices;  // the interior's cones (Circle, Spread: |index4| quarters)
   std::vector<int> singularIndex4;    // 4 * the index of each (sum index4)
@@ -101,14 +121,13 @@ class LoopPlacements {
   const std::vector<double>& theta_;
   LoopTargetOptions options_;
   LoopTargets circle_;
-  int kind_ = 0;                      // the next LoopPlacement to compute
+  size_t kind_ = 0;                   // the next entry of options_.tryOrder to compute
   std::vector<LoopTargets> given_;    // for the duplicate check (without their targets)
 };
 
-// The valid placements in the order to try them (Circle, Spread, Merged, Inset;
-// options.placement is ignored), each with a set of cones and band none of the earlier
-// ones has. Empty when none is
-// valid: then `refusal` (when given) is the Circle's result, saying why.
+// The valid placements in the order to try them (options.tryOrder; options.placement
+// is ignored), each with a set of cones and band none of the earlier ones has. Empty
+// when none is valid: then `refusal` (when given) is the Circle's result, saying why.
 std::vector<LoopTargets> loopTargetAlternatives(const TriMesh& mesh, const SurfaceGeometry& geometry,
                                                 const FeatureLinePath& path, const std::vector<double>& theta,
                                                 const LoopTargetOptions& options, LoopTargets* refusal = nullptr);
