@@ -105,6 +105,19 @@ TEST(CliFeatureLine, BadLineFilesFailCleanly) {
   EXPECT_NE(cli("edit " + quote(session) + " --pin --hard -o " + quote(out), &text), 0);
   EXPECT_NE(text.find("--hard goes with --feature-line"), std::string::npos) << text;
   EXPECT_NE(cli("edit " + quote(session) + " --pin --clear -o " + quote(out), &text), 0);
+  // --loop-placements: with a hard line only, each name known, checked before any work.
+  EXPECT_NE(cli("edit " + quote(session) + " --pin --loop-placements circle -o " + quote(out), &text), 0);
+  EXPECT_NE(text.find("--loop-placements goes with --feature-line --hard"), std::string::npos) << text;
+  EXPECT_NE(cli("edit " + quote(session) + " --feature-line " + quote(samplePath("feature_line_spot_side.json")) +
+                    " --loop-placements circle -o " + quote(out),
+                &text),
+            0);
+  EXPECT_NE(text.find("--loop-placements goes with --feature-line --hard"), std::string::npos) << text;
+  EXPECT_NE(cli("edit " + quote(session) + " --feature-line " + quote(samplePath("feature_line_spot_side.json")) +
+                    " --hard --loop-placements circle,blob -o " + quote(out),
+                &text),
+            0);
+  EXPECT_NE(text.find("unknown loop placement 'blob'"), std::string::npos) << text;
   EXPECT_NE(cli("edit " + quote(session) + " --pin --feature-line " + quote(samplePath("feature_line_spot_side.json")) +
                     " -o " + quote(out),
                 &text),

@@ -200,6 +200,134 @@ TEST(FeatureLoop, InteriorIndexOfASmoothLoopIsOneAndOfAGridSquareZero) {
   EXPECT_GT(tries.back().bandVertices, targets.bandVertices) << "a wider band";
 }
 
+// A vertex inside the loop whose six faces all hold fixed directions turning by a
+// quarter around it (a cone the constraints make, as a sharp zigzag of the line does
+// next to it): its index is known before the solve. It is targeted with that index (a
+// target 0 there is what the field solver refused: "its index cannot change in this
+// solve"), counted in the interior's sum, and the placed cones carry only the rest.
+TEST(FeatureLoop, AVertexWhoseFacesAreAllFixedKeepsItsIndexAndTheConesCarryTheRest) {
+  const TriMesh mesh = quadcage::test::makeGridPatch(30);
+  const SurfaceGeometry geometry = computeSurfaceGeometry(mesh);
+  const FeatureLinePath circle =
+      snapLoop(mesh, ellipse(Vec3(0.5, 0.5, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), 0.3, 0.3, 120, 0.01), 0.05);
+  ASSERT_TRUE(circle.closed);
+  const std::vector<FaceDirection> line = smoothedFeatureLineDirections(mesh, geometry, circle, 0.1, 40 * M_PI / 180);
+  std::vector<double> theta = thetaWith(mesh, line, 0.0);
+  // Vertex w, 0.13 from the centre: its faces' directions turn by a quarter around it.
+  const int w = nearestVertex(mesh, Vec3(0.63, 0.5, 0));
+  std::vector<char> fixedFaces(mesh.n_faces(), 0);
+  for (const FaceDirection& d : line) fixedFaces[d.face] = 1;
+  const Vec3 pw = mesh.point(mesh.vertex_handle(w));
+  for (auto f : OpenMesh::make_smart(mesh.vertex_handle(w), mesh).faces()) {
+    const Vec3 c = mesh.calc_face_centroid(f) - pw;
+    const double phi = std::atan2(c[1], c[0]) + (c[1] < 0 ? 2 * M_PI : 0.0);  // [0, 2 pi)
+    theta[f.idx()] = angleInFace(geometry.frames[f.idx()], Vec3(std::cos(phi / 4), std::sin(phi / 4), 0));
+    fixedFaces[f.idx()] = 1;
+  }
+  // The same index as the field's with the principal matching.
+  CrossField field;
+  field.theta = theta;
+  principalMatching(mesh, geometry, field);
+  const int fixed4 = fixedVertexIndex4(mesh, geometry, theta, w);
+  EXPECT_EQ(fixed4, computeFieldIndices(mesh, geometry, field).index4[w]);
+  ASSERT_EQ(std::abs(fixed4), 1) << "a quarter turn around w";
+
+  LoopTargetOptions o;
+  o.edgeLength = 0.1;
+  const LoopTargets blind = loopIndexTargets(mesh, geometry, circle, theta, o);  // no fixed faces given
+  ASSERT_TRUE(blind.valid) << blind.message;
+  EXPECT_TRUE(blind.fixedSingular.empty());
+  EXPECT_EQ(blind.fixedIndex4, 0);
+  o.fixedFaces = &fixedFaces;
+  const LoopTargets r = loopIndexTargets(mesh, geometry, circle, theta, o);
+  ASSERT_TRUE(r.valid) << r.message;
+  EXPECT_EQ(r.index4, 4) << "the loop still needs +1 inside";
+  EXPECT_EQ(r.fixedSingular, std::vector<int>({w}));
+  EXPECT_EQ(r.fixedIndex4, fixed4);
+  EXPECT_NE(r.message.find(std::to_string(w)), std::string::npos) << r.message;
+  int cones4 = 0, targets4 = 0;
+  for (int i4 : r.singularIndex4) cones4 += i4;
+  EXPECT_EQ(cones4, 4 - fixed4) << r.message;
+  EXPECT_EQ(static_cast<int>(r.singularVertices.size()), std::abs(4 - fixed4));
+  EXPECT_EQ(std::find(r.singularVertices.begin(), r.singularVertices.end(), w), r.singularVertices.end());
+  const IndexTarget* at = nullptr;
+  for (const IndexTarget& t : r.targets) {
+    targets4 += t.index4;
+    if (t.vertex == w) at = &t;
+  }
+  EXPECT_EQ(targets4, 4) << "Poincare-Hopf inside the loop";
+  ASSERT_NE(at, nullptr);
+  EXPECT_EQ(at->index4, fixed4);
+}
+
+// Which placements a loop tries is an option, in its order: the default leaves out
+// Merged (+-1/2 cones: valence-2 / valence-6 cage vertices); a loop needing no cone has
+// its one placement whatever the list; names parse back from toString.
+TEST(FeatureLoop, PlacementsToTryAreAnOptionAndMergedIsOptIn) {
+  const TriMesh mesh = quadcage::test::makeGridPatch(30);
+  const SurfaceGeometry geometry = computeSurfaceGeometry(mesh);
+  const FeatureLinePath circle =
+      snapLoop(mesh, ellipse(Vec3(0.5, 0.5, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), 0.3, 0.3, 120, 0.01), 0.05);
+  ASSERT_TRUE(circle.closed);
+  const std::vector<double> along =
+      thetaWith(mesh, smoothedFeatureLineDirections(mesh, geometry, circle, 0.1, 40 * M_PI / 180), 0.0);
+  LoopTargetOptions o;
+  o.edgeLength = 0.1;
+  const std::vector<LoopTargets> all = loopTargetAlternatives(mesh, geometry, circle, along, o);
+  ASSERT_TRUE(std::any_of(all.begin(), all.end(), [](const LoopTargets& t) { return t.placement == LoopPlacement::Merged; }))
+      << "the low-level list holds every kind";
+  o.tryOrder = defaultLoopPlacements();
+  EXPECT_EQ(std::count(o.tryOrder.begin(), o.tryOrder.end(), LoopPlacement::Merged), 0);
+  EXPECT_EQ(FeatureLineOptions{}.loopPlacements, defaultLoopPlacements());
+  const std::vector<LoopTargets> chosen = loopTargetAlternatives(mesh, geometry, circle, along, o);
+  ASSERT_FALSE(chosen.empty());
+  EXPECT_EQ(chosen.front().placement, LoopPlacement::Circle);
+  for (const LoopTargets& t : chosen) {
+    EXPECT_NE(t.placement, LoopPlacement::Merged);
+    for (int i4 : t.singularIndex4) EXPECT_EQ(i4, 1) << toString(t.placement) << ": only quarters";
+  }
+  o.tryOrder = {LoopPlacement::Merged};
+  const std::vector<LoopTargets> merged = loopTargetAlternatives(mesh, geometry, circle, along, o);
+  ASSERT_EQ(merged.size(), 1u);
+  EXPECT_EQ(merged.front().placement, LoopPlacement::Merged);
+  EXPECT_EQ(merged.front().singularIndex4, std::vector<int>({2, 2}));
+
+  // A grid square needs no cone: its one placement, even when the list has no circle.
+  FeatureLinePath box;
+  box.closed = true;
+  for (int k = 0; k < 40; ++k) {
+    const int i = k % 10, side = k / 10;
+    const double lo = 10.0 / 30, hi = 20.0 / 30, s = i / 30.0;
+    const Vec3 p = side == 0 ? Vec3(lo + s, lo, 0) : side == 1 ? Vec3(hi, lo + s, 0) : side == 2 ? Vec3(hi - s, hi, 0) : Vec3(lo, hi - s, 0);
+    box.vertices.push_back(nearestVertex(mesh, p));
+  }
+  for (int k = 0; k < 40; ++k)
+    box.edges.push_back(mesh.edge_handle(mesh.find_halfedge(mesh.vertex_handle(box.vertices[k]),
+                                                            mesh.vertex_handle(box.vertices[(k + 1) % 40]))).idx());
+  std::vector<double> grid(mesh.n_faces());
+  for (size_t f = 0; f < grid.size(); ++f) grid[f] = angleInFace(geometry.frames[f], Vec3(1, 0, 0));
+  const std::vector<LoopTargets> square = loopTargetAlternatives(mesh, geometry, box, grid, o);
+  ASSERT_EQ(square.size(), 1u);
+  EXPECT_TRUE(square.front().singularVertices.empty());
+  EXPECT_EQ(square.front().index4, 0);
+
+  std::vector<LoopPlacement> parsed;
+  std::string why;
+  ASSERT_TRUE(parseLoopPlacements("inset,circle,merged", parsed, why)) << why;
+  EXPECT_EQ(parsed, std::vector<LoopPlacement>({LoopPlacement::Inset, LoopPlacement::Circle, LoopPlacement::Merged}));
+  for (LoopPlacement p : {LoopPlacement::Circle, LoopPlacement::Spread, LoopPlacement::Merged, LoopPlacement::Inset}) {
+    LoopPlacement back;
+    ASSERT_TRUE(parseLoopPlacement(toString(p), back));
+    EXPECT_EQ(back, p);
+  }
+  for (const char* bad : {"", "circle,blob", "spread,spread", ","}) {
+    std::vector<LoopPlacement> keep = parsed;
+    EXPECT_FALSE(parseLoopPlacements(bad, keep, why)) << bad;
+    EXPECT_FALSE(why.empty()) << bad;
+    EXPECT_EQ(keep, parsed) << "unchanged on an error: " << bad;
+  }
+}
+
 TEST(FeatureLoop, HardEyeLoopOnSpotIsAClosedChainOfCageEdges) {
   SessionSettings settings;
   settings.targetFaces = 2000;
@@ -342,6 +470,9 @@ TEST(FeatureLoop, SmallLoopsTheCircleCannotTakeApplyWithOtherPlacements) {
       const LocalState before = s.state;
       FeatureLineOptions o;
       o.hard = true;
+      // Merged is opt-in (defaultLoopPlacements); this loop is the case for it.
+      if (std::string(c.placement) == "merged")
+        o.loopPlacements = {LoopPlacement::Circle, LoopPlacement::Spread, LoopPlacement::Merged, LoopPlacement::Inset};
       const FeatureLineResult r = applyFeatureLine(s, path, o);
       ASSERT_TRUE(r.loop);
       EXPECT_EQ(r.loopIndex4, c.index4) << r.loopMessage;
@@ -365,6 +496,32 @@ TEST(FeatureLoop, SmallLoopsTheCircleCannotTakeApplyWithOtherPlacements) {
       ASSERT_TRUE(undo(s));
       EXPECT_TRUE(identicalStates(s.state, before));
     }
+  }
+}
+
+// The same spot loop (around 2372) with the default placements: no +-1/2 cone is ever
+// placed (the cage gets no valence-2 or valence-6 vertex inside the loop); applied with
+// quarters, or rolled back leaving the state exactly as it was.
+TEST(FeatureLoop, DefaultPlacementsPutNoHalfIndexConeInASmallLoop) {
+  SessionSettings settings;
+  settings.targetFaces = 2000;
+  Session s = createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
+  const FeatureLinePath path = sweepLoop(s, 2372, 3.5);
+  ASSERT_TRUE(path.closed);
+  const LocalState before = s.state;
+  FeatureLineOptions o;
+  o.hard = true;
+  const FeatureLineResult r = applyFeatureLine(s, path, o);
+  ASSERT_TRUE(r.loop);
+  EXPECT_EQ(r.loopIndex4, 4) << r.loopMessage;
+  EXPECT_NE(r.loopPlacement, "merged");
+  EXPECT_EQ(r.loopMessage.find("+1/2"), std::string::npos) << r.loopMessage;
+  for (int i4 : r.loopSingularIndex4) EXPECT_EQ(i4, 1) << r.loopMessage;
+  if (r.remesh.success) {
+    const FieldIndices indices = computeFieldIndices(s.mesh, s.geometry, s.state.field);
+    for (int v : loopInterior(s.mesh, path).vertices) EXPECT_LE(std::abs(indices.index4[v]), 1) << "vertex " << v;
+  } else {
+    EXPECT_TRUE(identicalStates(s.state, before)) << r.remesh.message;
   }
 }
 

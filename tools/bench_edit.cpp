@@ -253,9 +253,8 @@ void printLoopFailure(const Session& s, const FeatureLinePath& path, const Featu
   std::printf("             path %zu edges, sharpest turn %.0f deg, %d grid corners; flipped (to loop, to cone):", n,
               sharpest, corners);
   int shown = 0;
-  for (int f : r.remesh.innerFaces) {
+  for (int f : r.remesh.validation.flippedFaces) {
     auto fh = mesh.face_handle(static_cast<unsigned>(f));
-    if (!(s.geometry.frames[f].area > 0) || uvSignedArea(mesh, r.remesh.param.map, fh) > 0) continue;
     double l = 1e300, c = 1e300;
     for (auto v : OpenMesh::make_smart(fh, mesh).vertices()) l = std::min(l, toLoop[v.idx()]), c = std::min(c, toCone[v.idx()]);
     if (shown++ < 8) std::printf(" f%d (%.1f, %.1f)", f, l / h, c / h);

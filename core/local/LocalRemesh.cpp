@@ -155,7 +155,10 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       auto t4 = Clock::now();
       for (int f : region.innerFaces) {
         auto fh = mesh.face_handle(static_cast<unsigned>(f));
-        if (geometry.frames[f].area > 0 && uvSignedArea(mesh, next.map, fh) <= 0) ++check.flippedInner;
+        if (geometry.frames[f].area > 0 && uvSignedArea(mesh, next.map, fh) <= 0) {
+          ++check.flippedInner;
+          check.flippedFaces.push_back(f);
+        }
       }
       auto seam = [&](int e) {
         auto eh = mesh.edge_handle(static_cast<unsigned>(e));

@@ -73,6 +73,7 @@ struct LocalRemeshOptions {
 struct LocalValidation {
   bool valid = false;
   int flippedInner = 0;
+  std::vector<int> flippedFaces;  // ... themselves, ascending (diagnostics of a rolled-back operation)
   double seamlessResidual = 0;  // over inner and boundary edges
   double integerResidual = 0;   // singular vertices of the region
   // Hard feature line edges of inner faces: how far from an integer iso-line (per edge
