@@ -228,17 +228,20 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
 
 // Why a loop rolled back, in numbers: the path's sharpest turn between consecutive
 // edges and its grid corners (q != 2), then per inner face the last attempt's map left
-// flipped: its edge distance (target edges) to the loop and to the nearest cone placed.
+// flipped: its edge distance (target edges) to the loop and to the nearest cone placed,
+// and for a face on the loop the sharpest turn of the path at its loop vertices.
 void printLoopFailure(const Session& s, const FeatureLinePath& path, const FeatureLineResult& r, double h) {
   const TriMesh& mesh = s.mesh;
   const size_t n = path.vertices.size();
   double sharpest = 0;
+  std::vector<double> turn(mesh.n_vertices(), -1);  // degrees, on loop vertices
   for (size_t i = 0; i < n; ++i) {
     const Vec3 a = mesh.point(mesh.vertex_handle(path.vertices[(i + n - 1) % n]));
     const Vec3 b = mesh.point(mesh.vertex_handle(path.vertices[i]));
     const Vec3 c = mesh.point(mesh.vertex_handle(path.vertices[(i + 1) % n]));
     const double cosine = dot((b - a).normalized(), (c - b).normalized());
-    sharpest = std::max(sharpest, std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / M_PI);
+    turn[path.vertices[i]] = std::acos(std::clamp(cosine, -1.0, 1.0)) * 180 / M_PI;
+    sharpest = std::max(sharpest, turn[path.vertices[i]]);
   }
   const LoopInterior d = loopInterior(mesh, path);
   int corners = 0;
@@ -255,9 +258,14 @@ void printLoopFailure(const Session& s, const FeatureLinePath& path, const Featu
   int shown = 0;
   for (int f : r.remesh.validation.flippedFaces) {
     auto fh = mesh.face_handle(static_cast<unsigned>(f));
-    double l = 1e300, c = 1e300;
-    for (auto v : OpenMesh::make_smart(fh, mesh).vertices()) l = std::min(l, toLoop[v.idx()]), c = std::min(c, toCone[v.idx()]);
-    if (shown++ < 8) std::printf(" f%d (%.1f, %.1f)", f, l / h, c / h);
+    double l = 1e300, c = 1e300, t = -1;
+    for (auto v : OpenMesh::make_smart(fh, mesh).vertices())
+      l = std::min(l, toLoop[v.idx()]), c = std::min(c, toCone[v.idx()]), t = std::max(t, turn[v.idx()]);
+    if (shown++ < 8) {
+      std::printf(" f%d (%.1f, %.1f", f, l / h, c / h);
+      if (t >= 0) std::printf(", at a turn of %.0f deg", t);
+      std::printf(")");
+    }
   }
   std::printf("\n");
 }
