@@ -229,7 +229,8 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
 // Why a loop rolled back, in numbers: the path's sharpest turn between consecutive
 // edges and its grid corners (q != 2), then per inner face the last attempt's map left
 // flipped: its edge distance (target edges) to the loop and to the nearest cone placed,
-// and for a face on the loop the sharpest turn of the path at its loop vertices.
+// for a face on the loop the sharpest turn of the path at its loop vertices, and
+// whether the session's map had it flipped already.
 void printLoopFailure(const Session& s, const FeatureLinePath& path, const FeatureLineResult& r, double h) {
   const TriMesh& mesh = s.mesh;
   const size_t n = path.vertices.size();
@@ -253,6 +254,11 @@ void printLoopFailure(const Session& s, const FeatureLinePath& path, const Featu
   const std::vector<double> toLoop = edgeDistances(mesh, path.vertices, 20 * h);
   const std::vector<double> toCone =
       r.loopSingularities.empty() ? std::vector<double>(mesh.n_vertices(), -h) : edgeDistances(mesh, r.loopSingularities, 20 * h);
+  std::vector<int> others;  // the session's singularities outside the loop's interior
+  for (int v : s.state.singularVertices)
+    if (!d.valid || !std::binary_search(d.vertices.begin(), d.vertices.end(), v)) others.push_back(v);
+  const std::vector<double> toOld = others.empty() ? std::vector<double>(mesh.n_vertices(), 1e300) : edgeDistances(mesh, others, 20 * h);
+  for (size_t k = 0; k < r.remesh.failures.size(); ++k) std::printf("             attempt %zu: %s\n", k + 1, r.remesh.failures[k].c_str());
   std::printf("             path %zu edges, sharpest turn %.0f deg, %d grid corners; flipped (to loop, to cone):", n,
               sharpest, corners);
   int shown = 0;
@@ -264,6 +270,10 @@ void printLoopFailure(const Session& s, const FeatureLinePath& path, const Featu
     if (shown++ < 8) {
       std::printf(" f%d (%.1f, %.1f", f, l / h, c / h);
       if (t >= 0) std::printf(", at a turn of %.0f deg", t);
+      if (uvSignedArea(mesh, s.state.map, fh) <= 0) std::printf(", flipped before");
+      double o = 1e300;
+      for (auto v : OpenMesh::make_smart(fh, mesh).vertices()) o = std::min(o, toOld[v.idx()]);
+      std::printf(", %.1f to another singularity", o / h);
       std::printf(")");
     }
   }
