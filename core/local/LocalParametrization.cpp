@@ -306,11 +306,29 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
   result.constraints = static_cast<int>(constraints.size());
 
   // Energy of the inner faces; fixed corners move to the right-hand side.
+  // The weights change, the pattern does not: the first assembly goes through triplets,
+  // the later ones write each triplet's value into its slot of A in the same order,
+  // summing repeated entries as setFromTriplets does (first value, then + the next in
+  // order), so A is bit for bit the matrix setFromTriplets would give.
   std::vector<double> weight(elements.size(), 1.0);
   Eigen::SparseMatrix<double> A(n, n);
   Eigen::VectorXd b;
   std::vector<Eigen::Triplet<double>> triplets;
+  std::vector<int> tripletSlot;     // per triplet: its index in A.valuePtr()
+  std::vector<char> firstInSlot;    // per triplet: the first one of its slot
   auto assemble = [&]() {
+    const bool slotted = !tripletSlot.empty();
+    double* values = slotted ? A.valuePtr() : nullptr;
+    size_t next = 0;
+    auto emit = [&](int row, int col, double value) {
+      if (!slotted) {
+        triplets.emplace_back(row, col, value);
+        return;
+      }
+      const size_t t = next++;
+      double& slot = values[tripletSlot[t]];
+      slot = firstInSlot[t] ? value : slot + value;
+    };
     triplets.clear();
     b = Eigen::VectorXd::Zero(n);
     for (size_t k = 0; k < elements.size(); ++k) {
@@ -325,8 +343,8 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
           const double kij = 2 * wa * el.grad[i].dot(el.grad[j]);
           const int jj = instanceOf(el.corner[j]);
           if (var[jj] >= 0) {
-            triplets.emplace_back(vi, var[jj], kij);
-            triplets.emplace_back(vi + 1, var[jj] + 1, kij);
+            emit(vi, var[jj], kij);
+            emit(vi + 1, var[jj] + 1, kij);
           } else {
             const Uv& x = fixedValue(jj);
             b[vi] -= kij * x[0];
@@ -338,9 +356,24 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
       }
     }
     // Translation variables have no energy: an explicit zero keeps the pattern square.
-    for (int v = uvVariables; v < n; ++v) triplets.emplace_back(v, v, 0.0);
+    for (int v = uvVariables; v < n; ++v) emit(v, v, 0.0);
+    if (slotted) return;
     A.setZero();
     A.setFromTriplets(triplets.begin(), triplets.end());
+    A.makeCompressed();
+    tripletSlot.resize(triplets.size());
+    firstInSlot.assign(triplets.size(), 0);
+    std::vector<char> slotSeen(static_cast<size_t>(A.nonZeros()), 0);
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    for (size_t t = 0; t < triplets.size(); ++t) {
+      const int col = triplets[t].col(), row = triplets[t].row();
+      const int* at = std::lower_bound(inner + outer[col], inner + outer[col + 1], row);
+      tripletSlot[t] = static_cast<int>(at - inner);
+      if (!slotSeen[tripletSlot[t]]) firstInSlot[t] = slotSeen[tripletSlot[t]] = 1;
+    }
+    triplets.clear();
+    triplets.shrink_to_fit();
   };
   std::vector<Uv> instanceUv(result.instances);
   auto extract = [&](const Eigen::VectorXd& x) {
