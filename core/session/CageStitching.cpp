@@ -35,6 +35,28 @@ double largestCornerCoordinate(const TriMesh& mesh, const IntegerGridMap& map) {
   return largest;
 }
 
+// A set of ids below a known bound: a flag per id and the ids in insertion order (the
+// sets here hold thousands of cage faces or vertices; hashing them cost more than the
+// flags).
+class IdSet {
+ public:
+  explicit IdSet(size_t bound) : in_(bound, 0) {}
+  bool insert(int id) {
+    if (in_[size_t(id)]) return false;
+    in_[size_t(id)] = 1;
+    list_.push_back(id);
+    return true;
+  }
+  size_t count(int id) const { return in_[size_t(id)]; }
+  size_t size() const { return list_.size(); }
+  std::vector<int>::const_iterator begin() const { return list_.begin(); }
+  std::vector<int>::const_iterator end() const { return list_.end(); }
+
+ private:
+  std::vector<char> in_;
+  std::vector<int> list_;
+};
+
 using EdgeKey = std::pair<long long, long long>;
 struct EdgeKeyHash {
   size_t operator()(const EdgeKey& e) const { return std::hash<long long>()(e.first * 1000003LL ^ e.second); }
@@ -45,7 +67,7 @@ struct EdgeKeyHash {
 // between them, diagonals) rewrites connected quads whose corners lie on its repaired
 // triangles, so its quads are the faces with a corner whose ball holds a repaired
 // triangle, connected through shared corners; a patch must replace such a group whole.
-bool oldRepairCut(const StitchableCage& cage, const std::unordered_set<int>& removedFaces) {
+bool oldRepairCut(const StitchableCage& cage, const IdSet& removedFaces) {
   std::vector<char> repairVertex(cage.key.size(), 0);
   for (int t : cage.repairedTriangles)
     if (t >= 0 && t < static_cast<int>(cage.ballsOnTriangle.size()))
@@ -75,7 +97,7 @@ bool oldRepairCut(const StitchableCage& cage, const std::unordered_set<int>& rem
 // far (odd polygons are paired across at most 8 quads), so such a repair could come
 // out differently next to the new quads; farther away it is the same in a global
 // extraction and the patch may hold its (unrepaired) triangles.
-bool repairNear(const StitchableCage& cage, const std::unordered_set<int>& removedFaces,
+bool repairNear(const StitchableCage& cage, const IdSet& removedFaces,
                 const std::vector<char>& changed, int steps) {
   std::vector<char> keptRepairVertex(cage.key.size(), 0);
   for (int t : cage.repairedTriangles)
@@ -171,10 +193,10 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
   for (int f : changed) changedSet[f] = 1;
 
   // Old quads with a corner ball meeting D.
-  std::unordered_set<int> touchedOld;
+  IdSet touchedOld(cage.key.size());
   for (int f : dirtyList)
     for (int v : cage.ballsOnTriangle[f]) touchedOld.insert(v);
-  std::unordered_set<int> removedFaces;
+  IdSet removedFaces(cage.faces.size());
   for (int v : touchedOld)
     for (int f : cage.vertexFaces[v]) removedFaces.insert(f);
   for (int f : removedFaces)
@@ -184,9 +206,10 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     if (t >= 0 && t < triangles && changedSet[t]) repairTouched = true;
   // Vertices of removed faces, by key; the seam ones also have a kept face.
   std::unordered_map<CageVertexKey, int, CageVertexKeyHash> oldByKey;
+  oldByKey.reserve(4 * removedFaces.size());
   std::vector<int> seam, keptSeamFaces;
   {
-    std::unordered_set<int> keptSet;
+    IdSet keptSet(cage.faces.size());
     for (int f : removedFaces)
       for (int v : cage.faces[f]) {
         if (!oldByKey.emplace(cage.key[v], v).second) continue;
@@ -200,7 +223,8 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
       }
     keptSeamFaces.assign(keptSet.begin(), keptSet.end());
   }
-  std::unordered_set<int> seamSet(seam.begin(), seam.end());
+  IdSet seamSet(cage.key.size());
+  for (int v : seam) seamSet.insert(v);
 
   // Patch rings from the mean uv edge length in D.
   double edgeSum = 0;
@@ -375,7 +399,7 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
       }
     // Every dirty triangle covered by a ball of a vertex meeting D.
     if (problem.empty()) {
-      std::unordered_set<int> covered;
+      IdSet covered{size_t(triangles)};
       for (int f : candidates)
         for (int v : x.faces[f])
           if (balls[v].touches)
@@ -387,7 +411,7 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     std::vector<long long> ref(nv, 0);
     std::vector<int> newIndex(nv, -1);
     std::vector<CagePatch::NewVertex> newVertices;
-    std::unordered_set<int> reused;
+    IdSet reused(cage.key.size());
     int seamMatched = 0;
     if (problem.empty()) {
       for (int f : candidates)
@@ -415,6 +439,8 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
         }
       auto id = [&](long long r) { return r > 0 ? r - 1 : r; };  // old id >= 0, new < 0
       std::unordered_map<EdgeKey, int, EdgeKeyHash> newEdges, keptEdges;
+      newEdges.reserve(4 * candidates.size());
+      keptEdges.reserve(4 * keptSeamFaces.size());
       for (int f : candidates) {
         const auto& face = x.faces[f];
         for (size_t k = 0; k < face.size(); ++k) {
@@ -426,9 +452,14 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
         const auto& face = cage.faces[g];
         for (size_t k = 0; k < face.size(); ++k) keptEdges.emplace(EdgeKey{face[k], face[(k + 1) % face.size()]}, g);
       }
-      std::unordered_set<EdgeKey, EdgeKeyHash> patchEdges;  // of every patch face, in patch numbering
-      for (const auto& face : x.faces)
-        for (size_t k = 0; k < face.size(); ++k) patchEdges.insert({face[k], face[(k + 1) % face.size()]});
+      // Of every patch face, in patch numbering; built when an unmatched edge asks.
+      std::unordered_set<EdgeKey, EdgeKeyHash> patchEdges;
+      auto patchEdge = [&](const EdgeKey& e) {
+        if (patchEdges.empty())
+          for (const auto& face : x.faces)
+            for (size_t k = 0; k < face.size(); ++k) patchEdges.insert({face[k], face[(k + 1) % face.size()]});
+        return patchEdges.count(e) != 0;
+      };
       for (int f : candidates) {
         const auto& face = x.faces[f];
         for (size_t k = 0; k < face.size() && problem.empty(); ++k) {
@@ -436,7 +467,7 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
           const EdgeKey back{id(ref[b]), id(ref[a])};
           if (newEdges.count(back) || keptEdges.count(back)) continue;
           // Unmatched: only along the input boundary, with no patch face beyond.
-          if (!(x.vertexOnInputBoundary[a] && x.vertexOnInputBoundary[b]) || patchEdges.count({b, a}))
+          if (!(x.vertexOnInputBoundary[a] && x.vertexOnInputBoundary[b]) || patchEdge({b, a}))
             problem = "the new quads do not close up with the kept ones";
         }
       }
