@@ -311,6 +311,23 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
   // summing repeated entries as setFromTriplets does (first value, then + the next in
   // order), so A is bit for bit the matrix setFromTriplets would give.
   std::vector<double> weight(elements.size(), 1.0);
+  // Per element what every round reads again: its corners' instances (through two
+  // mesh-sized tables otherwise) and the gradient products (the same values recomputed).
+  struct ElementTerms {
+    std::array<int, 3> instance;
+    double gradGrad[3][3], gradA[3], gradB[3];
+  };
+  std::vector<ElementTerms> terms(elements.size());
+  for (size_t k = 0; k < elements.size(); ++k) {
+    const Element& el = elements[k];
+    ElementTerms& t = terms[k];
+    for (int i = 0; i < 3; ++i) {
+      t.instance[i] = instanceOf(el.corner[i]);
+      for (int j = 0; j < 3; ++j) t.gradGrad[i][j] = el.grad[i].dot(el.grad[j]);
+      t.gradA[i] = el.grad[i].dot(el.a);
+      t.gradB[i] = el.grad[i].dot(el.b);
+    }
+  }
   Eigen::SparseMatrix<double> A(n, n);
   Eigen::VectorXd b;
   std::vector<Eigen::Triplet<double>> triplets;
@@ -334,14 +351,15 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
     for (size_t k = 0; k < elements.size(); ++k) {
       const Element& el = elements[k];
       if (el.area <= 0) continue;
+      const ElementTerms& et = terms[k];
       const double wa = weight[k] * el.area;
       for (int i = 0; i < 3; ++i) {
-        const int ii = instanceOf(el.corner[i]);
+        const int ii = et.instance[i];
         if (var[ii] < 0) continue;
         const int vi = var[ii];
         for (int j = 0; j < 3; ++j) {
-          const double kij = 2 * wa * el.grad[i].dot(el.grad[j]);
-          const int jj = instanceOf(el.corner[j]);
+          const double kij = 2 * wa * et.gradGrad[i][j];
+          const int jj = et.instance[j];
           if (var[jj] >= 0) {
             emit(vi, var[jj], kij);
             emit(vi + 1, var[jj] + 1, kij);
@@ -351,8 +369,8 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
             b[vi + 1] -= kij * x[1];
           }
         }
-        b[vi] += 2 * wa * s * el.grad[i].dot(el.a);
-        b[vi + 1] += 2 * wa * s * el.grad[i].dot(el.b);
+        b[vi] += 2 * wa * s * et.gradA[i];
+        b[vi + 1] += 2 * wa * s * et.gradB[i];
       }
     }
     // Translation variables have no energy: an explicit zero keeps the pattern square.
@@ -380,10 +398,10 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
     for (int i = 0; i < result.instances; ++i)
       instanceUv[i] = var[i] >= 0 ? Uv{x[var[i]], x[var[i] + 1]} : fixedValue(i);
   };
-  auto faceUv = [&](const Element& el) {
+  auto faceUv = [&](size_t k) {
     std::array<Eigen::Vector2d, 3> uv;
     for (int i = 0; i < 3; ++i) {
-      const Uv& p = instanceUv[instanceOf(el.corner[i])];
+      const Uv& p = instanceUv[terms[k].instance[i]];
       uv[i] = {p[0], p[1]};
     }
     return uv;
@@ -391,19 +409,26 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
   const double foldTolerance = 1e-12 * s * s;
   auto countFlips = [&]() {
     int flipped = 0;
-    for (const Element& el : elements)
-      if (el.area > 0 && jacobianDet(el, faceUv(el)) <= foldTolerance) ++flipped;
+    for (size_t k = 0; k < elements.size(); ++k)
+      if (elements[k].area > 0 && jacobianDet(elements[k], faceUv(k)) <= foldTolerance) ++flipped;
     return flipped;
   };
-  // The global stiffening, on the inner faces (Laplacian over inner neighbours).
+  // The global stiffening, on the inner faces (Laplacian over inner neighbours, listed
+  // once in the order the face circulator gives them).
   std::vector<int> innerSlot(mesh.n_faces(), -1);
   for (size_t k = 0; k < region.innerFaces.size(); ++k) innerSlot[region.innerFaces[k]] = static_cast<int>(k);
+  std::vector<int> neighbourStart(elements.size() + 1, 0), neighbourSlots;
+  for (size_t k = 0; k < elements.size(); ++k) {
+    for (auto g : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(region.innerFaces[k])), mesh).faces())
+      if (innerSlot[g.idx()] >= 0) neighbourSlots.push_back(innerSlot[g.idx()]);
+    neighbourStart[k + 1] = static_cast<int>(neighbourSlots.size());
+  }
   auto stiffen = [&]() {
     std::vector<double> distortion(elements.size(), 10.0);
     for (size_t k = 0; k < elements.size(); ++k) {
       const Element& el = elements[k];
       if (el.area <= 0) continue;
-      Eigen::Matrix2d J = mapJacobian(el, faceUv(el));
+      Eigen::Matrix2d J = mapJacobian(el, faceUv(k));
       Eigen::JacobiSVD<Eigen::Matrix2d> svd(J);
       const double tau = J.determinant() <= foldTolerance ? -1.0 : 1.0;
       Eigen::Vector2d sigma = svd.singularValues();
@@ -411,8 +436,8 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
     }
     for (size_t k = 0; k < elements.size(); ++k) {
       double laplacian = 0;
-      for (auto g : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(region.innerFaces[k])), mesh).faces())
-        if (innerSlot[g.idx()] >= 0) laplacian += distortion[k] - distortion[innerSlot[g.idx()]];
+      for (int r = neighbourStart[k]; r < neighbourStart[k + 1]; ++r)
+        laplacian += distortion[k] - distortion[neighbourSlots[size_t(r)]];
       const double increase = std::min(options.miq.stiffeningRate * std::fabs(laplacian), options.miq.stiffeningMax);
       weight[k] += snapToGrid(increase, std::ldexp(1.0, -20));
     }
