@@ -15,6 +15,7 @@
 #include "TestMeshes.h"
 #include "TestPaths.h"
 #include "local/LocalRemesh.h"
+#include "local/SlottedMatrix.h"
 #include "mesh/MeshIO.h"
 #include "quality/MapQuality.h"
 #include "param/Combing.h"
@@ -149,6 +150,42 @@ int regionSingularities(const TriMesh& mesh, const std::vector<int>& singular, c
 }
 
 }  // namespace
+
+// The stiffening rounds' re-assembly: the same matrix as setFromTriplets, bit for bit,
+// also where the summation order of repeated entries decides the result (1e16 + 1 - 1e16)
+// and for a negative zero written first.
+TEST(SlottedMatrix, ReassemblyIsSetFromTripletsBitForBit) {
+  std::srand(7);
+  const int size = 40;
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (int t = 0; t < 2000; ++t) triplets.emplace_back(std::rand() % size, std::rand() % size, 1.0);
+  for (int t = 0; t < 3; ++t) triplets.emplace_back(5, 7, 1.0);  // an entry whose sum depends on its order
+  triplets.emplace_back(size, size, 1.0);                        // an entry of one triplet
+  SlottedMatrix slotted;
+  slotted.build(size + 1, size + 1, triplets);
+  ASSERT_TRUE(slotted.built());
+  ASSERT_EQ(slotted.triplets(), triplets.size());
+  for (int round = 0; round < 3; ++round) {
+    std::vector<Eigen::Triplet<double>> next;
+    for (size_t t = 0; t < triplets.size(); ++t) {
+      double value = (std::rand() - RAND_MAX / 2) * std::ldexp(1.0, std::rand() % 80 - 40);
+      if (t + 4 == triplets.size()) value = 1e16;
+      if (t + 3 == triplets.size()) value = 1.0;
+      if (t + 2 == triplets.size()) value = -1e16;
+      if (t + 1 == triplets.size()) value = -0.0;
+      next.emplace_back(triplets[t].row(), triplets[t].col(), value);
+      slotted.set(t, value);
+    }
+    Eigen::SparseMatrix<double> reference(size + 1, size + 1);
+    reference.setFromTriplets(next.begin(), next.end());
+    const Eigen::SparseMatrix<double>& A = slotted.matrix();
+    ASSERT_EQ(A.nonZeros(), reference.nonZeros());
+    ASSERT_EQ(std::memcmp(A.outerIndexPtr(), reference.outerIndexPtr(), sizeof(int) * (size + 2)), 0);
+    ASSERT_EQ(std::memcmp(A.innerIndexPtr(), reference.innerIndexPtr(), sizeof(int) * A.nonZeros()), 0);
+    EXPECT_EQ(std::memcmp(A.valuePtr(), reference.valuePtr(), sizeof(double) * A.nonZeros()), 0) << "round " << round;
+    EXPECT_TRUE(std::signbit(A.coeff(size, size)));
+  }
+}
 
 TEST(LocalField, WholeMeshRegionIsTheGlobalField) {
   Fixture s = setupSample("kitten.obj");

@@ -9,6 +9,7 @@
 #include <queue>
 #include <stdexcept>
 
+#include "local/SlottedMatrix.h"
 #include "mesh/UnionFind.h"
 #include "param/MapElement.h"
 #include "param/SingularSeparation.h"
@@ -305,11 +306,8 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
   result.integerVariables = static_cast<int>(integers.size());
   result.constraints = static_cast<int>(constraints.size());
 
-  // Energy of the inner faces; fixed corners move to the right-hand side.
-  // The weights change, the pattern does not: the first assembly goes through triplets,
-  // the later ones write each triplet's value into its slot of A in the same order,
-  // summing repeated entries as setFromTriplets does (first value, then + the next in
-  // order), so A is bit for bit the matrix setFromTriplets would give.
+  // Energy of the inner faces; fixed corners move to the right-hand side. The weights
+  // change, the pattern does not: A is re-assembled into its slots (SlottedMatrix.h).
   std::vector<double> weight(elements.size(), 1.0);
   // Per element what every round reads again: its corners' instances (through two
   // mesh-sized tables otherwise) and the gradient products (the same values recomputed).
@@ -328,23 +326,16 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
       t.gradB[i] = el.grad[i].dot(el.b);
     }
   }
-  Eigen::SparseMatrix<double> A(n, n);
+  SlottedMatrix slotted;
+  const Eigen::SparseMatrix<double>& A = slotted.matrix();
   Eigen::VectorXd b;
   std::vector<Eigen::Triplet<double>> triplets;
-  std::vector<int> tripletSlot;     // per triplet: its index in A.valuePtr()
-  std::vector<char> firstInSlot;    // per triplet: the first one of its slot
   auto assemble = [&]() {
-    const bool slotted = !tripletSlot.empty();
-    double* values = slotted ? A.valuePtr() : nullptr;
+    const bool built = slotted.built();
     size_t next = 0;
     auto emit = [&](int row, int col, double value) {
-      if (!slotted) {
-        triplets.emplace_back(row, col, value);
-        return;
-      }
-      const size_t t = next++;
-      double& slot = values[tripletSlot[t]];
-      slot = firstInSlot[t] ? value : slot + value;
+      if (built) slotted.set(next++, value);
+      else triplets.emplace_back(row, col, value);
     };
     triplets.clear();
     b = Eigen::VectorXd::Zero(n);
@@ -375,21 +366,8 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
     }
     // Translation variables have no energy: an explicit zero keeps the pattern square.
     for (int v = uvVariables; v < n; ++v) emit(v, v, 0.0);
-    if (slotted) return;
-    A.setZero();
-    A.setFromTriplets(triplets.begin(), triplets.end());
-    A.makeCompressed();
-    tripletSlot.resize(triplets.size());
-    firstInSlot.assign(triplets.size(), 0);
-    std::vector<char> slotSeen(static_cast<size_t>(A.nonZeros()), 0);
-    const int* outer = A.outerIndexPtr();
-    const int* inner = A.innerIndexPtr();
-    for (size_t t = 0; t < triplets.size(); ++t) {
-      const int col = triplets[t].col(), row = triplets[t].row();
-      const int* at = std::lower_bound(inner + outer[col], inner + outer[col + 1], row);
-      tripletSlot[t] = static_cast<int>(at - inner);
-      if (!slotSeen[tripletSlot[t]]) firstInSlot[t] = slotSeen[tripletSlot[t]] = 1;
-    }
+    if (built) return;
+    slotted.build(n, n, triplets);
     triplets.clear();
     triplets.shrink_to_fit();
   };
