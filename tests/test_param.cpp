@@ -188,6 +188,42 @@ TEST(MiqMap, SeparationsOnTheKeptFactorGiveTheReEliminatedMap) {
   EXPECT_GE(onKeptFactor, 1);
 }
 
+// Wider supernodes in the factorisation (the default, MixedIntegerOptions::wideSupernodes)
+// only change the round-off: the same integers, flips and separations, the map to 1e-9
+// of its extent, as the default amalgamation.
+TEST(MiqMap, WideSupernodesGiveTheSameMap) {
+  struct Case {
+    const char* file;
+    int faces;
+  };
+  for (const Case& c : {Case{"spot.obj", 500}, Case{"camelhead.obj", 2000}}) {
+    SCOPED_TRACE(std::string(c.file) + " @" + std::to_string(c.faces));
+    const TriMesh mesh = loadTriMesh(quadcage::test::samplePath(c.file)).mesh;
+    MiqOptions options;
+    options.targetFaces = c.faces;
+    ASSERT_TRUE(options.mixedInteger.wideSupernodes);
+    MapRun wide = runMap(mesh, options);
+    options.mixedInteger.wideSupernodes = false;
+    MapRun plain = runMap(mesh, options);
+    EXPECT_EQ(wide.map.flippedBeforeStiffening, plain.map.flippedBeforeStiffening);
+    EXPECT_EQ(wide.map.stiffeningFlips, plain.map.stiffeningFlips);
+    EXPECT_EQ(wide.map.flipped, plain.map.flipped);
+    EXPECT_EQ(wide.map.separatedSingularPairs, plain.map.separatedSingularPairs);
+    EXPECT_EQ(wide.map.separatedBoundaryPieces, plain.map.separatedBoundaryPieces);
+    ASSERT_EQ(wide.map.map.cornerUv.size(), plain.map.map.cornerUv.size());
+    double difference = 0, extent = 1;
+    for (size_t k = 0; k < wide.map.map.cornerUv.size(); ++k)
+      for (int d = 0; d < 2; ++d) {
+        difference = std::max(difference, std::fabs(wide.map.map.cornerUv[k][d] - plain.map.map.cornerUv[k][d]));
+        extent = std::max(extent, std::fabs(plain.map.map.cornerUv[k][d]));
+      }
+    EXPECT_LE(difference, 1e-9 * extent);
+    std::printf("[ info ] %s @%d: wide supernodes, map difference %.2g (extent %.3g)\n", c.file, c.faces, difference,
+                extent);
+    EXPECT_EQ(wide.quality.integerResidual, 0.0);
+  }
+}
+
 TEST(MiqMap, FlatSquareIsTheScaledIdentity) {
   // A unit square, boundary-aligned field, edge length 1/4: u = 4x + c, v = 4y + c'
   // up to a quarter turn, zero energy, every corner on the grid. Tolerances 1e-7:

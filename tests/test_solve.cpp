@@ -673,6 +673,47 @@ TEST(SparseCholesky, SimplicialFactorSolvesRefusesIndefiniteAndGivesTheTrailingB
   EXPECT_LE((plain.x - fast.x).norm(), 1e-8 * (1 + plain.x.norm()));
 }
 
+TEST(SparseCholesky, WideSupernodesSolveAndGiveTheTrailingBlockAsTheDefault) {
+  // Wider supernodes (the parametrization's setting) store explicit zeros but compute
+  // the same factor up to round-off: the same solutions and (A^-1)_II.
+  const MixedIntegerProblem problem = gridProblem(40, 9);
+  Eigen::SparseMatrix<double> A = problem.A;
+  for (int j = 0; j < A.rows(); ++j) A.coeffRef(j, j) += 0.01;
+  A.makeCompressed();
+  const std::vector<int> last = problem.integerVariables;
+  SparseCholesky plain, wide;
+  wide.setWideSupernodes(true);
+  plain.analyze(A, last);
+  wide.analyze(A, last);
+  ASSERT_TRUE(plain.factorize(A));
+  ASSERT_TRUE(wide.factorize(A));
+  const Eigen::VectorXd b = problem.b;
+  EXPECT_LE((wide.solve(b) - plain.solve(b)).norm(), 1e-12 * plain.solve(b).norm());
+#ifdef QUADCAGE_HAVE_CHOLMOD
+  EXPECT_GT(wide.factorNonZeros(), plain.factorNonZeros());  // the setting took effect
+  Eigen::MatrixXd H, Hw;
+  ASSERT_TRUE(plain.inverseOfTrailing(last, H));
+  ASSERT_TRUE(wide.inverseOfTrailing(last, Hw));
+  EXPECT_LE((H - Hw).norm(), 1e-12 * H.norm());
+  // Back to the default amalgamation on the next analysis.
+  wide.setWideSupernodes(false);
+  wide.analyze(A, last);
+  EXPECT_EQ(wide.factorNonZeros(), plain.factorNonZeros());
+#endif
+  // The mixed-integer solver with it (integer block and local updates): the same
+  // integers and x up to round-off.
+  for (IntegerUpdate update : {IntegerUpdate::IntegerBlock, IntegerUpdate::Local}) {
+    MixedIntegerOptions options;
+    options.update = update;
+    MixedIntegerResult reference = solveMixedInteger(problem, options);
+    options.wideSupernodes = true;
+    MixedIntegerResult fast = solveMixedInteger(problem, options);
+    ASSERT_TRUE(reference.success && fast.success);
+    for (int i : problem.integerVariables) EXPECT_EQ(reference.x[i], fast.x[i]);
+    EXPECT_LE((reference.x - fast.x).norm(), 1e-9 * (1 + reference.x.norm()));
+  }
+}
+
 TEST(MixedIntegerSolver, IntegerBlockIsTheExactGreedy) {
   // Same choices as rounding with a full re-solve after every batch, on random problems
   // (constraints on integers included) and on the seam grid.

@@ -30,7 +30,9 @@ int usage() {
                "                        [--keep-integers] [--local | --thesis] [--rounding single|multiple|direct]\n"
                "                        [--rigid] [--list-folds] [--cancel-pairs D] [--separate-in-stiffening | --separate-per-pass]\n"
                "                        [--max-separations K] [--rate C] [--separation-refactor] [--regularization R]\n"
+               "                        [--narrow-supernodes]\n"
                "  --separation-refactor: separation rows by a new elimination and factorisation (not on the kept factor)\n"
+               "  --narrow-supernodes: CHOLMOD's default supernode amalgamation (MixedIntegerOptions::wideSupernodes off)\n"
                "  --keep-integers: stiffening rounds keep the integers (one linear solve each)\n"
                "  --local: CoMISo's local updates (Gauss-Seidel, PCG, full) instead of the integer block\n"
                "  --thesis: local updates with Bommes' parametrization set (no Gauss-Seidel, CG <= 20)\n"
@@ -82,6 +84,7 @@ int main(int argc, char** argv) {
     else if (arg == "--rate" && (value = next())) options.stiffeningRate = std::atof(value);
     else if (arg == "--separation-refactor") options.separationsOnKeptFactor = false;
     else if (arg == "--regularization" && (value = next())) options.mixedInteger.regularization = std::atof(value);
+    else if (arg == "--narrow-supernodes") options.mixedInteger.wideSupernodes = false;
     else if (arg == "--keep-integers") options.stiffeningSolve = StiffeningSolve::KeepIntegers;
     else if (arg == "--local") options.mixedInteger = MixedIntegerOptions{};  // CoMISo defaults
     else if (arg == "--thesis") {  // Bommes' thesis parametrization set: CG only

@@ -26,6 +26,7 @@ inline MixedIntegerOptions parametrizationSolverOptions() {
   MixedIntegerOptions options;
   options.update = IntegerUpdate::IntegerBlock;
   options.rounding = RoundingStrategy::GreedySingle;
+  options.wideSupernodes = true;  // the integer block's rows are shared by many columns
   return options;
 }
 

@@ -942,6 +942,7 @@ MixedIntegerResult solveMixedInteger(const MixedIntegerProblem& problem, const M
 
       SparseCholesky factor;  // one symbolic analysis for the whole run: fixing keeps the pattern
       factor.setSimplicial(options.simplicialFactor);
+      factor.setWideSupernodes(options.wideSupernodes);
       if (system.size() > 0) {
         const auto analysisStart = Clock::now();
         factor.analyze(system.A, blockIntegers(elimination, options));
@@ -1068,6 +1069,7 @@ struct MixedIntegerSolver::Impl {
     if (!result.reusedAnalysis && work.size() > 0) {
       const auto analysisStart = Clock::now();
       factor.setSimplicial(options.simplicialFactor);
+      factor.setWideSupernodes(options.wideSupernodes);
       factor.analyze(work.A, blockIntegers(elimination, options));
       analysedWithBlock = block;
       result.secondsAnalysis = since(analysisStart);

@@ -69,6 +69,10 @@ struct MixedIntegerOptions {
   // Simplicial instead of supernodal sparse Cholesky (SparseCholesky::setSimplicial):
   // for the small systems of local remeshing; the round-off differs.
   bool simplicialFactor = false;
+  // Wider supernodes (SparseCholesky::setWideSupernodes): for systems whose integer
+  // block, ordered last, shares its rows with many columns (parametrizations); the
+  // round-off differs.
+  bool wideSupernodes = false;
 };
 
 struct MixedIntegerResult {

@@ -24,11 +24,19 @@ struct SparseCholesky::Impl {
   bool analysed = false;
   bool factored = false;
   bool simplicial = false;  // setSimplicial
+  bool wide = false;        // setWideSupernodes
 
   // The factor kind for the next analysis.
   void chooseKind() {
     common.supernodal = simplicial ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
     common.final_ll = simplicial ? 1 : 0;  // LL^T either way (the supernodal one always is)
+    // Supernode amalgamation: CHOLMOD's defaults, or the wide setting (see the header).
+    const size_t nrelax[2][3] = {{4, 16, 48}, {16, 64, 256}};
+    const double zrelax[2][3] = {{0.8, 0.1, 0.05}, {0.8, 0.3, 0.1}};
+    for (int k = 0; k < 3; ++k) {
+      common.nrelax[k] = nrelax[wide ? 1 : 0][k];
+      common.zrelax[k] = zrelax[wide ? 1 : 0][k];
+    }
   }
 
   Impl() {
@@ -89,6 +97,7 @@ SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) { analyze(A, {}); }
 
 void SparseCholesky::setSimplicial(bool simplicial) { impl_->simplicial = simplicial; }
+void SparseCholesky::setWideSupernodes(bool wide) { impl_->wide = wide; }
 
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A, const std::vector<int>& last) {
   impl_->reset();
@@ -226,6 +235,7 @@ SparseCholesky::SparseCholesky(SparseCholesky&&) noexcept = default;
 SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 
 void SparseCholesky::setSimplicial(bool) {}
+void SparseCholesky::setWideSupernodes(bool) {}
 
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
   impl_->factor.analyzePattern(A);

@@ -24,6 +24,16 @@ class SparseCholesky {
   // factor. Without CHOLMOD (Eigen's SimplicialLDLT) there is nothing to switch.
   void setSimplicial(bool simplicial);
 
+  // Analyses from now on amalgamate supernodes more aggressively (CHOLMOD's nrelax
+  // 16/64/256, zrelax 0.8/0.3/0.1 instead of 4/16/48, 0.8/0.1/0.05): explicit zeros in
+  // exchange for fewer, wider supernodes. For the parametrization's reduced systems,
+  // where thousands of columns share the long row pattern of the integer block ordered
+  // last: on armadillo @2000 (86k unknowns, 436 integers) 9.5k supernodes become 3k and
+  // a numeric factorisation takes about 0.6x the CPU (fewer BLAS calls, and fewer of
+  // CHOLMOD's per-supernode OpenMP regions, each of which ends on a futex system call
+  // even when inactive). The round-off differs from the default amalgamation.
+  void setWideSupernodes(bool wide);
+
   // A: symmetric, both triangles or the lower one stored (only the lower is read).
   void analyze(const Eigen::SparseMatrix<double>& A);
   // The same with the fill-reducing ordering constrained to put `last` (distinct
