@@ -135,6 +135,41 @@ TEST(UntangleEnergy, ProjectionIsPositiveSemidefiniteAndKeepsSuchMatrices) {
   EXPECT_LT((projectToPositiveSemidefinite(psd) - psd).norm(), 1e-12 * psd.norm());
 }
 
+TEST(UntangleEnergy, ClosedFormProjectionIsTheEigensolverProjection) {
+  // projectedUntangleHessian (the untangler's) against the generic 4x4 projection, on
+  // folded, degenerate, conformal (v - w = 0), anti-conformal (v + w = 0) and random
+  // Jacobians over a range of eps; definite Hessians come back unchanged.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> entry(-2.0, 2.0);
+  std::vector<Eigen::Matrix2d> jacobians;
+  auto matrix = [](double a, double b, double c, double d) {
+    Eigen::Matrix2d J;
+    J << a, b, c, d;
+    return J;
+  };
+  jacobians.push_back(Eigen::Matrix2d::Zero());
+  jacobians.push_back(Eigen::Matrix2d::Identity());
+  jacobians.push_back(matrix(0.8, -0.6, 0.6, 0.8));   // a rotation: conformal
+  jacobians.push_back(matrix(0.8, 0.6, 0.6, -0.8));   // a reflection: anti-conformal
+  jacobians.push_back(matrix(1, 0, 0, -0.5));         // folded
+  jacobians.push_back(matrix(1, 2, 0.5, 1));          // degenerate (det 0)
+  for (int k = 0; k < 400; ++k) jacobians.push_back(matrix(entry(rng), entry(rng), entry(rng), entry(rng)));
+  int projectedCount = 0, keptCount = 0;
+  for (const Eigen::Matrix2d& J : jacobians)
+    for (double eps : {1e-8, 1e-3, 0.1, 1.0})
+      for (double theta : {1.0 / 128, 0.5}) {
+        const JacobianEnergy e = untangleEnergy(J, eps, theta, true);
+        const Eigen::Matrix4d generic = projectToPositiveSemidefinite(e.hessian);
+        const Eigen::Matrix4d closed = projectedUntangleHessian(J, e);
+        EXPECT_LE((closed - generic).norm(), 1e-10 * std::max(1.0, e.hessian.norm()))
+            << "J = " << J << ", eps " << eps << ", theta " << theta;
+        if (closed == e.hessian) ++keptCount;
+        else ++projectedCount;
+      }
+  EXPECT_GT(projectedCount, 100);  // both branches are exercised
+  EXPECT_GT(keptCount, 100);
+}
+
 TEST(UntangleEnergy, CornerJacobianIsTheMapsDifferential) {
   // Reference triangle (0,0), (2,0), (0.5,1.5); uv = A p + b.
   Eigen::Matrix2d B;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 namespace quadcage {
@@ -42,6 +43,10 @@ JacobianEnergy untangleEnergy(const Eigen::Matrix2d& J, double eps, double theta
   Eigen::Matrix4d hessDet = Eigen::Matrix4d::Zero();
   hessDet(0, 3) = hessDet(3, 0) = 1;
   hessDet(1, 2) = hessDet(2, 1) = -1;
+  e.fT = fT;
+  e.fD = fD;
+  e.fTD = fTD;
+  e.fDD = fDD;
   e.hessian = 2 * fT * Eigen::Matrix4d::Identity() + fD * hessDet +
               fTD * (gradTrace * gradDet.transpose() + gradDet * gradTrace.transpose()) +
               fDD * gradDet * gradDet.transpose();
@@ -53,6 +58,38 @@ Eigen::Matrix4d projectToPositiveSemidefinite(const Eigen::Matrix4d& H) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eigen(H);
   Eigen::Vector4d values = eigen.eigenvalues().cwiseMax(0.0);
   return eigen.eigenvectors() * values.asDiagonal() * eigen.eigenvectors().transpose();
+}
+
+Eigen::Matrix4d projectedUntangleHessian(const Eigen::Matrix2d& J, const JacobianEnergy& e) {
+  const double a = J(0, 0), b = J(0, 1), c = J(1, 0), d = J(1, 1);
+  // Orthonormal eigenvectors of K: e1, e3 (+1) and e2, e4 (-1), scaled by 1/sqrt 2 below.
+  // v + w = sqrt2 ((a + d) e1 + (b - c) e3) and v - w = sqrt2 ((a - d) e2 + (b + c) e4):
+  // pHat, qHat their directions, wPlus, wMinus the rest of each eigenspace (any
+  // orthonormal completion when v + w or v - w is zero).
+  const double s = std::sqrt(0.5);
+  const Eigen::Vector4d e1(s, 0, 0, s), e3(0, s, -s, 0), e2(s, 0, 0, -s), e4(0, s, s, 0);
+  const double rPlus = std::hypot(a + d, b - c), rMinus = std::hypot(a - d, b + c);
+  const double cp = rPlus > 0 ? (a + d) / rPlus : 1.0, sp = rPlus > 0 ? (b - c) / rPlus : 0.0;
+  const double cm = rMinus > 0 ? (a - d) / rMinus : 1.0, sm = rMinus > 0 ? (b + c) / rMinus : 0.0;
+  const Eigen::Vector4d pHat = cp * e1 + sp * e3, wPlus = -sp * e1 + cp * e3;
+  const Eigen::Vector4d qHat = cm * e2 + sm * e4, wMinus = -sm * e2 + cm * e4;
+  // On span{pHat, qHat}: v = (rPlus, rMinus) / sqrt2, w = (rPlus, -rMinus) / sqrt2, K = diag(1, -1).
+  const Eigen::Vector2d v(s * rPlus, s * rMinus), w(s * rPlus, -s * rMinus);
+  Eigen::Matrix2d block = 2 * e.fT * Eigen::Matrix2d::Identity() + e.fDD * w * w.transpose() +
+                          2 * e.fTD * (v * w.transpose() + w * v.transpose());
+  block(0, 0) += e.fD;
+  block(1, 1) -= e.fD;
+  const double alpha = block(0, 0), beta = 0.5 * (block(0, 1) + block(1, 0)), gamma = block(1, 1);
+  const double mean = 0.5 * (alpha + gamma), radius = std::hypot(0.5 * (alpha - gamma), beta);
+  const double lambda[4] = {mean + radius, mean - radius, 2 * e.fT + e.fD, 2 * e.fT - e.fD};
+  if (std::min({lambda[0], lambda[1], lambda[2], lambda[3]}) > 0) return e.hessian;
+  const double angle = 0.5 * std::atan2(2 * beta, alpha - gamma);  // eigenvector of mean + radius
+  const double ca = std::cos(angle), sa = std::sin(angle);
+  const Eigen::Vector4d u[4] = {ca * pHat + sa * qHat, -sa * pHat + ca * qHat, wPlus, wMinus};
+  Eigen::Matrix4d projected = Eigen::Matrix4d::Zero();
+  for (int k = 0; k < 4; ++k)
+    if (lambda[k] > 0) projected.noalias() += lambda[k] * u[k] * u[k].transpose();
+  return projected;
 }
 
 Eigen::Matrix<double, 4, 6> jacobianOfCorners(const Eigen::Matrix2d& referenceInverse) {

@@ -17,6 +17,9 @@ struct JacobianEnergy {
   double value = 0;
   Eigen::Vector4d gradient = Eigen::Vector4d::Zero();  // w.r.t. (J00, J01, J10, J11)
   Eigen::Matrix4d hessian = Eigen::Matrix4d::Zero();   // exact (not projected)
+  // The Hessian's coefficients: with v = vec J and w = vec cof J = (d, -c, -b, a),
+  // hessian = 2 fT I + fD K + 2 fTD (v w^T + w v^T) + fDD w w^T, K = d^2 det / dJ^2.
+  double fT = 0, fD = 0, fTD = 0, fDD = 0;
 };
 
 JacobianEnergy untangleEnergy(const Eigen::Matrix2d& J, double eps, double theta, bool withHessian);
@@ -24,6 +27,13 @@ JacobianEnergy untangleEnergy(const Eigen::Matrix2d& J, double eps, double theta
 // The nearest positive semi-definite matrix (negative eigenvalues clamped to zero), so a
 // Newton step on a sum of such terms is a descent direction.
 Eigen::Matrix4d projectToPositiveSemidefinite(const Eigen::Matrix4d& H);
+
+// The same projection of untangleEnergy(J, ...).hessian (e, with the Hessian) in closed
+// form: K swaps v and w, so span{v, w} and its complement are invariant; on the
+// complement the eigenvalues are 2 fT +- fD, on the span a 2x2 block. About 10x cheaper
+// than the 4x4 eigensolver, which was most of the untangler's Newton assembly. Returns
+// e.hessian itself when it is positive definite, like projectToPositiveSemidefinite.
+Eigen::Matrix4d projectedUntangleHessian(const Eigen::Matrix2d& J, const JacobianEnergy& e);
 
 // The linear map from a triangle's corner uvs (u0, v0, u1, v1, u2, v2) to its Jacobian
 // (row-major) relative to a reference triangle: J = [uv1 - uv0, uv2 - uv0] B^-1, where

@@ -106,7 +106,7 @@ void UntangleProblem::derivatives(const IntegerGridMap& map, double eps, Eigen::
   for (const Term& t : terms_) {
     const JacobianEnergy e = untangleEnergy(jacobian(map, t), eps, theta_, true);
     const Eigen::Matrix<double, 6, 1> g = t.weight * t.cornersToJacobian.transpose() * e.gradient;
-    const Eigen::Matrix4d HJ = exactHessian ? e.hessian : projectToPositiveSemidefinite(e.hessian);
+    const Eigen::Matrix4d HJ = exactHessian ? e.hessian : projectedUntangleHessian(jacobian(map, t), e);
     const Eigen::Matrix<double, 6, 6> H = t.weight * t.cornersToJacobian.transpose() * HJ * t.cornersToJacobian;
     for (int m = 0; m < 3; ++m) {
       if (t.owner[m] < 0) continue;
