@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mesh/MeshIO.h"
+#include "quality/ConeTurning.h"
 #include "quality/MapQuality.h"
 #include "session/Pipeline.h"
 
@@ -197,22 +198,11 @@ int main(int argc, char** argv) {
                   "quality: %d flipped, %d degenerate\n",
                   map.flippedBeforeStiffening, miqFlips, rounds.c_str(), map.flipped, mapStage.repair.seconds,
                   quality.flipped, quality.degenerate);
-      // Cones the map turns around by a non-positive angle: folds no vertex move can undo.
-      int wrongWinding = 0;
-      for (int c : stage.singularVertices) {
-        auto v = OpenMesh::make_smart(load.mesh.vertex_handle(c), load.mesh);
-        double total = 0;
-        for (auto h : v.outgoing_halfedges()) {
-          if (h.is_boundary()) continue;
-          const Uv& a = map.map.cornerUv[size_t(h.prev().idx())];
-          const Uv& b = map.map.cornerUv[size_t(h.idx())];
-          const Uv& cc = map.map.cornerUv[size_t(h.next().idx())];
-          const double x1 = b[0] - a[0], y1 = b[1] - a[1], x2 = cc[0] - a[0], y2 = cc[1] - a[1];
-          total += std::atan2(x1 * y2 - y1 * x2, x1 * x2 + y1 * y2);
-        }
-        wrongWinding += !v.is_boundary() && total <= 1e-9;
-      }
-      std::printf("  cones the map winds by a non-positive angle: %d of %zu\n", wrongWinding, stage.singularVertices.size());
+      // Cones the map does not turn around by their index (quality/ConeTurning.h).
+      const ConeTurning turning =
+          measureConeTurning(load.mesh, map.map, stage.singularVertices, stage.field.indices.index4);
+      std::printf("  cones the map does not turn around by their index: %zu of %d\n", turning.wrongTurning.size(),
+                  turning.cones);
       const MapUntangleResult& u = mapStage.repair.untangle;
       std::printf("  untangler: %d -> %d folds, %d rounds, %d eps updates, %d Newton steps, %d movable vertices, %d groups undone for a changed turning, %.3f s\n",
                   u.flippedBefore, u.flippedAfter, u.rounds, u.outerIterations, u.newtonSteps, u.movableVertices, u.rejectedTurning, u.seconds);
