@@ -19,8 +19,10 @@ std::array<double, 3> lerp(const std::array<double, 3>& a, const std::array<doub
 // The four unit steps of the grid in the order +u, +v, -u, -v (counter-clockwise).
 std::array<FixedPoint, 4> unitSteps(Fixed unit) { return {{{unit, 0}, {0, unit}, {-unit, 0}, {0, -unit}}}; }
 
-// Local edges of a vertex: the unit steps inside each sector, counter-clockwise.
+}  // namespace
+
 void addLocalEdges(GridVertex& gv, Fixed unit) {
+  gv.edges.clear();
   const auto steps = unitSteps(unit);
   for (int s = 0; s < static_cast<int>(gv.sectors.size()); ++s) {
     const Sector& sector = gv.sectors[s];
@@ -39,11 +41,13 @@ void addLocalEdges(GridVertex& gv, Fixed unit) {
   }
 }
 
+namespace {
+
 // Sector of triangle `face` at its corner `h % 3` (h outgoing from the corner).
 Sector cornerSector(const ExtractionMesh& mesh, int h, const Transition& fromOwner, bool closedEnd) {
   Sector s;
   s.face = faceOf(h);
-  s.sign = mesh.orientation[s.face] < 0 ? -1 : 1;
+  s.sign = mesh.orientation[s.face];
   s.fromOwner = fromOwner;
   s.apex = mesh.corner[h];
   s.s0 = mesh.corner[nextOf(h)] - s.apex;
@@ -57,6 +61,7 @@ Sector cornerSector(const ExtractionMesh& mesh, int h, const Transition& fromOwn
 
 bool Sector::contains(const FixedPoint& d) const {
   if (full) return true;
+  if (sign == 0) return false;  // a zero-area triangle's wedge (ZeroAreaGluing.h)
   // Only wedges with an angle in (0, pi], measured in the sector's orientation, hold
   // directions (a wedge of an inverted triangle runs clockwise in the chart).
   const int turn = sign * crossSign(s0, s1);
@@ -174,7 +179,7 @@ GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput
       // Wedge in the owner face: from the edge's end (b) counter-clockwise to its start (a).
       Sector s;
       s.face = faceOf(h);
-      s.sign = mesh.orientation[s.face] < 0 ? -1 : 1;
+      s.sign = mesh.orientation[s.face];
       s.apex = p;
       s.s0 = b - p;
       s.s1 = a - p;
@@ -185,7 +190,7 @@ GridVertexSet findGridVertices(const ExtractionMesh& mesh, const ExtractionInput
       if (o >= 0) {
         Sector t2;
         t2.face = faceOf(o);
-        t2.sign = mesh.orientation[t2.face] < 0 ? -1 : 1;
+        t2.sign = mesh.orientation[t2.face];
         t2.fromOwner = mesh.across[h];
         t2.apex = t2.fromOwner.apply(p);
         t2.s0 = mesh.corner[nextOf(o)] - t2.apex;  // towards a

@@ -31,6 +31,7 @@ TraceResult arrive(const ExtractionMesh& mesh, const GridVertexSet& grid, int f,
   if (target < 0)
     for (int id : grid.inFace[f])
       if (grid.vertices[id].uv == b) target = id;
+  target = resolveAlias(grid, target);  // a copy across a zero-area triangle
   if (target < 0) return fail(TraceFailure::NoTarget, f);
   TraceResult r;
   r.targetVertex = target;
@@ -54,15 +55,24 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
   int state = mesh.orientation[f];
   // The mesh vertex the trace is leaving (never its exit).
   int behind = start.kind == GridVertexKind::Vertex ? start.element : -1;
+  // Set while the path runs along an edge from a point inside it (after a zero-area
+  // triangle's middle corner): vertices ahead are measured from there, not from a.
+  bool fromHere = false;
+  FixedPoint here;
   for (int step = 0; step < maxSteps; ++step) {
-    const int sign = mesh.orientation[f];
-    if (sign == 0) return fail(TraceFailure::Degenerate, f);
+    // A zero-area triangle is crossed as an infinitely thin one of the trace's own
+    // orientation: no turn back, the exit decided by the corners' sides of the path as
+    // in any triangle (ZeroAreaGluing.h). Its segment image holds no end point: a trace
+    // ending on it ended on the edge it crossed to get there.
+    const bool zeroArea = mesh.orientation[f] == 0;
+    const int sign = zeroArea ? state : mesh.orientation[f];
     if (sign != state) {
       std::swap(a, b);
       state = sign;
     }
     const FixedPoint c[3] = {mesh.corner[3 * f], mesh.corner[3 * f + 1], mesh.corner[3 * f + 2]};
-    if (sign * orient(c[0], c[1], b) >= 0 && sign * orient(c[1], c[2], b) >= 0 && sign * orient(c[2], c[0], b) >= 0)
+    if (!zeroArea && sign * orient(c[0], c[1], b) >= 0 && sign * orient(c[1], c[2], b) >= 0 &&
+        sign * orient(c[2], c[0], b) >= 0)
       return arrive(mesh, grid, f, b, a - b);
     const FixedPoint d = b - a;
     int side[3];
@@ -80,6 +90,7 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
       b = T.apply(b);
       f = faceOf(o);
       behind = -1;
+      fromHere = false;
       continue;
     }
     // Through a mesh vertex ahead on the path (the nearest one).
@@ -88,7 +99,7 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
     for (int k = 0; k < 3; ++k) {
       const int v = mesh.from[3 * f + k];
       if (side[k] != 0 || v == behind) continue;
-      __int128 ahead = dot(c[k] - a, d);
+      __int128 ahead = dot(c[k] - (fromHere ? here : a), d);
       if (ahead > 0 && (through < 0 || ahead < nearest)) {
         through = k;
         nearest = ahead;
@@ -107,18 +118,29 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
     // holds d.
     int next = -1;
     Transition T;
+    int alongLongEdge = -1;  // the way on runs along a zero-area triangle's long edge (halfedge)
     auto tryWedge = [&](int j, bool closedEnd) {
       const int hj = fan[j];
       const int sj = mesh.orientation[faceOf(hj)];
-      if (sj == 0) return false;
       const Transition candidate = fanT[j].after(toReference);
       Sector wedge;
-      wedge.sign = sj;
+      wedge.sign = sj == 0 ? state : sj;
       wedge.apex = mesh.corner[hj];
       wedge.s0 = mesh.corner[nextOf(hj)] - wedge.apex;
       wedge.s1 = mesh.corner[prevOf(hj)] - wedge.apex;
       wedge.closedEnd = closedEnd;
-      if (!wedge.contains(candidate.applyToDirection(sj == state ? d : FixedPoint{-d.u, -d.v}))) return false;
+      const FixedPoint dj = candidate.applyToDirection(sj == 0 || sj == state ? d : FixedPoint{-d.u, -d.v});
+      if (sj == 0) {
+        // A zero-area triangle's middle corner: a straight wedge. Across it lies the
+        // triangle's long edge; along its first side the way runs along that edge.
+        if (crossSign(wedge.s0, wedge.s1) != 0 || dot(wedge.s0, wedge.s1) >= 0 || !wedge.contains(dj)) return false;
+        if (crossSign(wedge.s0, dj) == 0) {
+          if (mesh.opposite[nextOf(hj)] < 0) return false;
+          alongLongEdge = nextOf(hj);
+        }
+      } else if (!wedge.contains(dj)) {
+        return false;
+      }
       next = j;
       T = candidate;
       return true;
@@ -139,6 +161,16 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
     b = T.apply(b);
     f = faceOf(fan[next]);
     behind = w;
+    fromHere = false;
+    if (alongLongEdge >= 0) {
+      // On into the long edge's other triangle, from the corner's point inside that edge.
+      const Transition across = mesh.across[alongLongEdge];
+      here = across.apply(mesh.corner[fan[next]]);
+      fromHere = true;
+      a = across.apply(a);
+      b = across.apply(b);
+      f = faceOf(mesh.opposite[alongLongEdge]);
+    }
   }
   return fail(TraceFailure::StepLimit, f);
 }

@@ -13,6 +13,7 @@
 #include "IsoLineTracer.h"
 #include "PolygonRepair.h"
 #include "VertexSplitting.h"
+#include "ZeroAreaGluing.h"
 
 namespace quadcage::extract {
 
@@ -92,7 +93,12 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
 
   auto t1 = Clock::now();
   std::vector<int> defects;
-  const GridVertexSet grid = findGridVertices(mesh, input, options, stats, defects);
+  GridVertexSet grid = findGridVertices(mesh, input, options, stats, defects);
+  {
+    const ZeroAreaGluingStats glued = glueAcrossZeroAreaTriangles(mesh, grid);
+    stats.gluedGridPoints = glued.gluedPairs;
+    stats.ungluedGridPoints = glued.skippedPairs;
+  }
   stats.secondsGridVertices = since(t1);
 
   // Trace every local edge; a connection counts only if it is symmetric.
@@ -289,7 +295,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
   std::vector<int> outputIndex(n, -1);
   for (int q = 0; q < n; ++q) {
     if (!handle[q].is_valid()) {
-      ++stats.isolatedGridVertices;
+      if (grid.vertices[q].alias < 0) ++stats.isolatedGridVertices;
       continue;
     }
     if (out.valence(handle[q]) == 0) continue;

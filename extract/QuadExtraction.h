@@ -45,6 +45,8 @@ struct ExtractionStats {
   int singularVertices = 0;       // holonomy with a rotation: snapped to its fixed point
   int inconsistentHolonomies = 0; // holonomy a pure non-zero translation (not a grid map)
   int gridVerticesInFaces = 0, gridVerticesOnEdges = 0, gridVerticesOnVertices = 0;
+  int gluedGridPoints = 0;        // copies of a point across a zero-area triangle made one (ZeroAreaGluing.h)
+  int ungluedGridPoints = 0;      // copies left apart: gluing them would be non-manifold
   int localEdges = 0;             // outgoing unit iso-segments over all grid vertices
   int tracedEdges = 0;            // symmetric connections (each counted once)
   int failedTraces = 0;
