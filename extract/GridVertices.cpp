@@ -79,10 +79,16 @@ int findLocalEdge(const GridVertex& vertex, int face, const FixedPoint& directio
     FixedPoint d = direction;
     int target = s;
     if (!sector.full && !sector.contains(d)) {
-      // On the closing edge of this wedge: the step belongs to the next one.
+      // On the closing edge of this wedge: the step belongs to the next one, past the
+      // wedges of zero-area triangles (a corner at the end of their segment: no angle).
       if (!sameDirection(d, sector.s1) || (vertex.open && s + 1 == n)) continue;
       target = (s + 1) % n;
       d = rotate(d, sector.rotationToNext);
+      for (int skipped = 0; vertex.sectors[target].sign == 0 && skipped < n; ++skipped) {
+        if (vertex.open && target + 1 == n) break;
+        d = rotate(d, vertex.sectors[target].rotationToNext);
+        target = (target + 1) % n;
+      }
     }
     for (int i = 0; i < static_cast<int>(vertex.edges.size()); ++i)
       if (vertex.edges[i].sector == target && vertex.edges[i].direction == d) return i;

@@ -386,7 +386,11 @@ TEST(QuadExtractionCollinear, InteriorSliverIsFlippedAway) {
   keep.removeCollinearTriangles = false;
   const auto before = extractQuads(input, keep);
   EXPECT_EQ(before.stats.degenerateTriangles, 1);
-  EXPECT_FALSE(before.clean());
+  // Kept, the sliver is traced through and its copies of (1,1)-(2,1)'s points glued
+  // (ZeroAreaGluing.h): the same four cells (before that, traces stopped in it).
+  EXPECT_TRUE(before.clean());
+  EXPECT_EQ(before.faces.size(), 4u);
+  EXPECT_EQ(before.positions.size(), 9u);
   const auto after = extractQuads(input);
   expectFourUnitCells(after, "flip");
   EXPECT_EQ(after.stats.collinearFlips, 1);
@@ -422,4 +426,96 @@ TEST(QuadExtractionCollinear, BoundarySliverIsDroppedAndTheBoundaryFollowsTheMap
   expectFourUnitCells(after, "drop");
   EXPECT_EQ(after.stats.collinearDropped, 1);
   EXPECT_EQ(after.repairedTriangles, (std::vector<int>{6}));
+}
+
+// ---- zero-area triangles the collinear removal leaves (ZeroAreaGluing.h) ----
+
+namespace {
+
+// [0,n]^2 in uv (positions = uv, z = 0) in 7 triangles around P1 = (n/2, n/2) and P2 on
+// the right side, with q's uv at P1 + t (P2 - P1): the triangle P1, q, P2 has zero area
+// in the map (positive in 3D, where q is off the segment).
+extract::ExtractionInput sliverSquare(double n, std::array<double, 2> p2, double t) {
+  const std::array<double, 2> p1{n / 2, n / 2}, d{p2[0] - p1[0], p2[1] - p1[1]};
+  const std::array<double, 2> q{p1[0] + t * d[0], p1[1] + t * d[1]};
+  std::vector<std::array<double, 2>> uv = {{0, 0}, {n, 0}, p2, {n, n}, {0, n}, p1, q};
+  extract::ExtractionInput input;
+  for (const auto& p : uv) input.positions.push_back({p[0], p[1], 0});
+  input.positions[6] = {q[0] + 0.1 * d[1], q[1] - 0.1 * d[0], 0};
+  const int O = 0, X = 1, P2 = 2, XY = 3, Y = 4, P1 = 5, Q = 6;
+  input.triangles = {{P1, Q, P2}, {P1, P2, XY}, {P1, XY, Y}, {P1, Y, O}, {P1, O, Q}, {Q, O, X}, {Q, X, P2}};
+  for (const auto& tri : input.triangles) input.cornerUv.push_back({uv[tri[0]], uv[tri[1]], uv[tri[2]]});
+  return input;
+}
+
+void expectAllUnitCells(const extract::QuadExtractionResult& r, int n, bool checkUv, const std::string& what) {
+  EXPECT_TRUE(r.clean()) << what << ": " << r.stats.failedTraces << " failed, " << r.stats.abortedFaces << " aborted";
+  EXPECT_EQ(r.stats.failedTraces, 0) << what;
+  EXPECT_EQ(r.stats.degenerateTriangles, 1) << what;  // kept, not flipped away
+  ASSERT_EQ(r.faces.size(), static_cast<size_t>(n * n)) << what;
+  for (const auto& f : r.faces) EXPECT_EQ(f.size(), 4u) << what;
+  ASSERT_EQ(r.positions.size(), static_cast<size_t>((n + 1) * (n + 1))) << what;
+  if (!checkUv) return;
+  // Every integer point exactly once (the copies across the sliver are one vertex).
+  std::set<std::array<long long, 2>> points(r.vertexGridUv.begin(), r.vertexGridUv.end());
+  EXPECT_EQ(points.size(), static_cast<size_t>((n + 1) * (n + 1))) << what;
+  for (const auto& p : points) {
+    EXPECT_GE(std::min(p[0], p[1]), 0) << what;
+    EXPECT_LE(std::max(p[0], p[1]), n) << what;
+  }
+}
+
+void expectSliverSquareIsUnitCells(const extract::ExtractionInput& input, int n, const std::string& what) {
+  extract::ExtractionOptions keep;
+  keep.removeCollinearTriangles = false;  // the flip would remove the sliver here
+  expectAllUnitCells(extractQuads(input, keep), n, true, what);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    extract::ExtractionInput scrambled = input;
+    std::mt19937 random(seed);
+    std::uniform_int_distribution<int> turn(0, 3), shift(-5, 5);
+    for (auto& tri : scrambled.cornerUv) {
+      const int k = turn(random);
+      const double tu = shift(random), tv = shift(random);
+      for (auto& uv : tri) {
+        std::array<double, 2> r = uv;
+        for (int i = 0; i < k; ++i) r = {-r[1], r[0]};
+        uv = {r[0] + tu, r[1] + tv};
+      }
+    }
+    expectAllUnitCells(extractQuads(scrambled, keep), n, false, what + ", charts " + std::to_string(seed));
+  }
+}
+
+}  // namespace
+
+TEST(QuadExtractionZeroArea, IsoLineCrossesTheSliverInsideAnEdge) {
+  // Long edge (2,2)-(4,3), q at (2.5,2.25): u = 3 crosses it at (3,2.5), inside the long
+  // edge and the short edge q-P2, no grid point.
+  expectSliverSquareIsUnitCells(sliverSquare(4, {4, 3}, 0.25), 4, "crossing inside an edge");
+}
+
+TEST(QuadExtractionZeroArea, IsoLineCrossesTheSliverAtItsMiddleCorner) {
+  // q at (3,2.5): u = 3 passes through q, whose wedge in the sliver is a straight angle.
+  expectSliverSquareIsUnitCells(sliverSquare(4, {4, 3}, 0.5), 4, "crossing at the middle corner");
+}
+
+TEST(QuadExtractionZeroArea, MiddleCornerOnAGridPointIsOneVertex) {
+  // igea's case: q at the integer point (6,5), which is also inside the long edge
+  // (4,4)-(8,6): the vertex and the edge point are glued into one grid vertex.
+  const auto input = sliverSquare(8, {8, 6}, 0.5);
+  expectSliverSquareIsUnitCells(input, 8, "middle corner a grid point");
+  extract::ExtractionOptions keep;
+  keep.removeCollinearTriangles = false;
+  EXPECT_EQ(extractQuads(input, keep).stats.gluedGridPoints, 1);
+}
+
+TEST(QuadExtractionZeroArea, IsoLineRunsAlongTheSliver) {
+  // The sliver on the iso-line v = 2: (2,2)-(4,2), q at (2.5,2). The iso-line runs along
+  // it through q (on along the long edge) and (3,2), a point of the long edge and of the
+  // short edge q-P2 (glued); u = 3 crosses there.
+  const auto input = sliverSquare(4, {4, 2}, 0.25);
+  expectSliverSquareIsUnitCells(input, 4, "along the sliver");
+  extract::ExtractionOptions keep;
+  keep.removeCollinearTriangles = false;
+  EXPECT_EQ(extractQuads(input, keep).stats.gluedGridPoints, 1);
 }
