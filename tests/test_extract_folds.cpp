@@ -519,3 +519,38 @@ TEST(QuadExtractionZeroArea, IsoLineRunsAlongTheSliver) {
   keep.removeCollinearTriangles = false;
   EXPECT_EQ(extractQuads(input, keep).stats.gluedGridPoints, 1);
 }
+
+TEST(QuadExtractionZeroArea, TriangleCollapsedToAPointIsCollapsedFirst) {
+  // [0,2]^2 (uv = xy) with a small triangle q1 q2 q3 around (1, 0.5) in 3D whose corners
+  // all map to (1, 0.5), on the iso-line u = 1: its edges (and those of the three
+  // triangles on them) have zero length and are collapsed before extraction
+  // (DegenerateEdges.h), which gives the four cells. Not collapsed, the iso-line cannot
+  // pass: a point has no wedges to glue (traces through it fail; the known limit when
+  // the link condition refuses a collapse).
+  extract::ExtractionInput in;
+  for (int y = 0; y <= 2; ++y)
+    for (int x = 0; x <= 2; ++x) in.positions.push_back({double(x), double(y), 0});
+  in.positions.push_back({1.0, 0.4, 0});
+  in.positions.push_back({1.1, 0.6, 0});
+  in.positions.push_back({0.9, 0.6, 0});
+  auto id = [](int x, int y) { return 3 * y + x; };
+  in.triangles = {{9, 10, 11},
+                  {id(0, 0), id(1, 0), 9},       {id(1, 0), id(2, 0), 9},       {id(2, 0), id(2, 1), 10},
+                  {9, id(2, 0), 10},             {id(2, 1), id(1, 1), 10},      {id(1, 1), 11, 10},
+                  {id(1, 1), id(0, 1), 11},      {id(0, 1), id(0, 0), 11},      {id(0, 0), 9, 11},
+                  {id(0, 1), id(1, 1), id(1, 2)}, {id(0, 1), id(1, 2), id(0, 2)}, {id(1, 1), id(2, 1), id(2, 2)},
+                  {id(1, 1), id(2, 2), id(1, 2)}};
+  for (const auto& t : in.triangles) {
+    std::array<std::array<double, 2>, 3> uv;
+    for (int k = 0; k < 3; ++k)
+      uv[k] = t[k] >= 9 ? std::array<double, 2>{1.0, 0.5}
+                        : std::array<double, 2>{in.positions[t[k]][0], in.positions[t[k]][1]};
+    in.cornerUv.push_back(uv);
+  }
+  const auto r = extractQuads(in);
+  EXPECT_TRUE(r.clean());
+  EXPECT_EQ(r.faces.size(), 4u);
+  EXPECT_EQ(r.positions.size(), 9u);
+  EXPECT_GE(r.stats.collapsedEdges, 2);
+  EXPECT_EQ(r.stats.degenerateTriangles, 0);
+}
