@@ -53,6 +53,8 @@ nlohmann::json extractionJson(const extract::ExtractionStats& s, size_t defectTr
           {"collapsed_edges", s.collapsedEdges},
           {"collinear_flips", s.collinearFlips},
           {"collinear_dropped", s.collinearDropped},
+          {"glued_grid_points", s.gluedGridPoints},
+          {"unglued_grid_points", s.ungluedGridPoints},
           {"removed_spurs", s.removedSpurs},
           {"merged_odd_polygons", s.mergedOddPolygons},
           {"split_diagonals", s.splitDiagonals},
