@@ -59,6 +59,7 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
   // triangle's middle corner): vertices ahead are measured from there, not from a.
   bool fromHere = false;
   FixedPoint here;
+  bool returned = false;
   for (int step = 0; step < maxSteps; ++step) {
     // A zero-area triangle is crossed as an infinitely thin one of the trace's own
     // orientation: no turn back, the exit decided by the corners' sides of the path as
@@ -69,11 +70,16 @@ TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid
     if (sign != state) {
       std::swap(a, b);
       state = sign;
+      returned = !returned;
     }
     const FixedPoint c[3] = {mesh.corner[3 * f], mesh.corner[3 * f + 1], mesh.corner[3 * f + 2]};
     if (!zeroArea && sign * orient(c[0], c[1], b) >= 0 && sign * orient(c[1], c[2], b) >= 0 &&
         sign * orient(c[2], c[0], b) >= 0)
-      return arrive(mesh, grid, f, b, a - b);
+    {
+      TraceResult r = arrive(mesh, grid, f, b, a - b);
+      r.returned = returned && r.failure == TraceFailure::None;
+      return r;
+    }
     const FixedPoint d = b - a;
     int side[3];
     for (int k = 0; k < 3; ++k) side[k] = sign * orient(a, b, c[k]);

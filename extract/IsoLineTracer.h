@@ -11,6 +11,9 @@ struct TraceResult {
   int targetVertex = -1;   // grid vertex reached
   int targetEdge = -1;     // its local edge pointing back
   int failedFace = -1;     // triangle where the trace stopped, on failure
+  // The path turned back an odd number of times at fold-overs and ended where it began
+  // in the map: the target is another copy of the start's grid point (zero length).
+  bool returned = false;
 };
 
 TraceResult traceLocalEdge(const ExtractionMesh& mesh, const GridVertexSet& grid, int vertex, int localEdge,

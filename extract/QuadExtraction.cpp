@@ -13,6 +13,7 @@
 #include "IsoLineTracer.h"
 #include "PolygonRepair.h"
 #include "VertexSplitting.h"
+#include "ZeroLengthEdges.h"
 #include "ZeroAreaGluing.h"
 
 namespace quadcage::extract {
@@ -22,9 +23,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-struct Link {
-  int vertex = -1, edge = -1;
-};
+using Link = GraphLink;
 
 void countFailure(ExtractionStats& stats, TraceFailure why) {
   ++stats.failedTraces;
@@ -114,10 +113,40 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
         if (r.failedFace >= 0) defects.push_back(r.failedFace);
         continue;
       }
-      link[q][i] = {r.targetVertex, r.targetEdge};
+      link[q][i] = {r.targetVertex, r.targetEdge, r.returned};
     }
   }
   auto ownerFace = [&](int q) { return grid.vertices[q].sectors.empty() ? -1 : grid.vertices[q].sectors[0].face; };
+  // Connections of zero length (a trace turned back at a fold and ended at another copy
+  // of its start point) are contracted: their ends are one quad vertex (ZeroLengthEdges.h).
+  std::vector<int> contractedAt;  // owner triangles of the merged vertices
+  std::vector<char> open(n), onBoundary(n);
+  std::vector<int> mergedInto(n, -1);
+  for (int q = 0; q < n; ++q) {
+    open[q] = grid.vertices[q].open;
+    onBoundary[q] = onInputBoundary(mesh, grid.vertices[q]) ? 1 : 0;
+  }
+  if (options.contractZeroLengthEdges) {
+    IsoLineGraph graph{std::move(link), std::move(open)};
+    keepZeroLengthEdgesBesideNonQuads(graph, options.maxFaceSize);
+    ZeroLengthContraction contraction = contractZeroLengthEdges(graph, onBoundary);
+    mergedInto = std::move(contraction.mergedInto);
+    stats.contractedZeroLengthEdges = contraction.contractedEdges;
+    stats.removedZeroLengthLoops = contraction.removedLoops;
+    stats.refusedZeroLengthEdges = contraction.refusedEdges;
+    const OneSidedRepair oneSided = repairOneSidedConnections(graph);
+    link = std::move(graph.link);
+    open = std::move(graph.open);
+    stats.selfReturningTraces = oneSided.selfReturns;
+    stats.pairedOneSidedTraces = oneSided.pairedEdges;
+    stats.asymmetricTraces += static_cast<int>(oneSided.lostClaims.size());
+    for (int q : oneSided.lostClaims) defects.push_back(ownerFace(q));
+    for (int q = 0; q < n; ++q)
+      if (mergedInto[q] >= 0) {
+        contractedAt.push_back(ownerFace(q));
+        contractedAt.push_back(ownerFace(mergedInto[q]));
+      }
+  }
   for (int q = 0; q < n; ++q)
     for (int i = 0; i < static_cast<int>(link[q].size()); ++i) {
       Link l = link[q][i];
@@ -146,7 +175,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
     const int degree = static_cast<int>(link[v].size());
     for (int step = 0; step < degree; ++step) {
       if (k == 0) {
-        if (grid.vertices[v].open) return -1;
+        if (open[v]) return -1;
         k = degree;
       }
       --k;
@@ -175,7 +204,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
         changed = true;
       }
     for (int v : touched) {
-      if (grid.vertices[v].open) continue;
+      if (open[v]) continue;
       std::vector<int> alive;
       bool unconnected = false;
       for (int i = 0; i < static_cast<int>(link[v].size()); ++i)
@@ -221,7 +250,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
       if (!closed) {
         // A walk along the outside of a boundary is no face and no defect.
         bool boundaryWalk = true;
-        for (int v : cycle) boundaryWalk = boundaryWalk && grid.vertices[v].open;
+        for (int v : cycle) boundaryWalk = boundaryWalk && open[v];
         if (!boundaryWalk) {
           ++stats.abortedFaces;
           for (int v : cycle) defects.push_back(ownerFace(v));
@@ -252,6 +281,12 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
         if (f >= 0) result.repairedTriangles.push_back(f);
     }
   }
+
+  for (int f : contractedAt)
+    if (f >= 0) result.repairedTriangles.push_back(f);
+  std::sort(result.repairedTriangles.begin(), result.repairedTriangles.end());
+  result.repairedTriangles.erase(std::unique(result.repairedTriangles.begin(), result.repairedTriangles.end()),
+                                 result.repairedTriangles.end());
 
   OutputMesh out;
   std::vector<OutputMesh::VertexHandle> handle(n);
@@ -295,7 +330,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
   std::vector<int> outputIndex(n, -1);
   for (int q = 0; q < n; ++q) {
     if (!handle[q].is_valid()) {
-      if (grid.vertices[q].alias < 0) ++stats.isolatedGridVertices;
+      if (grid.vertices[q].alias < 0 && mergedInto[q] < 0) ++stats.isolatedGridVertices;
       continue;
     }
     if (out.valence(handle[q]) == 0) continue;

@@ -33,6 +33,10 @@ struct ExtractionOptions {
   // Then collinear (zero-area) triangles are flipped away or dropped at the boundary
   // (CollinearTriangles.h).
   bool removeCollinearTriangles = true;
+  // Zero-length connections beside non-quads (a trace turned back at a fold onto another
+  // copy of its start point) are contracted, and traces into fold pockets repaired
+  // (ZeroLengthEdges.h); off: the copies stay apart (pentagons, open walks).
+  bool contractZeroLengthEdges = true;
 };
 
 enum class GridVertexKind { Face, Edge, Vertex };
@@ -57,6 +61,11 @@ struct ExtractionStats {
   int rejectedFaces = 0;          // closed walks that would break manifoldness
   int unwantedHoles = 0;          // output boundary loops that follow no input boundary
   int isolatedGridVertices = 0;   // dropped: in no face
+  int contractedZeroLengthEdges = 0;  // traces that turned back at a fold onto a copy of their start (ZeroLengthEdges.h)
+  int removedZeroLengthLoops = 0;
+  int refusedZeroLengthEdges = 0;     // kept: the contraction would pinch a boundary
+  int selfReturningTraces = 0;        // local edges whose trace came back onto them (fold pockets): dropped
+  int pairedOneSidedTraces = 0;       // edges without a connection of their own joined to the one trace that reached them
   int removedDigons = 0;          // 2-gons between duplicate grid points (fold-overs): one edge dropped
   int dissolvedVertices = 0;      // grid points left with two edges by that, merged into their iso-line
   int splitVertices = 0;          // non-manifold output vertices split into one per fan

@@ -199,7 +199,11 @@ TEST(QuadExtraction, FoldPocketAroundAGridPointCollapsesToTheUnitCells) {
   // copy three of the four iso-segments go and return to the same positive copy (2-gons of
   // zero area), the fourth to the mesh vertex. Dropping one edge per 2-gon leaves both
   // copies with two edges on one iso-line; dissolving them gives back the 16 unit cells.
-  auto r = extractQuads(foldedGrid({3.4, 1.9}, {0, 0}));
+  // (The zero-length contraction, ZeroLengthEdges.h, off: this is the 2-gon mechanism;
+  // on, the copies are merged instead, checked at the end.)
+  extract::ExtractionOptions apart;
+  apart.contractZeroLengthEdges = false;
+  auto r = extractQuads(foldedGrid({3.4, 1.9}, {0, 0}), apart);
   EXPECT_EQ(r.stats.flippedTriangles, 2);
   EXPECT_EQ(r.stats.gridVerticesInFaces, 3);  // (2, 2) and the two copies of (3, 2)
   EXPECT_EQ(r.stats.failedTraces, 0);
@@ -216,6 +220,14 @@ TEST(QuadExtraction, FoldPocketAroundAGridPointCollapsesToTheUnitCells) {
   EXPECT_EQ(t.boundaryLoops, 1);
   EXPECT_EQ(t.interiorIrregular, 0);
   EXPECT_EQ(r.stats.unwantedHoles, 0);
+  const auto merged = extractQuads(foldedGrid({3.4, 1.9}, {0, 0}));
+  EXPECT_TRUE(merged.clean());
+  EXPECT_EQ(merged.faces.size(), 16u);
+  for (const auto& f : merged.faces) EXPECT_EQ(f.size(), 4u);
+  PolygonTopology m = polygonTopology(merged);
+  EXPECT_TRUE(m.manifoldEdges);
+  EXPECT_EQ(m.chi, 1);
+  EXPECT_EQ(m.boundaryLoops, 1);
 }
 
 TEST(QuadExtraction, PleatGivesThreeSheetsOfQuads) {
@@ -234,7 +246,11 @@ TEST(QuadExtraction, PleatGivesThreeSheetsOfQuads) {
     map.cornerUv[h.idx()] = {4 * p[0] - 0.2, 4 * p[1] + 0.1};
     if (std::fabs(p[0] - 0.625) < 1e-9) map.cornerUv[h.idx()][0] = 3.4;
   }
-  auto r = extractQuads(makeExtractionInput(mesh, map));
+  // QEx's sheets: with the zero-length contraction (ZeroLengthEdges.h) off. On, the
+  // zero-width strips' copies are merged (checked at the end).
+  extract::ExtractionOptions apart;
+  apart.contractZeroLengthEdges = false;
+  auto r = extractQuads(makeExtractionInput(mesh, map), apart);
   EXPECT_EQ(r.stats.flippedTriangles, 16);
   EXPECT_EQ(r.stats.failedAtFold, 0);
   EXPECT_EQ(r.stats.failedAtDegeneracy, 0);
@@ -258,6 +274,15 @@ TEST(QuadExtraction, PleatGivesThreeSheetsOfQuads) {
     foldQuads += inside;
   }
   EXPECT_EQ(foldQuads, 6);
+  const auto merged = extractQuads(makeExtractionInput(mesh, map));
+  for (const auto& f : merged.faces) EXPECT_EQ(f.size(), 4u);
+  PolygonTopology m = polygonTopology(merged);
+  EXPECT_TRUE(m.manifoldEdges);
+  EXPECT_EQ(m.chi, 1);
+  EXPECT_EQ(m.boundaryLoops, 1);
+  EXPECT_EQ(merged.stats.rejectedFaces, 0);
+  std::printf("[ info ] pleat, copies merged: %zu vertices, %zu quads, %d contracted\n", merged.positions.size(),
+              merged.faces.size(), merged.stats.contractedZeroLengthEdges);
 }
 
 TEST(QuadExtraction, RepairUntanglesALocalFoldAndKeepsTheGrid) {

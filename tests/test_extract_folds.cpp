@@ -554,3 +554,125 @@ TEST(QuadExtractionZeroArea, TriangleCollapsedToAPointIsCollapsedFirst) {
   EXPECT_GE(r.stats.collapsedEdges, 2);
   EXPECT_EQ(r.stats.degenerateTriangles, 0);
 }
+
+// ---- zero-length connections: an interior vertex folded onto the boundary's iso-line ----
+
+namespace {
+
+// [0,1]^2 in n x n cells, two triangles each, uv = 4 (x, y) (the boundary on the
+// iso-lines u, v = 0, 4), with vertex (i, j) of the lattice put at uv `to`.
+extract::ExtractionInput latticeWithMovedVertex(int n, int i, int j, std::array<double, 2> to) {
+  extract::ExtractionInput in;
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x) in.positions.push_back({double(x) / n, double(y) / n, 0});
+  auto id = [&](int x, int y) { return y * (n + 1) + x; };
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      in.triangles.push_back({id(x, y), id(x + 1, y), id(x + 1, y + 1)});
+      in.triangles.push_back({id(x, y), id(x + 1, y + 1), id(x, y + 1)});
+    }
+  for (const auto& t : in.triangles) {
+    std::array<std::array<double, 2>, 3> uv;
+    for (int k = 0; k < 3; ++k) {
+      const int x = t[k] % (n + 1), y = t[k] / (n + 1);
+      uv[k] = x == i && y == j ? to : std::array<double, 2>{4.0 * x / n, 4.0 * y / n};
+    }
+    in.cornerUv.push_back(uv);
+  }
+  return in;
+}
+
+// The 4 x 4 cells: every integer point of [0,4]^2 once, pure quads, a disk.
+void expectTheFourByFourCells(const extract::QuadExtractionResult& r, const std::string& what) {
+  EXPECT_TRUE(r.clean()) << what << ": " << r.stats.asymmetricTraces << " asymmetric, " << r.stats.abortedFaces
+                         << " aborted, " << r.stats.rejectedFaces << " rejected, " << r.stats.nonQuads << " non-quads";
+  ASSERT_EQ(r.faces.size(), 16u) << what;
+  for (const auto& f : r.faces) EXPECT_EQ(f.size(), 4u) << what;
+  ASSERT_EQ(r.positions.size(), 25u) << what;
+  std::set<std::array<long long, 2>> points(r.vertexGridUv.begin(), r.vertexGridUv.end());
+  EXPECT_EQ(points.size(), 25u) << what;
+  int onBoundary = 0;
+  for (char b : r.vertexOnInputBoundary) onBoundary += b;
+  EXPECT_EQ(onBoundary, 16) << what;  // the merged copies keep the boundary one
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& f : r.faces)
+    for (size_t k = 0; k < f.size(); ++k) EXPECT_EQ((++directed[{f[k], f[(k + 1) % f.size()]}]), 1) << what;
+  int boundaryEdges = 0;
+  for (const auto& [e, count] : directed) boundaryEdges += directed.count({e.second, e.first}) == 0;
+  EXPECT_EQ(boundaryEdges, 16) << what;
+  EXPECT_TRUE(r.defectTriangles.empty()) << what;
+}
+
+}  // namespace
+
+TEST(QuadExtractionZeroLength, InteriorVertexOnTheBoundaryIsoLineGivesTheCells) {
+  // beetle's and bunny's case: an interior vertex one or two rows from the boundary is
+  // thrown onto the boundary's iso-line v = 0, at an integer point that is also inside a
+  // boundary edge (n = 6: (1, 0) on the edge u in [2/3, 4/3]) or a boundary vertex
+  // (n = 8, 12), or the corner. Its fan folds and the surface carries that point twice
+  // (the interior vertex and the boundary's point): unit traces from one copy turn back
+  // at the fold, onto the other copy (zero length: contracted) or onto themselves (into
+  // the fold pocket: dropped, the one trace that reached their point connected). Before:
+  // open walks and rejected faces; after: the 4 x 4 cells with the boundary point.
+  struct Case {
+    int n, i, j;
+    std::array<double, 2> to;
+  };
+  for (const Case& c : {Case{6, 3, 1, {1, 0}}, Case{6, 5, 1, {4, 0}}, Case{8, 3, 1, {2, 0}}, Case{8, 5, 2, {2, 0}},
+                        Case{12, 5, 1, {1, 0}}, Case{12, 8, 2, {3, 0}}}) {
+    const std::string what = "n " + std::to_string(c.n) + ", vertex (" + std::to_string(c.i) + "," +
+                             std::to_string(c.j) + ") onto (" + std::to_string(int(c.to[0])) + ",0)";
+    const extract::ExtractionInput input = latticeWithMovedVertex(c.n, c.i, c.j, c.to);
+    extract::ExtractionOptions apart;
+    apart.contractZeroLengthEdges = false;
+    const auto before = extractQuads(input, apart);
+    EXPECT_FALSE(before.clean()) << what;
+    EXPECT_GT(before.stats.flippedTriangles, 0) << what;
+    const auto after = extractQuads(input);
+    EXPECT_GE(after.stats.contractedZeroLengthEdges + after.stats.selfReturningTraces, 1) << what;
+    expectTheFourByFourCells(after, what);
+  }
+}
+
+TEST(QuadExtractionZeroLength, PentagonBesideTheFoldBecomesAQuadAndTheRestStaysReported) {
+  // n = 6, vertex (4, 1) onto (3, 0), inside the boundary edge u in [8/3, 10/3]: kept
+  // apart, the copies give a pentagon; contracted, pure quads. One trace pair through the
+  // fold stays one-sided: its face is not built and is reported where it is, and the
+  // output stays a manifold disk.
+  const extract::ExtractionInput input = latticeWithMovedVertex(6, 4, 1, {3, 0});
+  extract::ExtractionOptions apart;
+  apart.contractZeroLengthEdges = false;
+  const auto before = extractQuads(input, apart);
+  EXPECT_EQ(before.stats.nonQuads, 1);
+  const auto after = extractQuads(input);
+  EXPECT_EQ(after.stats.nonQuads, 0);
+  EXPECT_GE(after.stats.contractedZeroLengthEdges, 1);
+  for (const auto& f : after.faces) EXPECT_EQ(f.size(), 4u);
+  EXPECT_EQ(after.stats.splitVertices, 0);
+  EXPECT_EQ(after.stats.unwantedHoles, 0);
+  EXPECT_FALSE(after.clean());
+  EXPECT_FALSE(after.defectTriangles.empty());
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& f : after.faces)
+    for (size_t k = 0; k < f.size(); ++k) EXPECT_EQ((++directed[{f[k], f[(k + 1) % f.size()]}]), 1);
+}
+
+TEST(QuadExtractionZeroLength, TraceIntoAFoldPocketIsDroppedAndTheOtherEndConnected) {
+  // n = 6, vertex (5, 2) onto the corner (4, 0): the interior copy of the corner is
+  // joined to it by a zero-length connection (contracted), one unit trace goes into the
+  // fold and comes back onto itself (no edge, dropped), and the one trace that reached
+  // its point is the edge. Before: a pentagon and open walks; after: the 4 x 4 cells.
+  const extract::ExtractionInput input = latticeWithMovedVertex(6, 5, 2, {4, 0});
+  extract::ExtractionOptions apart;
+  apart.contractZeroLengthEdges = false;
+  const auto before = extractQuads(input, apart);
+  EXPECT_EQ(before.stats.nonQuads, 1);
+  EXPECT_GT(before.stats.abortedFaces, 0);
+  const auto after = extractQuads(input);
+  expectTheFourByFourCells(after, "corner");
+  EXPECT_EQ(after.stats.contractedZeroLengthEdges, 1);
+  EXPECT_EQ(after.stats.selfReturningTraces, 1);
+  EXPECT_EQ(after.stats.pairedOneSidedTraces, 1);
+  std::printf("[ info ] corner: %d contracted, %d self-returning traces dropped, %d one-sided traces connected\n",
+              after.stats.contractedZeroLengthEdges, after.stats.selfReturningTraces, after.stats.pairedOneSidedTraces);
+}
