@@ -321,6 +321,7 @@ TEST(RemeshFolds, SamplesWithFoldedMapsGiveValidCages) {
     extract::ExtractionOptions raw;
     raw.quadrangulateDefects = false;
     raw.collapseDegenerateEdges = false;
+    raw.contractZeroLengthEdges = false;
     const QuadExtractionStage unrepaired = runQuadExtraction(run.mesh, run.map.miq.map, raw);
     EXPECT_GT(unrepaired.report.stats.nonQuads + unrepaired.report.stats.unwantedHoles, 0) << what;
     expectValidCage(run, what);
