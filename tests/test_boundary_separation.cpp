@@ -96,18 +96,28 @@ TEST(BoundarySeparation, NarrowSlotKeepsItsWidthAndItsBoundaryLoop) {
 TEST(BoundarySeparation, BeetleKeepsEveryBoundaryLoopAt2000) {
   TriMesh mesh = loadTriMesh(quadcage::test::samplePath("beetle.obj")).mesh;
   const FieldStage field = runFieldStage(mesh, {});
-  auto remesh = [&](bool separate, SeparationSchedule schedule = SeparationSchedule::PerPass) {
+  auto remesh = [&](bool separate, SeparationSchedule schedule = SeparationSchedule::PerPass,
+                    const extract::ExtractionOptions& extraction = {}) {
     MiqOptions options;
     options.targetFaces = 2000;
     options.separationSchedule = schedule;
     options.separateBoundaryPieces = separate;
     const MiqResult map = runMiqStage(mesh, field, options, false);
-    const QuadExtractionStage quads = runQuadExtraction(mesh, map.map);
+    const QuadExtractionStage quads = runQuadExtraction(mesh, map.map, extraction);
     return std::make_pair(map, measureQuadMeshQuality(quads.quads, &mesh, {}));
   };
-  const auto [mapBefore, before] = remesh(false);
+  // Without the separation the hole's sides fold onto one iso-line. The extraction's
+  // zero-length contraction (extract/ZeroLengthEdges.h) now builds the faces there and
+  // keeps the hole; without it (the extraction this test was written against) the hole
+  // merges with the outer boundary, which is what the separation prevents in the map.
+  extract::ExtractionOptions withoutContraction;
+  withoutContraction.contractZeroLengthEdges = false;
+  const auto [mapBefore, before] = remesh(false, SeparationSchedule::PerPass, withoutContraction);
   ASSERT_EQ(before.referenceTopology.boundaryLoops, 11);
   EXPECT_EQ(before.topology.boundaryLoops, 10) << "beetle no longer loses a hole without the separation";
+  const auto [mapContracted, contracted] = remesh(false);
+  EXPECT_EQ(contracted.topology.boundaryLoops, 11) << "the zero-length contraction keeps the hole";
+  EXPECT_TRUE(contracted.topology.manifold);
   const auto [mapAfter, after] = remesh(true);
   EXPECT_GE(mapAfter.separatedBoundaryPieces, 1);
   EXPECT_EQ(after.topology.boundaryLoops, 11);
