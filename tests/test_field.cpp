@@ -149,6 +149,26 @@ TEST(CrossField, RigidMotionChangesNothing) {
   EXPECT_EQ(a.constraints.directions.size(), b.constraints.directions.size());
 }
 
+// The solver's incremental candidate queue leaves the greedy field exactly as re-sorting
+// every candidate each step does (angles and period jumps bit for bit).
+TEST(CrossField, IncrementalRoundingCandidatesGiveTheSameField) {
+  for (const char* file : {"kitten.obj", "fandisk.obj", "camelhead.obj"}) {
+    TriMeshLoad load = loadTriMesh(quadcage::test::samplePath(file));
+    const SurfaceGeometry geometry = computeSurfaceGeometry(load.mesh);
+    const FieldConstraints constraints = collectFieldConstraints(load.mesh, geometry, {});
+    CrossFieldOptions options;
+    const CrossFieldResult incremental = computeCrossField(load.mesh, geometry, constraints, options);
+    options.mixedInteger.incrementalCandidates = false;
+    const CrossFieldResult reference = computeCrossField(load.mesh, geometry, constraints, options);
+    ASSERT_EQ(incremental.field.theta.size(), reference.field.theta.size());
+    EXPECT_EQ(incremental.field.theta, reference.field.theta) << file;
+    EXPECT_EQ(incremental.field.periodJump, reference.field.periodJump) << file;
+    EXPECT_EQ(incremental.solver.roundingSteps, reference.solver.roundingSteps) << file;
+    EXPECT_EQ(incremental.solver.gaussSeidelUpdates, reference.solver.gaussSeidelUpdates) << file;
+    EXPECT_GT(incremental.solver.roundingSteps, 10) << file;
+  }
+}
+
 TEST(CrossField, GreedyRoundingBeatsDirectRounding) {
   for (const char* file : {"kitten.obj", "spot.obj", "fertility.obj"}) {
     TriMeshLoad load = loadTriMesh(quadcage::test::samplePath(file));

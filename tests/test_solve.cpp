@@ -587,6 +587,57 @@ TEST(MixedIntegerSolver, DeterministicRunToRun) {
   }
 }
 
+// Two solves whose every output the greedy path decides are equal, bit for bit.
+void expectSameRounding(const MixedIntegerResult& a, const MixedIntegerResult& b) {
+  ASSERT_TRUE(a.success && b.success) << a.message << " / " << b.message;
+  ASSERT_EQ(a.x.size(), b.x.size());
+  EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), sizeof(double) * size_t(a.x.size())), 0);
+  EXPECT_EQ(a.roundingSteps, b.roundingSteps);
+  EXPECT_EQ(a.localSolves, b.localSolves);
+  EXPECT_EQ(a.cgSolves, b.cgSolves);
+  EXPECT_EQ(a.fullSolves, b.fullSolves);
+  EXPECT_EQ(a.gaussSeidelUpdates, b.gaussSeidelUpdates);
+  EXPECT_EQ(a.cgIterations, b.cgIterations);
+}
+
+// The incremental candidate queue makes the choices of re-sorting every candidate each
+// step: on the grid (Gauss-Seidel, CG and full solves all happen), with a small and a
+// large batch budget, and on a chain where every key starts tied (ties to the lower
+// index) and Gauss-Seidel re-keys them step by step.
+TEST(MixedIntegerSolver, IncrementalCandidatesMakeTheReferenceChoices) {
+  MixedIntegerProblem tied;
+  const int n = 300;
+  std::vector<Eigen::Triplet<double>> triplets;
+  tied.b = Eigen::VectorXd::Constant(n, 0.3);  // anchors at 0.3: every rounding error ties
+  for (int v = 0; v < n; ++v) {
+    triplets.emplace_back(v, v, 1.0);
+    if (v + 1 < n) {
+      triplets.emplace_back(v, v, 0.4);
+      triplets.emplace_back(v + 1, v + 1, 0.4);
+      triplets.emplace_back(v, v + 1, -0.4);
+      triplets.emplace_back(v + 1, v, -0.4);
+    }
+    if (v % 2 == 0) tied.integerVariables.push_back(v);
+  }
+  tied.A.resize(n, n);
+  tied.A.setFromTriplets(triplets.begin(), triplets.end());
+
+  for (const MixedIntegerProblem& problem : {gridProblem(45, 10), gridProblem(30, 3), tied})
+    for (RoundingStrategy strategy : {RoundingStrategy::GreedySingle, RoundingStrategy::GreedyMultiple})
+      for (double budget : {0.5, 3.0}) {
+        MixedIntegerOptions options;
+        options.rounding = strategy;
+        options.multipleBudget = budget;
+        options.maxGaussSeidelUpdates = 2000;  // some steps need CG or a full solve
+        const MixedIntegerResult incremental = solveMixedInteger(problem, options);
+        options.incrementalCandidates = false;
+        const MixedIntegerResult reference = solveMixedInteger(problem, options);
+        SCOPED_TRACE(::testing::Message() << "integers " << problem.integerVariables.size() << " budget " << budget);
+        expectSameRounding(incremental, reference);
+        EXPECT_GT(incremental.roundingSteps, 1);
+      }
+}
+
 
 // ---------------------------------------------------------------------------------------
 // IntegerUpdate::IntegerBlock: exact updates through (A_r^-1)_II.

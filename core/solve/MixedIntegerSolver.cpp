@@ -30,7 +30,7 @@ struct WorkingSystem {
   std::vector<char> fixed;
   std::vector<char> inQueue;  // Gauss-Seidel front membership, all 0 between steps
   std::vector<int> front;     // the Gauss-Seidel FIFO (reused: no allocation per step)
-  // Which x changed since the rounding keys were last read (see RoundingKeys).
+  // Which x changed since the rounding keys were last read (see RoundingQueue).
   std::vector<int> moved;
   bool allMoved = true;
 
@@ -208,11 +208,10 @@ double roundingError(double value) { return std::abs(value - std::round(value));
 double roundingKey(double value) { return std::floor(roundingError(value) * 1e6); }
 
 // The integers to round in this step, from the still-free ones (increasing index).
-// key(i) must be roundingKey(x[i]).
-template <class Key>
+// RoundingQueue makes the same choice incrementally over many steps.
 std::vector<int> chooseBatch(const std::vector<int>& candidates, const Eigen::VectorXd& x,
-                             const MixedIntegerOptions& options, Key key,
-                             std::vector<std::pair<double, int>>& byError) {
+                             const MixedIntegerOptions& options) {
+  const auto key = [&](int i) { return roundingKey(x[i]); };
   if (options.rounding == RoundingStrategy::Direct) return candidates;
   if (options.rounding == RoundingStrategy::GreedySingle) {
     int best = candidates.front();
@@ -222,7 +221,7 @@ std::vector<int> chooseBatch(const std::vector<int>& candidates, const Eigen::Ve
   }
   // Multiple: the longest smallest-error prefix whose summed error stays within budget.
   // Batches are usually short, so sort only a growing prefix instead of everything.
-  byError.clear();
+  std::vector<std::pair<double, int>> byError;
   byError.reserve(candidates.size());
   for (int i : candidates) byError.emplace_back(key(i), i);
   size_t sortedCount = std::min<size_t>(16, byError.size());
@@ -241,30 +240,103 @@ std::vector<int> chooseBatch(const std::vector<int>& candidates, const Eigen::Ve
   }
 }
 
-std::vector<int> chooseBatch(const std::vector<int>& candidates, const Eigen::VectorXd& x,
-                             const MixedIntegerOptions& options) {
-  std::vector<std::pair<double, int>> byError;
-  return chooseBatch(candidates, x, options, [&](int i) { return roundingKey(x[i]); }, byError);
-}
-
-// roundingKey(x[i]) kept per variable and refreshed only where x moved since the last
-// step (system.moved, or everything after a CG or full solve): a Gauss-Seidel step
-// touches a small front, while recomputing every key cost O(integers) rounding calls
-// per step, most of the rounding time of a large local field.
-struct RoundingKeys {
-  std::vector<double> key;
-  std::vector<std::pair<double, int>> scratch;
-
-  void refresh(WorkingSystem& system, const std::vector<int>& candidates) {
-    if (system.allMoved || key.size() != size_t(system.size())) {
-      key.resize(size_t(system.size()));
-      for (int i : candidates) key[size_t(i)] = roundingKey(system.x[i]);
-    } else {
-      for (int j : system.moved) key[size_t(j)] = roundingKey(system.x[j]);
+// The free integers ordered as chooseBatch orders them (rounding key, then index), kept
+// across rounding steps: a Gauss-Seidel step moves a small front, so re-keying the
+// moved variables (O(front log n)) replaces building and partially sorting every
+// candidate each step, which was O(integers) per step and most of the rounding time of
+// a large field (armadillo: 7k steps over 45k integers). A min-heap with lazy deletion:
+// an entry is current while its variable is a candidate and its version is the
+// variable's; a re-keyed variable gets a new entry and a new version.
+class RoundingQueue {
+ public:
+  // Every key from system.x (after a CG or full solve, or at the start); `candidates`
+  // are exactly the free integers.
+  void rebuild(const WorkingSystem& system, const std::vector<int>& candidates) {
+    const size_t n = size_t(system.size());
+    if (key_.size() != n) {
+      key_.assign(n, 0.0);
+      version_.assign(n, 0);
+      candidate_.assign(n, 0);
     }
-    system.moved.clear();
-    system.allMoved = false;
+    heap_.clear();
+    for (int i : candidates) {
+      candidate_[size_t(i)] = 1;
+      key_[size_t(i)] = roundingKey(system.x[i]);
+      heap_.push_back({key_[size_t(i)], i, ++version_[size_t(i)]});
+    }
+    std::make_heap(heap_.begin(), heap_.end(), later);
+    live_ = candidates.size();
   }
+
+  // Re-keys the moved candidates (system.moved may repeat a variable).
+  void update(const WorkingSystem& system, const std::vector<int>& moved) {
+    for (int j : moved) {
+      if (!candidate_[size_t(j)]) continue;
+      const double key = roundingKey(system.x[j]);
+      if (key == key_[size_t(j)]) continue;
+      key_[size_t(j)] = key;
+      heap_.push_back({key, j, ++version_[size_t(j)]});
+      std::push_heap(heap_.begin(), heap_.end(), later);
+    }
+    if (heap_.size() > 4 * live_ + 1024) compact();
+  }
+
+  size_t size() const { return live_; }
+
+  // chooseBatch's choice (GreedySingle or Multiple), taken out of the queue.
+  std::vector<int> popBatch(const Eigen::VectorXd& x, const MixedIntegerOptions& options) {
+    std::vector<int> batch{popCurrent().index};
+    if (options.rounding == RoundingStrategy::GreedyMultiple) {
+      double summedError = roundingError(x[batch.front()]);
+      while (batch.size() < live_) {
+        const Entry next = popCurrent();
+        summedError += roundingError(x[next.index]);
+        if (summedError > options.multipleBudget) {
+          heap_.push_back(next);
+          std::push_heap(heap_.begin(), heap_.end(), later);
+          break;
+        }
+        batch.push_back(next.index);
+      }
+    }
+    for (int i : batch) candidate_[size_t(i)] = 0;
+    live_ -= batch.size();
+    return batch;
+  }
+
+ private:
+  struct Entry {
+    double key;
+    int index;
+    unsigned version;
+  };
+  // Heap order: the smallest (key, index) on top.
+  static bool later(const Entry& a, const Entry& b) {
+    return a.key != b.key ? a.key > b.key : a.index > b.index;
+  }
+  bool current(const Entry& e) const {
+    return candidate_[size_t(e.index)] && version_[size_t(e.index)] == e.version;
+  }
+  // The smallest current entry, removed; the caller ensures one exists.
+  Entry popCurrent() {
+    for (;;) {
+      std::pop_heap(heap_.begin(), heap_.end(), later);
+      const Entry top = heap_.back();
+      heap_.pop_back();
+      if (current(top)) return top;
+    }
+  }
+  void compact() {
+    heap_.erase(std::remove_if(heap_.begin(), heap_.end(), [&](const Entry& e) { return !current(e); }),
+                heap_.end());
+    std::make_heap(heap_.begin(), heap_.end(), later);
+  }
+
+  std::vector<double> key_;
+  std::vector<unsigned> version_;
+  std::vector<char> candidate_;
+  std::vector<Entry> heap_;
+  size_t live_ = 0;
 };
 
 double quadraticEnergy(const SparseMatrix& A, const Eigen::VectorXd& b, const Eigen::VectorXd& x) {
@@ -321,19 +393,40 @@ bool roundLocal(WorkingSystem& system, SparseCholesky& factor, std::vector<int> 
                 const MixedIntegerOptions& options, MixedIntegerResult& result) {
   const bool anyIntegers = !candidates.empty();
   std::vector<int> frontSeeds;
-  RoundingKeys keys;
+  // Direct rounds everything at once; the queue orders candidates with ties to the
+  // lower index, which is chooseBatch's order when the candidates are increasing.
+  const bool queued = options.incrementalCandidates && options.rounding != RoundingStrategy::Direct &&
+                      std::is_sorted(candidates.begin(), candidates.end());
+  RoundingQueue queue;
+  size_t remaining = candidates.size();
   system.allMoved = true;
-  while (!candidates.empty()) {
+  while (remaining > 0) {
     frontSeeds.clear();
-    keys.refresh(system, candidates);
-    const auto key = [&](int i) { return keys.key[size_t(i)]; };
-    for (int i : chooseBatch(candidates, system.x, options, key, keys.scratch))
-      fixVariable(system, i, std::round(system.x[i]), frontSeeds);
-    candidates.erase(
-        std::remove_if(candidates.begin(), candidates.end(), [&](int i) { return system.fixed[i] != 0; }),
-        candidates.end());
+    std::vector<int> batch;
+    if (queued) {
+      if (system.allMoved) {
+        candidates.erase(
+            std::remove_if(candidates.begin(), candidates.end(), [&](int i) { return system.fixed[i] != 0; }),
+            candidates.end());
+        queue.rebuild(system, candidates);
+      } else {
+        queue.update(system, system.moved);
+      }
+      batch = queue.popBatch(system.x, options);
+    } else {
+      batch = chooseBatch(candidates, system.x, options);
+    }
+    system.moved.clear();
+    system.allMoved = false;
+    for (int i : batch) fixVariable(system, i, std::round(system.x[i]), frontSeeds);
+    if (!queued)
+      candidates.erase(
+          std::remove_if(candidates.begin(), candidates.end(), [&](int i) { return system.fixed[i] != 0; }),
+          candidates.end());
+    remaining -= batch.size();
     ++result.roundingSteps;
-    if (candidates.empty() && options.finalFullSolve) break;  // the final solve settles it
+    const bool done = remaining == 0;
+    if (done && options.finalFullSolve) break;  // the final solve settles it
 
     if (options.maxGaussSeidelUpdates > 0) {
       const IterationOutcome local =

@@ -73,6 +73,10 @@ struct MixedIntegerOptions {
   // block, ordered last, shares its rows with many columns (parametrizations); the
   // round-off differs.
   bool wideSupernodes = false;
+  // Local update: keep the candidates in a priority queue re-keyed where Gauss-Seidel
+  // moved them, instead of re-sorting every free integer each step; the same batches
+  // bit for bit (false is the reference path the tests compare it with).
+  bool incrementalCandidates = true;
 };
 
 struct MixedIntegerResult {
