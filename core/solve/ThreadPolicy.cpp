@@ -8,6 +8,34 @@
 #include <mutex>
 
 namespace quadcage {
+namespace {
+thread_local int serialScopes = 0;  // SerialOpenMpRegions alive on this thread
+}  // namespace
+}  // namespace quadcage
+
+// libgomp's entry for `#pragma omp parallel` (the only one CHOLMOD calls), interposed: a
+// definition in the executable takes precedence over libgomp's for every library. In a
+// SerialOpenMpRegions scope outside any region, the region's body runs right here as an
+// orphaned construct (thread 0 of 1, as in an inactive team, so its loops cover the
+// whole range: the same arithmetic in the same order), without libgomp's team start
+// and end: an inactive team still ends on a futex wake (a system call), 500k of them in
+// one bench_param run on armadillo @2000. Everything else goes to libgomp's.
+extern "C" void GOMP_parallel(void (*body)(void*), void* data, unsigned threads, unsigned flags) {
+  if (quadcage::serialScopes > 0 && omp_get_level() == 0) {
+    body(data);
+    return;
+  }
+  using Parallel = void (*)(void (*)(void*), void*, unsigned, unsigned);
+  static const Parallel libgomp = [] {
+    void* found = dlvsym(RTLD_NEXT, "GOMP_parallel", "GOMP_4.0");
+    if (!found) found = dlsym(RTLD_NEXT, "GOMP_parallel");
+    return reinterpret_cast<Parallel>(found);
+  }();
+  if (libgomp) libgomp(body, data, threads, flags);
+  else body(data);  // no OpenMP runtime behind us: one thread
+}
+
+namespace quadcage {
 
 namespace {
 int positiveEnv(const char* name) {
@@ -44,7 +72,13 @@ DenseThreads applyDenseThreadPolicy() {
   return applied;
 }
 
-SerialOpenMpRegions::SerialOpenMpRegions() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
-SerialOpenMpRegions::~SerialOpenMpRegions() { omp_set_max_active_levels(levels_); }
+SerialOpenMpRegions::SerialOpenMpRegions() : levels_(omp_get_max_active_levels()) {
+  omp_set_max_active_levels(0);
+  ++serialScopes;
+}
+SerialOpenMpRegions::~SerialOpenMpRegions() {
+  --serialScopes;
+  omp_set_max_active_levels(levels_);
+}
 
 }  // namespace quadcage

@@ -25,8 +25,11 @@ DenseThreads applyDenseThreadPolicy();
 // local-remeshing systems starting those teams costs more than the loops (with dynamic
 // teams libgomp reads the affinity and the load average for each, and wakes workers by
 // futex: 11k system calls in one 2.8k-face local operation on armadillo, 5k left
-// inactive: a region still ends on a futex wake). The loops only gather and scatter, so
-// the factor is bit for bit the same. (SparseCholesky::setSimplicial avoids them all.)
+// inactive: a region still ends on a futex wake). So within the scope, and outside any
+// region, ThreadPolicy.cpp's GOMP_parallel runs a region's body directly on this thread
+// (no team at all: no futex, no team allocation); in a region, it is left inactive. The
+// loops only gather and scatter, so the factor is bit for bit the same.
+// (SparseCholesky::setSimplicial avoids them all.)
 class SerialOpenMpRegions {
  public:
   SerialOpenMpRegions();
