@@ -7,7 +7,8 @@
 namespace quadcage::cli {
 
 inline nlohmann::json toJson(const MapSizeCorrection& size) {
-  return {{"requested_area", size.requestedArea},       {"first_area", size.firstArea},
+  return {{"requested_area", size.requestedArea},       {"relaxed_area", size.relaxedArea},
+          {"prescaled", size.prescaled},                {"first_area", size.firstArea},
           {"first_edge_length", size.firstEdgeLength}, {"second_solve", size.solved},
           {"corrected_area", size.correctedArea},       {"corrected_edge_length", size.correctedEdgeLength},
           {"kept", size.kept},                          {"seconds", size.seconds}};

@@ -14,6 +14,7 @@
 #include "param/BoundarySeparation.h"
 #include "param/Combing.h"
 #include "param/MapElement.h"
+#include "param/MapSize.h"
 #include "param/SingularSeparation.h"
 #include "solve/SolutionChecks.h"
 
@@ -121,9 +122,9 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   result.seconds.combing = since(t0);
 
   auto t1 = Clock::now();
-  const double h = miqEdgeLength(geometry, options);
+  double h = miqEdgeLength(geometry, options);  // changed once by the relaxed map's size (prescale)
   result.edgeLength = h;
-  const double s = 1.0 / h;
+  double s = 1.0 / h;
   result.map.scale = s;
 
   std::vector<MapElement> elements;
@@ -318,7 +319,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   // singularities on one grid point) have det 0 up to round-off, and the stiffening
   // treats flipped ones very differently: a sign decided by round-off would steer the
   // rounds differently for the same mesh moved rigidly.
-  const double foldTolerance = 1e-12 * s * s;
+  double foldTolerance = 1e-12 * s * s;
   auto countFlips = [&]() {
     int flipped = 0;
     for (auto f : mesh.faces())
@@ -394,9 +395,12 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   // Boundary chains facing each other on one iso-line (a small hole or a thin strip
   // collapsed; param/BoundarySeparation.h), separated in the same passes.
   std::unique_ptr<BoundarySeparation> boundarySeparation;
-  if (options.boundaryIsoLines && options.separateBoundaryPieces)
-    boundarySeparation = std::make_unique<BoundarySeparation>(
-        BoundarySeparationInput{&mesh, &cut, &topo, h, cornerImage, &singularVertex}, options.boundarySeparation);
+  auto makeBoundarySeparation = [&]() {
+    if (options.boundaryIsoLines && options.separateBoundaryPieces)
+      boundarySeparation = std::make_unique<BoundarySeparation>(
+          BoundarySeparationInput{&mesh, &cut, &topo, h, cornerImage, &singularVertex}, options.boundarySeparation);
+  };
+  makeBoundarySeparation();
 
   auto check = [](MixedIntegerResult solved) { return requireSolved(std::move(solved), "parametrization"); };
   auto integral = [&](const MixedIntegerResult& solved) { return integralSolution(solved, integers); };  // else not kept
@@ -453,6 +457,35 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
         assemble();
         relaxed = check(solver->solveRelaxed(problem.A, problem.b));
         ++result.relaxedStiffeningRoundsUsed;
+      }
+      // The map's size from the relaxed map: everything that depends on h moves to the
+      // new one; the relaxed map at it is the triangular solves on the kept factor (the
+      // matrix and the weights do not depend on h).
+      extract(relaxed.x);
+      result.relaxedArea = mapAreaInCells(mesh, result.map);
+      const double requested = requestedMapArea(geometry, options);
+      if (options.relaxedSizeTolerance > 0 && result.prescaledFrom == 0 &&
+          mapSizeMisses(result.relaxedArea, requested, MapSizeOptions{options.relaxedSizeTolerance})) {
+        result.prescaledFrom = h;
+        h = edgeLengthForArea(h, result.relaxedArea, requested);
+        const double ratio = (1.0 / h) / s;
+        s = 1.0 / h;
+        result.edgeLength = h;
+        result.map.scale = s;
+        foldTolerance = 1e-12 * s * s;
+        makeBoundarySeparation();
+        assemble();
+        relaxed = check(solver->solveRelaxed(problem.A, problem.b));
+        // The unit-weight relaxed solve (kept for the boundary separation's search) is
+        // linear in 1/h as well.
+        if (result.relaxedStiffeningRoundsUsed > 0) {
+          result.firstSolver.x *= ratio;
+          result.firstSolver.relaxedX *= ratio;
+          result.firstSolver.energy *= ratio * ratio;
+          result.firstSolver.relaxedEnergy *= ratio * ratio;
+        } else {
+          result.firstSolver = relaxed;
+        }
       }
       lastRelaxed = std::move(relaxed.x);
     }

@@ -83,6 +83,13 @@ struct MiqOptions {
   // (param/BoundarySeparation.h).
   bool separateBoundaryPieces = true;
   BoundarySeparationOptions boundarySeparation;
+  // The map's size from the relaxed map (param/MapSize.h): when the (stiffened) relaxed
+  // map's area misses the request (requestedMapArea) by more than this, h is scaled
+  // before the rounding so that it lands on the request. The relaxed map is linear in
+  // 1/h (the constraints are homogeneous, the weights scale-free), so its area scales
+  // exactly with 1/h^2: no solve is repeated, only the triangular solves on the kept
+  // factor. <= 0: never (h stays as asked).
+  double relaxedSizeTolerance = 0;
   int stiffeningRounds = 5;   // then: solves with raised weights while triangles are flipped
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
@@ -110,6 +117,8 @@ struct MiqResult {
   int integerVariables = 0;
   int seamSegments = 0;          // one integer translation pair each
   int stiffeningRoundsUsed = 0;
+  double relaxedArea = 0;        // the (stiffened) relaxed map's signed area in cells at h, before any prescale
+  double prescaledFrom = 0;      // h asked for, when the relaxed map scaled it to edgeLength (else 0)
   int flippedRelaxed = 0;        // folded or degenerate in the relaxed map at unit weights
   int relaxedStiffeningRoundsUsed = 0;
   int flippedBeforeStiffening = 0;  // in the first integer map

@@ -69,9 +69,12 @@ MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions op
                      const FoldoverRepairOptions& repair, const MapSizeOptions& size) {
   if (features && options.featureEdges.empty()) options.featureEdges = stage.constraints.featureEdge;
   if (!features) options.featureEdges.clear();
+  options.relaxedSizeTolerance = size.relaxedTolerance;
   MapStage result = solveMapStage(mesh, stage, options, repair);
   MapSizeCorrection correction;
   correction.requestedArea = requestedMapArea(stage.geometry, options);
+  correction.relaxedArea = result.miq.relaxedArea;
+  correction.prescaled = result.miq.prescaledFrom > 0;
   correction.firstArea = mapAreaInCells(mesh, result.miq.map);
   correction.firstEdgeLength = result.miq.edgeLength;
   if (mapSizeMisses(correction.firstArea, correction.requestedArea, size)) {
@@ -80,6 +83,7 @@ MapStage runMapStage(const TriMesh& mesh, const FieldStage& stage, MiqOptions op
     const auto t = Clock::now();
     MiqOptions corrected = options;
     corrected.edgeLength = edgeLengthForArea(result.miq.edgeLength, correction.firstArea, correction.requestedArea);
+    corrected.relaxedSizeTolerance = 0;  // its request is the scaled h, not the asked one
     MapStage second = solveMapStage(mesh, stage, corrected, repair);
     correction.solved = true;
     correction.correctedArea = mapAreaInCells(mesh, second.miq.map);

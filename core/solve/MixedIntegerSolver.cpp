@@ -1077,12 +1077,16 @@ struct MixedIntegerSolver::Impl {
     return true;
   }
 
-  // The factor already holds the relaxed factorisation of the prepared working system.
+  // The factor (when relaxedCached) holds the relaxed factorisation of the prepared
+  // working matrix (b may differ).
   bool relaxedFactorKept(const MixedIntegerResult& prepared) const {
-    return relaxedCached && prepared.reusedAnalysis && work.b == relaxed.b &&
-           relaxed.values.size() == size_t(work.A.nonZeros()) &&
+    return prepared.reusedAnalysis && relaxed.values.size() == size_t(work.A.nonZeros()) &&
            std::equal(relaxed.values.begin(), relaxed.values.end(), work.A.valuePtr());
   }
+  // The relaxed optimum of the prepared system on that factor: the kept one for the same
+  // b, else the triangular solves (what a refactorisation of the same values would give,
+  // bit for bit: nothing is fixed in the relaxed system).
+  Eigen::VectorXd keptRelaxedSolution() const { return work.b == relaxed.b ? relaxed.x : factor.solve(work.b); }
 };
 
 MixedIntegerSolver::MixedIntegerSolver(int variableCount, std::vector<LinearConstraint> constraints,
@@ -1135,10 +1139,10 @@ MixedIntegerResult MixedIntegerSolver::solve(const SparseMatrix& A, const Eigen:
     if (impl_->prepare(A, b, false, compressed, matrix, shift, diagonalScale, result)) {
       const bool sameSystem = cached && impl_->relaxedFactorKept(result);
       impl_->relaxedCached = false;
-      const Eigen::VectorXd known = sameSystem ? impl_->relaxed.x : Eigen::VectorXd();
+      const Eigen::VectorXd known = sameSystem ? impl_->keptRelaxedSolution() : Eigen::VectorXd();
       roundAndFinish(impl_->elimination, system, impl_->factor, shift, diagonalScale, impl_->constraints, *matrix, b,
                      impl_->options, result, false, sameSystem ? &known : nullptr, impl_->activeCoupling(),
-                     sameSystem ? nullptr : &impl_->relaxed);
+                     &impl_->relaxed);
       // The rounding did not factorise again: the factor is still the relaxed one.
       impl_->relaxedCached = result.success && result.fullSolves == (sameSystem ? 0 : impl_->relaxed.fullSolves);
     } else {
@@ -1161,10 +1165,15 @@ MixedIntegerResult MixedIntegerSolver::solveRelaxed(const SparseMatrix& A, const
     const SparseMatrix* matrix = nullptr;
     WorkingSystem& system = impl_->work;
     double shift = 0.0, diagonalScale = 1.0;
+    const bool cached = impl_->relaxedCached;
     impl_->relaxedCached = impl_->fixedCached = false;
     if (impl_->prepare(A, b, false, compressed, matrix, shift, diagonalScale, result)) {
+      // The same matrix as the last relaxed factorisation (another b): no refactorisation.
+      const bool sameMatrix = cached && impl_->relaxedFactorKept(result);
+      const Eigen::VectorXd known = sameMatrix ? impl_->keptRelaxedSolution() : Eigen::VectorXd();
       roundAndFinish(impl_->elimination, system, impl_->factor, shift, diagonalScale, impl_->constraints, *matrix, b,
-                     impl_->options, result, true, nullptr, impl_->activeCoupling(), &impl_->relaxed);
+                     impl_->options, result, true, sameMatrix ? &known : nullptr, impl_->activeCoupling(),
+                     &impl_->relaxed);
       impl_->relaxedCached = result.success && system.size() > 0;
     }
   } catch (const std::exception& error) {
