@@ -822,6 +822,34 @@ TEST(MixedIntegerSolverObject, RepeatedSolvesMatchTheOneShotSolver) {
   EXPECT_NE(refused.message.find("variable 7"), std::string::npos);
 }
 
+// A relaxed factorisation serves another b of the same matrix (the parametrization's
+// prescale changes only b): the triangular solves alone, bit for bit what a solver that
+// factorises gives, and the rounding after it starts from it.
+TEST(MixedIntegerSolverObject, RelaxedFactorServesAnotherRightHandSide) {
+  const MixedIntegerProblem problem = gridProblem(25, 6);
+  const MixedIntegerOptions options = blockOptions(RoundingStrategy::GreedySingle);
+  const int n = int(problem.b.size());
+  MixedIntegerSolver kept(n, problem.constraints, problem.integerVariables, options);
+  const MixedIntegerResult first = kept.solveRelaxed(problem.A, problem.b);
+  ASSERT_TRUE(first.success) << first.message;
+  EXPECT_EQ(first.fullSolves, 1);
+  const Eigen::VectorXd b2 = 1.7 * problem.b + Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
+  const MixedIntegerResult relaxed = kept.solveRelaxed(problem.A, b2);
+  const MixedIntegerResult rounded = kept.solve(problem.A, b2);
+  MixedIntegerSolver fresh(n, problem.constraints, problem.integerVariables, options);
+  const MixedIntegerResult freshRelaxed = fresh.solveRelaxed(problem.A, b2);
+  const MixedIntegerResult freshRounded = fresh.solve(problem.A, b2);
+  ASSERT_TRUE(relaxed.success && rounded.success && freshRelaxed.success && freshRounded.success);
+  EXPECT_EQ(relaxed.fullSolves, 0);  // no factorisation
+  EXPECT_EQ(freshRelaxed.fullSolves, 1);
+  EXPECT_TRUE(relaxed.x == freshRelaxed.x);
+  EXPECT_TRUE(rounded.x == freshRounded.x);
+  EXPECT_EQ(rounded.fullSolves, freshRounded.fullSolves);
+  // Another matrix is factorised again.
+  const MixedIntegerProblem heavier = reweighted(problem, 2.0);
+  EXPECT_EQ(kept.solveRelaxed(heavier.A, heavier.b).fullSolves, 1);
+}
+
 TEST(MixedIntegerSolverObject, FixedIntegersKeepTheValuesAndReSolveTheRest) {
   const MixedIntegerProblem problem = gridProblem(25, 6);
   MixedIntegerSolver solver(int(problem.b.size()), problem.constraints, problem.integerVariables,
