@@ -232,7 +232,7 @@ struct FoldedRun {
 };
 
 FoldedRun remeshSample(const std::string& file, int faces,
-                       SeparationSchedule schedule = MiqOptions{}.separationSchedule) {
+                       SeparationSchedule schedule = MiqOptions{}.separationSchedule, MapSizeOptions size = {}) {
   FoldedRun run;
   run.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
   FieldStageOptions fieldOptions;
@@ -245,7 +245,7 @@ FoldedRun remeshSample(const std::string& file, int faces,
   // (param/MapUntangler.h), which unfolds these maps (spot @500 and camelhead @2000 to 0).
   FoldoverRepairOptions repair;
   repair.untangle = false;
-  run.map = runMapStage(run.mesh, run.field, miq, false, repair);
+  run.map = runMapStage(run.mesh, run.field, miq, false, repair, size);
   run.quads = runQuadExtraction(run.mesh, run.map.miq.map);
   run.quality = measureQuadMeshQuality(run.quads.quads, &run.mesh, {});
   return run;
@@ -313,7 +313,11 @@ TEST(RemeshFolds, SamplesWithFoldedMapsGiveValidCages) {
        {std::pair<const char*, int>{"spot.obj", 500}, {"fertility.obj", 1000}, {"camelhead.obj", 2000}}) {
     // The input must fold: the schedule pinned to PerPass, whose map of this sample does
     // (InStiffening's, the default, does not since commit "SeparationSchedule::InStiffening").
-    FoldedRun run = remeshSample(file, faces, SeparationSchedule::PerPass);
+    // camelhead @2000 pinned to the map-size correction by a second solve: h scaled from
+    // its relaxed map (param/MapSize.h) gives a map without folds (0 flips instead of 2).
+    MapSizeOptions size;
+    if (std::string(file) == "camelhead.obj") size.relaxedTolerance = 0;
+    FoldedRun run = remeshSample(file, faces, SeparationSchedule::PerPass, size);
     const std::string what = std::string(file) + " @" + std::to_string(faces);
     EXPECT_GT(run.map.miq.flipped, 0) << what << ": the map no longer folds; pick another sample";
     EXPECT_FALSE(run.quads.report.repairedTriangles.empty()) << what;

@@ -636,6 +636,39 @@ TEST(SparseCholesky, TrailingBlockGivesTheInverseRestrictedToIt) {
   EXPECT_LE((A * x - problem.b).norm(), 1e-10 * problem.b.norm());
 }
 
+// The upper triangle of an exactly symmetric matrix gives the factor of the lower one, bit
+// for bit (CHOLMOD then transposes once per factorisation instead of twice).
+TEST(SparseCholesky, ExactlySymmetricReadsTheUpperTriangleForTheSameFactor) {
+  const MixedIntegerProblem problem = gridProblem(30, 6);
+  Eigen::SparseMatrix<double> A = problem.A;
+  for (int j = 0; j < A.rows(); ++j) A.coeffRef(j, j) += 0.01;
+  const Eigen::SparseMatrix<double> transposed = A.transpose();
+  Eigen::SparseMatrix<double> symmetric = A + transposed;  // a + b == b + a: mirrored bit for bit
+  symmetric.makeCompressed();
+  const std::vector<int> last = {149, 3, 77, 60, 148};
+  const Eigen::VectorXd b = problem.b;
+  SparseCholesky lower, upper;
+  upper.setExactlySymmetric(true);
+  lower.analyze(symmetric, last);
+  upper.analyze(symmetric, last);
+  ASSERT_TRUE(lower.factorize(symmetric) && upper.factorize(symmetric));
+  const Eigen::VectorXd x = lower.solve(b);
+  EXPECT_TRUE(x == upper.solve(b));
+  Eigen::MatrixXd lowerH, upperH;
+  EXPECT_EQ(lower.inverseOfTrailing(last, lowerH), upper.inverseOfTrailing(last, upperH));
+  EXPECT_TRUE(lowerH == upperH);
+#ifdef QUADCAGE_HAVE_CHOLMOD
+  // It is the upper triangle that is read: one changed there changes the factor.
+  Eigen::SparseMatrix<double> skewed = symmetric;
+  for (int col = 0; col < skewed.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(skewed, col); it; ++it)
+      if (it.row() < col) it.valueRef() *= 0.5;
+  ASSERT_TRUE(lower.factorize(skewed) && upper.factorize(skewed));
+  EXPECT_TRUE(lower.solve(b) == x);  // its lower triangle is the symmetric one's
+  EXPECT_FALSE(upper.solve(b) == x);
+#endif
+}
+
 TEST(SparseCholesky, SimplicialFactorSolvesRefusesIndefiniteAndGivesTheTrailingBlock) {
   // The simplicial factor (local remeshing's small systems) does what the supernodal one
   // does: the same solution up to round-off, a failed factorisation on an indefinite

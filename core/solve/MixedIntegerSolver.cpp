@@ -943,6 +943,7 @@ MixedIntegerResult solveMixedInteger(const MixedIntegerProblem& problem, const M
       SparseCholesky factor;  // one symbolic analysis for the whole run: fixing keeps the pattern
       factor.setSimplicial(options.simplicialFactor);
       factor.setWideSupernodes(options.wideSupernodes);
+      factor.setExactlySymmetric(true);  // reduceQuadratic's (A + A^T) / 2; fixing zeroes both triangles
       if (system.size() > 0) {
         const auto analysisStart = Clock::now();
         factor.analyze(system.A, blockIntegers(elimination, options));
@@ -1070,6 +1071,7 @@ struct MixedIntegerSolver::Impl {
       const auto analysisStart = Clock::now();
       factor.setSimplicial(options.simplicialFactor);
       factor.setWideSupernodes(options.wideSupernodes);
+      factor.setExactlySymmetric(true);  // the map's upper triangle mirrors its lower one
       factor.analyze(work.A, blockIntegers(elimination, options));
       analysedWithBlock = block;
       result.secondsAnalysis = since(analysisStart);

@@ -25,6 +25,7 @@ struct SparseCholesky::Impl {
   bool factored = false;
   bool simplicial = false;  // setSimplicial
   bool wide = false;        // setWideSupernodes
+  bool symmetric = false;   // setExactlySymmetric
 
   // The factor kind for the next analysis.
   void chooseKind() {
@@ -50,8 +51,9 @@ struct SparseCholesky::Impl {
     cholmod_finish(&common);
   }
 
-  // A view of the lower triangle (stype -1: CHOLMOD ignores the upper entries).
-  static cholmod_sparse view(const Eigen::SparseMatrix<double>& A) {
+  // A view of the lower triangle (stype -1: CHOLMOD ignores the upper entries), or of
+  // the upper one (stype 1).
+  static cholmod_sparse view(const Eigen::SparseMatrix<double>& A, bool upper = false) {
     cholmod_sparse s{};
     s.nrow = size_t(A.rows());
     s.ncol = size_t(A.cols());
@@ -60,7 +62,7 @@ struct SparseCholesky::Impl {
     s.i = const_cast<int*>(A.innerIndexPtr());
     s.nz = A.isCompressed() ? nullptr : const_cast<int*>(A.innerNonZeroPtr());
     s.x = const_cast<double*>(A.valuePtr());
-    s.stype = -1;
+    s.stype = upper ? 1 : -1;
     s.itype = CHOLMOD_INT;
     s.xtype = CHOLMOD_REAL;
     s.dtype = CHOLMOD_DOUBLE;
@@ -98,6 +100,7 @@ void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) { analyze(A, 
 
 void SparseCholesky::setSimplicial(bool simplicial) { impl_->simplicial = simplicial; }
 void SparseCholesky::setWideSupernodes(bool wide) { impl_->wide = wide; }
+void SparseCholesky::setExactlySymmetric(bool symmetric) { impl_->symmetric = symmetric; }
 
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A, const std::vector<int>& last) {
   impl_->reset();
@@ -134,7 +137,7 @@ void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A, const std::ve
 bool SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   impl_->factored = false;
   if (!impl_->factor) return false;
-  cholmod_sparse a = Impl::view(A);
+  cholmod_sparse a = Impl::view(A, impl_->symmetric && impl_->factor->is_super);
   const SerialOpenMpRegions serial;  // see ThreadPolicy.h
   cholmod_factorize(&a, impl_->factor, &impl_->common);
   impl_->factored = impl_->common.status >= CHOLMOD_OK && impl_->factor->minor == impl_->factor->n;
@@ -236,6 +239,7 @@ SparseCholesky& SparseCholesky::operator=(SparseCholesky&&) noexcept = default;
 
 void SparseCholesky::setSimplicial(bool) {}
 void SparseCholesky::setWideSupernodes(bool) {}
+void SparseCholesky::setExactlySymmetric(bool) {}
 
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
   impl_->factor.analyzePattern(A);

@@ -34,7 +34,17 @@ class SparseCholesky {
   // even when inactive). The round-off differs from the default amalgamation.
   void setWideSupernodes(bool wide);
 
-  // A: symmetric, both triangles or the lower one stored (only the lower is read).
+  // Factorisations from now on read the upper triangle instead of the lower one: for
+  // matrices that store both triangles, exactly symmetric (values mirrored bit for bit).
+  // With a fill-reducing ordering CHOLMOD's supernodal factorisation then transposes A
+  // once per call (A(p,p)^T from the upper triangle) instead of twice (from the lower
+  // one: A(p,p)^T, then its transpose); the permuted matrix, so the factor, is the same
+  // bit for bit. The analysis still reads the lower triangle (the same ordering).
+  // Simplicial factors and Eigen's fallback keep reading the lower one.
+  void setExactlySymmetric(bool symmetric);
+
+  // A: symmetric, both triangles or the lower one stored (only the lower is read, unless
+  // setExactlySymmetric).
   void analyze(const Eigen::SparseMatrix<double>& A);
   // The same with the fill-reducing ordering constrained to put `last` (distinct
   // variables) after all others (CHOLMOD: CAMD), so that the factor's trailing block is
