@@ -18,6 +18,7 @@
 // --supernodal: the local solves factor supernodally (as before simplicialFactor).
 // --no-absorb: old folds next to the region are not taken in before the first attempt
 // (LocalRemeshOptions::absorbFolds); --fold-reach U / --fold-margin U: its grid units.
+// --stitch-margin U: the stitched extraction's patch margin (StitchOptions::marginGridUnits).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -104,7 +105,7 @@ int usage() {
   std::fprintf(stderr,
                "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n"
                "                   [--complex | --warm] [--grow R] [--centre F] [--supernodal] [--no-absorb]\n"
-               "                   [--fold-reach U] [--fold-margin U]\n"
+               "                   [--fold-reach U] [--fold-margin U] [--stitch-margin U]\n"
                "  --complex: the local field by the Dirichlet complex solve (Knoppel et al.), --warm: MIQ warm-started\n");
   return 2;
 }
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
   int growRounds = 3;
   bool absorb = true;
   FoldAbsorptionOptions folds;
+  double stitchMargin = StitchOptions{}.marginGridUnits;
   std::vector<int> sizes = {2800, 5500, 11000, 22000};
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
@@ -142,6 +144,7 @@ int main(int argc, char** argv) {
     else if (arg == "--fold-reach" && (value = next())) folds.reachGridUnits = std::atof(value);
     else if (arg == "--fold-margin" && (value = next())) folds.marginGridUnits = std::atof(value);
     else if (arg == "--grow" && (value = next())) growRounds = std::atoi(value);
+    else if (arg == "--stitch-margin" && (value = next())) stitchMargin = std::atof(value);
     else if (arg == "--regions" && (value = next())) {
       sizes.clear();
       std::stringstream list(value);
@@ -225,6 +228,7 @@ int main(int argc, char** argv) {
         options.absorbFolds = absorb;
         options.folds = folds;
         if (stitch) options.cage = &cage;
+        options.stitch.marginGridUnits = stitchMargin;
         if (complexField) options.field.field.solver = FieldSolverKind::Complex;
         options.field.field.warmStart = warmStart;
         if (supernodal) options.field.simplicialFactor = options.param.simplicialFactor = false;

@@ -489,11 +489,14 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
     // map is solved again from unit weights, a pass kept when it stays consistent (as
     // the global map; also keeping only passes that fold less measured 56 instead of 58
     // of 73 spot loops applied). A map without folds is left as it is, bit for bit.
-    UnionFind separatedGroup(mesh.n_vertices());
+    // Mesh-sized, so built only when a map still folds (most operations never need them).
+    UnionFind separatedGroup(flips > 0 ? mesh.n_vertices() : 0);
     CutMeshTopology innerTopology;  // inner corners only: outer faces are never reached
-    innerTopology.cornerInstance.assign(mesh.n_halfedges(), -1);
-    for (int h : region.innerHalfedges) innerTopology.cornerInstance[h] = instanceOf(h);
-    innerTopology.instances = result.instances;
+    if (flips > 0) {
+      innerTopology.cornerInstance.assign(mesh.n_halfedges(), -1);
+      for (int h : region.innerHalfedges) innerTopology.cornerInstance[h] = instanceOf(h);
+      innerTopology.instances = result.instances;
+    }
     auto image = [&](int from, int to) -> Eigen::Vector2d {
       const Element& el = elements[innerSlot[mesh.face_handle(mesh.halfedge_handle(from)).idx()]];
       auto at = [&](int corner) { return el.x[std::find(el.corner.begin(), el.corner.end(), corner) - el.corner.begin()]; };

@@ -248,19 +248,27 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     patch.rounds = round + 1;
     patch.rings = rings;
     // P: D grown by vertex rings.
+    for (int v : checkedVertices) vertexChecked[v] = 0;
+    checkedVertices.clear();
     for (int f : patchList) inPatch[f] = exact[f] = 0;
     patchList = dirtyList;
     for (int f : patchList) inPatch[f] = 1;
+    // A vertex's fan is walked once: walked again it adds nothing (all its faces are in
+    // the patch then), so the faces come in the same order as walking every one.
     std::vector<int> frontier = dirtyList;
     for (int r = 0; r < rings && !frontier.empty(); ++r) {
       std::vector<int> next;
       for (int f : frontier)
-        for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices())
+        for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices()) {
+          if (vertexChecked[v.idx()]) continue;
+          vertexChecked[v.idx()] = 1;
+          checkedVertices.push_back(v.idx());
           for (auto g : v.faces())
             if (!inPatch[g.idx()]) {
               inPatch[g.idx()] = 1;
               next.push_back(g.idx());
             }
+        }
       patchList.insert(patchList.end(), next.begin(), next.end());
       frontier.swap(next);
     }
@@ -369,10 +377,30 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     // Balls of the patch vertices on the new map, computed when a face asks.
     std::vector<GridPointBall> balls(nv);
     std::vector<char> ballDone(nv, 0);
+    // A point the cage has whose ball holds no dirty triangle has that ball on the new
+    // map as well: the search reads the corners of its triangles and of their edge
+    // neighbours only, none of them changed (a changed one would make the ball's
+    // triangle next to it dirty). So its ball is looked up instead of searched again.
     auto ballOf = [&](int v) -> const GridPointBall& {
       if (!ballDone[v]) {
         ballDone[v] = 1;
-        balls[v] = gridPointBall(mesh, newMap, keys[v], &exact, &dirty);
+        const int old = findCageVertex(mesh, cage, keys[v]);
+        bool kept = old >= 0;
+        if (kept)
+          for (int t : cage.ball[size_t(old)])
+            if (dirty[size_t(t)]) {
+              kept = false;
+              break;
+            }
+        if (kept) {
+          GridPointBall& b = balls[v];
+          b.triangles = cage.ball[size_t(old)];
+          b.touches = false;
+          b.inside = true;
+          for (int t : b.triangles) b.inside = b.inside && exact[size_t(t)];
+        } else {
+          balls[v] = gridPointBall(mesh, newMap, keys[v], &exact, &dirty);
+        }
       }
       return balls[v];
     };

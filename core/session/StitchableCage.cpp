@@ -20,6 +20,17 @@ Point2 rotated(const Point2& p, int k) {
   }
 }
 
+// lround(atan2(sine, cosine) / (pi / 2)) & 3, the quarter turns nearest to the angle.
+// Away from the diagonals (|angle - k pi/2| < atan(0.9) ~ 42 degrees) the answer is read
+// off the signs without atan2: the angle's quotient by pi/2 is then at least 0.03 from a
+// half-integer, far beyond atan2's round-off, so the result is the same bit for bit.
+int quarterTurns(double sine, double cosine) {
+  const double s = std::fabs(sine), c = std::fabs(cosine);
+  if (s < 0.9 * c) return cosine > 0 ? 0 : 2;
+  if (c < 0.9 * s) return sine > 0 ? 1 : 3;
+  return static_cast<int>(std::lround(std::atan2(sine, cosine) / M_PI_2)) & 3;
+}
+
 // Point p in the chart of face(h) carried into the chart of face(opposite(h)) by the
 // edge's grid automorphism (rotation from the edge vectors, integer translation), as
 // the extractor derives it from the uv.
@@ -31,8 +42,7 @@ Point2 across(const TriMesh& mesh, const IntegerGridMap& map, OpenMesh::SmartHal
   const Uv& r1 = map.cornerUv[o.prev().idx()];  // to(h)
   const double lx = l1[0] - l0[0], ly = l1[1] - l0[1], rx = r1[0] - r0[0], ry = r1[1] - r0[1];
   int rotation = 0;
-  if (lx * lx + ly * ly > 0 && rx * rx + ry * ry > 0)
-    rotation = static_cast<int>(std::lround(std::atan2(lx * ry - ly * rx, lx * rx + ly * ry) / M_PI_2)) & 3;
+  if (lx * lx + ly * ly > 0 && rx * rx + ry * ry > 0) rotation = quarterTurns(lx * ry - ly * rx, lx * rx + ly * ry);
   const Point2 rl0 = rotated({l0[0], l0[1]}, rotation);
   const Point2 t = {std::round(r0[0] - rl0[0]), std::round(r0[1] - rl0[1])};
   const Point2 q = rotated(p, rotation);
@@ -72,29 +82,46 @@ OpenMesh::SmartHalfedgeHandle extractionHalfedge(const TriMesh& mesh, int h) {
   return he;
 }
 
-GridPointBall gridPointBall(const TriMesh& mesh, const IntegerGridMap& map, const CageVertexKey& key,
-                            const std::vector<char>* allowed, const std::vector<char>* marked) {
-  GridPointBall ball;
-  int startFace = -1;
-  Point2 p = {static_cast<double>(key.u), static_cast<double>(key.v)};
+namespace {
+// The face a ball search starts from and, for a mesh-vertex key, the halfedge whose
+// corner gives the point (-1 otherwise).
+std::pair<int, int> ballStart(const TriMesh& mesh, const CageVertexKey& key) {
   switch (key.kind) {
-    case extract::GridVertexKind::Face: startFace = key.element; break;
-    case extract::GridVertexKind::Edge: startFace = key.element / 3; break;
+    case extract::GridVertexKind::Face: return {key.element, -1};
+    case extract::GridVertexKind::Edge: return {key.element / 3, -1};
     case extract::GridVertexKind::Vertex: {
       // The key's uv is in the extractor's reference chart; any face of the fan with the
       // vertex's own corner (an integer point) starts the search as well.
       auto v = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(key.element)), mesh);
       for (auto h : v.incoming_halfedges())
-        if (!h.is_boundary()) {
-          startFace = h.face().idx();
-          const Uv& c = map.cornerUv[h.idx()];
-          p = {std::round(c[0]), std::round(c[1])};
-          break;
-        }
+        if (!h.is_boundary()) return {h.face().idx(), h.idx()};
       break;
     }
   }
+  return {-1, -1};
+}
+}  // namespace
+
+int ballStartFace(const TriMesh& mesh, const CageVertexKey& key) { return ballStart(mesh, key).first; }
+
+int findCageVertex(const TriMesh& mesh, const StitchableCage& cage, const CageVertexKey& key) {
+  const int start = ballStartFace(mesh, key);
+  if (start < 0 || start >= static_cast<int>(cage.ballsOnTriangle.size())) return -1;
+  for (int v : cage.ballsOnTriangle[size_t(start)])
+    if (cage.alive[size_t(v)] && cage.key[size_t(v)] == key) return v;
+  return -1;
+}
+
+GridPointBall gridPointBall(const TriMesh& mesh, const IntegerGridMap& map, const CageVertexKey& key,
+                            const std::vector<char>* allowed, const std::vector<char>* marked) {
+  GridPointBall ball;
+  Point2 p = {static_cast<double>(key.u), static_cast<double>(key.v)};
+  const auto [startFace, startCorner] = ballStart(mesh, key);
   if (startFace < 0) return ball;
+  if (startCorner >= 0) {
+    const Uv& c = map.cornerUv[size_t(startCorner)];
+    p = {std::round(c[0]), std::round(c[1])};
+  }
   // Small searches: a linear visited list is faster than a per-mesh array.
   std::vector<std::pair<int, Point2>> queue = {{startFace, p}};
   ball.triangles.push_back(startFace);

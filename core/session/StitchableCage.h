@@ -45,6 +45,8 @@ struct GridPointBall {
 constexpr double kBallRadius = 0.5 + 1e-6;
 GridPointBall gridPointBall(const TriMesh& mesh, const IntegerGridMap& map, const CageVertexKey& key,
                             const std::vector<char>* allowed = nullptr, const std::vector<char>* marked = nullptr);
+// The triangle a grid point's ball search starts from (always in its ball; -1: none).
+int ballStartFace(const TriMesh& mesh, const CageVertexKey& key);
 // The OpenMesh halfedge of extraction halfedge 3 t + k (the k-th from face t's halfedge).
 OpenMesh::SmartHalfedgeHandle extractionHalfedge(const TriMesh& mesh, int h);
 
@@ -72,6 +74,10 @@ struct StitchableCage {
   int aliveFaces = 0;
   bool valid() const { return !ballsOnTriangle.empty(); }
 };
+
+// The alive vertex of the cage with this key, or -1 (found through the balls on the
+// key's start triangle: O(1)).
+int findCageVertex(const TriMesh& mesh, const StitchableCage& cage, const CageVertexKey& key);
 
 // From a global extraction of `map` (its positions and faces not yet moved away).
 StitchableCage makeStitchableCage(const TriMesh& mesh, const IntegerGridMap& map,
