@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <map>
 #include <random>
@@ -281,4 +282,71 @@ TEST(Stitch, OldRepairsInTheRegionAreReplacedAsTheGlobalExtraction) {
     }
   }
   EXPECT_GT(stitched, 0) << "no region holding an old repair was stitched";
+}
+
+namespace {
+bool samePatch(const CagePatch& a, const CagePatch& b) {
+  if (a.global != b.global || a.removedFaces != b.removedFaces || a.removedVertices != b.removedVertices ||
+      a.newFaces != b.newFaces || a.replacedRepairs != b.replacedRepairs || a.newVertices.size() != b.newVertices.size() ||
+      a.patchTriangles != b.patchTriangles || a.rounds != b.rounds || a.seamVertices != b.seamVertices)
+    return false;
+  for (size_t k = 0; k < a.newVertices.size(); ++k) {
+    const auto &x = a.newVertices[k], &y = b.newVertices[k];
+    if (!(x.key == y.key) || std::memcmp(&x.position, &y.position, sizeof x.position) != 0 ||
+        x.directions != y.directions || x.onBoundary != y.onBoundary || x.ball != y.ball || x.reuse != y.reuse)
+      return false;
+  }
+  return true;
+}
+
+// Every alive cage vertex is found by its key, and its ball is the one a search on
+// `map` gives (what the stitch's ball reuse relies on).
+void expectCageIndexExact(const TriMesh& mesh, const IntegerGridMap& map, const StitchableCage& cage,
+                          const std::string& what) {
+  int wrongKey = 0, wrongBall = 0;
+  for (size_t v = 0; v < cage.key.size(); ++v) {
+    if (!cage.alive[v]) continue;
+    wrongKey += findCageVertex(mesh, cage, cage.key[v]) != static_cast<int>(v);
+    wrongBall += gridPointBall(mesh, map, cage.key[v]).triangles != cage.ball[v];
+  }
+  EXPECT_EQ(wrongKey, 0) << what;
+  EXPECT_EQ(wrongBall, 0) << what;
+}
+}  // namespace
+
+TEST(Stitch, CageBallReuseGivesTheSamePatchBitForBit) {
+  // A chain of operations (each stitch builds on the last, so later ones reuse balls of
+  // vertices earlier stitches made): the patch with the balls taken from the cage is
+  // the patch with every ball searched, field by field.
+  Fixture s = setup("spot.obj", 1200);
+  ASSERT_TRUE(s.cage.valid());
+  expectCageIndexExact(s.mesh, s.state.map, s.cage, "spot fresh cage");
+  std::mt19937 random(3);
+  int stitched = 0;
+  for (int k = 0; k < 4; ++k) {
+    const int center = std::uniform_int_distribution<int>(0, static_cast<int>(s.mesh.n_faces()) - 1)(random);
+    LocalRemeshOptions o;
+    o.innerFaces = growFaces(s.mesh, {center}, 6 + k);
+    o.param.miq = s.miq;
+    o.directions = turned(s, center, 2, 0.3 - 0.2 * k);
+    o.extract = false;  // the patches are computed below
+    LocalState state = s.state;
+    LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, o);
+    if (!r.success) continue;
+    const std::vector<int> changed = changedTriangles(s.mesh, s.state.map, state.map, r.innerFaces);
+    StitchOptions with, without;
+    without.reuseCageBalls = false;
+    const CagePatch a = computeCagePatch(s.mesh, s.state.map, state.map, changed, s.cage, with);
+    const CagePatch b = computeCagePatch(s.mesh, s.state.map, state.map, changed, s.cage, without);
+    EXPECT_TRUE(samePatch(a, b)) << "operation " << k;
+    if (a.global) continue;
+    ++stitched;
+    EXPECT_GT(a.reusedBalls, 0) << "operation " << k;
+    EXPECT_EQ(b.reusedBalls, 0) << "operation " << k;
+    EXPECT_EQ(a.reusedBalls + a.searchedBalls, b.searchedBalls) << "operation " << k;
+    applyCagePatch(s.mesh, state.map, a, s.cage);
+    expectCageIndexExact(s.mesh, state.map, s.cage, "spot after operation " + std::to_string(k));
+    s.state = std::move(state);
+  }
+  EXPECT_GT(stitched, 1);
 }

@@ -304,9 +304,10 @@ int main(int argc, char** argv) {
         if (stitch && result.success) {
           const CagePatch& c = result.cagePatch;
           std::printf("  extraction: %s%s, changed %d, dirty %d, patch %d triangles (%d rings, %d rounds), -%zu +%zu "
-                      "quads; s: patch %.4f, patch extraction %.4f, balls+seam %.4f, global %.4f\n",
+                      "quads, balls %d reused %d searched; s: patch %.4f, patch extraction %.4f, balls+seam %.4f, global %.4f\n",
                       c.global ? "global: " : "stitched", c.fallbackReason.c_str(), c.changedTriangles,
                       c.dirtyTriangles, c.patchTriangles, c.rings, c.rounds, c.removedFaces.size(), c.newFaces.size(),
+                      c.reusedBalls, c.searchedBalls,
                       c.secondsPatch, c.secondsExtraction, c.secondsBalls, c.secondsGlobal);
         }
         for (size_t k = 0; k < result.failures.size(); ++k)

@@ -384,7 +384,7 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     auto ballOf = [&](int v) -> const GridPointBall& {
       if (!ballDone[v]) {
         ballDone[v] = 1;
-        const int old = findCageVertex(mesh, cage, keys[v]);
+        const int old = options.reuseCageBalls ? findCageVertex(mesh, cage, keys[v]) : -1;
         bool kept = old >= 0;
         if (kept)
           for (int t : cage.ball[size_t(old)])
@@ -393,12 +393,14 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
               break;
             }
         if (kept) {
+          ++patch.reusedBalls;
           GridPointBall& b = balls[v];
           b.triangles = cage.ball[size_t(old)];
           b.touches = false;
           b.inside = true;
           for (int t : b.triangles) b.inside = b.inside && exact[size_t(t)];
         } else {
+          ++patch.searchedBalls;
           balls[v] = gridPointBall(mesh, newMap, keys[v], &exact, &dirty);
         }
       }

@@ -40,6 +40,9 @@ struct StitchOptions {
   // Old repairs on unchanged triangles in the patch: allowed this many quads away from
   // the removed ones (PolygonRepair pairs odd polygons across at most 8 quads).
   int repairClearance = 10;
+  // Balls of patch points the cage already has, away from the change, taken from the
+  // cage instead of searched again (the same balls; off: every ball searched, for tests).
+  bool reuseCageBalls = true;
 };
 
 struct CagePatch {
@@ -67,6 +70,7 @@ struct CagePatch {
   // Diagnostics.
   int changedTriangles = 0, dirtyTriangles = 0, patchTriangles = 0, exactTriangles = 0, rings = 0, rounds = 0;
   int seamVertices = 0;
+  int reusedBalls = 0, searchedBalls = 0;  // patch point balls taken from the cage / searched
   std::vector<std::string> retries;    // why each grown round was needed
   double secondsPatch = 0, secondsExtraction = 0, secondsBalls = 0, secondsStitch = 0, secondsGlobal = 0;
 };
