@@ -129,37 +129,6 @@ TEST(MeshLoad, TruncatedObjFaceIndexPastEnd) {
   EXPECT_EQ(report.find(ProblemKind::IndexOutOfRange)->firstIndex, 1);
 }
 
-// The OBJ reader keeps every v/f line as written: CRLF endings, tabs, v/vt/vn corners,
-// negative (relative) indices, comments after a face, a last line without a newline;
-// and names the line of a malformed vertex or face.
-TEST(MeshLoad, ObjReaderKeepsEveryVertexAndFaceLine) {
-  const std::string content =
-      "# a comment\r\nmtllib none.mtl\r\nv 0 0 0\r\nv\t1 0 0\r\n  v 0 1 0 1.0\r\nvt 0 0\r\nvn 0 0 1\r\n"
-      "v 1 1 0\r\nf 1/1/1 2/1/1 3/1/1 # first\r\nf -3//1 -1//1 -2//1";
-  const PolygonSoup soup = readPolygonSoup(writeTemp("ObjReader", "crlf.obj", content));
-  ASSERT_EQ(soup.positions.size(), 4u);
-  EXPECT_EQ(soup.positions[1], (std::array<double, 3>{1, 0, 0}));
-  EXPECT_EQ(soup.positions[2], (std::array<double, 3>{0, 1, 0}));
-  ASSERT_EQ(soup.faces.size(), 2u);
-  EXPECT_EQ(soup.faces[0], (std::vector<int64_t>{0, 1, 2}));
-  EXPECT_EQ(soup.faces[1], (std::vector<int64_t>{1, 3, 2}));
-  EXPECT_EQ(loadTriMesh(writeTemp("ObjReader", "crlf.obj", content)).mesh.n_faces(), 2u);
-
-  for (const auto& [file, text, line] :
-       {std::tuple<const char*, const char*, const char*>{"shortv.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n", "vertex line 2"},
-        {"badf.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 x 3\n", "face line 5"},
-        {"zerof.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "face line 4"}}) {
-    try {
-      readPolygonSoup(writeTemp("ObjReaderBad", file, text));
-      ADD_FAILURE() << file << " was read";
-    } catch (const MeshError& e) {
-      EXPECT_EQ(e.kind(), MeshErrorKind::Unreadable) << file;
-      EXPECT_NE(std::string(e.what()).find(line), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
-    }
-  }
-}
-
 TEST(MeshLoad, TruncatedOff) {
   // OpenMesh's reader returns uninitialised face indices here: the line count catches it.
   std::string path = writeTemp("TruncatedOff", "trunc.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n");

@@ -214,23 +214,23 @@ PolygonSoup readPolygonSoup(const std::string& path) {
     if (probe.peek() == std::ifstream::traits_type::eof()) throw MeshError(MeshErrorKind::Empty, path, "file is empty");
   }
   if (lowerExtension(path) == ".off") checkAsciiOffComplete(path);
-  // OBJ: our own reader (mesh/ObjCensus.h), which keeps every v/f line OpenMesh would
-  // drop silently; the other formats through OpenMesh.
   PolygonSoup soup;
+  soup.sourcePath = path;
+  PolyMesh scratch;
+  SoupImporter importer(scratch, soup);
+  OpenMesh::IO::Options options;
+  bool ok = false;
+  try {
+    ok = OpenMesh::IO::IOManager().read(path, importer, options);
+  } catch (const std::exception& e) {
+    throw MeshError(MeshErrorKind::Unreadable, path, std::string("cannot parse: ") + e.what());
+  }
+  if (!ok) throw MeshError(MeshErrorKind::Unreadable, path, "cannot parse file (malformed or truncated)");
   if (lowerExtension(path) == ".obj") {
-    soup = readObjCensus(path);
-  } else {
-    soup.sourcePath = path;
-    PolyMesh scratch;
-    SoupImporter importer(scratch, soup);
-    OpenMesh::IO::Options options;
-    bool ok = false;
-    try {
-      ok = OpenMesh::IO::IOManager().read(path, importer, options);
-    } catch (const std::exception& e) {
-      throw MeshError(MeshErrorKind::Unreadable, path, std::string("cannot parse: ") + e.what());
-    }
-    if (!ok) throw MeshError(MeshErrorKind::Unreadable, path, "cannot parse file (malformed or truncated)");
+    // OpenMesh skips unparsable vertex lines and faces with repeated indices; the
+    // census holds every v/f line, so validation sees (and names) what is wrong.
+    PolygonSoup census = readObjCensus(path);
+    if (census.positions.size() != soup.positions.size() || census.faces != soup.faces) soup = std::move(census);
   }
   if (soup.faces.empty()) throw MeshError(MeshErrorKind::Empty, path, "no faces in file");
   return soup;
