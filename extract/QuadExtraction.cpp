@@ -119,7 +119,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
   auto ownerFace = [&](int q) { return grid.vertices[q].sectors.empty() ? -1 : grid.vertices[q].sectors[0].face; };
   // Connections of zero length (a trace turned back at a fold and ended at another copy
   // of its start point) are contracted: their ends are one quad vertex (ZeroLengthEdges.h).
-  std::vector<int> contractedAt;  // owner triangles of the merged vertices
+  std::vector<int> contractedAt;  // owner triangles of the merged and one-sidedly repaired vertices
   std::vector<char> open(n), onBoundary(n);
   std::vector<int> mergedInto(n, -1);
   for (int q = 0; q < n; ++q) {
@@ -141,6 +141,7 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
     stats.pairedOneSidedTraces = oneSided.pairedEdges;
     stats.asymmetricTraces += static_cast<int>(oneSided.lostClaims.size());
     for (int q : oneSided.lostClaims) defects.push_back(ownerFace(q));
+    for (int q : oneSided.changedVertices) contractedAt.push_back(ownerFace(q));
     for (int q = 0; q < n; ++q)
       if (mergedInto[q] >= 0) {
         contractedAt.push_back(ownerFace(q));

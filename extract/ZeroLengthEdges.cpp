@@ -158,6 +158,7 @@ OneSidedRepair repairOneSidedConnections(IsoLineGraph& graph) {
         link[q][i] = {};
         pocket[q][i] = 1;
         ++repair.selfReturns;
+        repair.changedVertices.push_back(q);
       }
   }
   auto at = [&](const GraphLink& l) -> const GraphLink& { return link[l.vertex][l.edge]; };
@@ -179,6 +180,8 @@ OneSidedRepair repairOneSidedConnections(IsoLineGraph& graph) {
     if (link[p][k].vertex != q || link[p][k].edge != i) continue;
     link[q][i] = {p, k, false};
     ++repair.pairedEdges;
+    repair.changedVertices.push_back(q);
+    repair.changedVertices.push_back(p);
   }
   // The pocket edges leave the rotation (the faces beside them close up); a trace that
   // still ends at one has lost its other end.

@@ -55,6 +55,7 @@ struct OneSidedRepair {
   int selfReturns = 0;  // local edges dropped
   int pairedEdges = 0;  // one-sided traces made connections
   std::vector<int> lostClaims;  // vertices whose trace ended at a dropped edge (now unconnected)
+  std::vector<int> changedVertices;  // with a dropped edge or a new connection (the quads there are the repair's)
 };
 OneSidedRepair repairOneSidedConnections(IsoLineGraph& graph);
 

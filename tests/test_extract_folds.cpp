@@ -13,6 +13,7 @@
 #include "QuadExtraction.h"
 #include "TestMeshes.h"
 #include "TestPaths.h"
+#include "ZeroLengthEdges.h"
 #include "mesh/MeshIO.h"
 #include "quality/MapQuality.h"
 #include "quality/QuadMeshQuality.h"
@@ -680,4 +681,33 @@ TEST(QuadExtractionZeroLength, TraceIntoAFoldPocketIsDroppedAndTheOtherEndConnec
   EXPECT_EQ(after.stats.pairedOneSidedTraces, 1);
   std::printf("[ info ] corner: %d contracted, %d self-returning traces dropped, %d one-sided traces connected\n",
               after.stats.contractedZeroLengthEdges, after.stats.selfReturningTraces, after.stats.pairedOneSidedTraces);
+}
+
+TEST(QuadExtractionZeroLength, OneSidedRepairNamesTheVerticesItChanged) {
+  // Vertex 0's local edge 1 goes into a fold pocket and back onto itself (dropped); its
+  // edge 2 has no connection of its own, and vertex 1's edge 0 reached it (connected).
+  // Both changes make quads the map does not have, so both vertices must be named (the
+  // extraction lists their triangles as repaired; a stitch must not treat them as map).
+  using namespace quadcage::extract;
+  IsoLineGraph graph;
+  graph.link.assign(3, std::vector<GraphLink>(4));
+  graph.open.assign(3, 0);
+  graph.link[0][1] = {0, 1, true};
+  graph.link[1][0] = {0, 2, false};
+  graph.link[0][0] = {2, 3, false};  // an ordinary connection: untouched
+  graph.link[2][3] = {0, 0, false};
+  const OneSidedRepair repair = repairOneSidedConnections(graph);
+  EXPECT_EQ(repair.selfReturns, 1);
+  EXPECT_EQ(repair.pairedEdges, 1);
+  EXPECT_TRUE(repair.lostClaims.empty());
+  std::set<int> changed(repair.changedVertices.begin(), repair.changedVertices.end());
+  EXPECT_EQ(changed, (std::set<int>{0, 1}));
+  // The pocket edge left vertex 0's rotation: its edge 2 is now edge 1, joined to vertex 1.
+  ASSERT_EQ(graph.link[0].size(), 3u);
+  EXPECT_EQ(graph.link[0][1].vertex, 1);
+  EXPECT_EQ(graph.link[0][1].edge, 0);
+  EXPECT_EQ(graph.link[1][0].vertex, 0);
+  EXPECT_EQ(graph.link[1][0].edge, 1);
+  EXPECT_EQ(graph.link[2][3].vertex, 0);
+  EXPECT_EQ(graph.link[2][3].edge, 0);
 }
