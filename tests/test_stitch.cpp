@@ -260,9 +260,13 @@ TEST(Stitch, OldRepairsInTheRegionAreReplacedAsTheGlobalExtraction) {
   // repairs. A reparameterization of a region holding a repair gives a map without the
   // fold there: the repaired quads are replaced by the patch (was: always the global
   // fallback), the rest of the cage is kept, and the result is the global extraction's.
+  // Every region starts from the first cage: one operation that unfolds the map (by a
+  // stitch or the global fallback) takes every repair of its fold with it, and since the
+  // zero-length contraction fertility's one fold is a single repair of two triangles.
   int stitched = 0;
-  // (Measured: fertility 3 of 4 regions of 8 rings stitched, spot 1 of 4 of 12 rings;
-  // the others roll back or their patch is most of the mesh.)
+  // (Measured: fertility 1 of 2 regions of 8 rings stitched, replacing both repaired
+  // triangles, the other's patch is most of the mesh; spot's 4 regions of 12 rings roll
+  // back.)
   struct Case {
     const char* file;
     int faces, rings;
@@ -270,10 +274,11 @@ TEST(Stitch, OldRepairsInTheRegionAreReplacedAsTheGlobalExtraction) {
   for (const Case& c : {Case{"fertility.obj", 1000, 8}, Case{"spot.obj", 500, 12}}) {
     const char* file = c.file;
     const int rings = c.rings;
-    Fixture s = setup(file, c.faces, SeparationSchedule::PerPass);
-    ASSERT_FALSE(s.cage.repairedTriangles.empty()) << file << " no longer repairs; pick another sample";
-    const std::vector<int> repaired = s.cage.repairedTriangles;
+    const Fixture first = setup(file, c.faces, SeparationSchedule::PerPass);
+    ASSERT_FALSE(first.cage.repairedTriangles.empty()) << file << " no longer repairs; pick another sample";
+    const std::vector<int> repaired = first.cage.repairedTriangles;
     for (size_t k = 0; k < repaired.size(); k += std::max<size_t>(1, repaired.size() / 3)) {
+      Fixture s = first;
       const size_t before = s.cage.repairedTriangles.size();
       const bool ok = operateAndCompare(s, growFaces(s.mesh, {repaired[k]}, rings), {},
                                         std::string(file) + " repaired " + std::to_string(repaired[k]) + " rings " +
@@ -282,6 +287,39 @@ TEST(Stitch, OldRepairsInTheRegionAreReplacedAsTheGlobalExtraction) {
     }
   }
   EXPECT_GT(stitched, 0) << "no region holding an old repair was stitched";
+}
+
+TEST(Stitch, ZeroLengthContractionNearTheChangeIsTheGlobalExtractions) {
+  // A change that folds the map around a grid point (the pocket of
+  // QuadExtraction.FoldPocketAroundAGridPointCollapsesToTheUnitCells, on a larger grid):
+  // the global extraction contracts the zero-length connections there and lists the
+  // triangles as repaired. The contraction reads face walks beyond a quad's corner balls,
+  // so a patch must not make it: the stitched cage, its repairs and its cleanliness are
+  // the global extraction's.
+  TriMesh mesh = quadcage::test::makeGridPatch(40, 1.0);
+  IntegerGridMap before, after;
+  before.cornerUv.assign(mesh.n_halfedges(), Uv{0, 0});
+  for (auto h : mesh.halfedges())
+    if (!h.is_boundary()) before.cornerUv[h.idx()] = {20 * mesh.point(h.to())[0], 20 * mesh.point(h.to())[1]};
+  after = before;
+  std::vector<int> all;
+  for (auto f : mesh.faces()) all.push_back(f.idx());
+  for (auto h : mesh.halfedges())
+    if (!h.is_boundary() && (mesh.point(h.to()) - Vec3(0.5, 0.5, 0)).norm() < 1e-9) after.cornerUv[h.idx()] = {11.4, 9.9};
+  QuadExtractionStage old = runQuadExtraction(mesh, before);
+  ASSERT_TRUE(old.report.clean());
+  StitchableCage cage = makeStitchableCage(mesh, before, old);
+  const QuadExtractionStage global = runQuadExtraction(mesh, after);
+  ASSERT_GT(global.report.stats.contractedZeroLengthEdges, 0);  // the premise: the contraction is needed
+  ASSERT_TRUE(global.report.clean());
+  const std::vector<int> changed = changedTriangles(mesh, before, after, all);
+  const CagePatch patch = computeCagePatch(mesh, before, after, changed, cage);
+  std::cout << "[ stitch ] fold pocket: " << (patch.global ? "global (" + patch.fallbackReason + ")" : "stitched") << "\n";
+  applyCagePatch(mesh, after, patch, cage);
+  expectSameQuads(cagePolyMesh(cage), global.quads, "fold pocket");
+  EXPECT_EQ(cage.repairedTriangles, global.report.repairedTriangles);
+  EXPECT_EQ(cage.defectTriangles, global.report.defectTriangles);
+  EXPECT_EQ(cage.clean, global.report.clean());
 }
 
 namespace {

@@ -349,7 +349,9 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     xo.coordinateBound = largest;
     // Fold repairs (PolygonRepair, degenerate-edge collapse) look beyond a quad's own
     // triangles, so a patch must not make them: a fold near the change then shows as a
-    // non-quad or a missing face below and the global extraction takes over.
+    // non-quad or a missing face below and the global extraction takes over. The
+    // zero-length contraction stays on (off, the copies it merges are dissolved into
+    // other quads: no defect shows) and is checked below.
     xo.quadrangulateDefects = false;
     xo.collapseDegenerateEdges = false;
     extract::QuadExtractionResult x;
@@ -419,6 +421,20 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
         if (!ballOf(v).inside) problem = "a new quad reaches the patch border";
       candidates.push_back(f);
       for (int v : x.faces[f]) ++candidateCount[v];
+    }
+    // A new quad at a contracted or one-sidedly repaired point of the patch (its ball
+    // holds a triangle the patch lists as repaired): the global extraction makes it and
+    // lists the repair, which the cage must know of. (The patch contracts wherever the
+    // global extraction does, and maybe more at its border, so no other new quad is one.)
+    const extract::ExtractionStats& xs = x.stats;
+    if (problem.empty() && xs.contractedZeroLengthEdges + xs.removedZeroLengthLoops + xs.selfReturningTraces +
+                                   xs.pairedOneSidedTraces > 0) {
+      std::vector<char> repairedInPatch(triangles, 0);
+      for (int t : x.repairedTriangles) repairedInPatch[size_t(patchList[size_t(t)])] = 1;
+      for (int f : candidates)
+        for (int v : x.faces[f])
+          for (int t : ballOf(v).triangles)
+            if (repairedInPatch[size_t(t)]) return global("the new map needs a zero-length contraction near the change");
     }
     // Every vertex meeting D gets all its faces.
     for (int v = 0; v < nv && problem.empty(); ++v)
