@@ -264,6 +264,28 @@ TEST(QuadMeshQuality, DistancesAreDeterministicAcrossThreadCounts) {
   EXPECT_FALSE(measureQuadMeshQuality(quads, &reference, noDistance()).hasDistance);
 }
 
+// Morton-ordered queries (the default) give every one-sided distance of the sampling
+// order bit for bit, with one thread and with two.
+TEST(QuadMeshQuality, SpatialQueryOrderGivesTheSameDistancesBitForBit) {
+  TriMesh reference = makeCubeSurface(6, true);  // the unit sphere
+  PolyMesh quads = subdivide(cubeCage(), {2, true}).mesh;
+  for (int threads : {1, 2}) {
+    QuadMeshQualityOptions sampled, spatial;
+    sampled.threads = spatial.threads = threads;
+    sampled.samplesPerSurface = spatial.samplesPerSurface = 30000;
+    sampled.spatialQueryOrder = false;
+    spatial.spatialQueryOrder = true;
+    QuadMeshQuality a = measureQuadMeshQuality(quads, &reference, sampled);
+    QuadMeshQuality b = measureQuadMeshQuality(quads, &reference, spatial);
+    ASSERT_TRUE(a.hasDistance && b.hasDistance);
+    EXPECT_GT(a.hausdorff, 0.01);
+    EXPECT_EQ(a.hausdorffQuadsToReference, b.hausdorffQuadsToReference);
+    EXPECT_EQ(a.hausdorffReferenceToQuads, b.hausdorffReferenceToQuads);
+    EXPECT_EQ(a.rmsQuadsToReference, b.rmsQuadsToReference);
+    EXPECT_EQ(a.rmsReferenceToQuads, b.rmsReferenceToQuads);
+  }
+}
+
 namespace {
 nlohmann::json statsJson(const std::string& args, int* code = nullptr) {
   std::string out;

@@ -249,6 +249,50 @@ Samples samplePoints(const Mesh& mesh, const std::vector<Triangle>& triangles, i
   return s;
 }
 
+std::vector<size_t> identityOrder(size_t n) {
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  return order;
+}
+
+// Spreads the low 21 bits of v to every third bit (a 63-bit Morton code from three).
+uint64_t spreadBits(uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+// The points' indices sorted by the Morton code of their position in the points'
+// bounding box (ties by index): consecutive queries sit close in space. Samples are
+// drawn triangle by random triangle, so in sampling order each query starts cold.
+std::vector<size_t> mortonOrder(const std::vector<Point>& points) {
+  std::vector<size_t> order = identityOrder(points.size());
+  if (points.empty()) return order;
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = hi[a] = points.front()[a];
+  for (const Point& p : points)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], p[a]);
+      hi[a] = std::max(hi[a], p[a]);
+    }
+  std::vector<uint64_t> code(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    uint64_t c = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double extent = hi[a] - lo[a];
+      const double t = extent > 0 ? (points[i][a] - lo[a]) / extent : 0.0;
+      c |= spreadBits(static_cast<uint64_t>(std::clamp(t, 0.0, 1.0) * 2097151.0)) << a;
+    }
+    code[i] = c;
+  }
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return code[a] != code[b] ? code[a] < code[b] : a < b; });
+  return order;
+}
+
 struct OneSided {
   double max = 0, rms = 0;
 };
@@ -256,12 +300,16 @@ struct OneSided {
 // max over every point; RMS over the area-weighted ones only (vertices would weight
 // it towards dense regions). Each query writes its own slot and the reduction is
 // serial: the same numbers with any number of threads.
-OneSided distanceFromPoints(const Samples& samples, const Tree& tree, int threads) {
+OneSided distanceFromPoints(const Samples& samples, const Tree& tree, int threads, bool spatialOrder) {
   const std::vector<Point>& points = samples.points;
   std::vector<double> squared(points.size());
+  const std::vector<size_t> order = spatialOrder ? mortonOrder(points) : identityOrder(points.size());
   const long n = static_cast<long>(points.size());
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (long i = 0; i < n; ++i) squared[static_cast<size_t>(i)] = tree.squared_distance(points[static_cast<size_t>(i)]);
+  for (long k = 0; k < n; ++k) {
+    const size_t i = order[static_cast<size_t>(k)];
+    squared[i] = tree.squared_distance(points[i]);
+  }
   OneSided d;
   double sum = 0;
   for (size_t i = 0; i < squared.size(); ++i) {
@@ -289,8 +337,11 @@ void measureDistance(const PolyMesh& quads, const TriMesh& reference, const Quad
                               std::pow(box.zmax() - box.zmin(), 2));
   if (!(diagonal > 0)) return;
   int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
-  OneSided ab = distanceFromPoints(samplePoints(quads, a, options.samplesPerSurface, options.seed), treeB, threads);
-  OneSided ba = distanceFromPoints(samplePoints(reference, b, options.samplesPerSurface, options.seed + 1), treeA, threads);
+  const bool spatial = options.spatialQueryOrder;
+  OneSided ab =
+      distanceFromPoints(samplePoints(quads, a, options.samplesPerSurface, options.seed), treeB, threads, spatial);
+  OneSided ba = distanceFromPoints(samplePoints(reference, b, options.samplesPerSurface, options.seed + 1), treeA,
+                                   threads, spatial);
   q.hasDistance = true;
   q.referenceBboxDiagonal = diagonal;
   q.hausdorffQuadsToReference = ab.max / diagonal;

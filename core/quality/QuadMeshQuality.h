@@ -18,6 +18,10 @@ struct QuadMeshQualityOptions {
   uint32_t seed = 1;  // std::mt19937: the same mesh gives the same numbers
   bool measureDistance = true;  // false: skip the distances even with a reference
   int threads = 0;              // closest-point queries; 0: hardware concurrency
+  // Query the points in Morton order of their position instead of sampling order: the
+  // same distance per point (each query is a function of its point alone, and the sums
+  // keep the sampling order), with neighbouring queries walking the same tree nodes.
+  bool spatialQueryOrder = true;
 };
 
 // Topology of an OpenMesh mesh, counted on its own faces (polygons kept).
