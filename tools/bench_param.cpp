@@ -20,6 +20,7 @@
 #include "quality/ConeTurning.h"
 #include "quality/MapQuality.h"
 #include "session/Pipeline.h"
+#include "solve/MemoryPolicy.h"
 
 namespace {
 
@@ -56,6 +57,7 @@ void printSolver(const char* label, const MixedIntegerResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  restartWithHugePageMalloc(argv);  // as quadcage does (QUADCAGE_HUGE_PAGES=0: ordinary pages)
   if (argc < 2) return usage();
   const std::string path = argv[1];
   MiqOptions options;

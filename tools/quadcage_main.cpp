@@ -7,9 +7,11 @@
 #include "Commands.h"
 #include "io/InputFileError.h"
 #include "mesh/MeshError.h"
+#include "solve/MemoryPolicy.h"
 
 int main(int argc, char** argv) {
   using namespace quadcage::cli;
+  quadcage::restartWithHugePageMalloc(argv);  // solve/MemoryPolicy.h: same results, fewer page faults
   CLI::App app{"quadcage: triangle meshes to animation-ready quad cages"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "quadcage 0.1.0");
