@@ -169,6 +169,29 @@ TEST(CrossField, IncrementalRoundingCandidatesGiveTheSameField) {
   }
 }
 
+// The MIQ field of three samples pinned to the energy and rounding steps of main d8bbfa8
+// (`quadcage field --json`, the same defaults), for speed work on the solver that must
+// keep the field bit for bit: the Gauss-Seidel front is a sequence of exact
+// floating-point updates, and any change to their order or arithmetic moves these bits.
+TEST(CrossField, GaussSeidelFieldIsPinnedBitForBit) {
+  const struct {
+    const char* file;
+    double energy;
+    int roundingSteps;
+  } pinned[] = {{"kitten.obj", 17.284554873658323, 426},
+                {"fandisk.obj", 9.5283743560633, 290},
+                {"camelhead.obj", 42.71628577497977, 1377}};
+  for (const auto& pin : pinned) {
+    TriMeshLoad load = loadTriMesh(quadcage::test::samplePath(pin.file));
+    const SurfaceGeometry geometry = computeSurfaceGeometry(load.mesh);
+    const FieldConstraints constraints = collectFieldConstraints(load.mesh, geometry, {});
+    const CrossFieldResult field = computeCrossField(load.mesh, geometry, constraints, {});
+    EXPECT_EQ(field.energy, pin.energy) << pin.file;
+    EXPECT_EQ(field.solver.roundingSteps, pin.roundingSteps) << pin.file;
+    EXPECT_GT(field.solver.gaussSeidelUpdates, 0) << pin.file;
+  }
+}
+
 TEST(CrossField, GreedyRoundingBeatsDirectRounding) {
   for (const char* file : {"kitten.obj", "spot.obj", "fertility.obj"}) {
     TriMeshLoad load = loadTriMesh(quadcage::test::samplePath(file));

@@ -21,7 +21,8 @@ std::optional<std::string> tunablesWithHugePages(const char* current);
 // tunablesWithHugePages(GLIBC_TUNABLES), once, before anything else runs. Returns (and
 // the program goes on with ordinary pages) when there is nothing to add, when
 // QUADCAGE_HUGE_PAGES=0, when the kernel's transparent huge pages are off ("never"),
-// outside Linux/glibc, or when the exec fails.
+// outside Linux/glibc, or when the exec fails. The restart runs /proc/self/exe itself,
+// so under valgrind or another wrapper that follows the program set QUADCAGE_HUGE_PAGES=0.
 void restartWithHugePageMalloc(char** argv);
 
 }  // namespace quadcage
