@@ -507,3 +507,45 @@ TEST(LocalRemesh, Fig33WholeComponentBesideAnother) {
   ASSERT_TRUE(region.outerFaces.empty());
   expectLocalSuccess(s, faces, turnedDirections(s.mesh, s.state, faces[100], 1, 0.3), "whole torus component");
 }
+
+// The stiffening's solve with the integers fixed after a re-rounding that is not
+// integral runs on the relaxed factor (MixedIntegerOptions::fixOnRelaxedFactor): the
+// operation's result, state and map, is bit for bit the one with a numeric
+// factorisation there; and the path is taken on these operations.
+TEST(LocalRemesh, FixingOnTheRelaxedFactorGivesTheSameResultBitForBit) {
+  int fixings = 0, operations = 0;
+  for (const char* name : {"fertility.obj", "kitten.obj", "spot.obj"}) {
+    Fixture s = setupSample(name);
+    for (int k = 1; k <= 4; ++k) {
+      const int center = faceNear(s.mesh, s.mesh.point(s.mesh.vertex_handle(s.mesh.n_vertices() * k / 5)));
+      LocalRemeshResult results[2];
+      LocalState states[2] = {s.state, s.state};
+      for (int reuse = 0; reuse < 2; ++reuse) {
+        LocalRemeshOptions options = remeshOptions(s, growFaces(s.mesh, {center}, 8 + 2 * k));
+        options.directions = turnedDirections(s.mesh, s.state, center, 2, 0.6);
+        options.param.miq.mixedInteger.fixOnRelaxedFactor = reuse == 1;
+        results[reuse] = localRemesh(s.mesh, s.stage.geometry, states[reuse], options);
+      }
+      ++operations;
+      const std::string what = std::string(name) + " centre " + std::to_string(center);
+      EXPECT_EQ(results[0].success, results[1].success) << what;
+      EXPECT_EQ(results[0].message, results[1].message) << what;
+      EXPECT_TRUE(identicalStates(states[0], states[1])) << what;
+      ASSERT_EQ(results[0].param.map.cornerUv.size(), results[1].param.map.cornerUv.size()) << what;
+      EXPECT_EQ(std::memcmp(results[0].param.map.cornerUv.data(), results[1].param.map.cornerUv.data(),
+                            sizeof(Uv) * results[0].param.map.cornerUv.size()),
+                0)
+          << what;
+      ASSERT_EQ(results[0].attempts.size(), results[1].attempts.size()) << what;
+      for (size_t a = 0; a < results[1].attempts.size(); ++a) {
+        EXPECT_EQ(results[0].attempts[a].mapFixedOnRelaxedFactor, 0);
+        EXPECT_EQ(results[1].attempts[a].mapFactorisations + results[1].attempts[a].mapFixedOnRelaxedFactor,
+                  results[0].attempts[a].mapFactorisations)
+            << what;
+        fixings += results[1].attempts[a].mapFixedOnRelaxedFactor;
+      }
+    }
+  }
+  std::cout << "[ fixings ] " << fixings << " on the relaxed factor over " << operations << " operations\n";
+  EXPECT_GT(fixings, 0);
+}

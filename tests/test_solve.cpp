@@ -757,6 +757,57 @@ TEST(SparseCholesky, SimplicialFactorSolvesRefusesIndefiniteAndGivesTheTrailingB
   EXPECT_LE((plain.x - fast.x).norm(), 1e-8 * (1 + plain.x.norm()));
 }
 
+// The relaxed factor with its trailing block fixed (rows and columns zeroed, diagonal 1)
+// is the factor a numeric factorisation of the fixed matrix gives, bit for bit: after a
+// factorisation of A (as MixedIntegerSolver does it: relaxed first, then fixed) and as
+// the first factorisation of the analysis.
+TEST(SparseCholesky, FixedTrailingIsTheFactorOfTheFixedMatrixBitForBit) {
+  const MixedIntegerProblem problem = gridProblem(12, 5);
+  Eigen::SparseMatrix<double> A = problem.A;
+  for (int j = 0; j < A.rows(); ++j) A.coeffRef(j, j) += 0.01;
+  A.makeCompressed();
+  const std::vector<int> last = {149, 3, 77, 60, 148};
+  Eigen::SparseMatrix<double> fixed = A;  // the pattern kept, as fixVariable keeps it
+  std::vector<char> isLast(size_t(A.rows()), 0);
+  for (int v : last) isLast[size_t(v)] = 1;
+  for (int col = 0; col < fixed.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(fixed, col); it; ++it)
+      if (isLast[size_t(it.row())] || isLast[size_t(col)]) it.valueRef() = it.row() == col ? 1.0 : 0.0;
+  Eigen::VectorXd rhs = Eigen::VectorXd(problem.b);
+  for (int v : last) rhs[v] = 2.0 + v;
+  SparseCholesky refactored, first, onRelaxed;
+  for (SparseCholesky* f : {&refactored, &first, &onRelaxed}) {
+    f->setSimplicial(true);
+    f->analyze(A, last);
+  }
+  ASSERT_TRUE(refactored.factorize(A));
+  ASSERT_TRUE(refactored.factorize(fixed));
+  ASSERT_TRUE(first.factorize(fixed));
+  ASSERT_TRUE(onRelaxed.factorize(A));
+  const Eigen::VectorXd reference = refactored.solve(rhs);
+#ifdef QUADCAGE_HAVE_CHOLMOD
+  EXPECT_FALSE(onRelaxed.fixTrailing(4));  // another count than the analysis put last
+  ASSERT_TRUE(onRelaxed.fixTrailing(int(last.size())));
+  const Eigen::VectorXd x = onRelaxed.solve(rhs);
+  EXPECT_EQ(std::memcmp(x.data(), reference.data(), sizeof(double) * size_t(x.size())), 0);
+  const Eigen::VectorXd y = first.solve(rhs);
+  EXPECT_EQ(std::memcmp(y.data(), reference.data(), sizeof(double) * size_t(y.size())), 0);
+  for (int v : last) EXPECT_EQ(x[v], rhs[v]);
+  EXPECT_LE((fixed * x - rhs).norm(), 1e-10 * rhs.norm());
+  // A supernodal factor, or one analysed without the set last, is left alone.
+  SparseCholesky supernodal, plain;
+  supernodal.analyze(A, last);
+  ASSERT_TRUE(supernodal.factorize(A));
+  EXPECT_FALSE(supernodal.fixTrailing(int(last.size())));
+  plain.setSimplicial(true);
+  plain.analyze(A);
+  ASSERT_TRUE(plain.factorize(A));
+  EXPECT_FALSE(plain.fixTrailing(int(last.size())));
+#else
+  EXPECT_FALSE(onRelaxed.fixTrailing(int(last.size())));
+#endif
+}
+
 TEST(SparseCholesky, WideSupernodesSolveAndGiveTheTrailingBlockAsTheDefault) {
   // Wider supernodes (the parametrization's setting) store explicit zeros but compute
   // the same factor up to round-off: the same solutions and (A^-1)_II.
@@ -973,6 +1024,83 @@ TEST(MixedIntegerSolverObject, FixedIntegersKeepTheValuesAndReSolveTheRest) {
   EXPECT_LE((again.x - reference.x).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + reference.x.lpNorm<Eigen::Infinity>()));
   for (int i : problem.integerVariables) EXPECT_EQ(again.x[i], first.x[i] + 1.0);
   EXPECT_FALSE(solver.solveWithFixedIntegers(heavier.A, heavier.b, Eigen::VectorXd::Zero(2)).success);
+}
+
+// A re-rounding that is not integral is followed by a solve with the integers fixed on
+// the same A (the parametrizations' stiffening): on the relaxed factor of the solve, with
+// the trailing block fixed in place (fixOnRelaxedFactor), every result is bit for bit
+// the one of a numeric factorisation, also on appended rows and for the calls after it.
+TEST(MixedIntegerSolverObject, FixingOnTheRelaxedFactorIsBitForBitARefactorisation) {
+  const MixedIntegerProblem problem = gridProblem(25, 6);
+  const int n = int(problem.b.size());
+  const std::vector<LinearConstraint> rows = {LinearConstraint{{{15, 1.0}, {9, -1.0}}, -2.0}};
+  auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * size_t(a.size())) == 0;
+  };
+  for (bool appended : {false, true}) {
+    SCOPED_TRACE(appended);
+    MixedIntegerOptions options = blockOptions(RoundingStrategy::GreedyMultiple);
+    options.simplicialFactor = true;
+    MixedIntegerOptions reference = options;
+    reference.fixOnRelaxedFactor = false;
+    MixedIntegerSolver reused(n, problem.constraints, problem.integerVariables, options);
+    MixedIntegerSolver refactored(n, problem.constraints, problem.integerVariables, reference);
+    if (appended) {
+      ASSERT_TRUE(reused.solve(problem.A, problem.b).success);
+      ASSERT_TRUE(refactored.solve(problem.A, problem.b).success);
+      EXPECT_TRUE(reused.appendConstraints(rows));
+      EXPECT_TRUE(refactored.appendConstraints(rows));
+    }
+    for (double weight : {1.0, 2.5}) {
+      const MixedIntegerProblem p = reweighted(problem, weight);
+      const MixedIntegerResult a = reused.solve(p.A, p.b), b = refactored.solve(p.A, p.b);
+      ASSERT_TRUE(a.success && b.success) << a.message << b.message;
+      ASSERT_TRUE(same(a.x, b.x));
+      Eigen::VectorXd source = a.x;
+      for (int i : problem.integerVariables) source[i] += 1.0;
+      const MixedIntegerResult fa = reused.solveWithFixedIntegers(p.A, p.b, source);
+      const MixedIntegerResult fb = refactored.solveWithFixedIntegers(p.A, p.b, source);
+      ASSERT_TRUE(fa.success && fb.success) << fa.message << fb.message;
+      EXPECT_TRUE(fa.fixedOnRelaxedFactor);
+      EXPECT_FALSE(fb.fixedOnRelaxedFactor);
+      EXPECT_EQ(fa.fullSolves, 0);
+      EXPECT_EQ(fb.fullSolves, 1);
+      EXPECT_TRUE(same(fa.x, fb.x));
+      EXPECT_EQ(fa.energy, fb.energy);
+      EXPECT_EQ(fa.maxConstraintResidual, fb.maxConstraintResidual);
+      if (appended) EXPECT_EQ(maxConstraintResidual(rows, fa.x), 0.0);
+      // The factor now holds the fixed system: the same A again needs no factorisation
+      // on either path, and the next solve factorises the relaxed system again.
+      const MixedIntegerResult ga = reused.solveWithFixedIntegers(p.A, 2.0 * p.b, a.x);
+      const MixedIntegerResult gb = refactored.solveWithFixedIntegers(p.A, 2.0 * p.b, a.x);
+      ASSERT_TRUE(ga.success && gb.success);
+      EXPECT_EQ(ga.fullSolves, 0);
+      EXPECT_EQ(gb.fullSolves, 0);
+      EXPECT_FALSE(ga.fixedOnRelaxedFactor);
+      EXPECT_TRUE(same(ga.x, gb.x));
+      const MixedIntegerResult ra = reused.solveRelaxed(p.A, p.b), rb = refactored.solveRelaxed(p.A, p.b);
+      ASSERT_TRUE(ra.success && rb.success);
+      EXPECT_EQ(ra.fullSolves, 1);
+      EXPECT_TRUE(same(ra.x, rb.x));
+      // After solveRelaxed too (its factor is the relaxed one).
+      const MixedIntegerResult ha = reused.solveWithFixedIntegers(p.A, p.b, source);
+      const MixedIntegerResult hb = refactored.solveWithFixedIntegers(p.A, p.b, source);
+      ASSERT_TRUE(ha.success && hb.success);
+      EXPECT_TRUE(ha.fixedOnRelaxedFactor);
+      EXPECT_TRUE(same(ha.x, hb.x));
+    }
+  }
+  // Another A than the relaxed factor's: factorised as before.
+  MixedIntegerOptions options = blockOptions(RoundingStrategy::GreedyMultiple);
+  options.simplicialFactor = true;
+  MixedIntegerSolver solver(n, problem.constraints, problem.integerVariables, options);
+  const MixedIntegerResult solved = solver.solve(problem.A, problem.b);
+  ASSERT_TRUE(solved.success);
+  const MixedIntegerProblem heavier = reweighted(problem, 2.0);
+  const MixedIntegerResult other = solver.solveWithFixedIntegers(heavier.A, heavier.b, solved.x);
+  ASSERT_TRUE(other.success);
+  EXPECT_FALSE(other.fixedOnRelaxedFactor);
+  EXPECT_EQ(other.fullSolves, 1);
 }
 
 // Rows appended on integers (separation rows) are solved on the kept factor: every

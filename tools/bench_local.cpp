@@ -270,6 +270,12 @@ int main(int argc, char** argv) {
                       fr.secondsSetup, fr.secondsAssembly, fs.seconds, fr.secondsIndices, fr.seconds);
           std::printf("  map: %d relaxed stiffening rounds, %d stiffening rounds, %d flipped before stiffening\n",
                       p.relaxedStiffeningRoundsUsed, p.stiffeningRoundsUsed, p.flippedBeforeStiffening);
+          std::printf("  map solves (last attempt): %d solvers built, %d calls, %d factorisations, %d with fixed integers "
+                      "(%d on the relaxed factor), %d separated pairs, %d refused; s: calls %.4f, factorisations %.4f, "
+                      "elimination+reduction+analysis %.4f\n",
+                      p.solversBuilt, p.solverCalls, p.solverFactorisations, p.fixedIntegerSolves, p.fixedOnRelaxedFactor,
+                      p.separatedSingularPairs, p.refusedSeparations, p.secondsSolverCalls,
+                      p.secondsSolverFactorisation, p.secondsSolverSetup);
         }
         std::printf("  result hash %016llx, decision hash %016llx\n", resultHash(work, result),
                     decisionHash(work, result));
@@ -309,6 +315,13 @@ int main(int argc, char** argv) {
                       c.dirtyTriangles, c.patchTriangles, c.rings, c.rounds, c.removedFaces.size(), c.newFaces.size(),
                       c.reusedBalls, c.searchedBalls,
                       c.secondsPatch, c.secondsExtraction, c.secondsBalls, c.secondsGlobal);
+        }
+        for (size_t k = 0; k < result.attempts.size(); ++k) {
+          const LocalRemeshTimings& a = result.attempts[k];
+          std::printf("  attempt %zu map solves: %d solvers built, %d calls, %d factorisations (%d fixings on the relaxed "
+                      "factor); s: param %.4f, factorisations %.4f, elimination+reduction+analysis %.4f\n",
+                      k + 1, a.mapSolversBuilt, a.mapSolverCalls, a.mapFactorisations, a.mapFixedOnRelaxedFactor, a.param,
+                      a.mapSecondsFactorisation, a.mapSecondsSetup);
         }
         for (size_t k = 0; k < result.failures.size(); ++k)
           std::printf("  attempt %zu failed: %s\n", k + 1, result.failures[k].c_str());

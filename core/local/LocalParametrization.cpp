@@ -428,13 +428,28 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
   if (n > 0) {
     MixedIntegerOptions solverOptions = options.miq.mixedInteger;
     solverOptions.simplicialFactor = solverOptions.simplicialFactor || options.simplicialFactor;
-    auto check = [](MixedIntegerResult solved) { return requireSolved(std::move(solved), "local parametrization"); };
+    auto tally = [&](MixedIntegerResult solved) {
+      ++result.solverCalls;
+      result.solverFactorisations += solved.fullSolves;
+      result.secondsSolverCalls += solved.seconds;
+      result.secondsSolverFactorisation += solved.secondsFactorization;
+      result.secondsSolverSetup += solved.secondsElimination + solved.secondsReduction + solved.secondsAnalysis;
+      return solved;
+    };
+    auto check = [&](MixedIntegerResult solved) { return requireSolved(tally(std::move(solved)), "local parametrization"); };
+    auto fixedSolve = [&](MixedIntegerSolver& solver, const Eigen::VectorXd& source) {
+      MixedIntegerResult solved = tally(solver.solveWithFixedIntegers(A, b, source));
+      ++result.fixedIntegerSolves;
+      if (solved.fixedOnRelaxedFactor) ++result.fixedOnRelaxedFactor;
+      return solved;
+    };
     auto integral = [&](const MixedIntegerResult& solved) { return integralSolution(solved, integers); };
     // The first integer map of the current constraints, then the stiffening rounds (as
     // the global map): the round with the fewest flips, and its flip count.
     bool firstMap = true;
     auto integerMap = [&](bool relaxedRounds, int* flipsOut) {
       MixedIntegerSolver solver(n, constraints, integers, solverOptions);
+      ++result.solversBuilt;
       if (relaxedRounds && options.miq.relaxedStiffeningRounds > 0) {
         MixedIntegerResult relaxed = check(solver.solveRelaxed(A, b));
         for (int round = 0; round < options.miq.relaxedStiffeningRounds; ++round) {
@@ -461,12 +476,12 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
         stiffen();
         assemble();
         MixedIntegerResult next = options.miq.stiffeningSolve == StiffeningSolve::Reround
-                                      ? solver.solve(A, b)
-                                      : solver.solveWithFixedIntegers(A, b, solved.x);
+                                      ? tally(solver.solve(A, b))
+                                      : fixedSolve(solver, solved.x);
         if (!next.success) break;
         ++result.stiffeningRoundsUsed;
         if (!integral(next)) {
-          next = solver.solveWithFixedIntegers(A, b, solved.x);
+          next = fixedSolve(solver, solved.x);
           if (!next.success) break;
         }
         extract(next.x);

@@ -54,6 +54,12 @@ struct LocalParamResult {
   int separatedSingularPairs = 0, refusedSeparations = 0;
   FoldoverRepairResult repair;
   MixedIntegerResult solver;
+  // Every map solve of the operation (bench_local's per-call breakdown): solver objects
+  // built (one per integer map), calls, numeric factorisations, solves with the integers
+  // fixed and, of those, the ones done on the relaxed factor (no factorisation); seconds
+  // of the calls, of their factorisations and of elimination + reduction + analysis.
+  int solversBuilt = 0, solverCalls = 0, solverFactorisations = 0, fixedIntegerSolves = 0, fixedOnRelaxedFactor = 0;
+  double secondsSolverCalls = 0, secondsSolverFactorisation = 0, secondsSolverSetup = 0;
   bool global = false;       // solved by the global solver (region of all faces)
   double secondsCombing = 0, secondsAssembly = 0, secondsSolve = 0, secondsRepair = 0;
 };

@@ -147,6 +147,12 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
         param.repair.vertexIndex4 = result.field.solve.indices.index4;
       result.param = computeLocalParametrization(mesh, geometry, region, next.field, next.cut, next.singularVertices,
                                                  state.combed, state.map, param);
+      t.mapSolversBuilt = result.param.solversBuilt;
+      t.mapSolverCalls = result.param.solverCalls;
+      t.mapFactorisations = result.param.solverFactorisations;
+      t.mapFixedOnRelaxedFactor = result.param.fixedOnRelaxedFactor;
+      t.mapSecondsFactorisation = result.param.secondsSolverFactorisation;
+      t.mapSecondsSetup = result.param.secondsSolverSetup;
       next.combed = std::move(result.param.combed);
       next.map = std::move(result.param.map);
       t.param = since(t3);

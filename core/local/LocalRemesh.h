@@ -88,6 +88,10 @@ struct LocalValidation {
 
 struct LocalRemeshTimings {
   double region = 0, field = 0, cut = 0, param = 0, extraction = 0, validation = 0, total = 0;
+  // The attempt's map solves (LocalParamResult's breakdown): kept per attempt, since
+  // result.param is the last attempt's only.
+  int mapSolversBuilt = 0, mapSolverCalls = 0, mapFactorisations = 0, mapFixedOnRelaxedFactor = 0;
+  double mapSecondsFactorisation = 0, mapSecondsSetup = 0;
 };
 
 struct LocalRemeshResult {

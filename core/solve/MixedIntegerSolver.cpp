@@ -1284,6 +1284,7 @@ MixedIntegerResult MixedIntegerSolver::solveWithFixedIntegers(const SparseMatrix
                                                               const Eigen::VectorXd& integerSource) {
   const auto start = Clock::now();
   MixedIntegerResult result;
+  const bool relaxedCached = impl_->relaxedCached;
   impl_->relaxedCached = false;  // the factor will hold another system
   const bool fixedCached = impl_->fixedCached;
   impl_->fixedCached = false;
@@ -1299,6 +1300,10 @@ MixedIntegerResult MixedIntegerSolver::solveWithFixedIntegers(const SparseMatrix
       result.message = "integerSource has non-finite entries";
     } else if (impl_->prepare(A, b, true, compressed, matrix, shift, diagonalScale, result)) {
       const ConstraintElimination& elimination = impl_->elimination;
+      // The factor holds the relaxed factorisation of exactly this matrix, with the free
+      // integers last: fixing them needs no factorisation (SparseCholesky::fixTrailing).
+      const bool onRelaxed = impl_->options.fixOnRelaxedFactor && relaxedCached && impl_->analysedWithBlock &&
+                             useIntegerBlock(elimination, impl_->options) && impl_->relaxedFactorKept(result);
       std::vector<int> seeds;
       const std::vector<int>& integers = elimination.freeIntegers;
       Eigen::VectorXd values(integers.size());
@@ -1319,7 +1324,13 @@ MixedIntegerResult MixedIntegerSolver::solveWithFixedIntegers(const SparseMatrix
       const bool sameMatrix = fixedCached && result.reusedAnalysis &&
                               impl_->fixedValues.size() == size_t(system.A.nonZeros()) &&
                               std::equal(impl_->fixedValues.begin(), impl_->fixedValues.end(), system.A.valuePtr());
-      if (sameMatrix) {
+      const auto fixStart = Clock::now();
+      const bool fixedInPlace =
+          !sameMatrix && onRelaxed && impl_->factor.fixTrailing(int(elimination.freeIntegers.size()));
+      if (fixedInPlace) result.secondsFactorization += since(fixStart);
+      result.fixedOnRelaxedFactor = fixedInPlace;
+      if (sameMatrix || fixedInPlace) {
+        if (fixedInPlace) impl_->fixedValues.assign(system.A.valuePtr(), system.A.valuePtr() + system.A.nonZeros());
         system.x = impl_->factor.solve(system.b);
         for (int j = 0; j < system.size(); ++j)
           if (system.fixed[size_t(j)]) system.x[j] = system.b[j];

@@ -77,6 +77,12 @@ struct MixedIntegerOptions {
   // moved them, instead of re-sorting every free integer each step; the same batches
   // bit for bit (false is the reference path the tests compare it with).
   bool incrementalCandidates = true;
+  // MixedIntegerSolver::solveWithFixedIntegers right after a solve() or solveRelaxed() of
+  // the same A (a re-rounding that was not integral): the relaxed factor, whose analysis
+  // put the free integers last, becomes the factor with them fixed
+  // (SparseCholesky::fixTrailing) instead of a new numeric factorisation; the same
+  // result bit for bit (false is the reference path the tests compare it with).
+  bool fixOnRelaxedFactor = true;
 };
 
 struct MixedIntegerResult {
@@ -101,6 +107,7 @@ struct MixedIntegerResult {
   int freeIntegers = 0;            // integers left to round after elimination
   bool integerBlock = false;       // rounded with IntegerUpdate::IntegerBlock
   bool reusedAnalysis = false;     // symbolic factorisation kept from an earlier solve
+  bool fixedOnRelaxedFactor = false; // solveWithFixedIntegers: no factorisation (fixOnRelaxedFactor)
   double seconds = 0.0;            // total; the parts below add up to about this
   double secondsElimination = 0.0; // constraint elimination (0 when reused)
   double secondsReduction = 0.0;   // T^T A T, T^T (b - A t0) and the working system

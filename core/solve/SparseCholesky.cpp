@@ -218,6 +218,20 @@ bool SparseCholesky::inverseOfTrailing(const std::vector<int>& variables, Eigen:
   return true;
 }
 
+bool SparseCholesky::fixTrailing(int count) {
+  cholmod_factor* L = impl_->factor;
+  if (!impl_->factored || !L || L->is_super || count <= 0 || impl_->trailing != count) return false;
+  const int n = int(L->n), first = n - count;
+  const int* Lp = static_cast<const int*>(L->p);
+  const int* Li = static_cast<const int*>(L->i);
+  const int* Lnz = static_cast<const int*>(L->nz);
+  double* Lx = static_cast<double*>(L->x);
+  for (int j = 0; j < n; ++j)
+    for (int p = Lp[j]; p < Lp[j] + Lnz[j]; ++p)
+      if (Li[p] >= first) Lx[p] = Li[p] == j ? 1.0 : 0.0;  // (D = 1 as well for an LDL^T)
+  return true;
+}
+
 long long SparseCholesky::factorNonZeros() const {
   const cholmod_factor* L = impl_->factor;
   if (!L) return 0;
@@ -268,6 +282,7 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& rhs) const { return
 Eigen::MatrixXd SparseCholesky::solve(const Eigen::MatrixXd& rhs) const { return impl_->factor.solve(rhs); }
 
 bool SparseCholesky::inverseOfTrailing(const std::vector<int>&, Eigen::MatrixXd&) const { return false; }
+bool SparseCholesky::fixTrailing(int) { return false; }
 
 long long SparseCholesky::factorNonZeros() const { return impl_->factored ? impl_->factor.matrixL().nestedExpression().nonZeros() : 0; }
 

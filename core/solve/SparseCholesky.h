@@ -63,6 +63,15 @@ class SparseCholesky {
   // without CHOLMOD.
   bool inverseOfTrailing(const std::vector<int>& variables, Eigen::MatrixXd& H) const;
 
+  // Turns the factor of A into the factor of A with the `count` variables the analysis put
+  // last (analyze(A, last), count == last.size()) fixed: their rows and columns zeroed,
+  // diagonal 1 (MixedIntegerSolver's fixing). The leading columns of an up-looking
+  // factorisation read the leading block of A only, so they stay; the rows below them
+  // become 0 and the trailing block the identity: what factorize() of that matrix gives,
+  // bit for bit, without the numeric factorisation. Simplicial CHOLMOD factors only;
+  // false (the factor untouched) otherwise.
+  bool fixTrailing(int count);
+
   long long factorNonZeros() const;  // entries stored for L (0 if unknown)
 
  private:
