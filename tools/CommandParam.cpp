@@ -54,6 +54,7 @@ int runParam(const ParamOptions& o) {
       {"flipped_before_stiffening", map.flippedBeforeStiffening},
       {"separated_singular_pairs", map.separatedSingularPairs},
       {"wrong_turning_cones", measureConeTurning(load.mesh, map.map, stage.singularVertices, stage.field.indices.index4).wrongTurning.size()},
+      {"cone_turning_repair", {{"wrong_before", map.coneTurning.wrongBefore}, {"repaired", map.coneTurning.repaired}, {"refused", map.coneTurning.refused}, {"solves", map.coneTurning.solves}, {"seconds", map.coneTurning.seconds}}},
       {"size", toJson(cage.map.size)},
       {"degenerate", quality.degenerate},
       {"stiffening_rounds", map.stiffeningRoundsUsed},

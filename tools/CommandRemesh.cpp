@@ -213,6 +213,7 @@ int runRemesh(const RemeshOptions& o) {
                {"flipped_before_stiffening", map.flippedBeforeStiffening},
                {"separated_singular_pairs", map.separatedSingularPairs},
                {"wrong_turning_cones", measureConeTurning(load.mesh, map.map, stage.singularVertices, stage.field.indices.index4).wrongTurning.size()},
+               {"cone_turning_repair", {{"wrong_before", map.coneTurning.wrongBefore}, {"repaired", map.coneTurning.repaired}, {"refused", map.coneTurning.refused}, {"solves", map.coneTurning.solves}, {"seconds", map.coneTurning.seconds}}},
                {"size", toJson(mapStage.size)},
                {"separated_boundary_pieces", map.separatedBoundaryPieces},
                {"flipped_before_repair", mapStage.repair.flippedBefore},

@@ -31,7 +31,8 @@ int usage() {
                "                        [--keep-integers] [--local | --thesis] [--rounding single|multiple|direct]\n"
                "                        [--rigid] [--list-folds] [--cancel-pairs D] [--separate-in-stiffening | --separate-per-pass]\n"
                "                        [--max-separations K] [--rate C] [--separation-refactor] [--regularization R]\n"
-               "                        [--narrow-supernodes]\n"
+               "                        [--narrow-supernodes] [--no-cone-repair] [--cone-solves K] [--cone-candidates K]\n"
+               "  --no-cone-repair: no repair of cones a full turn short (MiqOptions::repairConeTurning)\n"
                "  --separation-refactor: separation rows by a new elimination and factorisation (not on the kept factor)\n"
                "  --narrow-supernodes: CHOLMOD's default supernode amalgamation (MixedIntegerOptions::wideSupernodes off)\n"
                "  --keep-integers: stiffening rounds keep the integers (one linear solve each)\n"
@@ -86,6 +87,10 @@ int main(int argc, char** argv) {
     else if (arg == "--separation-refactor") options.separationsOnKeptFactor = false;
     else if (arg == "--regularization" && (value = next())) options.mixedInteger.regularization = std::atof(value);
     else if (arg == "--narrow-supernodes") options.mixedInteger.wideSupernodes = false;
+    else if (arg == "--no-cone-repair") options.repairConeTurning = false;
+    else if (arg == "--cone-solves" && (value = next())) options.coneTurning.maxSolves = std::atoi(value);
+    else if (arg == "--cone-batch" && (value = next())) options.coneTurning.conesPerSolve = std::atoi(value);
+    else if (arg == "--cone-candidates" && (value = next())) options.coneTurning.candidatesPerCone = std::atoi(value);
     else if (arg == "--keep-integers") options.stiffeningSolve = StiffeningSolve::KeepIntegers;
     else if (arg == "--local") options.mixedInteger = MixedIntegerOptions{};  // CoMISo defaults
     else if (arg == "--thesis") {  // Bommes' thesis parametrization set: CG only
@@ -203,6 +208,10 @@ int main(int argc, char** argv) {
           measureConeTurning(load.mesh, map.map, stage.singularVertices, stage.field.indices.index4);
       std::printf("  cones the map does not turn around by their index: %zu of %d\n", turning.wrongTurning.size(),
                   turning.cones);
+      const ConeTurningRepairResult& ct = map.coneTurning;
+      std::printf("  cone turning repair: %d wrong before, %d repaired, %d refused, %d after; flips %d -> %d; %d solves (%d kept), %.3f s\n",
+                  ct.wrongBefore, ct.repaired, ct.refused, ct.wrongAfter, ct.flipsBefore, ct.flipsAfter, ct.solves,
+                  ct.acceptedSolves, ct.seconds);
       const MapUntangleResult& u = mapStage.repair.untangle;
       std::printf("  untangler: %d -> %d folds, %d rounds, %d eps updates, %d Newton steps, %d movable vertices, %d groups undone for a changed turning, %.3f s\n",
                   u.flippedBefore, u.flippedAfter, u.rounds, u.outerIterations, u.newtonSteps, u.movableVertices, u.rejectedTurning, u.seconds);

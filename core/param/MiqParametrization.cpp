@@ -13,6 +13,7 @@
 #include "mesh/UnionFind.h"
 #include "param/BoundarySeparation.h"
 #include "param/Combing.h"
+#include "param/ConeTurningRepair.h"
 #include "param/MapElement.h"
 #include "param/SingularSeparation.h"
 #include "solve/SolutionChecks.h"
@@ -680,6 +681,45 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       ++passes;
       stiffenIntegerMap();
     }
+  }
+  if (options.repairConeTurning && result.flipped > 0) {
+    // Cones a full turn short (param/ConeTurningRepair.h): trial rows on the kept factor,
+    // at the last round's weights; the counters of the separations are not theirs.
+    ConeTurningRepairInput input{&mesh, &topo, singularVertices, {}, {}};
+    std::vector<int> cones;
+    for (int v : singularVertices)
+      if (v >= 0) cones.push_back(v);
+    std::sort(cones.begin(), cones.end());
+    cones.erase(std::unique(cones.begin(), cones.end()), cones.end());
+    input.index4 = computeFieldIndicesAt(mesh, geometry, field, cones).index4;
+    input.group = [&](int v) { return int(separatedGroup.find(size_t(v))); };
+    input.pinned.assign(mesh.n_vertices(), 0);
+    for (const LinearConstraint& row : problem.constraints)  // the gauge: a variable alone in a row
+      if (row.terms.size() == 1 && row.terms[0].first < uvVariables)
+        input.pinned[size_t(topo.instanceVertex[size_t(row.terms[0].first / 2)])] = 1;
+    const int separationsOnKeptFactor = result.separationsOnKeptFactor;
+    std::optional<std::pair<size_t, std::unique_ptr<MixedIntegerSolver>>> appended;
+    input.solve = [&](const std::vector<LinearConstraint>& rows) {
+      if (appended) undoRows(std::move(*appended));
+      appended = appendRows(rows);
+      ConeTurningTrial trial;
+      trial.solution = solver->solve(problem.A, problem.b);
+      trial.solved = trial.solution.success && integral(trial.solution) &&
+                     trial.solution.inconsistentConstraints <= result.solver.inconsistentConstraints;
+      if (trial.solved) {
+        extract(trial.solution.x);
+        trial.map = result.map;
+        trial.flips = countFlips();
+      }
+      return trial;
+    };
+    ConeTurningTrial kept{true, result.map, result.flipped, result.solver};
+    result.coneTurning = repairConeTurning(input, kept, options.coneTurning);
+    result.map = std::move(kept.map);
+    result.solver = std::move(kept.solution);
+    result.flipped = kept.flips;
+    if (appended) undoRows(std::move(*appended));
+    result.separationsOnKeptFactor = separationsOnKeptFactor;
   }
   result.droppedConstraints = result.solver.droppedConstraints;
 

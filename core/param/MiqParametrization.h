@@ -9,6 +9,7 @@
 #include "field/SurfaceGeometry.h"
 #include "mesh/MeshTypes.h"
 #include "param/BoundarySeparation.h"
+#include "param/ConeTurningRepair.h"
 #include "param/IntegerGridMap.h"
 #include "solve/MixedIntegerSolver.h"
 
@@ -87,6 +88,10 @@ struct MiqOptions {
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
   StiffeningSolve stiffeningSolve = StiffeningSolve::Reround;
+  // After the stiffening, while flips remain: cones the kept map turns around a full turn
+  // short pinned to nearby grid points and the map solved again (param/ConeTurningRepair.h).
+  bool repairConeTurning = true;
+  ConeTurningRepairOptions coneTurning;
   MixedIntegerOptions mixedInteger = parametrizationSolverOptions();
 };
 
@@ -124,6 +129,7 @@ struct MiqResult {
   int refusedSeparations = 0;   // separation passes undone (they made a constraint row inconsistent)
   int separationsOnKeptFactor = 0;  // row sets solved on the factor without them (not re-eliminated)
   std::vector<int> stiffeningFlips;  // flipped triangles after each stiffening round
+  ConeTurningRepairResult coneTurning;  // flipped counts it before the fold repair
   // Solves whose integers came out fractional (integer pivots the elimination could not
   // guarantee integral), replaced: the first by rounding at unit weights, a stiffening
   // round's by a solve with the last integral map's integers.
