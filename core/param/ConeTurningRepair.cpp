@@ -24,7 +24,8 @@ struct ConeState {
   int variable = -1;           // the u variable of the cone's corner out[0].prev()
   std::vector<Uv> candidates;  // in that corner's chart
   size_t next = 0;             // the candidate of the current rows
-  bool exhausted() const { return next >= candidates.size(); }
+  bool settled = false;        // right in the kept map with its row: the row stays in every trial
+  bool exhausted() const { return settled || next >= candidates.size(); }
 };
 
 }  // namespace
@@ -118,10 +119,12 @@ ConeTurningRepairResult repairConeTurning(const ConeTurningRepairInput& input, C
     }
     return added;
   };
+  std::vector<LinearConstraint> settledRows;
+  std::vector<int> settledGroups;
   bool changed = addStates(current.map, wrong);
   while (changed && result.solves < options.maxSolves) {
-    std::vector<LinearConstraint> rows;
-    std::vector<int> inPlay, groups;
+    std::vector<LinearConstraint> rows = settledRows;
+    std::vector<int> inPlay, groups = settledGroups;
     for (const auto& [cone, state] : states) {
       if (state.exhausted()) continue;
       if (int(inPlay.size()) >= options.conesPerSolve) break;
@@ -132,7 +135,7 @@ ConeTurningRepairResult repairConeTurning(const ConeTurningRepairInput& input, C
       const Uv& q = state.candidates[state.next];
       for (int c = 0; c < 2; ++c) rows.push_back(LinearConstraint{{{state.variable + c, 1.0}}, -q[c]});
     }
-    if (rows.empty()) break;
+    if (inPlay.empty()) break;
     ConeTurningTrial trial = input.solve(rows);
     ++result.solves;
     changed = false;
@@ -143,12 +146,21 @@ ConeTurningRepairResult repairConeTurning(const ConeTurningRepairInput& input, C
       continue;
     }
     const std::vector<int> wrongTrial = wrongCones(trial.map);
-    for (int cone : inPlay)
-      if (std::find(wrongTrial.begin(), wrongTrial.end(), cone) != wrongTrial.end()) {
-        ++states[cone].next;
+    const bool kept = trial.flips < current.flips && wrongTrial.size() < wrong.size();
+    // A point that gave no better map is used up, as is one the cone is still wrong at.
+    for (int cone : inPlay) {
+      ConeState& state = states[cone];
+      if (!kept || std::find(wrongTrial.begin(), wrongTrial.end(), cone) != wrongTrial.end()) {
+        ++state.next;
         changed = true;
+      } else {
+        state.settled = true;
+        settledGroups.push_back(input.group ? input.group(cone) : cone);
+        const Uv& q = state.candidates[state.next];
+        for (int c = 0; c < 2; ++c) settledRows.push_back(LinearConstraint{{{state.variable + c, 1.0}}, -q[c]});
       }
-    if (trial.flips < current.flips && wrongTrial.size() < wrong.size()) {
+    }
+    if (kept) {
       current = std::move(trial);
       wrong = wrongTrial;
       ++result.acceptedSolves;
