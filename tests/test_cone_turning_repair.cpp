@@ -5,8 +5,12 @@
 
 #include <cmath>
 
+#include "TestPaths.h"
+#include "mesh/MeshIO.h"
 #include "param/ConeTurningRepair.h"
 #include "quality/ConeTurning.h"
+#include "quality/MapQuality.h"
+#include "session/Pipeline.h"
 
 using namespace quadcage;
 
@@ -132,4 +136,29 @@ TEST(ConeTurningRepair, KeepsATrialOnlyWithFewerFlipsAndFewerWrongCones) {
   EXPECT_EQ(refused.solves, 3);
   EXPECT_EQ(unchanged.flips, flipsOf(fan.map));
   EXPECT_EQ(unchanged.map.cornerUv, fan.map.cornerUv);
+}
+
+// Camelhead @2000: two cones of the stiffened map are a full turn short (the fold repair
+// fixes them later); no trial has fewer flips, so the map is bit for bit the one without
+// the repair, and still seamless and integral.
+TEST(ConeTurningRepair, SampleMapWithNoTrialKeptIsTheMapWithoutTheRepair) {
+  TriMesh mesh = loadTriMesh(quadcage::test::samplePath("camelhead.obj")).mesh;
+  const FieldStage stage = runFieldStage(mesh, {});
+  MiqOptions options;
+  options.targetFaces = 2000;
+  const MiqResult with = computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut,
+                                                   stage.singularVertices, options);
+  options.repairConeTurning = false;
+  const MiqResult without = computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut,
+                                                      stage.singularVertices, options);
+  EXPECT_EQ(without.coneTurning.solves, 0);
+  ASSERT_GT(with.coneTurning.wrongBefore, 0);
+  EXPECT_GT(with.coneTurning.solves, 0);
+  EXPECT_LE(with.coneTurning.flipsAfter, with.coneTurning.flipsBefore);
+  EXPECT_EQ(with.coneTurning.acceptedSolves, 0);
+  EXPECT_EQ(with.flipped, without.flipped);
+  EXPECT_EQ(with.map.cornerUv, without.map.cornerUv);
+  const MapQuality quality = measureMapQuality(mesh, with.map, stage.singularVertices);
+  EXPECT_LE(quality.seamlessResidual, 1e-9);
+  EXPECT_LE(quality.integerResidual, 1e-9);
 }
