@@ -146,6 +146,7 @@ TEST(ConeTurningRepair, SampleMapWithNoTrialKeptIsTheMapWithoutTheRepair) {
   const FieldStage stage = runFieldStage(mesh, {});
   MiqOptions options;
   options.targetFaces = 2000;
+  options.repairConeTurning = true;
   const MiqResult with = computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut,
                                                    stage.singularVertices, options);
   options.repairConeTurning = false;

@@ -682,7 +682,11 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       stiffenIntegerMap();
     }
   }
-  if (options.repairConeTurning && result.flipped > 0) {
+  // Whole-mesh maps only: a local problem's outer faces (no instance) are left alone.
+  bool everyCornerSolved = true;
+  for (auto hh : mesh.halfedges())
+    if (!hh.is_boundary() && topo.cornerInstance[hh.idx()] < 0) everyCornerSolved = false;
+  if (options.repairConeTurning && result.flipped > 0 && everyCornerSolved) {
     // Cones a full turn short (param/ConeTurningRepair.h): trial rows on the kept factor,
     // at the last round's weights; the counters of the separations are not theirs.
     ConeTurningRepairInput input{&mesh, &topo, singularVertices, {}, {}};
@@ -694,9 +698,13 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     input.index4 = computeFieldIndicesAt(mesh, geometry, field, cones).index4;
     input.group = [&](int v) { return int(separatedGroup.find(size_t(v))); };
     input.pinned.assign(mesh.n_vertices(), 0);
+    std::vector<char> pinnedInstance(size_t(topo.instances), 0);
     for (const LinearConstraint& row : problem.constraints)  // the gauge: a variable alone in a row
-      if (row.terms.size() == 1 && row.terms[0].first < uvVariables)
-        input.pinned[size_t(topo.instanceVertex[size_t(row.terms[0].first / 2)])] = 1;
+      if (row.terms.size() == 1 && row.terms[0].first >= 0 && row.terms[0].first < uvVariables)
+        pinnedInstance[size_t(row.terms[0].first / 2)] = 1;
+    for (auto hh : mesh.halfedges())
+      if (!hh.is_boundary() && topo.cornerInstance[hh.idx()] >= 0 && pinnedInstance[size_t(topo.cornerInstance[hh.idx()])])
+        input.pinned[size_t(hh.to().idx())] = 1;
     const int separationsOnKeptFactor = result.separationsOnKeptFactor;
     std::optional<std::pair<size_t, std::unique_ptr<MixedIntegerSolver>>> appended;
     input.solve = [&](const std::vector<LinearConstraint>& rows) {

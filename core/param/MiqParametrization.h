@@ -90,7 +90,8 @@ struct MiqOptions {
   StiffeningSolve stiffeningSolve = StiffeningSolve::Reround;
   // After the stiffening, while flips remain: cones the kept map turns around a full turn
   // short pinned to nearby grid points and the map solved again (param/ConeTurningRepair.h).
-  bool repairConeTurning = true;
+  // Off: on, local/feature-loop maps crash (FeatureLoop.*, Stitch.*: not yet found).
+  bool repairConeTurning = false;
   ConeTurningRepairOptions coneTurning;
   MixedIntegerOptions mixedInteger = parametrizationSolverOptions();
 };
