@@ -587,6 +587,57 @@ TEST(MixedIntegerSolver, DeterministicRunToRun) {
   }
 }
 
+// Two solves whose every output the greedy path decides are equal, bit for bit.
+void expectSameRounding(const MixedIntegerResult& a, const MixedIntegerResult& b) {
+  ASSERT_TRUE(a.success && b.success) << a.message << " / " << b.message;
+  ASSERT_EQ(a.x.size(), b.x.size());
+  EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), sizeof(double) * size_t(a.x.size())), 0);
+  EXPECT_EQ(a.roundingSteps, b.roundingSteps);
+  EXPECT_EQ(a.localSolves, b.localSolves);
+  EXPECT_EQ(a.cgSolves, b.cgSolves);
+  EXPECT_EQ(a.fullSolves, b.fullSolves);
+  EXPECT_EQ(a.gaussSeidelUpdates, b.gaussSeidelUpdates);
+  EXPECT_EQ(a.cgIterations, b.cgIterations);
+}
+
+// The incremental candidate queue makes the choices of re-sorting every candidate each
+// step: on the grid (Gauss-Seidel, CG and full solves all happen), with a small and a
+// large batch budget, and on a chain where every key starts tied (ties to the lower
+// index) and Gauss-Seidel re-keys them step by step.
+TEST(MixedIntegerSolver, IncrementalCandidatesMakeTheReferenceChoices) {
+  MixedIntegerProblem tied;
+  const int n = 300;
+  std::vector<Eigen::Triplet<double>> triplets;
+  tied.b = Eigen::VectorXd::Constant(n, 0.3);  // anchors at 0.3: every rounding error ties
+  for (int v = 0; v < n; ++v) {
+    triplets.emplace_back(v, v, 1.0);
+    if (v + 1 < n) {
+      triplets.emplace_back(v, v, 0.4);
+      triplets.emplace_back(v + 1, v + 1, 0.4);
+      triplets.emplace_back(v, v + 1, -0.4);
+      triplets.emplace_back(v + 1, v, -0.4);
+    }
+    if (v % 2 == 0) tied.integerVariables.push_back(v);
+  }
+  tied.A.resize(n, n);
+  tied.A.setFromTriplets(triplets.begin(), triplets.end());
+
+  for (const MixedIntegerProblem& problem : {gridProblem(45, 10), gridProblem(30, 3), tied})
+    for (RoundingStrategy strategy : {RoundingStrategy::GreedySingle, RoundingStrategy::GreedyMultiple})
+      for (double budget : {0.5, 3.0}) {
+        MixedIntegerOptions options;
+        options.rounding = strategy;
+        options.multipleBudget = budget;
+        options.maxGaussSeidelUpdates = 2000;  // some steps need CG or a full solve
+        const MixedIntegerResult incremental = solveMixedInteger(problem, options);
+        options.incrementalCandidates = false;
+        const MixedIntegerResult reference = solveMixedInteger(problem, options);
+        SCOPED_TRACE(::testing::Message() << "integers " << problem.integerVariables.size() << " budget " << budget);
+        expectSameRounding(incremental, reference);
+        EXPECT_GT(incremental.roundingSteps, 1);
+      }
+}
+
 
 // ---------------------------------------------------------------------------------------
 // IntegerUpdate::IntegerBlock: exact updates through (A_r^-1)_II.
@@ -634,6 +685,39 @@ TEST(SparseCholesky, TrailingBlockGivesTheInverseRestrictedToIt) {
   // Solves are the same with either ordering.
   const Eigen::VectorXd x = factor.solve(Eigen::VectorXd(problem.b));
   EXPECT_LE((A * x - problem.b).norm(), 1e-10 * problem.b.norm());
+}
+
+// The upper triangle of an exactly symmetric matrix gives the factor of the lower one, bit
+// for bit (CHOLMOD then transposes once per factorisation instead of twice).
+TEST(SparseCholesky, ExactlySymmetricReadsTheUpperTriangleForTheSameFactor) {
+  const MixedIntegerProblem problem = gridProblem(30, 6);
+  Eigen::SparseMatrix<double> A = problem.A;
+  for (int j = 0; j < A.rows(); ++j) A.coeffRef(j, j) += 0.01;
+  const Eigen::SparseMatrix<double> transposed = A.transpose();
+  Eigen::SparseMatrix<double> symmetric = A + transposed;  // a + b == b + a: mirrored bit for bit
+  symmetric.makeCompressed();
+  const std::vector<int> last = {149, 3, 77, 60, 148};
+  const Eigen::VectorXd b = problem.b;
+  SparseCholesky lower, upper;
+  upper.setExactlySymmetric(true);
+  lower.analyze(symmetric, last);
+  upper.analyze(symmetric, last);
+  ASSERT_TRUE(lower.factorize(symmetric) && upper.factorize(symmetric));
+  const Eigen::VectorXd x = lower.solve(b);
+  EXPECT_TRUE(x == upper.solve(b));
+  Eigen::MatrixXd lowerH, upperH;
+  EXPECT_EQ(lower.inverseOfTrailing(last, lowerH), upper.inverseOfTrailing(last, upperH));
+  EXPECT_TRUE(lowerH == upperH);
+#ifdef QUADCAGE_HAVE_CHOLMOD
+  // It is the upper triangle that is read: one changed there changes the factor.
+  Eigen::SparseMatrix<double> skewed = symmetric;
+  for (int col = 0; col < skewed.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(skewed, col); it; ++it)
+      if (it.row() < col) it.valueRef() *= 0.5;
+  ASSERT_TRUE(lower.factorize(skewed) && upper.factorize(skewed));
+  EXPECT_TRUE(lower.solve(b) == x);  // its lower triangle is the symmetric one's
+  EXPECT_FALSE(upper.solve(b) == x);
+#endif
 }
 
 TEST(SparseCholesky, SimplicialFactorSolvesRefusesIndefiniteAndGivesTheTrailingBlock) {
@@ -820,6 +904,34 @@ TEST(MixedIntegerSolverObject, RepeatedSolvesMatchTheOneShotSolver) {
   const MixedIntegerResult refused = broken.solve(toSparse(Eigen::MatrixXd::Identity(3, 3)), Eigen::VectorXd::Zero(3));
   EXPECT_FALSE(refused.success);
   EXPECT_NE(refused.message.find("variable 7"), std::string::npos);
+}
+
+// A relaxed factorisation serves another b of the same matrix (the parametrization's
+// prescale changes only b): the triangular solves alone, bit for bit what a solver that
+// factorises gives, and the rounding after it starts from it.
+TEST(MixedIntegerSolverObject, RelaxedFactorServesAnotherRightHandSide) {
+  const MixedIntegerProblem problem = gridProblem(25, 6);
+  const MixedIntegerOptions options = blockOptions(RoundingStrategy::GreedySingle);
+  const int n = int(problem.b.size());
+  MixedIntegerSolver kept(n, problem.constraints, problem.integerVariables, options);
+  const MixedIntegerResult first = kept.solveRelaxed(problem.A, problem.b);
+  ASSERT_TRUE(first.success) << first.message;
+  EXPECT_EQ(first.fullSolves, 1);
+  const Eigen::VectorXd b2 = 1.7 * problem.b + Eigen::VectorXd::LinSpaced(n, 0.0, 1.0);
+  const MixedIntegerResult relaxed = kept.solveRelaxed(problem.A, b2);
+  const MixedIntegerResult rounded = kept.solve(problem.A, b2);
+  MixedIntegerSolver fresh(n, problem.constraints, problem.integerVariables, options);
+  const MixedIntegerResult freshRelaxed = fresh.solveRelaxed(problem.A, b2);
+  const MixedIntegerResult freshRounded = fresh.solve(problem.A, b2);
+  ASSERT_TRUE(relaxed.success && rounded.success && freshRelaxed.success && freshRounded.success);
+  EXPECT_EQ(relaxed.fullSolves, 0);  // no factorisation
+  EXPECT_EQ(freshRelaxed.fullSolves, 1);
+  EXPECT_TRUE(relaxed.x == freshRelaxed.x);
+  EXPECT_TRUE(rounded.x == freshRounded.x);
+  EXPECT_EQ(rounded.fullSolves, freshRounded.fullSolves);
+  // Another matrix is factorised again.
+  const MixedIntegerProblem heavier = reweighted(problem, 2.0);
+  EXPECT_EQ(kept.solveRelaxed(heavier.A, heavier.b).fullSolves, 1);
 }
 
 TEST(MixedIntegerSolverObject, FixedIntegersKeepTheValuesAndReSolveTheRest) {
