@@ -138,6 +138,49 @@ TEST(ConeTurningRepair, KeepsATrialOnlyWithFewerFlipsAndFewerWrongCones) {
   EXPECT_EQ(unchanged.map.cornerUv, fan.map.cornerUv);
 }
 
+// A trial that would be kept (the cone right, no flips) but collapses what the map kept
+// apart (ConeTurningTrial::collapses: the solve found a hole or a singular pair closed)
+// is refused: the map stays, the cone is counted refused, the solves counted.
+TEST(ConeTurningRepair, RefusesATrialThatCollapsesAHoleOrAPair) {
+  Fan fan = makeFan(6, {0, 0}, {1, 1}, 0.4, 270);
+  std::vector<int> index4(fan.mesh.n_vertices(), 0);
+  index4[0] = 1;
+  CutMeshTopology topology;
+  topology.instances = int(fan.mesh.n_vertices());
+  topology.cornerInstance.assign(fan.mesh.n_halfedges(), -1);
+  for (auto h : fan.mesh.halfedges())
+    if (!h.is_boundary()) topology.cornerInstance[size_t(h.idx())] = h.to().idx();
+  ConeTurningRepairInput input;
+  input.mesh = &fan.mesh;
+  input.topology = &topology;
+  input.cones = {0};
+  input.index4 = index4;
+  int calls = 0;
+  input.solve = [&](const std::vector<LinearConstraint>& rows) {
+    ++calls;
+    ConeTurningTrial trial;
+    trial.map = fan.map;
+    Uv q{0, 0};
+    for (const LinearConstraint& row : rows) q[size_t(row.terms[0].first % 2)] = -row.constant;
+    for (auto h : fan.mesh.halfedges())
+      if (!h.is_boundary() && h.to().idx() == 0) trial.map.cornerUv[size_t(h.idx())] = q;
+    trial.flips = 0;
+    trial.collapses = true;  // as the map's solve marks it: not solved
+    return trial;
+  };
+  ConeTurningTrial current{true, fan.map, 3, {}};
+  ConeTurningRepairOptions options;
+  options.candidatesPerCone = 2;
+  const ConeTurningRepairResult result = repairConeTurning(input, current, options);
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(result.solves, 2);
+  EXPECT_EQ(result.collapsingSolves, 2);
+  EXPECT_EQ(result.acceptedSolves, 0);
+  EXPECT_EQ(result.refused, 1);
+  EXPECT_EQ(current.flips, 3);
+  EXPECT_EQ(current.map.cornerUv, fan.map.cornerUv);
+}
+
 // Camelhead @2000: two cones of the stiffened map are a full turn short (the fold repair
 // fixes them later); no trial has fewer flips, so the map is bit for bit the one without
 // the repair, and still seamless and integral.
@@ -160,6 +203,36 @@ TEST(ConeTurningRepair, SampleMapWithNoTrialKeptIsTheMapWithoutTheRepair) {
   EXPECT_EQ(with.flipped, without.flipped);
   EXPECT_EQ(with.map.cornerUv, without.map.cornerUv);
   const MapQuality quality = measureMapQuality(mesh, with.map, stage.singularVertices);
+  EXPECT_LE(quality.seamlessResidual, 1e-9);
+  EXPECT_LE(quality.integerResidual, 1e-9);
+}
+
+// Spot @1000: one cone of the stiffened map is a full turn short (one flipped triangle);
+// pinned to a corner of its relaxed cell it turns right, the map has no flip before any
+// fold repair, and stays seamless and integral.
+TEST(ConeTurningRepair, SpotConeWrongBeforeIsRightAfterAndTheMapStaysSeamlessAndIntegral) {
+  TriMesh mesh = loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh;
+  const FieldStage stage = runFieldStage(mesh, {});
+  MiqOptions options;
+  options.targetFaces = 1000;
+  ASSERT_TRUE(options.repairConeTurning);  // on by default
+  const MiqResult with = computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut,
+                                                   stage.singularVertices, options);
+  options.repairConeTurning = false;
+  const MiqResult without = computeMiqParametrization(mesh, stage.geometry, stage.field.field, stage.cut,
+                                                      stage.singularVertices, options);
+  const std::vector<int>& index4 = stage.field.indices.index4;
+  const ConeTurning before = measureConeTurning(mesh, without.map, stage.singularVertices, index4);
+  const ConeTurning after = measureConeTurning(mesh, with.map, stage.singularVertices, index4);
+  ASSERT_EQ(before.wrongTurning.size(), 1u);
+  EXPECT_GT(without.flipped, 0);
+  EXPECT_EQ(with.coneTurning.wrongBefore, 1);
+  EXPECT_EQ(with.coneTurning.repaired, 1);
+  EXPECT_EQ(with.coneTurning.acceptedSolves, 1);
+  EXPECT_TRUE(after.wrongTurning.empty());
+  EXPECT_EQ(with.flipped, 0);
+  const MapQuality quality = measureMapQuality(mesh, with.map, stage.singularVertices);
+  EXPECT_EQ(quality.flipped + quality.degenerate, 0);
   EXPECT_LE(quality.seamlessResidual, 1e-9);
   EXPECT_LE(quality.integerResidual, 1e-9);
 }

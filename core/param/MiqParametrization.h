@@ -97,8 +97,11 @@ struct MiqOptions {
   StiffeningSolve stiffeningSolve = StiffeningSolve::Reround;
   // After the stiffening, while flips remain: cones the kept map turns around a full turn
   // short pinned to nearby grid points and the map solved again (param/ConeTurningRepair.h).
-  // Off: on, local/feature-loop maps crash (FeatureLoop.*, Stitch.*: not yet found).
-  bool repairConeTurning = false;
+  // Whole-mesh maps on the kept factor only (InStiffening, separationsOnKeptFactor; under
+  // PerPass a kept trial cost beetle @2000 its small hole). A trial that closes a hole or
+  // a singular pair the separation searches find is refused.
+  // armadillo @2000: 41 -> 33 flipped after the fold repair; spot @1000: 1 -> 0.
+  bool repairConeTurning = true;
   ConeTurningRepairOptions coneTurning;
   MixedIntegerOptions mixedInteger = parametrizationSolverOptions();
 };
