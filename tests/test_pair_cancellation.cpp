@@ -8,6 +8,10 @@
 #include <queue>
 
 #include "TestMeshes.h"
+#include "TestPaths.h"
+#include "mesh/MeshIO.h"
+#include "session/Pipeline.h"
+#include "session/Session.h"
 #include "field/PairCancellation.h"
 
 using namespace quadcage;
@@ -152,4 +156,28 @@ TEST(PairCancellation, OffOrNothingCloseLeavesTheFieldAlone) {
   EXPECT_TRUE(r.plan.pairs.empty());
   EXPECT_EQ(field.field.theta, before.theta);
   EXPECT_EQ(field.field.periodJump, before.periodJump);
+}
+
+// The pipeline's default distance (remesh, param, the session) cancels only dipoles a
+// map at 2000 quads cannot resolve: the bundled samples have none that close, so their
+// fields, maps and cages are the ones without it bit for bit.
+TEST(PairCancellation, DefaultDistanceLeavesTheBundledSamplesAloneAt2000) {
+  EXPECT_EQ(SessionSettings{}.cancelPairs, defaultPairCancellationDistance);
+  EXPECT_GT(defaultPairCancellationDistance, 0.0);
+  for (const char* name : {"bob_small.obj", "torus.obj", "kitten.obj", "spot.obj", "fandisk.obj", "fertility.obj",
+                           "camelhead.obj", "beetle.obj"}) {
+    TriMesh mesh = loadTriMesh(quadcage::test::samplePath(name)).mesh;
+    FieldStageOptions fieldOptions;
+    fieldOptions.constraints.alignToFeatures = true;  // as the session
+    FieldStage stage = runFieldStage(mesh, fieldOptions);
+    const CrossField before = stage.field.field;
+    MiqOptions miq;
+    miq.targetFaces = 2000;
+    PairCancellationOptions cancel;
+    cancel.distance = defaultPairCancellationDistance;
+    const PairCancellationResult r = cancelCloseSingularPairs(mesh, stage, fieldOptions, miq, cancel);
+    EXPECT_TRUE(r.plan.pairs.empty()) << name;
+    EXPECT_FALSE(r.applied) << name;
+    EXPECT_EQ(stage.field.field.theta, before.theta) << name;
+  }
 }

@@ -41,7 +41,8 @@ int usage() {
                "  --rigid: move the mesh rigidly first (the map must not change)\n"
                "  --list-folds: print every folded or degenerate triangle of the final map\n"
                "  --cancel-pairs D: opposite interior singularity pairs closer than D target edge lengths are\n"
-               "                    cancelled (field/PairCancellation.h; as quadcage param --cancel-pairs D)\n"
+               "                    cancelled (field/PairCancellation.h; as quadcage param --cancel-pairs D;\n"
+               "                    default field/PairCancellation.h defaultPairCancellationDistance, 0 off)\n"
                "  --global-cancel: the cancellation re-solves every face (default: the faces near the pairs)\n");
   return 2;
 }
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
   bool features = false;
   bool rigid = false;
   bool listFolds = false;
-  double cancelDistance = 0;
+  double cancelDistance = defaultPairCancellationDistance;  // as quadcage remesh / param
   bool globalCancel = false;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
@@ -208,10 +209,41 @@ int main(int argc, char** argv) {
           measureConeTurning(load.mesh, map.map, stage.singularVertices, stage.field.indices.index4);
       std::printf("  cones the map does not turn around by their index: %zu of %d\n", turning.wrongTurning.size(),
                   turning.cones);
+      {
+        // Of those, the ones its relaxed (continuous) map of the same constraints turns
+        // wrong already (no integers make them right: the field), and each one's
+        // nearest other cone (same sign or not, in h).
+        const CutMeshTopology topo = cutMeshTopology(load.mesh, stage.cut);
+        const Eigen::VectorXd& rx = map.solver.relaxedX;
+        IntegerGridMap relaxed;
+        relaxed.scale = map.map.scale;
+        relaxed.cornerUv.assign(load.mesh.n_halfedges(), Uv{0, 0});
+        for (auto hh : load.mesh.halfedges())
+          if (!hh.is_boundary() && topo.cornerInstance[hh.idx()] >= 0 && rx.size() > 2 * topo.cornerInstance[hh.idx()] + 1)
+            relaxed.cornerUv[hh.idx()] = {rx[2 * topo.cornerInstance[hh.idx()]], rx[2 * topo.cornerInstance[hh.idx()] + 1]};
+        const std::vector<int> relaxedWrong =
+            measureConeTurning(load.mesh, relaxed, stage.singularVertices, stage.field.indices.index4).wrongTurning;
+        int alsoRelaxed = 0, sameSignNear = 0;
+        const std::vector<int>& index4 = stage.field.indices.index4;
+        for (int c : turning.wrongTurning) {
+          if (std::find(relaxedWrong.begin(), relaxedWrong.end(), c) != relaxedWrong.end()) ++alsoRelaxed;
+          double nearest = 1e300;
+          int nearestIndex = 0;
+          for (int o : stage.singularVertices) {
+            if (o == c) continue;
+            const double d = (load.mesh.point(load.mesh.vertex_handle(unsigned(o))) -
+                              load.mesh.point(load.mesh.vertex_handle(unsigned(c)))).norm();
+            if (d < nearest) { nearest = d; nearestIndex = index4[size_t(o)]; }
+          }
+          if (nearestIndex * index4[size_t(c)] > 0) ++sameSignNear;
+        }
+        std::printf("  of them %d wrong in the relaxed map too (%zu cones wrong there); %d with a same-sign nearest cone\n",
+                    alsoRelaxed, relaxedWrong.size(), sameSignNear);
+      }
       const ConeTurningRepairResult& ct = map.coneTurning;
-      std::printf("  cone turning repair: %d wrong before, %d repaired, %d refused, %d after; flips %d -> %d; %d solves (%d kept), %.3f s\n",
+      std::printf("  cone turning repair: %d wrong before, %d repaired, %d refused, %d after; flips %d -> %d; %d solves (%d kept, %d refused for a collapse), %.3f s\n",
                   ct.wrongBefore, ct.repaired, ct.refused, ct.wrongAfter, ct.flipsBefore, ct.flipsAfter, ct.solves,
-                  ct.acceptedSolves, ct.seconds);
+                  ct.acceptedSolves, ct.collapsingSolves, ct.seconds);
       const MapUntangleResult& u = mapStage.repair.untangle;
       std::printf("  untangler: %d -> %d folds, %d rounds, %d eps updates, %d Newton steps, %d movable vertices, %d groups undone for a changed turning, %.3f s\n",
                   u.flippedBefore, u.flippedAfter, u.rounds, u.outerIterations, u.newtonSteps, u.movableVertices, u.rejectedTurning, u.seconds);
