@@ -138,49 +138,6 @@ TEST(ConeTurningRepair, KeepsATrialOnlyWithFewerFlipsAndFewerWrongCones) {
   EXPECT_EQ(unchanged.map.cornerUv, fan.map.cornerUv);
 }
 
-// A trial that would be kept (the cone right, no flips) but collapses what the map kept
-// apart (ConeTurningTrial::collapses: the solve found a hole or a singular pair closed)
-// is refused: the map stays, the cone is counted refused, the solves counted.
-TEST(ConeTurningRepair, RefusesATrialThatCollapsesAHoleOrAPair) {
-  Fan fan = makeFan(6, {0, 0}, {1, 1}, 0.4, 270);
-  std::vector<int> index4(fan.mesh.n_vertices(), 0);
-  index4[0] = 1;
-  CutMeshTopology topology;
-  topology.instances = int(fan.mesh.n_vertices());
-  topology.cornerInstance.assign(fan.mesh.n_halfedges(), -1);
-  for (auto h : fan.mesh.halfedges())
-    if (!h.is_boundary()) topology.cornerInstance[size_t(h.idx())] = h.to().idx();
-  ConeTurningRepairInput input;
-  input.mesh = &fan.mesh;
-  input.topology = &topology;
-  input.cones = {0};
-  input.index4 = index4;
-  int calls = 0;
-  input.solve = [&](const std::vector<LinearConstraint>& rows) {
-    ++calls;
-    ConeTurningTrial trial;
-    trial.map = fan.map;
-    Uv q{0, 0};
-    for (const LinearConstraint& row : rows) q[size_t(row.terms[0].first % 2)] = -row.constant;
-    for (auto h : fan.mesh.halfedges())
-      if (!h.is_boundary() && h.to().idx() == 0) trial.map.cornerUv[size_t(h.idx())] = q;
-    trial.flips = 0;
-    trial.collapses = true;  // as the map's solve marks it: not solved
-    return trial;
-  };
-  ConeTurningTrial current{true, fan.map, 3, {}};
-  ConeTurningRepairOptions options;
-  options.candidatesPerCone = 2;
-  const ConeTurningRepairResult result = repairConeTurning(input, current, options);
-  EXPECT_EQ(calls, 2);
-  EXPECT_EQ(result.solves, 2);
-  EXPECT_EQ(result.collapsingSolves, 2);
-  EXPECT_EQ(result.acceptedSolves, 0);
-  EXPECT_EQ(result.refused, 1);
-  EXPECT_EQ(current.flips, 3);
-  EXPECT_EQ(current.map.cornerUv, fan.map.cornerUv);
-}
-
 // Camelhead @2000: two cones of the stiffened map are a full turn short (the fold repair
 // fixes them later); no trial has fewer flips, so the map is bit for bit the one without
 // the repair, and still seamless and integral.

@@ -241,9 +241,9 @@ int main(int argc, char** argv) {
                     alsoRelaxed, relaxedWrong.size(), sameSignNear);
       }
       const ConeTurningRepairResult& ct = map.coneTurning;
-      std::printf("  cone turning repair: %d wrong before, %d repaired, %d refused, %d after; flips %d -> %d; %d solves (%d kept, %d refused for a collapse), %.3f s\n",
+      std::printf("  cone turning repair: %d wrong before, %d repaired, %d refused, %d after; flips %d -> %d; %d solves (%d kept), %.3f s\n",
                   ct.wrongBefore, ct.repaired, ct.refused, ct.wrongAfter, ct.flipsBefore, ct.flipsAfter, ct.solves,
-                  ct.acceptedSolves, ct.collapsingSolves, ct.seconds);
+                  ct.acceptedSolves, ct.seconds);
       const MapUntangleResult& u = mapStage.repair.untangle;
       std::printf("  untangler: %d -> %d folds, %d rounds, %d eps updates, %d Newton steps, %d movable vertices, %d groups undone for a changed turning, %.3f s\n",
                   u.flippedBefore, u.flippedAfter, u.rounds, u.outerIterations, u.newtonSteps, u.movableVertices, u.rejectedTurning, u.seconds);

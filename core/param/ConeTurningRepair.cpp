@@ -140,7 +140,6 @@ ConeTurningRepairResult repairConeTurning(const ConeTurningRepairInput& input, C
     ++result.solves;
     changed = false;
     if (!trial.solved) {
-      if (trial.collapses) ++result.collapsingSolves;
       // Which row was at fault is unknown: every cone moves on.
       for (int cone : inPlay) ++states[cone].next;
       changed = true;

@@ -37,9 +37,6 @@ struct ConeTurningTrial {
   IntegerGridMap map;
   int flips = 0;            // the caller's flip count of `map`
   MixedIntegerResult solution;
-  // Not solved either: the trial put singular pairs or facing boundary pieces onto one grid
-  // point or iso-line that the map given kept apart (a lost hole the flip count misses).
-  bool collapses = false;
 };
 
 // The map's solve with `rows` added to its constraints (replacing the rows of the
@@ -65,7 +62,6 @@ struct ConeTurningRepairResult {
   int refused = 0;       // of wrongBefore, still wrong (no point tried made them right with fewer flips)
   int solves = 0;        // trial solves
   int acceptedSolves = 0;
-  int collapsingSolves = 0;  // trials refused for a new collapse (ConeTurningTrial::collapses)
   int flipsBefore = 0, flipsAfter = 0;
   double seconds = 0;
 };

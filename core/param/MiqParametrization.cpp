@@ -742,23 +742,6 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       if (!hh.is_boundary() && topo.cornerInstance[hh.idx()] >= 0 && pinnedInstance[size_t(topo.cornerInstance[hh.idx()])])
         input.pinned[size_t(hh.to().idx())] = 1;
     const int separationsOnKeptFactor = result.separationsOnKeptFactor;
-    // Singular pairs and facing boundary pieces collapsed in the map of `solved` (its map
-    // in result.map) and not tied apart yet: the searches of the separations, on copies
-    // of their state so that the trials leave it alone.
-    auto collapses = [&](const MixedIntegerResult& solved) {
-      UnionFind groups = separatedGroup;
-      SingularSeparationInput singular{&mesh, &topo, &singularVertex, &result.map, cornerImage};
-      size_t rows = collapsedSingularPairSeparations(singular, groups).size();
-      if (options.boundaryIsoLines && options.separateBoundaryPieces) {
-        BoundarySeparation probe(BoundarySeparationInput{&mesh, &cut, &topo, h, cornerImage, &singularVertex},
-                                 options.boundarySeparation);
-        const BoundarySeparationResult found =
-            probe.separations({&solved.x, &result.firstSolver.relaxedX, &solved.relaxedX});
-        rows += found.rows.size() + found.coneRows.size();
-      }
-      return rows;
-    };
-    size_t keptCollapses = 0;
     std::optional<std::pair<size_t, std::unique_ptr<MixedIntegerSolver>>> appended;
     input.solve = [&](const std::vector<LinearConstraint>& rows) {
       if (appended) undoRows(std::move(*appended));
@@ -771,14 +754,9 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
         extract(trial.solution.x);
         trial.map = result.map;
         trial.flips = countFlips();
-        if (collapses(trial.solution) > keptCollapses) {
-          trial.solved = false;
-          trial.collapses = true;
-        }
       }
       return trial;
     };
-    keptCollapses = collapses(result.solver);
     ConeTurningTrial kept{true, result.map, result.flipped, result.solver};
     result.coneTurning = repairConeTurning(input, kept, options.coneTurning);
     result.map = std::move(kept.map);

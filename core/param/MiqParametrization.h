@@ -98,8 +98,7 @@ struct MiqOptions {
   // After the stiffening, while flips remain: cones the kept map turns around a full turn
   // short pinned to nearby grid points and the map solved again (param/ConeTurningRepair.h).
   // Whole-mesh maps on the kept factor only (InStiffening, separationsOnKeptFactor; under
-  // PerPass a kept trial cost beetle @2000 its small hole). A trial that closes a hole or
-  // a singular pair the separation searches find is refused.
+  // PerPass a kept trial cost beetle @2000 its small hole).
   // armadillo @2000: 41 -> 33 flipped after the fold repair; spot @1000: 1 -> 0.
   bool repairConeTurning = true;
   ConeTurningRepairOptions coneTurning;
