@@ -41,8 +41,7 @@ int usage() {
                "  --rigid: move the mesh rigidly first (the map must not change)\n"
                "  --list-folds: print every folded or degenerate triangle of the final map\n"
                "  --cancel-pairs D: opposite interior singularity pairs closer than D target edge lengths are\n"
-               "                    cancelled (field/PairCancellation.h; as quadcage param --cancel-pairs D;\n"
-               "                    default field/PairCancellation.h defaultPairCancellationDistance, 0 off)\n"
+               "                    cancelled (field/PairCancellation.h; as quadcage param --cancel-pairs D)\n"
                "  --global-cancel: the cancellation re-solves every face (default: the faces near the pairs)\n");
   return 2;
 }
@@ -65,7 +64,7 @@ int main(int argc, char** argv) {
   bool features = false;
   bool rigid = false;
   bool listFolds = false;
-  double cancelDistance = defaultPairCancellationDistance;  // as quadcage remesh / param
+  double cancelDistance = 0;
   bool globalCancel = false;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];

@@ -32,13 +32,14 @@
 
 namespace quadcage {
 
-// The pipeline's default distance (remesh, param, the session; in target edge lengths).
+// The distance recommended (in target edge lengths; not yet the default: the session's
+// pins and index targets, version-2 session files and CLI edit tests assume none).
 // Below 2 h only dipoles the map cannot resolve go, and the cage gets closer, not
 // further (@2000, D = 1.5 vs off, repair on: armadillo 33 -> 28 flipped after the fold
 // repair, Hausdorff 0.0131 -> 0.0111; igea 123 -> 32, 0.0139 -> 0.0118; bunny 28 -> 11,
 // 0.0141 -> 0.0133; the bundled samples, spot and fertility unchanged bit for bit: no
 // pair that close). At 2 h armadillo's Hausdorff doubles and spot's grows 27%.
-inline constexpr double defaultPairCancellationDistance = 1.5;
+inline constexpr double recommendedPairCancellationDistance = 1.5;
 
 struct PairCancellationOptions {
   double distance = 0.0;    // pairs closer than distance * edgeLength (straight line); <= 0: off

@@ -719,10 +719,11 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   bool everyCornerSolved = true;
   for (auto hh : mesh.halfedges())
     if (!hh.is_boundary() && topo.cornerInstance[hh.idx()] < 0) everyCornerSolved = false;
-  // And on the kept factor only (InStiffening with separationsOnKeptFactor): PerPass, the
-  // comparison schedule, keeps its pinned maps (beetle @2000: a kept trial, 100 -> 99
-  // flips, cost the small hole, which neither separation search sees in the trial).
-  if (options.repairConeTurning && result.flipped > 0 && everyCornerSolved && keptFactor) {
+  // And InStiffening only: PerPass, the comparison schedule, keeps its pinned maps
+  // (beetle @2000: a kept trial, 100 -> 99 flips, cost the small hole, which neither
+  // separation search sees in the trial).
+  const bool inStiffening = options.separationSchedule == SeparationSchedule::InStiffening;
+  if (options.repairConeTurning && result.flipped > 0 && everyCornerSolved && inStiffening) {
     // Cones a full turn short (param/ConeTurningRepair.h): trial rows on the kept factor,
     // at the last round's weights; the counters of the separations are not theirs.
     ConeTurningRepairInput input{&mesh, &topo, singularVertices, {}, {}};

@@ -97,8 +97,8 @@ struct MiqOptions {
   StiffeningSolve stiffeningSolve = StiffeningSolve::Reround;
   // After the stiffening, while flips remain: cones the kept map turns around a full turn
   // short pinned to nearby grid points and the map solved again (param/ConeTurningRepair.h).
-  // Whole-mesh maps on the kept factor only (InStiffening, separationsOnKeptFactor; under
-  // PerPass a kept trial cost beetle @2000 its small hole).
+  // Whole-mesh maps, InStiffening only (under PerPass a kept trial cost beetle @2000 its
+  // small hole).
   // armadillo @2000: 41 -> 33 flipped after the fold repair; spot @1000: 1 -> 0.
   bool repairConeTurning = true;
   ConeTurningRepairOptions coneTurning;

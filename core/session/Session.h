@@ -24,7 +24,7 @@ struct SessionSettings {
   bool boundaryIsoLines = true;
   // Opposite singular pairs closer than this many target edge lengths are cancelled in
   // the global field before the map (field/PairCancellation.h); 0: off (remesh --cancel-pairs).
-  double cancelPairs = defaultPairCancellationDistance;
+  double cancelPairs = 0;
 };
 
 // What an entry of the undo stack did (for the history display and replay logs).
