@@ -32,7 +32,8 @@ int usage() {
                "                        [--keep-integers] [--local | --thesis] [--rounding single|multiple|direct]\n"
                "                        [--rigid] [--list-folds] [--cancel-pairs D] [--separate-in-stiffening | --separate-per-pass]\n"
                "                        [--max-separations K] [--rate C] [--separation-refactor] [--regularization R]\n"
-               "                        [--narrow-supernodes]\n"
+               "                        [--narrow-supernodes] [--no-cone-repair] [--cone-solves K] [--cone-candidates K]\n"
+               "  --no-cone-repair: no repair of cones a full turn short (MiqOptions::repairConeTurning)\n"
                "  --separation-refactor: separation rows by a new elimination and factorisation (not on the kept factor)\n"
                "  --narrow-supernodes: CHOLMOD's default supernode amalgamation (MixedIntegerOptions::wideSupernodes off)\n"
                "  --keep-integers: stiffening rounds keep the integers (one linear solve each)\n"
@@ -88,6 +89,10 @@ int main(int argc, char** argv) {
     else if (arg == "--separation-refactor") options.separationsOnKeptFactor = false;
     else if (arg == "--regularization" && (value = next())) options.mixedInteger.regularization = std::atof(value);
     else if (arg == "--narrow-supernodes") options.mixedInteger.wideSupernodes = false;
+    else if (arg == "--no-cone-repair") options.repairConeTurning = false;
+    else if (arg == "--cone-solves" && (value = next())) options.coneTurning.maxSolves = std::atoi(value);
+    else if (arg == "--cone-batch" && (value = next())) options.coneTurning.conesPerSolve = std::atoi(value);
+    else if (arg == "--cone-candidates" && (value = next())) options.coneTurning.candidatesPerCone = std::atoi(value);
     else if (arg == "--keep-integers") options.stiffeningSolve = StiffeningSolve::KeepIntegers;
     else if (arg == "--local") options.mixedInteger = MixedIntegerOptions{};  // CoMISo defaults
     else if (arg == "--thesis") {  // Bommes' thesis parametrization set: CG only
@@ -205,6 +210,41 @@ int main(int argc, char** argv) {
           measureConeTurning(load.mesh, map.map, stage.singularVertices, stage.field.indices.index4);
       std::printf("  cones the map does not turn around by their index: %zu of %d\n", turning.wrongTurning.size(),
                   turning.cones);
+      {
+        // Of those, the ones its relaxed (continuous) map of the same constraints turns
+        // wrong already (no integers make them right: the field), and each one's
+        // nearest other cone (same sign or not, in h).
+        const CutMeshTopology topo = cutMeshTopology(load.mesh, stage.cut);
+        const Eigen::VectorXd& rx = map.solver.relaxedX;
+        IntegerGridMap relaxed;
+        relaxed.scale = map.map.scale;
+        relaxed.cornerUv.assign(load.mesh.n_halfedges(), Uv{0, 0});
+        for (auto hh : load.mesh.halfedges())
+          if (!hh.is_boundary() && topo.cornerInstance[hh.idx()] >= 0 && rx.size() > 2 * topo.cornerInstance[hh.idx()] + 1)
+            relaxed.cornerUv[hh.idx()] = {rx[2 * topo.cornerInstance[hh.idx()]], rx[2 * topo.cornerInstance[hh.idx()] + 1]};
+        const std::vector<int> relaxedWrong =
+            measureConeTurning(load.mesh, relaxed, stage.singularVertices, stage.field.indices.index4).wrongTurning;
+        int alsoRelaxed = 0, sameSignNear = 0;
+        const std::vector<int>& index4 = stage.field.indices.index4;
+        for (int c : turning.wrongTurning) {
+          if (std::find(relaxedWrong.begin(), relaxedWrong.end(), c) != relaxedWrong.end()) ++alsoRelaxed;
+          double nearest = 1e300;
+          int nearestIndex = 0;
+          for (int o : stage.singularVertices) {
+            if (o == c) continue;
+            const double d = (load.mesh.point(load.mesh.vertex_handle(unsigned(o))) -
+                              load.mesh.point(load.mesh.vertex_handle(unsigned(c)))).norm();
+            if (d < nearest) { nearest = d; nearestIndex = index4[size_t(o)]; }
+          }
+          if (nearestIndex * index4[size_t(c)] > 0) ++sameSignNear;
+        }
+        std::printf("  of them %d wrong in the relaxed map too (%zu cones wrong there); %d with a same-sign nearest cone\n",
+                    alsoRelaxed, relaxedWrong.size(), sameSignNear);
+      }
+      const ConeTurningRepairResult& ct = map.coneTurning;
+      std::printf("  cone turning repair: %d wrong before, %d repaired, %d refused, %d after; flips %d -> %d; %d solves (%d kept), %.3f s\n",
+                  ct.wrongBefore, ct.repaired, ct.refused, ct.wrongAfter, ct.flipsBefore, ct.flipsAfter, ct.solves,
+                  ct.acceptedSolves, ct.seconds);
       const MapUntangleResult& u = mapStage.repair.untangle;
       std::printf("  untangler: %d -> %d folds, %d rounds, %d eps updates, %d Newton steps, %d movable vertices, %d groups undone for a changed turning, %.3f s\n",
                   u.flippedBefore, u.flippedAfter, u.rounds, u.outerIterations, u.newtonSteps, u.movableVertices, u.rejectedTurning, u.seconds);

@@ -13,6 +13,7 @@
 #include "mesh/UnionFind.h"
 #include "param/BoundarySeparation.h"
 #include "param/Combing.h"
+#include "param/ConeTurningRepair.h"
 #include "param/MapElement.h"
 #include "param/MapSize.h"
 #include "param/SingularSeparation.h"
@@ -713,6 +714,57 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       ++passes;
       stiffenIntegerMap();
     }
+  }
+  // Whole-mesh maps only: a local problem's outer faces (no instance) are left alone.
+  bool everyCornerSolved = true;
+  for (auto hh : mesh.halfedges())
+    if (!hh.is_boundary() && topo.cornerInstance[hh.idx()] < 0) everyCornerSolved = false;
+  // And InStiffening only: PerPass, the comparison schedule, keeps its pinned maps
+  // (beetle @2000: a kept trial, 100 -> 99 flips, cost the small hole, which neither
+  // separation search sees in the trial).
+  const bool inStiffening = options.separationSchedule == SeparationSchedule::InStiffening;
+  if (options.repairConeTurning && result.flipped > 0 && everyCornerSolved && inStiffening) {
+    // Cones a full turn short (param/ConeTurningRepair.h): trial rows on the kept factor,
+    // at the last round's weights; the counters of the separations are not theirs.
+    ConeTurningRepairInput input{&mesh, &topo, singularVertices, {}, {}};
+    std::vector<int> cones;
+    for (int v : singularVertices)
+      if (v >= 0) cones.push_back(v);
+    std::sort(cones.begin(), cones.end());
+    cones.erase(std::unique(cones.begin(), cones.end()), cones.end());
+    input.index4 = computeFieldIndicesAt(mesh, geometry, field, cones).index4;
+    input.group = [&](int v) { return int(separatedGroup.find(size_t(v))); };
+    input.pinned.assign(mesh.n_vertices(), 0);
+    std::vector<char> pinnedInstance(size_t(topo.instances), 0);
+    for (const LinearConstraint& row : problem.constraints)  // the gauge: a variable alone in a row
+      if (row.terms.size() == 1 && row.terms[0].first >= 0 && row.terms[0].first < uvVariables)
+        pinnedInstance[size_t(row.terms[0].first / 2)] = 1;
+    for (auto hh : mesh.halfedges())
+      if (!hh.is_boundary() && topo.cornerInstance[hh.idx()] >= 0 && pinnedInstance[size_t(topo.cornerInstance[hh.idx()])])
+        input.pinned[size_t(hh.to().idx())] = 1;
+    const int separationsOnKeptFactor = result.separationsOnKeptFactor;
+    std::optional<std::pair<size_t, std::unique_ptr<MixedIntegerSolver>>> appended;
+    input.solve = [&](const std::vector<LinearConstraint>& rows) {
+      if (appended) undoRows(std::move(*appended));
+      appended = appendRows(rows);
+      ConeTurningTrial trial;
+      trial.solution = solver->solve(problem.A, problem.b);
+      trial.solved = trial.solution.success && integral(trial.solution) &&
+                     trial.solution.inconsistentConstraints <= result.solver.inconsistentConstraints;
+      if (trial.solved) {
+        extract(trial.solution.x);
+        trial.map = result.map;
+        trial.flips = countFlips();
+      }
+      return trial;
+    };
+    ConeTurningTrial kept{true, result.map, result.flipped, result.solver};
+    result.coneTurning = repairConeTurning(input, kept, options.coneTurning);
+    result.map = std::move(kept.map);
+    result.solver = std::move(kept.solution);
+    result.flipped = kept.flips;
+    if (appended) undoRows(std::move(*appended));
+    result.separationsOnKeptFactor = separationsOnKeptFactor;
   }
   result.droppedConstraints = result.solver.droppedConstraints;
 
