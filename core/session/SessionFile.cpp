@@ -250,6 +250,10 @@ Session deserializeSession(const std::string& bytes, const std::string& name) {
       if (t.vertex < 0 || static_cast<size_t>(t.vertex) >= nv || (i > 0 && s.cancellationTargets[i - 1].vertex >= t.vertex))
         r.fail("damaged session file: cancellation target " + std::to_string(i) + " out of range or out of order");
     }
+  } else {
+    // Written by a build without the pair cancellation: its field was made with none,
+    // whatever SessionSettings defaults to now (a later global run must not cancel).
+    s.settings.cancelPairs = 0;
   }
   if (r.at != bytes.size()) r.fail("damaged session file (payload longer than its content)");
   s.geometry = computeSurfaceGeometry(s.mesh);

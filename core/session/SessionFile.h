@@ -17,8 +17,9 @@ namespace quadcage {
 // Version 2: the constraints hold the index targets (issue 9) and, after them, the hard
 // feature line edges (FieldConstraints::lineEdge). Version 3 appends, after the quad
 // mesh, the pair cancellation: settings.cancelPairs (f64) and cancellationTargets (u64
-// count, i32 vertex each; their index is 0). Version 2 files still load (no
-// cancellation) and are saved as version 3; other versions are refused.
+// count, i32 vertex each; their index is 0). Version 2 files still load with the
+// cancellation off (cancelPairs 0, what their build used, not SessionSettings' default)
+// and are saved as version 3; other versions are refused.
 constexpr unsigned kSessionFormatVersion = 3;
 constexpr unsigned kOldestSessionFormatVersion = 2;
 
