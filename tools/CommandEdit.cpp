@@ -284,7 +284,8 @@ int runEdit(const EditOptions& o) {
   const double secondsSave = writeSessionOutcome(session, m, paths);
   nlohmann::json j = sessionOutcomeJson(session, m, paths, secondsLoad, secondsSave);
   j["operation"] = toString(out.kind);
-  j["index_targets"] = session.state.constraints.indexTargets.size();
+  j["index_targets"] = userIndexTargets(session).size();  // the user's; not the pair cancellation's
+  j["cancellation_targets"] = standingCancellationTargets(session).size();
   j.update(out.details);
   if (out.snapSeconds >= 0) j["seconds"]["snap"] = out.snapSeconds;
   if (o.json) {

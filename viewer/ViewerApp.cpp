@@ -2274,7 +2274,7 @@ class App {
     if (!session_) return;
     const FieldConstraints& c = session_->state.constraints;
     ImGui::TextColored(kGrey, "%zu singularities, %zu pinned; %d hard line edges", session_->state.singularVertices.size(),
-                       c.indexTargets.size(), c.lineEdges());
+                       userIndexTargets(*session_).size(), c.lineEdges());  // not the pair cancellation's
     ImGui::BeginDisabled(combBusy());
     if (ImGui::Button("Pin all")) {
       SingularityEditOptions edit;

@@ -180,8 +180,11 @@ SingularityEditResult editSingularities(const TriMesh& mesh, const SurfaceGeomet
     } else {
       for (int u : v) c.checkVertex(u, "unpinned");
       const size_t before = stored.size();
+      auto listed = [](const std::vector<int>& list, int u) { return std::find(list.begin(), list.end(), u) != list.end(); };
       stored.erase(std::remove_if(stored.begin(), stored.end(),
-                                  [&](const IndexTarget& t) { return v.empty() || std::find(v.begin(), v.end(), t.vertex) != v.end(); }),
+                                  [&](const IndexTarget& t) {
+                                    return v.empty() ? !listed(options.keepOnUnpinAll, t.vertex) : listed(v, t.vertex);
+                                  }),
                    stored.end());
       result.unpinned = static_cast<int>(before - stored.size());
     }

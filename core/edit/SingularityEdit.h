@@ -35,6 +35,9 @@ struct SingularityEditOptions {
   double corridorRadius = 0;     // faces within this distance of the path (<= 0: 2.5 target edge lengths)
   double splitDistance = 0;      // <= 0: one target edge length
   LocalRemeshOptions remesh;     // param.miq: the global map's options; targets set by the operation
+  // Unpin without vertices: the stored targets at these vertices stay (not the user's:
+  // the session's pair cancellation, Session::cancellationTargets).
+  std::vector<int> keepOnUnpinAll;
 };
 
 struct SingularityEditResult {
@@ -42,7 +45,7 @@ struct SingularityEditResult {
   std::vector<int> path;             // the corridor's spine: vertices of the shortest paths
   int mergeAt = -1;                  // Merge: the vertex chosen
   std::vector<int> splitTo;          // Split: the two vertices chosen
-  int pinned = 0, unpinned = 0;      // Pin / Unpin: stored targets added / removed
+  int pinned = 0, unpinned = 0;      // Pin / Unpin: stored targets added / removed (not the kept ones)
   int boundarySingularities = 0;     // Pin: mesh-boundary singularities (not pinnable)
   LocalRemeshResult remesh;          // success / rolledBack / grown / regionFaces / message / seconds
 };

@@ -32,6 +32,23 @@ MiqOptions sessionMiqOptions(const Session& s) {
   return miq;
 }
 
+std::vector<IndexTarget> standingCancellationTargets(const Session& s) {
+  std::vector<IndexTarget> standing;
+  for (const IndexTarget& t : s.cancellationTargets) {
+    const IndexTarget* stored = findIndexTarget(s.state.constraints.indexTargets, t.vertex);
+    if (stored && stored->index4 == 0) standing.push_back(*stored);
+  }
+  return standing;
+}
+
+std::vector<IndexTarget> userIndexTargets(const Session& s) {
+  const std::vector<IndexTarget> cancellation = standingCancellationTargets(s);
+  std::vector<IndexTarget> user;
+  for (const IndexTarget& t : s.state.constraints.indexTargets)
+    if (!findIndexTarget(cancellation, t.vertex)) user.push_back(t);
+  return user;
+}
+
 void sessionMeshLists(const TriMesh& mesh, std::vector<Vec3>& points, std::vector<std::array<int, 3>>& triangles) {
   points.clear();
   triangles.clear();
@@ -162,6 +179,7 @@ SingularityEditResult editSingularities(Session& s, SingularityEditOptions optio
   options.remesh.param.miq = sessionMiqOptions(s);
   options.remesh.extract = true;
   options.remesh.cage = s.stitch && s.cage.valid() ? &s.cage : nullptr;
+  for (const IndexTarget& t : standingCancellationTargets(s)) options.keepOnUnpinAll.push_back(t.vertex);
   const LocalState before = s.state;
   SingularityEditResult r = editSingularities(s.mesh, s.geometry, s.state, options);
   if (!r.remesh.success) return r;

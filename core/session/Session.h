@@ -24,7 +24,7 @@ struct SessionSettings {
   bool boundaryIsoLines = true;
   // Opposite singular pairs closer than this many target edge lengths are cancelled in
   // the global field before the map (field/PairCancellation.h); 0: off (remesh --cancel-pairs).
-  double cancelPairs = 0;
+  double cancelPairs = defaultPairCancellationDistance;
 };
 
 // What an entry of the undo stack did (for the history display and replay logs).
@@ -49,6 +49,7 @@ struct Session {
   // The zero index targets the pair cancellation put (sorted by vertex; empty when off
   // or nothing was cancelled). They are also in state.constraints.indexTargets, so every
   // local operation keeps the pairs cancelled, until an operation replaces one there.
+  // They are not the user's: pin counts and unpin-all leave them (userIndexTargets).
   std::vector<IndexTarget> cancellationTargets;
   LocalState state;
   PolyMesh quads;
@@ -81,6 +82,13 @@ Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 
 
 // The global map's options for local operations.
 MiqOptions sessionMiqOptions(const Session& session);
+
+// The stored index targets that are the pair cancellation's (a cancellation target
+// whose vertex still has target 0; an operation that set another index there made it
+// the user's), and the others: the user's pins and operation targets. Both sorted by
+// vertex; together they are state.constraints.indexTargets.
+std::vector<IndexTarget> standingCancellationTargets(const Session& session);
+std::vector<IndexTarget> userIndexTargets(const Session& session);
 
 // Applies a brush; on success the change goes on the undo stack (redo is cleared) and
 // the quad mesh is replaced. `options.remesh.param.miq` is set from the session.
