@@ -40,8 +40,15 @@ TEST(CliEdit, PinMoveJsonAndBadInput) {
   EXPECT_TRUE(j["success"].get<bool>());
   EXPECT_EQ(j["operation"], "pin");
   EXPECT_GT(j["pinned"].get<int>(), 0);
-  EXPECT_EQ(j["index_targets"], j["pinned"]);
+  EXPECT_EQ(j["index_targets"], j["pinned"]) << "the user's targets: the pins, not the pair cancellation's";
   EXPECT_EQ(readFile(session), original) << "-o leaves the input alone";
+  {
+    const Session p = quadcage::loadSession(pinned);
+    EXPECT_EQ(j["cancellation_targets"].get<size_t>(), quadcage::standingCancellationTargets(p).size());
+    EXPECT_EQ(j["cancellation_targets"].get<size_t>(), p.cancellationTargets.size());
+    EXPECT_EQ(j["index_targets"].get<size_t>() + j["cancellation_targets"].get<size_t>(),
+              p.state.constraints.indexTargets.size());
+  }
 
   // A move of a valence-5 singularity, the source given as a point near it.
   Session s = quadcage::loadSession(session);

@@ -291,7 +291,10 @@ TEST(Edit, PinKeepsSingularitiesUnderACombUnpinClears) {
   SingularityEditResult p = editSingularities(s, pin);
   ASSERT_TRUE(p.remesh.success);
   EXPECT_EQ(p.pinned + p.boundarySingularities, static_cast<int>(before.singularVertices.size()));
-  EXPECT_EQ(s.state.constraints.indexTargets.size(), static_cast<size_t>(p.pinned));
+  // The stored targets: the pins and the pair cancellation's zero targets (not pins).
+  const std::vector<IndexTarget> cancellation = standingCancellationTargets(s);
+  EXPECT_EQ(userIndexTargets(s).size(), static_cast<size_t>(p.pinned));
+  EXPECT_EQ(s.state.constraints.indexTargets.size(), p.pinned + cancellation.size());
   expectUndoRedoExact(s, before, "pin");
   // A comb stroke across a singularity: it stays where it is with its index.
   const int a = interiorSingularities(s, -1).front();
@@ -343,7 +346,8 @@ TEST(Edit, PinKeepsSingularitiesUnderACombUnpinClears) {
   unpin.kind = SingularityEditKind::Unpin;
   SingularityEditResult u = editSingularities(s, unpin);
   EXPECT_EQ(u.unpinned, p.pinned);
-  EXPECT_TRUE(s.state.constraints.indexTargets.empty());
+  EXPECT_TRUE(userIndexTargets(s).empty());
+  EXPECT_EQ(s.state.constraints.indexTargets.size(), cancellation.size()) << "the pairs stay cancelled";
   expectUndoRedoExact(s, beforeUnpin, "unpin");
 }
 

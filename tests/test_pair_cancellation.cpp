@@ -11,6 +11,7 @@
 #include "TestPaths.h"
 #include "mesh/MeshIO.h"
 #include "session/Pipeline.h"
+#include "session/Session.h"
 #include "field/PairCancellation.h"
 
 using namespace quadcage;
@@ -157,10 +158,12 @@ TEST(PairCancellation, OffOrNothingCloseLeavesTheFieldAlone) {
   EXPECT_EQ(field.field.periodJump, before.periodJump);
 }
 
-// The recommended distance cancels only dipoles a map at 2000 quads cannot resolve: the bundled samples have none that close, so their
+// The pipeline's default distance (remesh, param, the session) cancels only dipoles a
+// map at 2000 quads cannot resolve: the bundled samples have none that close, so their
 // fields, maps and cages are the ones without it bit for bit.
-TEST(PairCancellation, RecommendedDistanceLeavesTheBundledSamplesAloneAt2000) {
-  EXPECT_GT(recommendedPairCancellationDistance, 0.0);
+TEST(PairCancellation, DefaultDistanceLeavesTheBundledSamplesAloneAt2000) {
+  EXPECT_EQ(SessionSettings{}.cancelPairs, defaultPairCancellationDistance);
+  EXPECT_GT(defaultPairCancellationDistance, 0.0);
   for (const char* name : {"bob_small.obj", "torus.obj", "kitten.obj", "spot.obj", "fandisk.obj", "fertility.obj",
                            "camelhead.obj", "beetle.obj"}) {
     TriMesh mesh = loadTriMesh(quadcage::test::samplePath(name)).mesh;
@@ -171,7 +174,7 @@ TEST(PairCancellation, RecommendedDistanceLeavesTheBundledSamplesAloneAt2000) {
     MiqOptions miq;
     miq.targetFaces = 2000;
     PairCancellationOptions cancel;
-    cancel.distance = recommendedPairCancellationDistance;
+    cancel.distance = defaultPairCancellationDistance;
     const PairCancellationResult r = cancelCloseSingularPairs(mesh, stage, fieldOptions, miq, cancel);
     EXPECT_TRUE(r.plan.pairs.empty()) << name;
     EXPECT_FALSE(r.applied) << name;

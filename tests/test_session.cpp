@@ -307,9 +307,14 @@ TEST(SessionFile, PairCancellationTargetsRoundTrip) {
 }
 
 // A version-2 file (before the pair cancellation block) still loads: no cancellation,
-// the same state, and it is saved as version 3.
+// the same state, and it is saved as version 3. Its build had no cancellation, so it
+// loads with cancelPairs 0 although SessionSettings now defaults to a distance (the v3
+// file it is cut from is the session such a build made: the same, distance 0).
 TEST(SessionFile, Version2FilesStillLoad) {
-  const Session s = spotSession();
+  ASSERT_GT(SessionSettings{}.cancelPairs, 0) << "the default is on: the case this test guards";
+  Session s = spotSession();
+  ASSERT_TRUE(s.cancellationTargets.empty()) << "spot at 2500 quads has no pair that close";
+  s.settings.cancelPairs = 0;
   const std::string v3 = serializeSession(s);
   std::string v2 = v3.substr(0, v3.size() - 16);  // without cancelPairs (f64) and an empty target list (u64)
   const uint32_t version = 2;
@@ -325,4 +330,56 @@ TEST(SessionFile, Version2FilesStillLoad) {
   EXPECT_TRUE(identicalStates(loaded.state, s.state));
   EXPECT_TRUE(sameQuads(loaded.quads, s.quads));
   EXPECT_EQ(serializeSession(loaded), v3);
+}
+
+// The pair cancellation's zero targets are not the user's pins: pinning counts only the
+// singularities, unpin-all clears the pins and leaves the cancellation's targets (so the
+// pairs stay cancelled), an explicit unpin of such a vertex does clear it, and the
+// session tells them apart (userIndexTargets, standingCancellationTargets).
+TEST(Session, PinsAndCancellationTargetsKeptApart) {
+  SessionSettings settings;
+  settings.targetFaces = 2500;
+  settings.cancelPairs = 3;
+  Session s = createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
+  ASSERT_FALSE(s.cancellationTargets.empty()) << "spot at 2500 quads has opposite pairs closer than 3 h";
+  const std::vector<IndexTarget> cancellation = s.cancellationTargets;
+  auto sameTargets = [](const std::vector<IndexTarget>& a, const std::vector<IndexTarget>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (a[i].vertex != b[i].vertex || a[i].index4 != b[i].index4) return false;
+    return true;
+  };
+  EXPECT_TRUE(userIndexTargets(s).empty());
+  EXPECT_TRUE(sameTargets(standingCancellationTargets(s), cancellation));
+
+  SingularityEditOptions pin;
+  pin.kind = SingularityEditKind::Pin;
+  const SingularityEditResult p = editSingularities(s, pin);
+  ASSERT_TRUE(p.remesh.success);
+  ASSERT_GT(p.pinned, 0);
+  EXPECT_EQ(userIndexTargets(s).size(), static_cast<size_t>(p.pinned));
+  for (const IndexTarget& t : userIndexTargets(s)) EXPECT_NE(t.index4, 0) << "a pin is a singularity's index";
+  EXPECT_TRUE(sameTargets(standingCancellationTargets(s), cancellation));
+  EXPECT_EQ(s.state.constraints.indexTargets.size(), cancellation.size() + p.pinned);
+
+  const LocalState pinned = s.state;
+  SingularityEditOptions unpin;
+  unpin.kind = SingularityEditKind::Unpin;
+  const SingularityEditResult u = editSingularities(s, unpin);
+  ASSERT_TRUE(u.remesh.success);
+  EXPECT_EQ(u.unpinned, p.pinned) << "unpin-all counts and clears the pins only";
+  EXPECT_TRUE(userIndexTargets(s).empty());
+  EXPECT_TRUE(sameTargets(s.state.constraints.indexTargets, cancellation)) << "the pairs stay cancelled";
+  ASSERT_TRUE(undo(s));
+  EXPECT_TRUE(identicalStates(s.state, pinned));
+  ASSERT_TRUE(redo(s));
+
+  // Named explicitly, a cancellation target goes (the user asked for that vertex).
+  SingularityEditOptions one;
+  one.kind = SingularityEditKind::Unpin;
+  one.vertices = {cancellation.front().vertex};
+  EXPECT_EQ(editSingularities(s, one).unpinned, 1);
+  EXPECT_EQ(findIndexTarget(s.state.constraints.indexTargets, cancellation.front().vertex), nullptr);
+  EXPECT_EQ(standingCancellationTargets(s).size(), cancellation.size() - 1);
+  EXPECT_TRUE(userIndexTargets(s).empty());
 }

@@ -19,7 +19,7 @@ struct CageScale {
   bool features = false;
   // Opposite singular pairs closer than this many target edge lengths are cancelled
   // before the map (field/PairCancellation.h); 0: off.
-  double cancelPairs = 0;
+  double cancelPairs = defaultPairCancellationDistance;
   // Curvature-adaptive quad sizes up to this ratio of the largest to the smallest edge
   // (param/SizingField.h); 1: one size.
   double adaptive = 1;

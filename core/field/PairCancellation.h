@@ -6,7 +6,7 @@
 // quads: 123 flipped or degenerate triangles left with 220 singularities, 9 with the
 // pairs closer than 3 h cancelled, 90 left). The price: fewer cones where the surface
 // curves a lot, so the cage deviates more (its Hausdorff distance doubled there, and on
-// spot and fertility it grew too), which is why the CLI leaves it off by default.
+// spot and fertility it grew too), which is why the default is below 2 h (see below).
 //
 // Cancelling a pair puts index target 0 (FieldConstraints::indexTargets) on every
 // interior vertex of the ball around it (centre the midpoint, radius max(d, h)):
@@ -32,14 +32,15 @@
 
 namespace quadcage {
 
-// The distance recommended (in target edge lengths; not yet the default: the session's
-// pins and index targets, version-2 session files and CLI edit tests assume none).
+// The pipeline's default distance (remesh, param, bench_param, the session; in target
+// edge lengths). Version-2 session files load with it off (their build had none); the
+// session keeps its targets apart from the user's pins (Session::cancellationTargets).
 // Below 2 h only dipoles the map cannot resolve go, and the cage gets closer, not
 // further (@2000, D = 1.5 vs off, repair on: armadillo 33 -> 28 flipped after the fold
 // repair, Hausdorff 0.0131 -> 0.0111; igea 123 -> 32, 0.0139 -> 0.0118; bunny 28 -> 11,
 // 0.0141 -> 0.0133; the bundled samples, spot and fertility unchanged bit for bit: no
 // pair that close). At 2 h armadillo's Hausdorff doubles and spot's grows 27%.
-inline constexpr double recommendedPairCancellationDistance = 1.5;
+inline constexpr double defaultPairCancellationDistance = 1.5;
 
 struct PairCancellationOptions {
   double distance = 0.0;    // pairs closer than distance * edgeLength (straight line); <= 0: off
