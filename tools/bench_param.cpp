@@ -31,7 +31,7 @@ int usage() {
                "usage: bench_param MESH [--faces N] [--rounds R] [--relaxed-rounds R] [--repeat K] [--features]\n"
                "                        [--keep-integers] [--local | --thesis] [--rounding single|multiple|direct]\n"
                "                        [--rigid] [--list-folds] [--cancel-pairs D] [--separate-in-stiffening | --separate-per-pass]\n"
-               "                        [--max-separations K] [--rate C] [--separation-refactor] [--regularization R]\n"
+               "                        [--cancel-margin M] [--max-separations K] [--rate C] [--separation-refactor] [--regularization R]\n"
                "                        [--narrow-supernodes] [--no-cone-repair] [--cone-solves K] [--cone-candidates K]\n"
                "  --no-cone-repair: no repair of cones a full turn short (MiqOptions::repairConeTurning)\n"
                "  --separation-refactor: separation rows by a new elimination and factorisation (not on the kept factor)\n"
@@ -42,8 +42,11 @@ int usage() {
                "  --rigid: move the mesh rigidly first (the map must not change)\n"
                "  --list-folds: print every folded or degenerate triangle of the final map\n"
                "  --cancel-pairs D: opposite interior singularity pairs closer than D target edge lengths are\n"
-               "                    cancelled (field/PairCancellation.h; as quadcage param --cancel-pairs D)\n"
-               "  --global-cancel: the cancellation re-solves every face (default: the faces near the pairs)\n");
+               "                    cancelled (field/PairCancellation.h; as quadcage param --cancel-pairs D;\n"
+               "                    default defaultPairCancellationDistance, 0 off)\n"
+               "  --global-cancel: the cancellation re-solves every face (default: the faces near the pairs)\n"
+               "  --cancel-margin M: the local re-solve's faces: the balls grown by M target edge lengths\n"
+               "                     (PairCancellationOptions::marginEdgeLengths)\n");
   return 2;
 }
 
@@ -66,8 +69,9 @@ int main(int argc, char** argv) {
   bool features = false;
   bool rigid = false;
   bool listFolds = false;
-  double cancelDistance = 0;
+  double cancelDistance = defaultPairCancellationDistance;  // as quadcage remesh / param
   bool globalCancel = false;
+  double cancelMargin = PairCancellationOptions{}.marginEdgeLengths;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
     auto next = [&]() -> const char* { return k + 1 < argc ? argv[++k] : nullptr; };
@@ -81,6 +85,7 @@ int main(int argc, char** argv) {
     else if (arg == "--list-folds") listFolds = true;
     else if (arg == "--cancel-pairs" && (value = next())) cancelDistance = std::atof(value);
     else if (arg == "--global-cancel") globalCancel = true;
+    else if (arg == "--cancel-margin" && (value = next())) cancelMargin = std::atof(value);
     else if (arg == "--no-relaxed-separation") options.separateOnRelaxedMap = false;
     else if (arg == "--separate-in-stiffening") options.separationSchedule = SeparationSchedule::InStiffening;
     else if (arg == "--separate-per-pass") options.separationSchedule = SeparationSchedule::PerPass;
@@ -129,6 +134,7 @@ int main(int argc, char** argv) {
       PairCancellationOptions cancel;
       cancel.distance = cancelDistance;
       cancel.localSolve = !globalCancel;
+      cancel.marginEdgeLengths = cancelMargin;
       const PairCancellationResult& c = cancelCloseSingularPairs(load.mesh, stage, fieldOptions, options, cancel);
       std::printf("cancelled %zu pairs closer than %.2f h (%zu vertices targeted 0, %s solve; %d same-sign, %d anchored "
                   "close pairs left)%s%s: %d -> %d singularities, re-solve %.3f s\n",
