@@ -181,3 +181,32 @@ TEST(PairCancellation, DefaultDistanceLeavesTheBundledSamplesAloneAt2000) {
     EXPECT_EQ(stage.field.field.theta, before.theta) << name;
   }
 }
+
+// Where the default distance does cancel (spot at 1200 quads: its dipoles are closer
+// than 1.5 target edges there), the session's global pipeline still gives a clean,
+// pure-quad cage of the input's topology, with fewer singularities than without it,
+// and every cancellation target holds in the field.
+TEST(PairCancellation, DefaultDistanceWhereItCancelsGivesACleanPureQuadCage) {
+  const TriMesh mesh = loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh;
+  SessionSettings settings;
+  settings.targetFaces = 1200;
+  const Session on = createSession(mesh, settings);
+  settings.cancelPairs = 0;
+  const Session off = createSession(mesh, settings);
+  ASSERT_FALSE(on.cancellationTargets.empty()) << "spot at 1200 quads has opposite pairs closer than 1.5 h";
+  EXPECT_TRUE(off.cancellationTargets.empty());
+  EXPECT_LT(on.state.singularVertices.size(), off.state.singularVertices.size());
+  const FieldIndices indices = computeFieldIndices(on.mesh, on.geometry, on.state.field);
+  for (const IndexTarget& t : on.cancellationTargets) EXPECT_EQ(indices.index4[t.vertex], 0) << "vertex " << t.vertex;
+  EXPECT_EQ(on.state.nonQuadFaces, 0);
+  EXPECT_TRUE(on.state.extractionClean);
+  ASSERT_GT(on.quads.n_faces(), 0u);
+  for (auto f : on.quads.faces()) EXPECT_EQ(on.quads.valence(f), 4u);
+  const auto euler = [](const auto& m) {
+    return static_cast<long>(m.n_vertices()) - static_cast<long>(m.n_edges()) + static_cast<long>(m.n_faces());
+  };
+  EXPECT_EQ(euler(on.quads), euler(on.mesh)) << "the cage keeps the input's genus (spot: closed)";
+  int boundaryHalfedges = 0;
+  for (auto h : on.quads.halfedges()) boundaryHalfedges += on.quads.is_boundary(h);
+  EXPECT_EQ(boundaryHalfedges, 0) << "no hole in a closed input's cage";
+}
