@@ -40,6 +40,11 @@ namespace quadcage {
 // repair, Hausdorff 0.0131 -> 0.0111; igea 123 -> 32, 0.0139 -> 0.0118; bunny 28 -> 11,
 // 0.0141 -> 0.0133; the bundled samples, spot and fertility unchanged bit for bit: no
 // pair that close). At 2 h armadillo's Hausdorff doubles and spot's grows 27%.
+// Every mesh of the test set at 2000 and 10000 quads: 0 non-quads, genus and boundary
+// loops kept, Hausdorff lower or equal; flips lower or equal at 2000, but at 10000
+// igea 3 -> 16 and max-planck 0 -> 1 (the flips left after the fold repair are chaotic
+// in the field there: igea @10000 with margins 1, 2, 3, 5 h or a global re-solve gives
+// 16, 4, 8, 13, 6; margin 2 is worse at 2000: armadillo 28 -> 31, igea 33 -> 46).
 inline constexpr double defaultPairCancellationDistance = 1.5;
 
 struct PairCancellationOptions {
