@@ -11,6 +11,7 @@
 #include "TestPaths.h"
 #include "mesh/MeshIO.h"
 #include "session/Pipeline.h"
+#include "session/Session.h"
 #include "field/PairCancellation.h"
 
 using namespace quadcage;
@@ -157,10 +158,12 @@ TEST(PairCancellation, OffOrNothingCloseLeavesTheFieldAlone) {
   EXPECT_EQ(field.field.periodJump, before.periodJump);
 }
 
-// The recommended distance cancels only dipoles a map at 2000 quads cannot resolve: the bundled samples have none that close, so their
+// The pipeline's default distance (remesh, param, the session) cancels only dipoles a
+// map at 2000 quads cannot resolve: the bundled samples have none that close, so their
 // fields, maps and cages are the ones without it bit for bit.
-TEST(PairCancellation, RecommendedDistanceLeavesTheBundledSamplesAloneAt2000) {
-  EXPECT_GT(recommendedPairCancellationDistance, 0.0);
+TEST(PairCancellation, DefaultDistanceLeavesTheBundledSamplesAloneAt2000) {
+  EXPECT_EQ(SessionSettings{}.cancelPairs, defaultPairCancellationDistance);
+  EXPECT_GT(defaultPairCancellationDistance, 0.0);
   for (const char* name : {"bob_small.obj", "torus.obj", "kitten.obj", "spot.obj", "fandisk.obj", "fertility.obj",
                            "camelhead.obj", "beetle.obj"}) {
     TriMesh mesh = loadTriMesh(quadcage::test::samplePath(name)).mesh;
@@ -171,10 +174,39 @@ TEST(PairCancellation, RecommendedDistanceLeavesTheBundledSamplesAloneAt2000) {
     MiqOptions miq;
     miq.targetFaces = 2000;
     PairCancellationOptions cancel;
-    cancel.distance = recommendedPairCancellationDistance;
+    cancel.distance = defaultPairCancellationDistance;
     const PairCancellationResult r = cancelCloseSingularPairs(mesh, stage, fieldOptions, miq, cancel);
     EXPECT_TRUE(r.plan.pairs.empty()) << name;
     EXPECT_FALSE(r.applied) << name;
     EXPECT_EQ(stage.field.field.theta, before.theta) << name;
   }
+}
+
+// Where the default distance does cancel (spot at 1200 quads: its dipoles are closer
+// than 1.5 target edges there), the session's global pipeline still gives a clean,
+// pure-quad cage of the input's topology, with fewer singularities than without it,
+// and every cancellation target holds in the field.
+TEST(PairCancellation, DefaultDistanceWhereItCancelsGivesACleanPureQuadCage) {
+  const TriMesh mesh = loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh;
+  SessionSettings settings;
+  settings.targetFaces = 1200;
+  const Session on = createSession(mesh, settings);
+  settings.cancelPairs = 0;
+  const Session off = createSession(mesh, settings);
+  ASSERT_FALSE(on.cancellationTargets.empty()) << "spot at 1200 quads has opposite pairs closer than 1.5 h";
+  EXPECT_TRUE(off.cancellationTargets.empty());
+  EXPECT_LT(on.state.singularVertices.size(), off.state.singularVertices.size());
+  const FieldIndices indices = computeFieldIndices(on.mesh, on.geometry, on.state.field);
+  for (const IndexTarget& t : on.cancellationTargets) EXPECT_EQ(indices.index4[t.vertex], 0) << "vertex " << t.vertex;
+  EXPECT_EQ(on.state.nonQuadFaces, 0);
+  EXPECT_TRUE(on.state.extractionClean);
+  ASSERT_GT(on.quads.n_faces(), 0u);
+  for (auto f : on.quads.faces()) EXPECT_EQ(on.quads.valence(f), 4u);
+  const auto euler = [](const auto& m) {
+    return static_cast<long>(m.n_vertices()) - static_cast<long>(m.n_edges()) + static_cast<long>(m.n_faces());
+  };
+  EXPECT_EQ(euler(on.quads), euler(on.mesh)) << "the cage keeps the input's genus (spot: closed)";
+  int boundaryHalfedges = 0;
+  for (auto h : on.quads.halfedges()) boundaryHalfedges += on.quads.is_boundary(h);
+  EXPECT_EQ(boundaryHalfedges, 0) << "no hole in a closed input's cage";
 }
