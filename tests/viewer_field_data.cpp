@@ -158,7 +158,9 @@ TEST(ViewerFieldData, ConstraintSwitchesReachCore) {
 TEST(ViewerFieldData, CancelClosePairsReachesCore) {
   const quadcage::TriMeshLoad load = quadcage::loadTriMesh(quadcage::test::samplePath("spot.obj"));
   quadcage::viewer::FieldSettings settings;
+  EXPECT_EQ(settings.cancelPairs, static_cast<float>(quadcage::defaultPairCancellationDistance));  // remesh's
   settings.mapFaces = 2500;
+  settings.cancelPairs = 0;
   const FieldOutput plain = computeFieldView(load.mesh, settings, 2000);
   EXPECT_EQ(plain.cancelledPairs, 0);
   EXPECT_EQ(plain.singularitiesBeforeCancellation, plain.singularities);

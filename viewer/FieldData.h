@@ -11,6 +11,7 @@
 #include "OverlayData.h"
 #include "field/CrossFieldSolver.h"
 #include "field/FieldConstraints.h"
+#include "field/PairCancellation.h"
 #include "mesh/MeshTypes.h"
 #include "local/LocalState.h"
 #include "session/Pipeline.h"
@@ -28,7 +29,8 @@ struct FieldSettings {
   // Opposite singular pairs closer than this many target edge lengths cancelled
   // (field/PairCancellation.h; MIQ solver only); 0: off. The target edge is the map's:
   // mapFaces / mapEdgeLength as ParamSettings (the Parametrization panel's values).
-  float cancelPairs = 0.0f;
+  // Default: remesh's, so the viewer's Remesh button gives the CLI's cage.
+  float cancelPairs = static_cast<float>(defaultPairCancellationDistance);
   int mapFaces = 2000;
   double mapEdgeLength = 0.0;
   bool operator==(const FieldSettings& o) const {

@@ -2485,7 +2485,7 @@ class App {
   SubdivisionSettings uploaded_;
   std::unique_ptr<FieldPreview> field_;  // null for polygon meshes
   FieldSettings fieldUi_;
-  float cancelPairsUi_ = 3.0f;  // the slider's distance, kept while the checkbox is off
+  float cancelPairsUi_ = static_cast<float>(defaultPairCancellationDistance);  // the slider's distance, kept while the checkbox is off
   std::unique_ptr<ParamRenderer> paramRenderer_;
   std::unique_ptr<ParamPreview> param_;  // null for polygon meshes
   std::unique_ptr<SmoothOptimizer> smooth_;  // null for polygon meshes
