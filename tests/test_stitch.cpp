@@ -323,6 +323,21 @@ TEST(Stitch, ZeroLengthContractionNearTheChangeIsTheGlobalExtractions) {
 }
 
 namespace {
+// samePatch without the patch's extent (triangles, rounds): the change of the cage.
+bool sameCageChange(const CagePatch& a, const CagePatch& b) {
+  if (a.global != b.global || a.removedFaces != b.removedFaces || a.removedVertices != b.removedVertices ||
+      a.newFaces != b.newFaces || a.replacedRepairs != b.replacedRepairs || a.newVertices.size() != b.newVertices.size() ||
+      a.seamVertices != b.seamVertices)
+    return false;
+  for (size_t k = 0; k < a.newVertices.size(); ++k) {
+    const auto &x = a.newVertices[k], &y = b.newVertices[k];
+    if (!(x.key == y.key) || std::memcmp(&x.position, &y.position, sizeof x.position) != 0 ||
+        x.directions != y.directions || x.onBoundary != y.onBoundary || x.ball != y.ball || x.reuse != y.reuse)
+      return false;
+  }
+  return true;
+}
+
 bool samePatch(const CagePatch& a, const CagePatch& b) {
   if (a.global != b.global || a.removedFaces != b.removedFaces || a.removedVertices != b.removedVertices ||
       a.newFaces != b.newFaces || a.replacedRepairs != b.replacedRepairs || a.newVertices.size() != b.newVertices.size() ||
@@ -387,4 +402,73 @@ TEST(Stitch, CageBallReuseGivesTheSamePatchBitForBit) {
     s.state = std::move(state);
   }
   EXPECT_GT(stitched, 1);
+}
+
+TEST(Stitch, UvDistanceReachGivesTheRingReachsCageChangeBitForBit) {
+  // The patch reaching its margin by uv distance (default) or by rings from the mean uv
+  // edge length (the old reach): other patches, the same change of the cage, field by
+  // field and in the same order, over chains of operations on three samples (each
+  // stitch builds on the last). The uv reach starts at
+  // the margin and finds vertices within it. Where only one of them stitches (the other
+  // fell back to the global extraction), its stitch must be the global extraction.
+  struct Case {
+    const char* file;
+    int faces, operations;
+    unsigned seed;
+  };
+  int stitched = 0, roundsUv = 0, roundsRings = 0, oneFellBack = 0;
+  for (const Case& c : {Case{"spot.obj", 1200, 4, 5}, Case{"kitten.obj", 1200, 3, 2}, Case{"fertility.obj", 1500, 3, 9}}) {
+    Fixture s = setup(c.file, c.faces);
+    ASSERT_TRUE(s.cage.valid()) << c.file;
+    std::mt19937 random(c.seed);
+    for (int k = 0; k < c.operations; ++k) {
+      const std::string what = std::string(c.file) + " operation " + std::to_string(k);
+      const int center = std::uniform_int_distribution<int>(0, static_cast<int>(s.mesh.n_faces()) - 1)(random);
+      LocalRemeshOptions o;
+      o.innerFaces = growFaces(s.mesh, {center}, 5 + 2 * k);
+      o.param.miq = s.miq;
+      if (k % 2 == 0) o.directions = turned(s, center, 2, 0.4 - 0.3 * k);
+      o.extract = false;  // the patches are computed below
+      LocalState state = s.state;
+      LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, o);
+      if (!r.success) continue;
+      const std::vector<int> changed = changedTriangles(s.mesh, s.state.map, state.map, r.innerFaces);
+      StitchOptions uv, rings;
+      rings.reach = PatchReach::MeanEdgeRings;
+      ASSERT_EQ(uv.reach, PatchReach::UvDistance);
+      const CagePatch a = computeCagePatch(s.mesh, s.state.map, state.map, changed, s.cage, uv);
+      const CagePatch b = computeCagePatch(s.mesh, s.state.map, state.map, changed, s.cage, rings);
+      std::cout << "[ stitch ] " << what << ": uv reach " << a.reachGridUnits << " (" << a.reachedVertices
+                << " vertices), patch " << a.patchTriangles << ", " << a.rounds << " rounds" << (a.global ? ", global" : "")
+                << "; rings " << b.rings << ", patch " << b.patchTriangles << ", " << b.rounds << " rounds"
+                << (b.global ? ", global (" + b.fallbackReason + ")" : "") << "\n";
+      if (a.global == b.global) {
+        EXPECT_TRUE(sameCageChange(a, b)) << what;
+      } else {
+        // One reach fell back to the global extraction (its grown patch was most of the
+        // mesh, say): the other's stitch must give the global extraction's cage.
+        const CagePatch& stitchedPatch = a.global ? b : a;
+        StitchableCage cage = s.cage;
+        applyCagePatch(s.mesh, state.map, stitchedPatch, cage);
+        QuadExtractionStage global = runQuadExtraction(s.mesh, state.map);
+        expectSameQuads(cagePolyMesh(cage), global.quads, what);
+        EXPECT_EQ(cage.repairedTriangles, global.report.repairedTriangles) << what;
+        ++oneFellBack;
+      }
+      if (!a.global) {
+        EXPECT_GT(a.reachedVertices, 0) << what;
+        if (a.rounds == 1) EXPECT_EQ(a.reachGridUnits, uv.marginGridUnits) << what;
+      }
+      if (!a.global && !b.global) {
+        ++stitched;
+        roundsUv += a.rounds;
+        roundsRings += b.rounds;
+      }
+      applyCagePatch(s.mesh, state.map, a, s.cage);
+      s.state = std::move(state);
+    }
+  }
+  std::cout << "[ stitch ] " << stitched << " stitched by both, rounds: uv reach " << roundsUv << ", rings "
+            << roundsRings << "; " << oneFellBack << " stitched by one reach only\n";
+  EXPECT_GT(stitched, 3);
 }

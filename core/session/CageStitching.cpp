@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <iterator>
+#include <limits>
+#include <queue>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -55,6 +57,62 @@ class IdSet {
  private:
   std::vector<char> in_;
   std::vector<int> list_;
+};
+
+// Distances along mesh edges, each edge as long as in the map's uv (the shorter of its
+// two sides: the same when seamless, a fold or seam mismatch only widens the reach). A
+// bounded multi-source Dijkstra: it touches only the vertices within reach and resets
+// those, so repeated calls cost their own size.
+class UvReach {
+ public:
+  UvReach(const TriMesh& mesh, const IntegerGridMap& map) : mesh_(mesh), map_(map) {}
+
+  // The vertices within `reach` of `sources` (distance 0), in the order they settle.
+  const std::vector<int>& within(const std::vector<int>& sources, double reach) {
+    if (distance_.empty()) distance_.assign(mesh_.n_vertices(), kFar);
+    for (int v : touched_) distance_[size_t(v)] = kFar;
+    touched_.clear();
+    settled_.clear();
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+    for (int s : sources) {
+      if (distance_[size_t(s)] == kFar) touched_.push_back(s);
+      distance_[size_t(s)] = 0;
+      heap.push({0.0, s});
+    }
+    while (!heap.empty()) {
+      const auto [d, v] = heap.top();
+      heap.pop();
+      if (d > distance_[size_t(v)]) continue;
+      settled_.push_back(v);
+      for (auto h : OpenMesh::make_smart(mesh_.vertex_handle(static_cast<unsigned>(v)), mesh_).outgoing_halfedges()) {
+        const double nd = d + uvLength(h);
+        const int w = h.to().idx();
+        if (!(nd <= reach) || !(nd < distance_[size_t(w)])) continue;
+        if (distance_[size_t(w)] == kFar) touched_.push_back(w);
+        distance_[size_t(w)] = nd;
+        heap.push({nd, w});
+      }
+    }
+    return settled_;
+  }
+
+ private:
+  static constexpr double kFar = std::numeric_limits<double>::infinity();
+  double uvLength(OpenMesh::SmartHalfedgeHandle h) const {
+    double length = kFar;
+    for (auto side : {h, h.opp()})
+      if (!side.is_boundary()) {
+        const Uv &a = map_.cornerUv[size_t(side.prev().idx())], &b = map_.cornerUv[size_t(side.idx())];
+        const double du = b[0] - a[0], dv = b[1] - a[1];
+        length = std::min(length, std::sqrt(du * du + dv * dv));
+      }
+    return length;
+  }
+  const TriMesh& mesh_;
+  const IntegerGridMap& map_;
+  std::vector<double> distance_;
+  std::vector<int> touched_, settled_;
 };
 
 using EdgeKey = std::pair<long long, long long>;
@@ -236,10 +294,21 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
       ++edgeCount;
     }
   const double meanEdge = std::max(edgeSum / std::max(1, edgeCount), 1e-6);
-  int rings = static_cast<int>(std::ceil(options.marginGridUnits / meanEdge)) + 2;
+  const bool uvReach = options.reach == PatchReach::UvDistance;
+  int rings = uvReach ? options.extraRings
+                      : static_cast<int>(std::ceil(options.marginGridUnits / meanEdge)) + options.extraRings;
+  double reach = options.marginGridUnits;
   std::vector<char> inPatch(triangles, 0), exact(triangles, 0);
   std::vector<char> vertexChecked(mesh.n_vertices(), 0);  // reset through checkedVertices
   std::vector<int> patchList, vertexScratch, patchVertices, checkedVertices;
+  UvReach uvDistance(mesh, newMap);
+  std::vector<int> dirtyVertices;
+  if (uvReach) {
+    for (int f : dirtyList)
+      for (auto v : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).vertices())
+        if (!vertexChecked[v.idx()]) vertexChecked[v.idx()] = 1, dirtyVertices.push_back(v.idx());
+    for (int v : dirtyVertices) vertexChecked[v] = 0;
+  }
   std::string lastProblem;
   patch.secondsPatch += since(t0);
 
@@ -247,15 +316,31 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     auto t1 = Clock::now();
     patch.rounds = round + 1;
     patch.rings = rings;
+    patch.reachGridUnits = uvReach ? reach : rings * meanEdge;
     // P: D grown by vertex rings.
     for (int v : checkedVertices) vertexChecked[v] = 0;
     checkedVertices.clear();
     for (int f : patchList) inPatch[f] = exact[f] = 0;
     patchList = dirtyList;
     for (int f : patchList) inPatch[f] = 1;
+    if (uvReach) {
+      // The fans of the vertices within reach (D's own included), then the rings below
+      // from the whole patch (a vertex whose fan is in already adds nothing).
+      const std::vector<int>& within = uvDistance.within(dirtyVertices, reach);
+      patch.reachedVertices = static_cast<int>(within.size());
+      for (int v : within) {
+        vertexChecked[v] = 1;
+        checkedVertices.push_back(v);
+        for (auto g : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).faces())
+          if (!inPatch[g.idx()]) {
+            inPatch[g.idx()] = 1;
+            patchList.push_back(g.idx());
+          }
+      }
+    }
     // A vertex's fan is walked once: walked again it adds nothing (all its faces are in
     // the patch then), so the faces come in the same order as walking every one.
-    std::vector<int> frontier = dirtyList;
+    std::vector<int> frontier = patchList;
     for (int r = 0; r < rings && !frontier.empty(); ++r) {
       std::vector<int> next;
       for (int f : frontier)
@@ -550,7 +635,8 @@ CagePatch computeCagePatch(const TriMesh& mesh, const IntegerGridMap& oldMap, co
     }
     lastProblem = problem;
     patch.retries.push_back(problem);
-    rings = static_cast<int>(std::ceil(rings * options.growFactor));
+    if (uvReach) reach *= options.growFactor;
+    else rings = static_cast<int>(std::ceil(rings * options.growFactor));
   }
   return global("no consistent patch after " + std::to_string(options.maxGrowRounds + 1) + " rounds (" + lastProblem + ")");
 }

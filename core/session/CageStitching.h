@@ -30,10 +30,24 @@
 
 namespace quadcage {
 
+// How the patch reaches marginGridUnits beyond D.
+enum class PatchReach {
+  // Along the mesh edges, measured in the new map's uv (a Dijkstra from D's vertices):
+  // every vertex within the margin gets its fan, then extraRings vertex rings. The
+  // margin holds everywhere, also where the triangles are smaller in uv than elsewhere.
+  UvDistance,
+  // Vertex rings, as many as the margin over the mean uv edge length in D, plus
+  // extraRings: where D's triangles are smaller than their mean (armadillo's 11k-face
+  // region) the patch falls short, and the stitch extracts it again, grown.
+  MeanEdgeRings,
+};
+
 struct StitchOptions {
   extract::ExtractionOptions extraction;
   bool forceGlobal = false;
-  double marginGridUnits = 3.5;   // patch rings: this many grid units beyond D (mean uv edge length)
+  double marginGridUnits = 3.5;   // the patch reaches this many grid units beyond D
+  PatchReach reach = PatchReach::UvDistance;
+  int extraRings = 2;             // vertex rings beyond the margin (both kinds of reach)
   int maxGrowRounds = 3;          // patch growths before the global fallback
   double growFactor = 1.6;
   double maxPatchFraction = 0.6;  // a larger patch extracts globally
@@ -69,6 +83,8 @@ struct CagePatch {
   double largestCoordinate = 1;
   // Diagnostics.
   int changedTriangles = 0, dirtyTriangles = 0, patchTriangles = 0, exactTriangles = 0, rings = 0, rounds = 0;
+  double reachGridUnits = 0;           // the margin of the last round (grown per round)
+  int reachedVertices = 0;             // UvDistance: vertices within it (last round)
   int seamVertices = 0;
   int reusedBalls = 0, searchedBalls = 0;  // patch point balls taken from the cage / searched
   std::vector<std::string> retries;    // why each grown round was needed
