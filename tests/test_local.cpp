@@ -549,3 +549,74 @@ TEST(LocalRemesh, FixingOnTheRelaxedFactorGivesTheSameResultBitForBit) {
   std::cout << "[ fixings ] " << fixings << " on the relaxed factor over " << operations << " operations\n";
   EXPECT_GT(fixings, 0);
 }
+
+// Separation rows of a map that still folds solved on the kept solver's factor
+// (LocalParamOptions::separationsOnKeptFactor) give the operation a new elimination
+// gives: the same outcome (success, grown rounds, flips, separated pairs, refusals),
+// the field and cut bit for bit (they come before the map), the map to 1e-9 of its
+// extent, and a valid state. As the global map's test, both with a negligible diagonal
+// shift (the shift lands on other variables when the elimination picks other pivots).
+TEST(LocalRemesh, SeparationsOnTheKeptFactorGiveTheReEliminatedMap) {
+  // Operations whose map still folds after the stiffening (found with bench_local
+  // --turn 0.9: spot @800 separates one pair, fertility @800 two, on a grown region),
+  // and two that need no separation (the option must not matter there).
+  struct Case {
+    const char* file;
+    int targetFaces, centre, faces;
+  };
+  int rowSets = 0, operations = 0;
+  for (const Case& c : {Case{"spot.obj", 800, 2110, 2000}, Case{"fertility.obj", 800, 5880, 4000},
+                        Case{"kitten.obj", 800, 300, 1500}}) {
+    Fixture s = setupSample(c.file, c.targetFaces);
+    std::vector<int> faces = {c.centre};
+    while (static_cast<int>(faces.size()) < c.faces) faces = growFaces(s.mesh, faces, 1);
+    LocalRemeshResult results[2];
+    LocalState states[2] = {s.state, s.state};
+    for (int kept = 0; kept < 2; ++kept) {
+      LocalRemeshOptions options = remeshOptions(s, faces);
+      options.directions = turnedDirections(s.mesh, s.state, c.centre, 2, 0.9);
+      options.param.miq.mixedInteger.regularization = 1e-15;
+      options.param.miq.mixedInteger.settleTolerance = 1e-14;
+      options.param.separationsOnKeptFactor = kept == 1;
+      results[kept] = localRemesh(s.mesh, s.stage.geometry, states[kept], options);
+    }
+    ++operations;
+    const std::string what = std::string(c.file) + " centre " + std::to_string(c.centre);
+    const LocalRemeshResult &a = results[0], &b = results[1];
+    EXPECT_EQ(a.param.separationsOnKeptFactor, 0) << what;
+    rowSets += b.param.separationsOnKeptFactor;
+    // The results' map and combed field were moved into the states.
+    const IntegerGridMap &mapA = states[0].map, &mapB = states[1].map;
+    double difference = 0, extent = 1;
+    ASSERT_EQ(mapA.cornerUv.size(), mapB.cornerUv.size()) << what;
+    ASSERT_EQ(mapA.cornerUv.size(), s.mesh.n_halfedges()) << what;
+    for (size_t h = 0; h < mapA.cornerUv.size(); ++h)
+      for (int d = 0; d < 2; ++d) {
+        difference = std::max(difference, std::fabs(mapA.cornerUv[h][d] - mapB.cornerUv[h][d]));
+        extent = std::max(extent, std::fabs(mapA.cornerUv[h][d]));
+      }
+    std::cout << "[ separations ] " << what << ": " << (b.success ? "success" : "rolled back") << ", "
+              << b.param.separatedSingularPairs << " pairs, " << b.param.separationsOnKeptFactor
+              << " row sets on the kept factor, solvers " << a.param.solversBuilt << " -> " << b.param.solversBuilt
+              << ", map difference " << difference << " (extent " << extent << ")\n";
+    EXPECT_EQ(a.success, b.success) << what;
+    EXPECT_EQ(a.grown, b.grown) << what;
+    EXPECT_EQ(a.validation.flippedInner, b.validation.flippedInner) << what;
+    EXPECT_EQ(a.param.separatedSingularPairs, b.param.separatedSingularPairs) << what;
+    EXPECT_EQ(a.param.refusedSeparations, b.param.refusedSeparations) << what;
+    EXPECT_EQ(a.field.solve.field.theta, b.field.solve.field.theta) << what;
+    EXPECT_EQ(a.field.solve.field.periodJump, b.field.solve.field.periodJump) << what;
+    EXPECT_EQ(a.cut.cut.edgeKind, b.cut.cut.edgeKind) << what;
+    EXPECT_EQ(states[0].combed.periodJump, states[1].combed.periodJump) << what;
+    EXPECT_EQ(states[0].singularVertices, states[1].singularVertices) << what;
+    EXPECT_LE(difference, 1e-9 * extent) << what;
+    if (b.success) {
+      EXPECT_LE(b.validation.seamlessResidual, 1e-9) << what;
+      EXPECT_LE(b.validation.integerResidual, 1e-9) << what;
+      expectValidState(s, states[1], what, &b.innerFaces);
+      expectOutsideUnchanged(s.mesh, s.state, states[1], b.innerFaces);
+    }
+  }
+  std::cout << "[ separations ] " << rowSets << " row sets on the kept factor over " << operations << " operations\n";
+  EXPECT_GT(rowSets, 0);
+}

@@ -19,6 +19,10 @@
 // --no-absorb: old folds next to the region are not taken in before the first attempt
 // (LocalRemeshOptions::absorbFolds); --fold-reach U / --fold-margin U: its grid units.
 // --stitch-margin U: the stitched extraction's patch margin (StitchOptions::marginGridUnits).
+// --kept-separations: separation rows on the kept solver's factor
+// (LocalParamOptions::separationsOnKeptFactor).
+// --stitch-rings: the patch reaches the margin by rings from the mean uv edge length
+// (PatchReach::MeanEdgeRings) instead of by uv distance.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -105,7 +109,8 @@ int usage() {
   std::fprintf(stderr,
                "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n"
                "                   [--complex | --warm] [--grow R] [--centre F] [--supernodal] [--no-absorb]\n"
-               "                   [--fold-reach U] [--fold-margin U] [--stitch-margin U]\n"
+               "                   [--fold-reach U] [--fold-margin U] [--stitch-margin U] [--stitch-rings]\n"
+               "                   [--kept-separations]\n"
                "  --complex: the local field by the Dirichlet complex solve (Knoppel et al.), --warm: MIQ warm-started\n");
   return 2;
 }
@@ -125,6 +130,8 @@ int main(int argc, char** argv) {
   bool absorb = true;
   FoldAbsorptionOptions folds;
   double stitchMargin = StitchOptions{}.marginGridUnits;
+  PatchReach stitchReach = StitchOptions{}.reach;
+  bool keptSeparations = LocalParamOptions{}.separationsOnKeptFactor;
   std::vector<int> sizes = {2800, 5500, 11000, 22000};
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
@@ -145,6 +152,8 @@ int main(int argc, char** argv) {
     else if (arg == "--fold-margin" && (value = next())) folds.marginGridUnits = std::atof(value);
     else if (arg == "--grow" && (value = next())) growRounds = std::atoi(value);
     else if (arg == "--stitch-margin" && (value = next())) stitchMargin = std::atof(value);
+    else if (arg == "--stitch-rings") stitchReach = PatchReach::MeanEdgeRings;
+    else if (arg == "--kept-separations") keptSeparations = true;
     else if (arg == "--regions" && (value = next())) {
       sizes.clear();
       std::stringstream list(value);
@@ -229,6 +238,8 @@ int main(int argc, char** argv) {
         options.folds = folds;
         if (stitch) options.cage = &cage;
         options.stitch.marginGridUnits = stitchMargin;
+        options.stitch.reach = stitchReach;
+        options.param.separationsOnKeptFactor = keptSeparations;
         if (complexField) options.field.field.solver = FieldSolverKind::Complex;
         options.field.field.warmStart = warmStart;
         if (supernodal) options.field.simplicialFactor = options.param.simplicialFactor = false;
@@ -271,10 +282,11 @@ int main(int argc, char** argv) {
           std::printf("  map: %d relaxed stiffening rounds, %d stiffening rounds, %d flipped before stiffening\n",
                       p.relaxedStiffeningRoundsUsed, p.stiffeningRoundsUsed, p.flippedBeforeStiffening);
           std::printf("  map solves (last attempt): %d solvers built, %d calls, %d factorisations, %d with fixed integers "
-                      "(%d on the relaxed factor), %d separated pairs, %d refused; s: calls %.4f, factorisations %.4f, "
+                      "(%d on the relaxed factor), %d separated pairs (%d row sets on the kept factor), %d refused; s: calls "
+                      "%.4f, factorisations %.4f, "
                       "elimination+reduction+analysis %.4f\n",
                       p.solversBuilt, p.solverCalls, p.solverFactorisations, p.fixedIntegerSolves, p.fixedOnRelaxedFactor,
-                      p.separatedSingularPairs, p.refusedSeparations, p.secondsSolverCalls,
+                      p.separatedSingularPairs, p.separationsOnKeptFactor, p.refusedSeparations, p.secondsSolverCalls,
                       p.secondsSolverFactorisation, p.secondsSolverSetup);
         }
         std::printf("  result hash %016llx, decision hash %016llx\n", resultHash(work, result),
@@ -309,12 +321,15 @@ int main(int argc, char** argv) {
         }
         if (stitch && result.success) {
           const CagePatch& c = result.cagePatch;
-          std::printf("  extraction: %s%s, changed %d, dirty %d, patch %d triangles (%d rings, %d rounds), -%zu +%zu "
-                      "quads, balls %d reused %d searched; s: patch %.4f, patch extraction %.4f, balls+seam %.4f, global %.4f\n",
+          std::printf("  extraction: %s%s, changed %d, dirty %d, patch %d triangles (reach %.2f grid units, %d rings, %d "
+                      "rounds), -%zu +%zu quads, balls %d reused %d searched; s: patch %.4f, patch extraction %.4f, "
+                      "balls+seam %.4f, global %.4f\n",
                       c.global ? "global: " : "stitched", c.fallbackReason.c_str(), c.changedTriangles,
-                      c.dirtyTriangles, c.patchTriangles, c.rings, c.rounds, c.removedFaces.size(), c.newFaces.size(),
+                      c.dirtyTriangles, c.patchTriangles, c.reachGridUnits, c.rings, c.rounds, c.removedFaces.size(),
+                      c.newFaces.size(),
                       c.reusedBalls, c.searchedBalls,
                       c.secondsPatch, c.secondsExtraction, c.secondsBalls, c.secondsGlobal);
+          for (const std::string& why : c.retries) std::printf("  extraction patch grown: %s\n", why.c_str());
         }
         for (size_t k = 0; k < result.attempts.size(); ++k) {
           const LocalRemeshTimings& a = result.attempts[k];

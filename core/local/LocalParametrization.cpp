@@ -6,6 +6,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <queue>
 #include <stdexcept>
 
@@ -447,9 +448,15 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
     // The first integer map of the current constraints, then the stiffening rounds (as
     // the global map): the round with the fewest flips, and its flip count.
     bool firstMap = true;
+    // Kept across the separation passes when they solve on its factor (below); otherwise
+    // each integer map builds its own.
+    std::unique_ptr<MixedIntegerSolver> keptSolver;
     auto integerMap = [&](bool relaxedRounds, int* flipsOut) {
-      MixedIntegerSolver solver(n, constraints, integers, solverOptions);
-      ++result.solversBuilt;
+      if (!keptSolver) {
+        keptSolver = std::make_unique<MixedIntegerSolver>(n, constraints, integers, solverOptions);
+        ++result.solversBuilt;
+      }
+      MixedIntegerSolver& solver = *keptSolver;
       if (relaxedRounds && options.miq.relaxedStiffeningRounds > 0) {
         MixedIntegerResult relaxed = check(solver.solveRelaxed(A, b));
         for (int round = 0; round < options.miq.relaxedStiffeningRounds; ++round) {
@@ -545,12 +552,22 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
         }
       }
       if (constraints.size() == previousConstraints) break;
+      // The rows on the factor of the system without them (MixedIntegerSolver::
+      // appendConstraints: no new elimination, reduction map and analysis), or a new
+      // solver with all rows: the same map up to round-off (as the global map's option).
+      if (options.separationsOnKeptFactor) {
+        if (keptSolver->appendConstraints({constraints.begin() + std::ptrdiff_t(previousConstraints), constraints.end()}))
+          ++result.separationsOnKeptFactor;
+      } else {
+        keptSolver.reset();
+      }
       const std::vector<double> previousWeight = weight;
       std::fill(weight.begin(), weight.end(), 1.0);
       assemble();
       int separatedFlips = 0;
       MixedIntegerResult separated = integerMap(false, &separatedFlips);
       if (separated.inconsistentConstraints > result.solver.inconsistentConstraints) {
+        if (options.separationsOnKeptFactor) keptSolver->truncateConstraints(previousConstraints);
         constraints.resize(previousConstraints);
         weight = previousWeight;
         assemble();

@@ -36,6 +36,14 @@ struct LocalParamOptions {
   // The region's system is factored simplicially (MixedIntegerOptions::simplicialFactor);
   // a region of all faces runs the global solver with miq's options as they are.
   bool simplicialFactor = true;
+  // Separation rows of a map that still folds solved on the kept solver's factor
+  // (MixedIntegerSolver::appendConstraints) instead of a new solver with all rows: no
+  // second elimination, reduction map and symbolic analysis (armadillo 22.8k-face region,
+  // per attempt: elimination + reduction + analysis 0.19-0.21 -> 0.09-0.12 s wall; 11.5k
+  // 0.057-0.065 -> 0.039-0.055). The map is the same up to round-off (spot, fertility:
+  // 5e-11, 7e-14; bench_local's decision hashes unchanged at 5.8k/11.5k/22.8k), not bit
+  // for bit, so it is off by default: the local results stay bit for bit as before.
+  bool separationsOnKeptFactor = false;
 };
 
 struct LocalParamResult {
@@ -52,6 +60,7 @@ struct LocalParamResult {
   // Collapsed singular pairs separated (a map that still folded), and separation
   // passes not kept (the steps contradict the other constraints).
   int separatedSingularPairs = 0, refusedSeparations = 0;
+  int separationsOnKeptFactor = 0;  // row sets solved on the kept factor (separationsOnKeptFactor)
   FoldoverRepairResult repair;
   MixedIntegerResult solver;
   // Every map solve of the operation (bench_local's per-call breakdown): solver objects
