@@ -48,7 +48,12 @@ LocalCutResult computeLocalCutGraph(const TriMesh& mesh, const SurfaceGeometry& 
 
   // 2. Singularities at region vertices, in ascending order (as computeCutGraph).
   EdgePathSearch search(mesh, geometry.edgeLength);
-  auto pathEdge = [&](int e) { return isRegionPathEdge(mesh, region, e); };
+  // The path edges as flags: the searches ask once per relaxation (thousands of times
+  // per edge over a region's singularities), the mesh-boundary test reads two faces.
+  std::vector<char> isPathEdge(mesh.n_edges(), 0);
+  for (const std::vector<int>* edges : {&region.innerEdges, &region.boundaryEdges})
+    for (int e : *edges) isPathEdge[e] = isRegionPathEdge(mesh, region, e);
+  auto pathEdge = [&](int e) { return isPathEdge[e] != 0; };
   std::vector<int> sorted;
   for (int s : singularVertices)
     if (s >= 0 && s < nv && region.isRegionVertex[s]) sorted.push_back(s);
