@@ -479,19 +479,23 @@ CrossFieldResult computeCrossField(const TriMesh& mesh, const SurfaceGeometry& g
   const bool nearScope = scope.nearScopeOnly && !scope.faceFree.empty();
   std::vector<int> scopeEdges, scopeVertices;
   if (nearScope) {
+    // Each edge and vertex once (flags), then sorted: sorting the three-fold repeats
+    // cost more than the rest of the setup on a large region.
+    std::vector<char> edgeIn(mesh.n_edges(), 0), vertexIn(mesh.n_vertices(), 0);
+    auto addVertex = [&](int v) {
+      if (!vertexIn[v]) vertexIn[v] = 1, scopeVertices.push_back(v);
+    };
     for (size_t f = 0; f < mesh.n_faces(); ++f) {
       if (setup.outside[f]) continue;
       for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
-        scopeEdges.push_back(h.edge().idx());
-        scopeVertices.push_back(h.to().idx());
+        if (!edgeIn[h.edge().idx()]) edgeIn[h.edge().idx()] = 1, scopeEdges.push_back(h.edge().idx());
+        addVertex(h.to().idx());
       }
     }
     for (const IndexTarget& t : constraints.indexTargets)
-      if (t.vertex >= 0 && t.vertex < static_cast<int>(mesh.n_vertices())) scopeVertices.push_back(t.vertex);
-    for (std::vector<int>* list : {&scopeEdges, &scopeVertices}) {
-      std::sort(list->begin(), list->end());
-      list->erase(std::unique(list->begin(), list->end()), list->end());
-    }
+      if (t.vertex >= 0 && t.vertex < static_cast<int>(mesh.n_vertices())) addVertex(t.vertex);
+    std::sort(scopeEdges.begin(), scopeEdges.end());
+    std::sort(scopeVertices.begin(), scopeVertices.end());
   }
   result.fixedFaces = setup.fixedFaces;
   result.gaugeFaces = setup.gaugeFaces;
