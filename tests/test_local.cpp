@@ -531,9 +531,12 @@ TEST(LocalRemesh, FixingOnTheRelaxedFactorGivesTheSameResultBitForBit) {
       EXPECT_EQ(results[0].success, results[1].success) << what;
       EXPECT_EQ(results[0].message, results[1].message) << what;
       EXPECT_TRUE(identicalStates(states[0], states[1])) << what;
-      ASSERT_EQ(results[0].param.map.cornerUv.size(), results[1].param.map.cornerUv.size()) << what;
-      EXPECT_EQ(std::memcmp(results[0].param.map.cornerUv.data(), results[1].param.map.cornerUv.data(),
-                            sizeof(Uv) * results[0].param.map.cornerUv.size()),
+      // The operation moves its map into the state: compare the states' maps (the
+      // results' are empty after a success).
+      ASSERT_EQ(states[0].map.cornerUv.size(), s.state.map.cornerUv.size()) << what;
+      ASSERT_EQ(states[1].map.cornerUv.size(), states[0].map.cornerUv.size()) << what;
+      EXPECT_EQ(std::memcmp(states[0].map.cornerUv.data(), states[1].map.cornerUv.data(),
+                            sizeof(Uv) * states[0].map.cornerUv.size()),
                 0)
           << what;
       ASSERT_EQ(results[0].attempts.size(), results[1].attempts.size()) << what;
