@@ -9,6 +9,7 @@
 #include "CollinearTriangles.h"
 #include "DegenerateEdges.h"
 #include "ExtractionMesh.h"
+#include "FaceWalk.h"
 #include "GridVertices.h"
 #include "IsoLineTracer.h"
 #include "PolygonRepair.h"
@@ -232,22 +233,8 @@ QuadExtractionResult extractQuads(const ExtractionInput& original, const Extract
     for (int i = 0; i < static_cast<int>(link[q].size()); ++i) {
       if (used[q][i] || link[q][i].vertex < 0) continue;
       std::vector<int> cycle;
-      int cv = q, ce = i;
-      bool closed = false;
-      for (int steps = 0; steps <= options.maxFaceSize; ++steps) {
-        if (used[cv][ce] || link[cv][ce].vertex < 0) break;
-        used[cv][ce] = 1;
-        cycle.push_back(cv);
-        const Link l = link[cv][ce];
-        const int next = previousAlive(l.vertex, l.edge);
-        if (next < 0) break;
-        cv = l.vertex;
-        ce = next;
-        if (cv == q && ce == i) {
-          closed = true;
-          break;
-        }
-      }
+      const bool closed =
+          walkFace(link, used, q, i, options.maxFaceSize, previousAlive, [&](int v, int) { cycle.push_back(v); });
       if (!closed) {
         // A walk along the outside of a boundary is no face and no defect.
         bool boundaryWalk = true;

@@ -5,6 +5,8 @@
 #include <set>
 #include <utility>
 
+#include "FaceWalk.h"
+
 namespace quadcage::extract {
 
 namespace {
@@ -222,23 +224,11 @@ int keepZeroLengthEdgesBesideNonQuads(IsoLineGraph& graph, int maxFaceSize) {
     for (int i = 0; i < static_cast<int>(link[q].size()); ++i) {
       if (used[q][i] || link[q][i].vertex < 0) continue;
       std::vector<std::pair<int, int>> walk;
-      int cv = q, ce = i;
-      bool closed = false, boundaryWalk = true;
-      for (int steps = 0; steps <= maxFaceSize; ++steps) {
-        if (used[cv][ce] || link[cv][ce].vertex < 0) break;
-        used[cv][ce] = 1;
-        walk.push_back({cv, ce});
-        boundaryWalk = boundaryWalk && graph.open[cv];
-        const GraphLink l = link[cv][ce];
-        const int next = previous(l.vertex, l.edge);
-        if (next < 0) break;
-        cv = l.vertex;
-        ce = next;
-        if (cv == q && ce == i) {
-          closed = true;
-          break;
-        }
-      }
+      bool boundaryWalk = true;
+      const bool closed = walkFace(link, used, q, i, maxFaceSize, previous, [&](int v, int e) {
+        walk.push_back({v, e});
+        boundaryWalk = boundaryWalk && graph.open[v];
+      });
       // Quads are right; 2-gons are the fold-overs' (removed as such, not contracted); a
       // walk along the outside of a boundary is no face.
       if (closed ? walk.size() == 4 || walk.size() == 2 : boundaryWalk) continue;
