@@ -32,6 +32,7 @@ struct RemeshOptions {
   bool quiet = false;
   std::string method = "miq";
   bool eigenSolver = true;  // smooth: Eigen's SimplicialLLT (faster than CHOLMOD on these systems)
+  bool relax = true;        // near-degenerate quads relaxed (session/CageRelaxation.h)
 };
 
 using Clock = std::chrono::steady_clock;
@@ -118,6 +119,7 @@ int runRemesh(const RemeshOptions& o) {
     sessionMeshLists(load.mesh, sessionPoints, sessionTriangles);
     load.mesh = buildSessionMesh(sessionPoints, sessionTriangles);
   }
+  std::vector<char> featureEdges;
   std::unique_ptr<FieldStage> sessionField;
   std::unique_ptr<MapStage> sessionMap;
   const double secondsLoad = since(t);
@@ -226,6 +228,8 @@ int runRemesh(const RemeshOptions& o) {
                                  stage.cancellation.seconds},
                    {"cut", stage.secondsCut},
                    {"map", secondsMap}};
+    // The edges the map put on iso-lines: relaxed vertices slide along them.
+    if (o.scale.features) featureEdges = stage.constraints.featureEdge;
     if (!o.session.empty()) {
       sessionField = std::make_unique<FieldStage>(std::move(stage));
       sessionMap = std::make_unique<MapStage>(std::move(mapStage));
@@ -236,6 +240,15 @@ int runRemesh(const RemeshOptions& o) {
   QuadExtractionStage quads = runQuadExtraction(load.mesh, gridMap);
   const double secondsExtract = since(t);
   progress("extract (" + std::to_string(quads.quads.n_faces()) + " faces)", secondsExtract);
+  CageRelaxationOptions relaxOptions;
+  relaxOptions.enabled = o.relax;
+  relaxOptions.featureEdges = featureEdges;
+  const CageRelaxationResult& relaxed = relaxQuadExtraction(load.mesh, quads, relaxOptions);
+  if (relaxed.ran)
+    progress("relax (" + std::to_string(relaxed.nearDegenerateBefore) + " -> " +
+                 std::to_string(relaxed.nearDegenerateAfter) + " near-degenerate quads, " +
+                 std::to_string(relaxed.movedVertices.size()) + " vertices moved)",
+             relaxed.seconds);
 
   t = Clock::now();
   QuadMeshQuality quality = measureQuadMeshQuality(quads.quads, &load.mesh, {});
@@ -249,6 +262,7 @@ int runRemesh(const RemeshOptions& o) {
   const IrregularVertexOrigin irregular = classifyIrregularVertices(load.mesh, quads, singularVertexList);
   secondsJson["extract"] = secondsExtract;
   secondsJson["quality"] = secondsQuality;
+  secondsJson["relax"] = relaxed.seconds;
   nlohmann::json j = {{"file", o.input},
                       {"output", o.output},
                       {"method", o.method},
@@ -258,6 +272,16 @@ int runRemesh(const RemeshOptions& o) {
                       {"map", mapJson},
                       {"extraction", extractionJson(rs, quads.report.defectTriangles.size(), quads.report.repairedTriangles.size())},
                       {"quality", qualityJson(quality)},
+                      {"relaxation",
+                       {{"enabled", o.relax},
+                        {"near_degenerate_before", relaxed.nearDegenerateBefore},
+                        {"near_degenerate_after", relaxed.nearDegenerateAfter},
+                        {"moved_vertices", relaxed.movedVertices.size()},
+                        {"sliding_vertices", relaxed.slidingVertices},
+                        {"fixed_vertices", relaxed.fixedVertices},
+                        {"accepted_moves", relaxed.acceptedMoves},
+                        {"largest_deviation_before", relaxed.largestDeviationBefore},
+                        {"largest_deviation_after", relaxed.largestDeviationAfter}}},
                       {"irregular_origin",
                        {{"at_singularities", irregular.atSingularities},
                         {"near_repairs", irregular.nearRepairs},
@@ -270,6 +294,7 @@ int runRemesh(const RemeshOptions& o) {
     settings.edgeLength = o.scale.edgeLength;
     settings.features = o.scale.features;
     settings.cancelPairs = o.scale.cancelPairs;
+    settings.relaxCage = o.relax;
     Session session = sessionFromStages(std::move(sessionPoints), std::move(sessionTriangles), load.mesh, settings,
                                         *sessionField, *sessionMap, quads);
     saveSession(session, o.session);
@@ -306,6 +331,7 @@ void addRemeshCommand(CLI::App& app, RunFunction& run) {
                                          "(Newton schedule of seed 000 + exact integer-grid finish)")
       ->check(CLI::IsMember({"miq", "smooth"}));
   cmd->add_flag("!--cholmod", o->eigenSolver, "smooth: CHOLMOD instead of Eigen's SimplicialLLT for the Newton systems");
+  cmd->add_flag("!--no-relax", o->relax, "Keep near-degenerate quads at their grid points (no relaxation)");
   cmd->add_option("--report", o->report, "Write the quality report (.json)");
   cmd->add_option("--save-session", o->session, "Write an editing session for quadcage comb (miq; binary .qcs)");
   cmd->add_flag("--json", o->json, "Print the report as JSON");

@@ -33,10 +33,16 @@ BrushPreview previewBrush(const Session& s, const std::vector<SurfaceSample>& sa
 std::optional<PolyMesh> previewQuads(const Session& s, const BrushPreview& p) {
   const LocalRemeshResult& remesh = p.result.remesh;
   if (!remesh.success || p.cancelled) return std::nullopt;
-  if (!p.stitched) return remesh.quads.quads;
+  // Relaxed with the options of the state after the operation, as a commit does.
+  const CageRelaxationOptions relax = sessionRelaxationOptions(s.settings, p.state);
+  if (!p.stitched) {
+    QuadExtractionStage stage = remesh.quads;
+    relaxQuadExtraction(s.mesh, stage, relax);
+    return std::move(stage.quads);
+  }
   StitchableCage cage = s.cage;  // the session's cage stays as it is until a commit
   applyCagePatch(s.mesh, p.state.map, remesh.cagePatch, cage);
-  return cagePolyMesh(cage);
+  return relaxedCagePolyMesh(s.mesh, cage, relax);
 }
 
 BrushResult commitBrushPreview(Session& s, BrushPreview&& p) {

@@ -72,6 +72,14 @@ QuadExtractionStage runQuadExtraction(const TriMesh& mesh, const IntegerGridMap&
   return stage;
 }
 
+const CageRelaxationResult& relaxQuadExtraction(const TriMesh& mesh, QuadExtractionStage& stage,
+                                                const CageRelaxationOptions& options) {
+  restoreGridPositions(stage.quads, stage.relaxation);
+  stage.relaxation = relaxCage(mesh, stage.quads, extractionKeys(stage.report), stage.report.vertexOnInputBoundary,
+                               options);
+  return stage.relaxation;
+}
+
 IrregularVertexOrigin classifyIrregularVertices(const TriMesh& mesh, const QuadExtractionStage& quads,
                                                 const std::vector<int>& singularVertices) {
   std::vector<char> singular(mesh.n_vertices(), 0), repaired(mesh.n_faces(), 0);

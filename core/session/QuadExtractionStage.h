@@ -4,12 +4,17 @@
 #include "QuadExtraction.h"
 #include "mesh/MeshTypes.h"
 #include "param/IntegerGridMap.h"
+#include "session/CageRelaxation.h"
 
 namespace quadcage {
 
 struct QuadExtractionStage {
   PolyMesh quads;
-  extract::QuadExtractionResult report;  // positions/faces moved into `quads`
+  // positions/faces moved into `quads`. vertexKind / vertexElement / vertexGridUv are the
+  // grid point each vertex came from, also after a relaxation moved it (`relaxation`
+  // lists those vertices with their grid points).
+  extract::QuadExtractionResult report;
+  CageRelaxationResult relaxation;
 };
 
 extract::ExtractionInput makeExtractionInput(const TriMesh& mesh, const IntegerGridMap& map);
@@ -19,8 +24,15 @@ extract::ExtractionInput makeExtractionInput(const TriMesh& mesh, const IntegerG
 extract::ExtractionInput makePatchExtractionInput(const TriMesh& mesh, const IntegerGridMap& map,
                                                   const std::vector<int>& faces, std::vector<int>& patchVertices,
                                                   std::vector<int>& vertexIndex);
+// The extraction as it is (grid points); callers that hand the cage to users relax it
+// (relaxQuadExtraction: `quadcage remesh`, the session's quad mesh).
 QuadExtractionStage runQuadExtraction(const TriMesh& mesh, const IntegerGridMap& map,
                                       const extract::ExtractionOptions& options = {});
+
+// Relaxes stage.quads (CageRelaxation.h) from its grid points (a stage relaxed before
+// is put back on them first); the result also goes to stage.relaxation.
+const CageRelaxationResult& relaxQuadExtraction(const TriMesh& mesh, QuadExtractionStage& stage,
+                                                const CageRelaxationOptions& options);
 
 // Where a cage's interior irregular vertices (valence != 4) come from: at a field
 // singularity (a grid point on a singular mesh vertex), next to the triangles the

@@ -32,6 +32,26 @@ MiqOptions sessionMiqOptions(const Session& s) {
   return miq;
 }
 
+CageRelaxationOptions sessionRelaxationOptions(const SessionSettings& settings, const LocalState& state) {
+  CageRelaxationOptions relax;
+  relax.enabled = settings.relaxCage;
+  // The edges sessionMiqOptions puts on iso-lines.
+  if (settings.features) relax.featureEdges = state.constraints.featureEdge;
+  relax.featureEdges = withLineEdges(relax.featureEdges, state.constraints);
+  return relax;
+}
+
+CageRelaxationOptions sessionRelaxationOptions(const Session& s) { return sessionRelaxationOptions(s.settings, s.state); }
+
+PolyMesh sessionQuads(const Session& s, const StitchableCage& cage) {
+  return relaxedCagePolyMesh(s.mesh, cage, sessionRelaxationOptions(s));
+}
+
+PolyMesh sessionQuads(const Session& s, QuadExtractionStage& stage) {
+  relaxQuadExtraction(s.mesh, stage, sessionRelaxationOptions(s));
+  return std::move(stage.quads);
+}
+
 void sessionMeshLists(const TriMesh& mesh, std::vector<Vec3>& points, std::vector<std::array<int, 3>>& triangles) {
   points.clear();
   triangles.clear();
@@ -72,8 +92,8 @@ Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 
   }
   s.state.nonQuadFaces = quads.report.stats.nonQuads;
   s.state.extractionClean = quads.report.clean();
-  s.cage = makeStitchableCage(s.mesh, s.state.map, quads);
-  s.quads = std::move(quads.quads);
+  s.cage = makeStitchableCage(s.mesh, s.state.map, quads);  // at the grid points
+  s.quads = sessionQuads(s, quads);
   return s;
 }
 
@@ -142,11 +162,11 @@ void recordSessionEdit(Session& s, EditKind kind, const LocalState& before, Loca
   } else if (stitched) {
     edit.quads = std::move(s.quads);
     applyCagePatch(s.mesh, s.state.map, remesh->cagePatch, s.cage);
-    s.quads = cagePolyMesh(s.cage);
+    s.quads = sessionQuads(s, s.cage);
   } else {
     edit.quads = std::move(s.quads);
     if (s.stitch) s.cage = makeStitchableCage(s.mesh, s.state.map, remesh->quads);
-    s.quads = std::move(remesh->quads.quads);
+    s.quads = sessionQuads(s, remesh->quads);
   }
   s.undo.push_back(std::move(edit));
   s.redo.clear();

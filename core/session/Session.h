@@ -25,6 +25,9 @@ struct SessionSettings {
   // Opposite singular pairs closer than this many target edge lengths are cancelled in
   // the global field before the map (field/PairCancellation.h); 0: off (remesh --cancel-pairs).
   double cancelPairs = 0;
+  // The quad mesh's near-degenerate quads relaxed (session/CageRelaxation.h); the cage
+  // that stitching works on keeps the grid points. Not saved: a loaded session relaxes.
+  bool relaxCage = true;
 };
 
 // What an entry of the undo stack did (for the history display and replay logs).
@@ -81,6 +84,16 @@ Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 
 
 // The global map's options for local operations.
 MiqOptions sessionMiqOptions(const Session& session);
+
+// The relaxation of the session's quad mesh: vertices on the map's iso-line edges
+// (sharp features with settings.features, the user's feature lines) slide along them.
+CageRelaxationOptions sessionRelaxationOptions(const SessionSettings& settings, const LocalState& state);
+CageRelaxationOptions sessionRelaxationOptions(const Session& session);
+// The session's quad mesh of a cage or of a global extraction (the stage is relaxed in
+// place and its mesh moved out): every path that sets session.quads goes through these,
+// so a stitched cage and the global extraction of the same map relax alike.
+PolyMesh sessionQuads(const Session& session, const StitchableCage& cage);
+PolyMesh sessionQuads(const Session& session, QuadExtractionStage& stage);
 
 // Applies a brush; on success the change goes on the undo stack (redo is cleared) and
 // the quad mesh is replaced. `options.remesh.param.miq` is set from the session.

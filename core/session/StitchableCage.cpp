@@ -184,6 +184,11 @@ StitchableCage makeStitchableCage(const TriMesh& mesh, const IntegerGridMap& map
     const Vec3& p = stage.quads.point(v);
     x.positions.push_back({p[0], p[1], p[2]});
   }
+  // The cage holds grid points (stitched patches bring theirs): relaxed ones go back.
+  const CageRelaxationResult& relaxed = stage.relaxation;
+  for (size_t k = 0; k < relaxed.movedVertices.size(); ++k)
+    if (relaxed.movedVertices[k] >= 0 && size_t(relaxed.movedVertices[k]) < x.positions.size())
+      x.positions[size_t(relaxed.movedVertices[k])] = relaxed.gridPositions[k];
   for (auto f : stage.quads.faces()) {
     std::vector<int> face;
     for (auto v : f.vertices()) face.push_back(v.idx());

@@ -53,7 +53,7 @@ OpenMesh::SmartHalfedgeHandle extractionHalfedge(const TriMesh& mesh, int h);
 struct StitchableCage {
   // Per vertex id.
   std::vector<CageVertexKey> key;
-  std::vector<std::array<double, 3>> position;
+  std::vector<std::array<double, 3>> position;  // the grid point (never relaxed: patches bring theirs)
   std::vector<int> directions;
   std::vector<char> onBoundary;
   std::vector<char> alive;
@@ -87,7 +87,8 @@ StitchableCage makeStitchableCage(const TriMesh& mesh, const IntegerGridMap& map
 struct QuadExtractionStage;
 StitchableCage makeStitchableCage(const TriMesh& mesh, const IntegerGridMap& map, const QuadExtractionStage& stage);
 
-// The cage as a mesh: alive vertices and faces in id order.
+// The cage as a mesh: alive vertices and faces in id order, at the grid points
+// (relaxedCagePolyMesh in CageRelaxation.h relaxes it).
 PolyMesh cagePolyMesh(const StitchableCage& cage);
 
 // The report of an extraction whose result is this cage (positions / faces not filled).
