@@ -99,9 +99,9 @@ class Relaxer {
     const std::vector<Vec3> grid = pos_;
     projector_ = std::make_unique<SurfaceProjector>(surface_);
     if (projector_->empty()) return result;
-    bool first = true;
+    int rings = 1;
     for (int round = 0; round < options_.rounds && !degenerate.empty(); ++round) {
-      std::vector<int> active = activeVertices(degenerate);
+      std::vector<int> active = activeVertices(degenerate, rings);
       std::vector<char> activeFace(quads_.n_faces(), 0);
       std::vector<int> activeFaces;
       for (int v : active) {
@@ -114,10 +114,9 @@ class Relaxer {
       std::sort(activeFaces.begin(), activeFaces.end(), [&](int a, int b) { return faceLess(a, b); });
       allowance_ = 0;
       for (int f : activeFaces) allowance_ = std::max(allowance_, deviation(f, -1, Vec3()));
+      result.largestDeviationBefore = std::max(result.largestDeviationBefore, allowance_);
       // Round-off of the closest points on a flat cage (its own deviation 0).
       allowance_ = std::max(allowance_, 1e-9 * projector_->boundingBoxDiagonal());
-      if (first) result.largestDeviationBefore = allowance_;
-      first = false;
       int moves = 0;
       for (int sweep = 0; sweep < options_.sweeps; ++sweep) {
         int moved = 0;
@@ -126,11 +125,15 @@ class Relaxer {
         if (moved == 0) break;
       }
       result.acceptedMoves += moves;
-      if (moves == 0) break;
-      degenerate = nearDegenerateFaces();
       double after = 0;
       for (int f : activeFaces) after = std::max(after, deviation(f, -1, Vec3()));
       result.largestDeviationAfter = std::max(result.largestDeviationAfter, after);
+      const size_t left = degenerate.size();
+      if (moves > 0) degenerate = nearDegenerateFaces();
+      if (degenerate.size() >= left) {
+        if (rings >= options_.maxRings) break;
+        ++rings;
+      }
     }
     result.nearDegenerateAfter = static_cast<int>(nearDegenerateFaces().size());
     if (result.acceptedMoves == 0) result.largestDeviationAfter = result.largestDeviationBefore;
@@ -332,12 +335,16 @@ class Relaxer {
     if (r == Role::Free && !(nl > 0)) return 0;
     if (nl > 0) normal /= nl;
 
+    const double worst = *std::min_element(before.begin(), before.end());
     struct Trial {
       Vec3 at;
       int segment;
       double badness;
+      double worst;
     };
-    std::vector<Trial> trials;
+    // Kept: no quad worse and less badness. Rescue (a near-degenerate quad here only):
+    // the worst quad better, the others kept at or above the degenerate score.
+    std::vector<Trial> trials, rescues;
     for (const Vec3& target : {parallelogram, mean})
       for (double step : {1.0, 0.5, 0.25}) {
         Vec3 q = p + step * (target - p);
@@ -350,17 +357,22 @@ class Relaxer {
           q = slide(v, q, segment);
         }
         if (std::memcmp(&q, &p, sizeof(Vec3)) == 0) continue;
-        double trialBadness = 0;
-        bool worse = false;
-        for (size_t k = 0; k < faces.size() && !worse; ++k) {
+        double trialBadness = 0, trialWorst = 180;
+        bool worse = false, degenerates = false;
+        for (size_t k = 0; k < faces.size(); ++k) {
           const double s = score(faces[k], v, q).score;
-          worse = s < std::min(before[k], fine_);
+          worse = worse || s < std::min(before[k], fine_);
+          degenerates = degenerates || s < std::min(before[k], options_.degenerateAngle);
           trialBadness += std::pow(std::max(0.0, fine_ - s), 2);
+          trialWorst = std::min(trialWorst, s);
         }
-        if (worse || !(trialBadness < badness * (1 - 1e-9))) continue;
-        trials.push_back({q, segment, trialBadness});
+        if (!worse && trialBadness < badness * (1 - 1e-9)) trials.push_back({q, segment, trialBadness, trialWorst});
+        else if (worst < options_.degenerateAngle && !degenerates && trialWorst > worst + 1e-6)
+          rescues.push_back({q, segment, trialBadness, trialWorst});
       }
     std::stable_sort(trials.begin(), trials.end(), [](const Trial& a, const Trial& b) { return a.badness < b.badness; });
+    std::stable_sort(rescues.begin(), rescues.end(), [](const Trial& a, const Trial& b) { return a.worst > b.worst; });
+    trials.insert(trials.end(), rescues.begin(), rescues.end());
     for (const Trial& t : trials) {
       bool close = true;
       for (int f : faces) close = close && deviation(f, v, t.at) <= allowance_;
@@ -372,18 +384,23 @@ class Relaxer {
     return 0;
   }
 
-  // The corners of the near-degenerate quads and of the quads around those, in key order.
-  std::vector<int> activeVertices(const std::vector<int>& degenerate) {
+  // The corners of the near-degenerate quads and of `rings` rings of quads around
+  // those, in key order.
+  std::vector<int> activeVertices(const std::vector<int>& degenerate, int rings) {
     std::vector<char> in(pos_.size(), 0);
     std::vector<int> list;
     for (int f : degenerate)
       for (int c : corners_[f])
         if (!in[c]) in[c] = 1, list.push_back(c);
-    const size_t level = list.size();
-    for (size_t k = 0; k < level; ++k)
-      for (int f : facesAround(list[k]))
-        for (int c : corners_[f])
-          if (!in[c]) in[c] = 1, list.push_back(c);
+    size_t from = 0;
+    for (int ring = 0; ring < rings; ++ring) {
+      const size_t to = list.size();
+      for (size_t k = from; k < to; ++k)
+        for (int f : facesAround(list[k]))
+          for (int c : corners_[f])
+            if (!in[c]) in[c] = 1, list.push_back(c);
+      from = to;
+    }
     std::sort(list.begin(), list.end(), [&](int a, int b) { return rank_[a] < rank_[b]; });
     return list;
   }

@@ -5,10 +5,13 @@
 // cage without such quads is not touched (bit for bit).
 //  - A move is accepted only when it lowers the badness of the quads around the vertex
 //    (sum of (fineAngle - score)^2 over quads below fineAngle; score: the smallest of the
-//    corner angle, 180 - angle and 90 x scaled Jacobian), no quad around it gets worse
-//    (a quad below fineAngle may not lose score, one above may not drop below it), and
-//    no quad around it strays farther from the surface than the active quads did before
-//    (sampled at its centre and edge midpoints): the Hausdorff distance does not grow.
+//    corner angle, 180 - angle and 90 x scaled Jacobian) and no quad around it gets worse
+//    (a quad below fineAngle may not lose score, one above may not drop below it); or,
+//    when that finds nothing and a quad around the vertex is near-degenerate, when the
+//    worst quad around it gets better while no other drops to a near-degenerate score
+//    (a tangle needs a good quad to give a little). Either way no quad around it may
+//    stray farther from the surface than the active quads did before (sampled at its
+//    centre and edge midpoints): the Hausdorff distance does not grow.
 //  - Vertices on the input boundary or on feature edges (the map's iso-line edges) slide
 //    along their polyline; at its ends, junctions and corners they stay.
 //  - The result depends on the cage's combinatorics, its vertices' grid identities
@@ -34,7 +37,10 @@ struct CageRelaxationOptions {
   // A boundary / feature polyline turning by more than this (degrees) at a mesh vertex
   // has a corner there: vertices on it stay, sliding vertices do not pass it.
   double cornerAngle = 30;
-  int rounds = 4;               // near-degenerate quads looked for again, active vertices rebuilt
+  int rounds = 6;               // near-degenerate quads looked for again, active vertices rebuilt
+  // Rings of quads around the near-degenerate ones whose vertices move: 1, grown by one
+  // after each round that left their number as it was (a tangle needs room), up to this.
+  int maxRings = 3;
   int sweeps = 10;              // passes over the active vertices per round (stops early when still)
   // Per mesh edge (empty: none): edges the cage follows (sharp features aligned to
   // iso-lines, the user's feature lines). Vertices on them slide along them or stay.
