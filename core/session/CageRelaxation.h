@@ -56,7 +56,8 @@ struct CageRelaxationResult {
   int acceptedMoves = 0;
   std::vector<int> movedVertices;                   // ascending ids of the quad mesh
   std::vector<std::array<double, 3>> gridPositions;  // their positions before (the grid points)
-  // Largest sampled distance of the active quads to the surface, before and after.
+  // Largest sampled distance of the active quads to the surface (mesh units), before
+  // and after (the largest over the rounds).
   double largestDeviationBefore = 0, largestDeviationAfter = 0;
   double seconds = 0;
 };
