@@ -114,3 +114,30 @@ TEST(CliRemesh, AdaptiveSizesAreReportedAndMisuseIsRefused) {
   EXPECT_FALSE(fileExists(out));
   EXPECT_FALSE(fileExists(dir + "/s.qcs"));
 }
+
+TEST(CliRemesh, RelaxesNearDegenerateQuadsUnlessNoRelax) {
+  std::string dir = scratchDir("CliRemeshRelax");
+  const std::string relaxed = dir + "/relaxed.obj", raw = dir + "/raw.obj";
+  const std::string relaxedReport = dir + "/relaxed.json", rawReport = dir + "/raw.json";
+  std::string text;
+  const std::string input = quote(samplePath("camelhead.obj")) + " --faces 2000";
+  ASSERT_EQ(remesh(input + " -o " + quote(relaxed) + " --report " + quote(relaxedReport), &text), 0) << text;
+  ASSERT_EQ(remesh(input + " -o " + quote(raw) + " --no-relax --report " + quote(rawReport), &text), 0) << text;
+  const nlohmann::json a = nlohmann::json::parse(readFile(relaxedReport)), b = nlohmann::json::parse(readFile(rawReport));
+  const auto& r = a["relaxation"];
+  EXPECT_TRUE(r["enabled"].get<bool>());
+  EXPECT_FALSE(b["relaxation"]["enabled"].get<bool>());
+  EXPECT_TRUE(a["seconds"].contains("relax"));
+  // Before is what the unrelaxed cage has; after is what the written cage has.
+  EXPECT_EQ(r["near_degenerate_before"], b["quality"]["near_degenerate_quads"]);
+  EXPECT_EQ(r["near_degenerate_after"], a["quality"]["near_degenerate_quads"]);
+  EXPECT_LE(r["near_degenerate_after"].get<int>(), r["near_degenerate_before"].get<int>());
+  EXPECT_EQ(a["quality"]["faces"], b["quality"]["faces"]);
+  EXPECT_LE(a["quality"]["hausdorff"].get<double>(), 1.01 * b["quality"]["hausdorff"].get<double>());
+  if (r["near_degenerate_before"].get<int>() == 0) {
+    EXPECT_EQ(readFile(relaxed), readFile(raw)) << "nothing to relax: the cage is written as extracted";
+    EXPECT_EQ(r["moved_vertices"], 0);
+  } else {
+    EXPECT_GT(r["moved_vertices"].get<int>(), 0);
+  }
+}
