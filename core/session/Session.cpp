@@ -32,26 +32,6 @@ MiqOptions sessionMiqOptions(const Session& s) {
   return miq;
 }
 
-CageRelaxationOptions sessionRelaxationOptions(const SessionSettings& settings, const LocalState& state) {
-  CageRelaxationOptions relax;
-  relax.enabled = settings.relaxCage;
-  // The edges sessionMiqOptions puts on iso-lines.
-  if (settings.features) relax.featureEdges = state.constraints.featureEdge;
-  relax.featureEdges = withLineEdges(relax.featureEdges, state.constraints);
-  return relax;
-}
-
-CageRelaxationOptions sessionRelaxationOptions(const Session& s) { return sessionRelaxationOptions(s.settings, s.state); }
-
-PolyMesh sessionQuads(const Session& s, const StitchableCage& cage) {
-  return relaxedCagePolyMesh(s.mesh, cage, sessionRelaxationOptions(s));
-}
-
-PolyMesh sessionQuads(const Session& s, QuadExtractionStage& stage) {
-  relaxQuadExtraction(s.mesh, stage, sessionRelaxationOptions(s));
-  return std::move(stage.quads);
-}
-
 void sessionMeshLists(const TriMesh& mesh, std::vector<Vec3>& points, std::vector<std::array<int, 3>>& triangles) {
   points.clear();
   triangles.clear();
@@ -118,6 +98,26 @@ Session createSession(const TriMesh& input, const SessionSettings& settings) {
   QuadExtractionStage quads = runQuadExtraction(mesh, map.miq.map);
   return sessionFromStages(std::move(points), std::move(triangles), std::move(mesh), settings, field, map,
                            std::move(quads));
+}
+
+CageRelaxationOptions sessionRelaxationOptions(const SessionSettings& settings, const LocalState& state) {
+  CageRelaxationOptions relax;
+  relax.enabled = settings.relaxCage;
+  // The edges sessionMiqOptions puts on iso-lines.
+  if (settings.features) relax.featureEdges = state.constraints.featureEdge;
+  relax.featureEdges = withLineEdges(relax.featureEdges, state.constraints);
+  return relax;
+}
+
+CageRelaxationOptions sessionRelaxationOptions(const Session& s) { return sessionRelaxationOptions(s.settings, s.state); }
+
+PolyMesh sessionQuads(const Session& s, const StitchableCage& cage) {
+  return relaxedCagePolyMesh(s.mesh, cage, sessionRelaxationOptions(s));
+}
+
+PolyMesh sessionQuads(const Session& s, QuadExtractionStage& stage) {
+  relaxQuadExtraction(s.mesh, stage, sessionRelaxationOptions(s));
+  return std::move(stage.quads);
 }
 
 const char* toString(EditKind kind) {

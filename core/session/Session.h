@@ -21,13 +21,13 @@ struct SessionSettings {
   int targetFaces = 2000;       // the global map's scale, when edgeLength <= 0
   double edgeLength = 0;
   bool features = false;        // feature edges on iso-lines
+  // The quad mesh's near-degenerate quads relaxed (session/CageRelaxation.h); the cage
+  // that stitching works on keeps the grid points. Not saved: a loaded session relaxes.
+  bool relaxCage = true;
   bool boundaryIsoLines = true;
   // Opposite singular pairs closer than this many target edge lengths are cancelled in
   // the global field before the map (field/PairCancellation.h); 0: off (remesh --cancel-pairs).
   double cancelPairs = 0;
-  // The quad mesh's near-degenerate quads relaxed (session/CageRelaxation.h); the cage
-  // that stitching works on keeps the grid points. Not saved: a loaded session relaxes.
-  bool relaxCage = true;
 };
 
 // What an entry of the undo stack did (for the history display and replay logs).
@@ -85,16 +85,6 @@ Session sessionFromStages(std::vector<Vec3> points, std::vector<std::array<int, 
 // The global map's options for local operations.
 MiqOptions sessionMiqOptions(const Session& session);
 
-// The relaxation of the session's quad mesh: vertices on the map's iso-line edges
-// (sharp features with settings.features, the user's feature lines) slide along them.
-CageRelaxationOptions sessionRelaxationOptions(const SessionSettings& settings, const LocalState& state);
-CageRelaxationOptions sessionRelaxationOptions(const Session& session);
-// The session's quad mesh of a cage or of a global extraction (the stage is relaxed in
-// place and its mesh moved out): every path that sets session.quads goes through these,
-// so a stitched cage and the global extraction of the same map relax alike.
-PolyMesh sessionQuads(const Session& session, const StitchableCage& cage);
-PolyMesh sessionQuads(const Session& session, QuadExtractionStage& stage);
-
 // Applies a brush; on success the change goes on the undo stack (redo is cleared) and
 // the quad mesh is replaced. `options.remesh.param.miq` is set from the session.
 BrushResult applyBrush(Session& session, const std::vector<SurfaceSample>& samples, BrushOptions options);
@@ -111,6 +101,16 @@ SingularityEditResult editSingularities(Session& session, SingularityEditOptions
 // session.state (brushes, singularity operations, feature lines).
 void recordSessionEdit(Session& session, EditKind kind, const LocalState& before, LocalRemeshResult* remesh,
                        bool stitched);
+
+// The relaxation of the session's quad mesh: vertices on the map's iso-line edges
+// (sharp features with settings.features, the user's feature lines) slide along them.
+CageRelaxationOptions sessionRelaxationOptions(const SessionSettings& settings, const LocalState& state);
+CageRelaxationOptions sessionRelaxationOptions(const Session& session);
+// The session's quad mesh of a cage or of a global extraction (the stage is relaxed in
+// place and its mesh moved out): every path that sets session.quads goes through these,
+// so a stitched cage and the global extraction of the same map relax alike.
+PolyMesh sessionQuads(const Session& session, const StitchableCage& cage);
+PolyMesh sessionQuads(const Session& session, QuadExtractionStage& stage);
 
 bool undo(Session& session);  // false: nothing to undo
 bool redo(Session& session);
