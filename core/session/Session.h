@@ -21,6 +21,9 @@ struct SessionSettings {
   int targetFaces = 2000;       // the global map's scale, when edgeLength <= 0
   double edgeLength = 0;
   bool features = false;        // feature edges on iso-lines
+  // The quad mesh's near-degenerate quads relaxed (session/CageRelaxation.h); the cage
+  // that stitching works on keeps the grid points. Not saved: a loaded session relaxes.
+  bool relaxCage = true;
   bool boundaryIsoLines = true;
   // Opposite singular pairs closer than this many target edge lengths are cancelled in
   // the global field before the map (field/PairCancellation.h); 0: off (remesh --cancel-pairs).
@@ -106,6 +109,16 @@ SingularityEditResult editSingularities(Session& session, SingularityEditOptions
 // session.state (brushes, singularity operations, feature lines).
 void recordSessionEdit(Session& session, EditKind kind, const LocalState& before, LocalRemeshResult* remesh,
                        bool stitched);
+
+// The relaxation of the session's quad mesh: vertices on the map's iso-line edges
+// (sharp features with settings.features, the user's feature lines) slide along them.
+CageRelaxationOptions sessionRelaxationOptions(const SessionSettings& settings, const LocalState& state);
+CageRelaxationOptions sessionRelaxationOptions(const Session& session);
+// The session's quad mesh of a cage or of a global extraction (the stage is relaxed in
+// place and its mesh moved out): every path that sets session.quads goes through these,
+// so a stitched cage and the global extraction of the same map relax alike.
+PolyMesh sessionQuads(const Session& session, const StitchableCage& cage);
+PolyMesh sessionQuads(const Session& session, QuadExtractionStage& stage);
 
 bool undo(Session& session);  // false: nothing to undo
 bool redo(Session& session);
