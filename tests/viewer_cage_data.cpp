@@ -172,4 +172,34 @@ TEST(ViewerCageData, ExtractionDefectsListsOnlyNonZeroCounts) {
   EXPECT_EQ(quadcage::viewer::extractionDefects(s, 7), "3 failed traces, 1 unwanted holes; 7 defect triangles");
 }
 
+// The Remesh button gives the cage `quadcage remesh` writes, near-degenerate quads
+// relaxed as there: the same vertices at the same places, to the OBJ file's digits.
+TEST(ViewerCageData, RemeshGivesTheCliCage) {
+  const std::string dir = quadcage::test::scratchDir("ViewerRemeshIsCli");
+  const std::string cli = dir + "/cage.obj", report = dir + "/report.json";
+  std::string text;
+  ASSERT_EQ(quadcage::test::runCommand(quadcage::test::cliPath() + " remesh \"" +
+                                           quadcage::test::samplePath("camelhead.obj") + "\" --faces 2000 -o \"" + cli +
+                                           "\" --report \"" + report + "\"",
+                                       &text),
+            0)
+      << text;
+  EXPECT_NE(quadcage::test::readFile(report).find("\"near_degenerate_after\""), std::string::npos);
+  const quadcage::TriMeshLoad load = quadcage::loadTriMesh(quadcage::test::samplePath("camelhead.obj"));
+  quadcage::viewer::ParamSettings settings;
+  settings.targetFaces = 2000;
+  quadcage::QuadMeshQualityOptions quality;
+  quality.measureDistance = false;
+  const quadcage::viewer::RemeshOutput out = quadcage::viewer::computeRemeshView(load.mesh, {}, settings, quality);
+  ASSERT_TRUE(out.cage);
+  const quadcage::PolyMeshLoad written = quadcage::loadPolyMesh(cli);
+  ASSERT_EQ(out.cage->n_vertices(), written.mesh.n_vertices());
+  ASSERT_EQ(out.cage->n_faces(), written.mesh.n_faces());
+  double largest = 0;
+  for (auto v : out.cage->vertices())
+    largest = std::max(largest, static_cast<double>((out.cage->point(v) - written.mesh.point(v)).norm()));
+  EXPECT_LT(largest, 1e-5) << "the viewer's cage is not the CLI's";
+  EXPECT_EQ(out.quality.nearDegenerateQuads, 0);
+}
+
 }  // namespace

@@ -81,6 +81,15 @@ MiqCage runMiqCage(const std::string& input, const TriMesh& mesh, const CageScal
   if (cage.quads.quads.n_faces() == 0)
     throw std::runtime_error(input + ": extraction produced no faces (" +
                              std::to_string(cage.quads.report.defectTriangles.size()) + " defect triangles)");
+  // The cage remesh writes: near-degenerate quads relaxed, sliding along the features
+  // the map aligned to.
+  CageRelaxationOptions relax;
+  if (scale.features) relax.featureEdges = cage.field.constraints.featureEdge;
+  const CageRelaxationResult& relaxed = relaxQuadExtraction(mesh, cage.quads, relax);
+  if (relaxed.ran)
+    progress("relax (" + std::to_string(relaxed.nearDegenerateBefore) + " -> " +
+                 std::to_string(relaxed.nearDegenerateAfter) + " near-degenerate quads)",
+             relaxed.seconds);
   return cage;
 }
 

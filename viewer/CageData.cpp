@@ -99,6 +99,10 @@ RemeshOutput computeRemeshView(const TriMesh& mesh, const FieldSettings& fieldSe
 
   auto t = Clock::now();
   QuadExtractionStage quads = runQuadExtraction(mesh, map.map);
+  // Near-degenerate quads relaxed as `quadcage remesh` does, so the button gives its cage.
+  CageRelaxationOptions relax;
+  if (settings.features) relax.featureEdges = stage.constraints.featureEdge;
+  relaxQuadExtraction(mesh, quads, relax);
   out.secondsExtraction = since(t);
   out.extraction = quads.report.stats;
   out.clean = quads.report.clean();

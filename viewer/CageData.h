@@ -70,7 +70,7 @@ struct RemeshOutput {
   double secondsTotal = 0;
 };
 
-// Synchronous: runFieldStage, runMiqStage, measureMapQuality, runQuadExtraction,
+// Synchronous: runFieldStage, runMiqStage, measureMapQuality, runQuadExtraction (relaxed),
 // measureQuadMeshQuality, then the draw data. Throws what core throws,
 // std::invalid_argument for a scale that is not positive, std::runtime_error when the
 // extraction gives no face at all.
