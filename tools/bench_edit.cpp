@@ -18,6 +18,11 @@
 // target edges in the tangent plane of K interior vertices spread over the mesh) as
 // session edits on fresh copies; per loop the index its interior needs, applied or
 // rolled back (and why), the placements of its cones tried, then the counts.
+// --line-smoothing K: the session ops' lines with FeatureLineOptions::smoothing K
+// (default -1: 0 for a soft line, 2 for a hard one). armadillo @2000, 9 h: the hard
+// line's chord directions (K >= 1) leave the relaxed map of the grown region turned
+// against its frames (9 of its 12 cones a full turn short, ~450 relaxed flips); with
+// K = 0 the same hard line fails on 3 flips at its zigzag corners only.
 // --loop-placements circle,spread,merged,inset: the placements the loops try
 // (FeatureLineOptions::loopPlacements; default: defaultLoopPlacements(), no merged).
 #include <algorithm>
@@ -49,6 +54,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // --no-absorb / --fold-reach U / --fold-margin U: LocalRemeshOptions::absorbFolds and
 // its reach and margin (grid units) for the session operations.
 bool gAbsorb = true;
+int gLineSmoothing = -1;  // --line-smoothing
 FoldAbsorptionOptions gFolds;
 std::vector<LoopPlacement> gLoopPlacements = defaultLoopPlacements();
 void foldOptions(LocalRemeshOptions& o) {
@@ -57,7 +63,7 @@ void foldOptions(LocalRemeshOptions& o) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K] [--loop-placements circle,spread,merged,inset]\n");
+  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K] [--loop-placements circle,spread,merged,inset] [--line-smoothing K]\n");
   return 2;
 }
 
@@ -217,6 +223,7 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
         o.hard = hard;
         o.radius = radius * h;
         o.keepSingularities = keepSingularities;
+        o.smoothing = gLineSmoothing;
         foldOptions(o.remesh);
         auto start = Clock::now();
         FeatureLineResult r = applyFeatureLine(s, line, o);
@@ -380,6 +387,7 @@ int main(int argc, char** argv) {
     else if (arg == "--fold-reach") gFolds.reachGridUnits = std::atof(value);
     else if (arg == "--fold-margin") gFolds.marginGridUnits = std::atof(value);
     else if (arg == "--absorb") gAbsorb = std::atoi(value) != 0;
+    else if (arg == "--line-smoothing") gLineSmoothing = std::atoi(value);
     else if (arg == "--loop-placements") {
       std::string why;
       if (!parseLoopPlacements(value, gLoopPlacements, why)) {
