@@ -339,17 +339,7 @@ bool sameCageChange(const CagePatch& a, const CagePatch& b) {
 }
 
 bool samePatch(const CagePatch& a, const CagePatch& b) {
-  if (a.global != b.global || a.removedFaces != b.removedFaces || a.removedVertices != b.removedVertices ||
-      a.newFaces != b.newFaces || a.replacedRepairs != b.replacedRepairs || a.newVertices.size() != b.newVertices.size() ||
-      a.patchTriangles != b.patchTriangles || a.rounds != b.rounds || a.seamVertices != b.seamVertices)
-    return false;
-  for (size_t k = 0; k < a.newVertices.size(); ++k) {
-    const auto &x = a.newVertices[k], &y = b.newVertices[k];
-    if (!(x.key == y.key) || std::memcmp(&x.position, &y.position, sizeof x.position) != 0 ||
-        x.directions != y.directions || x.onBoundary != y.onBoundary || x.ball != y.ball || x.reuse != y.reuse)
-      return false;
-  }
-  return true;
+  return sameCageChange(a, b) && a.patchTriangles == b.patchTriangles && a.rounds == b.rounds;
 }
 
 // Every alive cage vertex is found by its key, and its ball is the one a search on
