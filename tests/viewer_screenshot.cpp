@@ -241,7 +241,11 @@ TEST_F(ViewerScreenshot, FieldWithCancelledPairsOnSpot) {
   const std::string out = dir_ + "/cancel.png";
   std::string plain, cancelled;
   const std::string common = quoted(samplePath("spot.obj")) + " --size 320x240 --field --screenshot " + quoted(out);
-  ASSERT_EQ(runViewer(common, &plain), 0) << plain;
+  std::string byDefault;
+  ASSERT_EQ(runViewer(common, &byDefault), 0) << byDefault;
+  EXPECT_NE(byDefault.find("close pairs (< 1.5 h at 2000 quads) cancelled: "), std::string::npos)
+      << "on by default, as remesh: " << byDefault;
+  ASSERT_EQ(runViewer(common + " --no-cancel-pairs", &plain), 0) << plain;
   ASSERT_EQ(runViewer(common + " --cancel-pairs 3", &cancelled), 0) << cancelled;
   expectMeshScreenshot(out, 320, 240);
   EXPECT_EQ(plain.find("cancelled"), std::string::npos) << plain;

@@ -121,12 +121,17 @@ int main(int argc, char** argv) {
           ->check(CLI::NonNegativeNumber)
           ->type_name("T"));
   fieldSwitches.push_back(app.add_flag("--no-boundary", noBoundary, "field: do not align to mesh boundaries"));
-  fieldSwitches.push_back(
+  CLI::Option* cancelPairs =
       app.add_option("--cancel-pairs", options.fieldSettings.cancelPairs,
                      "field: cancel opposite singularity pairs closer than D target edge lengths of the map "
-                     "(--param / --remesh N or --param-edge-length; default 2000 quads), as remesh --cancel-pairs; MIQ only")
+                     "(--param / --remesh N or --param-edge-length; default 2000 quads), as remesh --cancel-pairs "
+                     "(default " + shortNumber(options.fieldSettings.cancelPairs) + "); MIQ only")
           ->check(CLI::NonNegativeNumber)
-          ->type_name("D"));
+          ->type_name("D");
+  fieldSwitches.push_back(cancelPairs);
+  fieldSwitches.push_back(app.add_flag_callback("--no-cancel-pairs", [&options] { options.fieldSettings.cancelPairs = 0; },
+                                                "field: keep every singularity (as remesh --no-cancel-pairs)")
+                              ->excludes(cancelPairs));
   CLI::Option* param =
       app.add_option("--param", paramFaces,
                      "compute and show core's MIQ integer-grid map at about N quads (default 2000) on the field "
