@@ -11,9 +11,11 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <thread>
 #include <tuple>
 
 #include "TestPaths.h"
+#include "bake/SharedSurfaceProjector.h"
 #include "bake/SurfaceProjector.h"
 #include "local/LocalRemesh.h"
 #include "mesh/MeshIO.h"
@@ -149,6 +151,46 @@ TEST(CageRelaxation, CleanCageIsLeftBitForBit) {
   const PolyMesh extracted = stage.quads;
   EXPECT_FALSE(relaxQuadExtraction(mesh, stage, {}).ran);
   EXPECT_TRUE(samePositions(extracted, stage.quads));
+}
+
+TEST(CageRelaxation, SharedProjectorIsBuiltOnlyWhenNeededAndGivesTheSameCage) {
+  auto bump = [](double x, double y) { return 0.3 * std::exp(-((x - 2) * (x - 2) + (y - 2) * (y - 2))); };
+  // A clean cage never builds it.
+  GridCase clean = gridCase(4, bump);
+  SharedSurfaceProjector shared;
+  CageRelaxationOptions withShared;
+  withShared.projector = &shared;
+  EXPECT_FALSE(relaxCage(clean.surface, clean.quads, clean.keys, clean.onBoundary, withShared).ran);
+  EXPECT_FALSE(shared.built());
+  // A near-degenerate one relaxes to the same positions, bit for bit, with or without it.
+  GridCase own = gridCase(4, bump);
+  place(own, 2, 2, Vec3(2.95, 2.95, own.surface.point(own.surface.vertex_handle(own.at(3, 3)))[2]));
+  GridCase reused = own;
+  const CageRelaxationResult a = relaxCage(own.surface, own.quads, own.keys, own.onBoundary, {});
+  const CageRelaxationResult b = relaxCage(reused.surface, reused.quads, reused.keys, reused.onBoundary, withShared);
+  ASSERT_TRUE(a.ran);
+  EXPECT_TRUE(shared.built());
+  EXPECT_GT(a.acceptedMoves, 0);
+  EXPECT_EQ(a.acceptedMoves, b.acceptedMoves);
+  EXPECT_EQ(a.movedVertices, b.movedVertices);
+  EXPECT_TRUE(samePositions(own.quads, reused.quads));
+}
+
+TEST(SharedSurfaceProjector, CopiesShareOneProjectorBuiltOnceAcrossThreads) {
+  const GridCase g = flatGrid(3);
+  SharedSurfaceProjector shared;
+  const SharedSurfaceProjector copy = shared;
+  std::vector<const SurfaceProjector*> seen(4, nullptr);
+  std::vector<std::thread> threads;
+  for (size_t k = 0; k < seen.size(); ++k)
+    threads.emplace_back([&, k] { seen[k] = &(k % 2 ? copy : shared).of(g.surface); });
+  for (auto& t : threads) t.join();
+  for (const SurfaceProjector* p : seen) EXPECT_EQ(p, seen[0]);
+  EXPECT_TRUE(copy.built());
+  const ClosestPoint c = shared.of(g.surface).closest(Vec3(1.25, 1.5, 2));
+  EXPECT_NEAR(c.squaredDistance, 4, 1e-12);
+  // A new holder is a new projector.
+  EXPECT_NE(&SharedSurfaceProjector().of(g.surface), seen[0]);
 }
 
 TEST(CageRelaxation, OffLeavesNearDegenerateQuads) {

@@ -49,8 +49,7 @@ int runComb(const CombOptions& o) {
   progress("load", secondsLoad);
 
   t = Clock::now();
-  SurfaceProjector projector(session.mesh);
-  std::vector<SurfaceSample> samples = projectStroke(session.mesh, projector, stroke.points);
+  std::vector<SurfaceSample> samples = projectStroke(session.mesh, session.projector.of(session.mesh), stroke.points);
   const double secondsProject = since(t);
 
   BrushOptions brush;

@@ -20,7 +20,6 @@
 #include "Commands.h"
 #include "SessionOutcome.h"
 #include "StrokeFile.h"
-#include "bake/SurfaceProjector.h"
 #include "edit/SurfacePaths.h"
 #include "field/CrossFieldSolver.h"
 #include "io/InputFileError.h"
@@ -184,10 +183,11 @@ Outcome runFeatureLineEdit(Session& session, const EditOptions& o, const Stroke&
   const double h = 1.0 / session.state.map.scale;
   FeatureLinePath path;
   try {
-    SurfaceProjector projector(session.mesh);
     FeatureLineSnapOptions snap;
     snap.closeDistance = h;
-    path = snapFeatureLine(session.mesh, projectFeatureLine(session.mesh, projector, line.points, 4 * h), snap);
+    path = snapFeatureLine(session.mesh,
+                           projectFeatureLine(session.mesh, session.projector.of(session.mesh), line.points, 4 * h),
+                           snap);
   } catch (const std::invalid_argument& e) {
     throw InputFileError(o.featureLine, e.what());
   }

@@ -34,7 +34,7 @@ std::optional<PolyMesh> previewQuads(const Session& s, const BrushPreview& p) {
   const LocalRemeshResult& remesh = p.result.remesh;
   if (!remesh.success || p.cancelled) return std::nullopt;
   // Relaxed with the options of the state after the operation, as a commit does.
-  const CageRelaxationOptions relax = sessionRelaxationOptions(s.settings, p.state);
+  const CageRelaxationOptions relax = sessionRelaxationOptions(s, p.state);
   if (!p.stitched) {
     QuadExtractionStage stage = remesh.quads;
     relaxQuadExtraction(s.mesh, stage, relax);

@@ -97,7 +97,12 @@ class Relaxer {
     if (degenerate.empty()) return result;
     result.ran = true;
     const std::vector<Vec3> grid = pos_;
-    projector_ = std::make_unique<SurfaceProjector>(surface_);
+    if (options_.projector) {
+      projector_ = &options_.projector->of(surface_);
+    } else {
+      ownProjector_ = std::make_unique<SurfaceProjector>(surface_);
+      projector_ = ownProjector_.get();
+    }
     if (projector_->empty()) return result;
     int rings = 1;
     for (int round = 0; round < options_.rounds && !degenerate.empty(); ++round) {
@@ -158,7 +163,8 @@ class Relaxer {
   std::vector<int> order_, rank_;
   std::vector<std::array<int, 4>> corners_;
   std::vector<char> isQuad_;
-  std::unique_ptr<SurfaceProjector> projector_;
+  std::unique_ptr<SurfaceProjector> ownProjector_;
+  const SurfaceProjector* projector_ = nullptr;
   double allowance_ = 0;
   // Per cage vertex, computed when first asked.
   std::vector<std::vector<int>> facesAround_;

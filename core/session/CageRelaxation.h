@@ -25,6 +25,7 @@
 #include <array>
 #include <vector>
 
+#include "bake/SharedSurfaceProjector.h"
 #include "mesh/MeshTypes.h"
 #include "session/StitchableCage.h"
 
@@ -45,6 +46,9 @@ struct CageRelaxationOptions {
   // Per mesh edge (empty: none): edges the cage follows (sharp features aligned to
   // iso-lines, the user's feature lines). Vertices on them slide along them or stay.
   std::vector<char> featureEdges;
+  // The surface's closest-point search, built only when there is a near-degenerate quad;
+  // null: built for this call. Must be of the `surface` passed to relaxCage.
+  const SharedSurfaceProjector* projector = nullptr;
 };
 
 struct CageRelaxationResult {

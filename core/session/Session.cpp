@@ -126,7 +126,13 @@ CageRelaxationOptions sessionRelaxationOptions(const SessionSettings& settings, 
   return relax;
 }
 
-CageRelaxationOptions sessionRelaxationOptions(const Session& s) { return sessionRelaxationOptions(s.settings, s.state); }
+CageRelaxationOptions sessionRelaxationOptions(const Session& s, const LocalState& state) {
+  CageRelaxationOptions relax = sessionRelaxationOptions(s.settings, state);
+  relax.projector = &s.projector;
+  return relax;
+}
+
+CageRelaxationOptions sessionRelaxationOptions(const Session& s) { return sessionRelaxationOptions(s, s.state); }
 
 PolyMesh sessionQuads(const Session& s, const StitchableCage& cage) {
   return relaxedCagePolyMesh(s.mesh, cage, sessionRelaxationOptions(s));

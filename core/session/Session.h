@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bake/SharedSurfaceProjector.h"
 #include "comb/CombTool.h"
 #include "edit/SingularityEdit.h"
 #include "session/Pipeline.h"
@@ -60,6 +61,9 @@ struct Session {
   // global extraction when missing: after loading, undo or redo).
   StitchableCage cage;
   bool stitch = true;           // false: every brush extracts globally
+  // Closest points on mesh, built when first needed (cage relaxation, stroke projection;
+  // not saved). Copies of the session share it.
+  SharedSurfaceProjector projector;
   std::vector<SessionEdit> undo, redo;  // back() is the next to undo / redo
 };
 
@@ -112,7 +116,9 @@ void recordSessionEdit(Session& session, EditKind kind, const LocalState& before
 
 // The relaxation of the session's quad mesh: vertices on the map's iso-line edges
 // (sharp features with settings.features, the user's feature lines) slide along them.
+// The overloads with a session reuse its closest-point search (session.projector).
 CageRelaxationOptions sessionRelaxationOptions(const SessionSettings& settings, const LocalState& state);
+CageRelaxationOptions sessionRelaxationOptions(const Session& session, const LocalState& state);
 CageRelaxationOptions sessionRelaxationOptions(const Session& session);
 // The session's quad mesh of a cage or of a global extraction (the stage is relaxed in
 // place and its mesh moved out): every path that sets session.quads goes through these,
