@@ -14,6 +14,7 @@
 #include "io/AtomicFile.h"
 #include "mesh/MeshError.h"
 #include "mesh/ObjCensus.h"
+#include "mesh/PlainObjReader.h"
 #include "mesh/SoupAnalysis.h"
 
 namespace quadcage {
@@ -199,7 +200,7 @@ bool isSupportedMeshExtension(const std::string& path) {
   return ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl";
 }
 
-PolygonSoup readPolygonSoup(const std::string& path) {
+PolygonSoup readPolygonSoup(const std::string& path, const ReadOptions& readOptions) {
   silenceOpenMesh();
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -215,6 +216,11 @@ PolygonSoup readPolygonSoup(const std::string& path) {
   }
   if (lowerExtension(path) == ".off") checkAsciiOffComplete(path);
   PolygonSoup soup;
+  // Only the spelling OpenMesh's reader is known to take the same way.
+  if (readOptions.plainObjFastPath && fs::path(path).extension() == ".obj") {
+    PolygonSoup plain;
+    if (readPlainObj(path, plain)) return plain;
+  }
   soup.sourcePath = path;
   PolyMesh scratch;
   SoupImporter importer(scratch, soup);

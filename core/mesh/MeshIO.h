@@ -10,8 +10,15 @@
 
 namespace quadcage {
 
+struct ReadOptions {
+  // A plain OBJ (mesh/PlainObjReader.h) read in one pass instead of OpenMesh's reader
+  // plus the census: the same soup bit for bit (false: the reference path the tests
+  // compare it with).
+  bool plainObjFastPath = true;
+};
+
 // Throws MeshError (FileNotFound, UnknownFormat, Unreadable, Empty).
-PolygonSoup readPolygonSoup(const std::string& path);
+PolygonSoup readPolygonSoup(const std::string& path, const ReadOptions& options = {});
 
 struct LoadOptions {
   ValidationOptions validation;
