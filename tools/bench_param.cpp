@@ -130,6 +130,12 @@ int main(int argc, char** argv) {
                 stage.singularVertices.size());
     std::printf("field stage: geometry %.3f, constraints %.3f, field %.3f, cut %.3f s\n", stage.secondsGeometry,
                 stage.secondsConstraints, stage.secondsField, stage.secondsCut);
+    std::printf("  field: setup %.3f, assembly %.3f, indices %.3f s; %d integers, %d reals\n", stage.field.secondsSetup,
+                stage.field.secondsAssembly, stage.field.secondsIndices, stage.field.integerVariables,
+                stage.field.realVariables);
+    printSolver("field", stage.field.solver);
+    std::printf("  field rounding: %lld Gauss-Seidel updates, %d free integers\n", stage.field.solver.gaussSeidelUpdates,
+                stage.field.solver.freeIntegers);
     if (cancelDistance > 0) {
       PairCancellationOptions cancel;
       cancel.distance = cancelDistance;
