@@ -31,12 +31,15 @@ int usage() {
                "usage: bench_param MESH [--faces N] [--rounds R] [--relaxed-rounds R] [--repeat K] [--features]\n"
                "                        [--keep-integers] [--local | --thesis] [--rounding single|multiple|direct]\n"
                "                        [--rigid] [--list-folds] [--cancel-pairs D] [--separate-in-stiffening | --separate-per-pass]\n"
-               "                        [--cancel-margin M] [--max-separations K] [--rate C] [--separation-refactor] [--regularization R]\n"
+               "                        [--cancel-margin M] [--max-separations K] [--rate C] [--fold-stiffening] [--patience K] [--separation-refactor] [--regularization R]\n"
                "                        [--narrow-supernodes] [--no-cone-repair] [--cone-solves K] [--cone-candidates K]\n"
                "  --no-cone-repair: no repair of cones a full turn short (MiqOptions::repairConeTurning)\n"
                "  --separation-refactor: separation rows by a new elimination and factorisation (not on the kept factor)\n"
                "  --narrow-supernodes: CHOLMOD's default supernode amalgamation (MixedIntegerOptions::wideSupernodes off)\n"
                "  --keep-integers: stiffening rounds keep the integers (one linear solve each)\n"
+               "  --fold-stiffening: rounds raise the weights of folded faces and their neighbours only\n"
+               "                     (StiffeningRule::FoldNeighbourhood)\n"
+               "  --patience K: stop the rounds after K in a row without fewer flips (MiqOptions::stiffeningPatience)\n"
                "  --local: CoMISo's local updates (Gauss-Seidel, PCG, full) instead of the integer block\n"
                "  --thesis: local updates with Bommes' parametrization set (no Gauss-Seidel, CG <= 20)\n"
                "  --rigid: move the mesh rigidly first (the map must not change)\n"
@@ -99,6 +102,8 @@ int main(int argc, char** argv) {
     else if (arg == "--cone-batch" && (value = next())) options.coneTurning.conesPerSolve = std::atoi(value);
     else if (arg == "--cone-candidates" && (value = next())) options.coneTurning.candidatesPerCone = std::atoi(value);
     else if (arg == "--keep-integers") options.stiffeningSolve = StiffeningSolve::KeepIntegers;
+    else if (arg == "--fold-stiffening") options.stiffeningRule = StiffeningRule::FoldNeighbourhood;
+    else if (arg == "--patience" && (value = next())) options.stiffeningPatience = std::atoi(value);
     else if (arg == "--local") options.mixedInteger = MixedIntegerOptions{};  // CoMISo defaults
     else if (arg == "--thesis") {  // Bommes' thesis parametrization set: CG only
       options.mixedInteger = MixedIntegerOptions{};

@@ -344,31 +344,23 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     }
     return energy;
   };
-  // Stiffening (BZK09 section 5, libigl's normalisation): raise the weight of triangles
-  // whose Jacobian is far from the frame's, smoothed by a uniform dual Laplacian. The
-  // increments are snapped to 2^-20 so that round-off in the map does not reach the
-  // weights (the same mesh moved rigidly gets the same weights).
-  auto stiffen = [&]() {
-    std::vector<double> distortion(mesh.n_faces(), 0.0);
+  // Stiffening (BZK09 section 5, param/Stiffening.h): raise the weight of distorted
+  // triangles; `rule` says which and by what.
+  auto stiffen = [&](StiffeningRule rule) {
+    std::vector<double> distortion(mesh.n_faces(), 10.0);
+    std::vector<char> folded(mesh.n_faces(), 0);
     for (auto f : mesh.faces()) {
       const MapElement& el = elements[f.idx()];
-      if (el.area <= 0) {
-        distortion[f.idx()] = 10.0;
-        continue;
-      }
+      if (el.area <= 0) continue;
       Jacobian j = faceJacobian(el, faceUv(el));
       Eigen::JacobiSVD<Eigen::Matrix2d> svd(j.J);
-      const double tau = j.det <= foldTolerance ? -1.0 : 1.0;
-      Eigen::Vector2d sigma = svd.singularValues();
-      const double target = s * el.density;
-      distortion[f.idx()] = std::fabs(tau * sigma[0] / target - 1) + std::fabs(tau * sigma[1] / target - 1);
+      folded[f.idx()] = j.det <= foldTolerance;
+      const Eigen::Vector2d sigma = svd.singularValues();
+      distortion[f.idx()] = stiffeningDistortion(sigma[0], sigma[1], s * el.density, folded[f.idx()]);
     }
-    for (auto f : mesh.faces()) {
-      double laplacian = 0;
-      for (auto g : f.faces()) laplacian += distortion[f.idx()] - distortion[g.idx()];
-      const double increase = std::min(options.stiffeningRate * std::fabs(laplacian), options.stiffeningMax);
-      weight[f.idx()] += snapToGrid(increase, std::ldexp(1.0, -20));
-    }
+    const std::vector<double> increment = stiffeningIncrements(mesh, distortion, folded, rule, options.stiffeningRate,
+                                                               options.stiffeningMax);
+    for (size_t f = 0; f < increment.size(); ++f) weight[f] += increment[f];
   };
   assemble();
   result.seconds.assembly = since(t1);
@@ -454,7 +446,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
         const int flips = countFlips();
         if (round == 0) result.flippedRelaxed = flips;
         if (flips == 0) break;
-        stiffen();
+        stiffen(StiffeningRule::DistortionLaplacian);
         assemble();
         relaxed = check(solver->solveRelaxed(problem.A, problem.b));
         ++result.relaxedStiffeningRoundsUsed;
@@ -520,7 +512,7 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
   // last integral map's integers. Empty when a solve fails.
   auto stiffeningRound = [&]() -> std::optional<MixedIntegerResult> {
     const auto tWeights = Clock::now();
-    stiffen();
+    stiffen(options.stiffeningRule);
     assemble();
     result.seconds.stiffenWeights += since(tWeights);
     const bool reround = options.stiffeningSolve == StiffeningSolve::Reround;
@@ -537,6 +529,11 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     return solved;
   };
 
+  // Rounds that stopped helping (MiqOptions::stiffeningPatience): each costs a solve.
+  auto stopStiffening = [&](int roundsSinceBest) {
+    return options.stiffeningPatience > 0 && roundsSinceBest >= options.stiffeningPatience;
+  };
+
   // Stiffening of the integer map: re-solve with raised weights while triangles fold,
   // keep the round with the fewest.
   auto stiffenIntegerMap = [&]() {
@@ -547,17 +544,20 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     IntegerGridMap bestMap = result.map;
     MixedIntegerResult bestSolver = result.solver;
     int bestFlips = result.flipped;
-    for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
+    int roundsSinceBest = 0;
+    for (int round = 0; round < options.stiffeningRounds && bestFlips > 0 && !stopStiffening(roundsSinceBest); ++round) {
       std::optional<MixedIntegerResult> next = stiffeningRound();
       if (!next) break;
       MixedIntegerResult solved = std::move(*next);
       extract(solved.x);
       const int flips = countFlips();
       result.stiffeningFlips.push_back(flips);
+      ++roundsSinceBest;
       if (flips < bestFlips) {
         bestFlips = flips;
         bestMap = result.map;
         bestSolver = solved;
+        roundsSinceBest = 0;
       }
       result.solver = std::move(solved);
     }
@@ -675,7 +675,8 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
     IntegerGridMap bestMap = result.map;
     MixedIntegerResult bestSolver = result.solver;
     int bestFlips = result.flipped;
-    for (int round = 0; round < options.stiffeningRounds && bestFlips > 0; ++round) {
+    int roundsSinceBest = 0;
+    for (int round = 0; round < options.stiffeningRounds && bestFlips > 0 && !stopStiffening(roundsSinceBest); ++round) {
       std::optional<MixedIntegerResult> next = stiffeningRound();
       if (!next) break;
       MixedIntegerResult solved = std::move(*next);
@@ -687,10 +688,12 @@ MiqResult computeMiqParametrization(const TriMesh& mesh, const SurfaceGeometry& 
       result.stiffeningFlips.push_back(flips);
       // The maps before a boundary separation had a hole or strip collapsed, which the
       // flip count does not see (the foldover repair can fix flips, not a lost hole).
+      ++roundsSinceBest;
       if (flips < bestFlips || result.separatedBoundaryPieces > boundaryPiecesBefore) {
         bestFlips = flips;
         bestMap = result.map;
         bestSolver = result.solver;
+        roundsSinceBest = 0;
       }
     }
     result.map = std::move(bestMap);

@@ -11,6 +11,7 @@
 #include "param/BoundarySeparation.h"
 #include "param/ConeTurningRepair.h"
 #include "param/IntegerGridMap.h"
+#include "param/Stiffening.h"
 #include "solve/MixedIntegerSolver.h"
 
 namespace quadcage {
@@ -95,6 +96,17 @@ struct MiqOptions {
   double stiffeningRate = 1.0;   // c in w += min(c |L|, d)
   double stiffeningMax = 5.0;    // d
   StiffeningSolve stiffeningSolve = StiffeningSolve::Reround;
+  // Where and by how much the rounds after the first integer map raise the weights
+  // (param/Stiffening.h); the relaxed rounds keep the Laplacian rule (its global raise
+  // shapes the metric the first rounding works in: FoldNeighbourhood there gave armadillo
+  // 309 instead of 267 flips in the first integer map, beetle 201 instead of 109).
+  // FoldNeighbourhood, all meshes @2000: flips after the repair 126 -> 112 in total
+  // (armadillo 28 -> 11, bunny 24 -> 18) but camelhead 0 -> 1, beetle 71 -> 79: not
+  // the default.
+  StiffeningRule stiffeningRule = StiffeningRule::DistortionLaplacian;
+  // Stop the rounds after this many in a row without fewer flips than the best so far
+  // (0: all stiffeningRounds).
+  int stiffeningPatience = 0;
   // After the stiffening, while flips remain: cones the kept map turns around a full turn
   // short pinned to nearby grid points and the map solved again (param/ConeTurningRepair.h).
   // Whole-mesh maps, InStiffening only (under PerPass a kept trial cost beetle @2000 its
