@@ -107,8 +107,10 @@ TEST(MiqMap, FoldNeighbourhoodStiffeningRoundsDoNotFoldMore) {
 // after `patience` rounds in a row without fewer flips than the best before them; the
 // kept map is the best of them.
 TEST(MiqMap, StiffeningPatienceStopsWhenRoundsStopHelping) {
-  const MiqResult full = camelheadMap(MiqOptions{});
-  ASSERT_EQ(full.stiffeningFlips.size(), size_t(MiqOptions{}.stiffeningRounds));
+  MiqOptions allRounds;
+  allRounds.stiffeningPatience = 0;
+  const MiqResult full = camelheadMap(allRounds);
+  ASSERT_EQ(full.stiffeningFlips.size(), size_t(allRounds.stiffeningRounds));
   for (int patience : {1, 2}) {
     SCOPED_TRACE("patience " + std::to_string(patience));
     MiqOptions options;

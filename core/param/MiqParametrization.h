@@ -105,7 +105,11 @@ struct MiqOptions {
   // the default.
   StiffeningRule stiffeningRule = StiffeningRule::DistortionLaplacian;
   // Stop the rounds after this many in a row without fewer flips than the best so far
-  // (0: all stiffeningRounds).
+  // (0: all stiffeningRounds). 2, all meshes @2000: armadillo stops after 138 164 401
+  // (2 of 5 re-roundings saved) and, the cone turning repair then working at that
+  // round's weights, 28 -> 14 flips after the repair; the other meshes equal (igea 33).
+  // But the adaptive kitten @500 (Remesh.AdaptiveKittenAt500QuadsIsCleanAndCloser)
+  // loses the later round it kept and is no closer than the uniform one: off.
   int stiffeningPatience = 0;
   // After the stiffening, while flips remain: cones the kept map turns around a full turn
   // short pinned to nearby grid points and the map solved again (param/ConeTurningRepair.h).
