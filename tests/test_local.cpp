@@ -623,3 +623,51 @@ TEST(LocalRemesh, SeparationsOnTheKeptFactorGiveTheReEliminatedMap) {
   std::cout << "[ separations ] " << rowSets << " row sets on the kept factor over " << operations << " operations\n";
   EXPECT_GT(rowSets, 0);
 }
+
+TEST(LocalRemesh, ScopedFoldRepairGivesTheWholeMeshRepairBitForBit) {
+  // Operations whose map folds (no stiffening, directions turned by 0.9), so that the
+  // fold repair runs: its scans over the region only (LocalParamOptions::scopedRepair)
+  // against the whole-mesh scans.
+  struct Case {
+    const char* file;
+    int targetFaces, centre, faces;
+  };
+  int repaired = 0, succeeded = 0;
+  for (const Case& c : {Case{"spot.obj", 800, 2110, 2000}, Case{"fertility.obj", 800, 5880, 4000},
+                        Case{"kitten.obj", 800, 300, 1500}}) {
+    Fixture s = setupSample(c.file, c.targetFaces);
+    std::vector<int> faces = {c.centre};
+    while (static_cast<int>(faces.size()) < c.faces) faces = growFaces(s.mesh, faces, 1);
+    LocalRemeshResult results[2];
+    LocalState states[2] = {s.state, s.state};
+    for (int scoped = 0; scoped < 2; ++scoped) {
+      LocalRemeshOptions options = remeshOptions(s, faces);
+      options.directions = turnedDirections(s.mesh, s.state, c.centre, 2, 0.9);
+      options.param.miq.stiffeningRounds = 0;
+      options.param.miq.relaxedStiffeningRounds = 0;
+      options.maxGrowRounds = 0;
+      options.param.scopedRepair = scoped == 1;
+      results[scoped] = localRemesh(s.mesh, s.stage.geometry, states[scoped], options);
+    }
+    const std::string what = std::string(c.file) + " centre " + std::to_string(c.centre);
+    const LocalRemeshResult &a = results[0], &b = results[1];
+    std::cout << "[ scoped repair ] " << what << ": " << a.param.repair.flippedBefore << " -> "
+              << a.param.repair.flippedAfter << " flipped, repair " << a.param.secondsRepair << " -> "
+              << b.param.secondsRepair << " s\n";
+    if (a.param.repair.flippedBefore > 0) ++repaired;
+    EXPECT_EQ(a.success, b.success) << what;
+    EXPECT_EQ(a.message, b.message) << what;
+    EXPECT_EQ(a.param.repair.flippedBefore, b.param.repair.flippedBefore) << what;
+    EXPECT_EQ(a.param.repair.flippedAfter, b.param.repair.flippedAfter) << what;
+    EXPECT_EQ(a.param.repair.movedVertices, b.param.repair.movedVertices) << what;
+    EXPECT_EQ(a.param.flipped, b.param.flipped) << what;
+    EXPECT_EQ(a.validation.flippedFaces, b.validation.flippedFaces) << what;
+    EXPECT_EQ(a.validation.seamlessResidual, b.validation.seamlessResidual) << what;
+    EXPECT_EQ(a.validation.integerResidual, b.validation.integerResidual) << what;
+    // The results' maps were moved into the states (on success).
+    EXPECT_TRUE(states[0].map.cornerUv == states[1].map.cornerUv) << what;
+    if (a.success) ++succeeded;
+  }
+  EXPECT_GT(repaired, 0);
+  std::cout << "[ scoped repair ] " << succeeded << " of 3 operations succeeded\n";
+}

@@ -21,6 +21,7 @@
 // --stitch-margin U: the stitched extraction's patch margin (StitchOptions::marginGridUnits).
 // --kept-separations: separation rows on the kept solver's factor
 // (LocalParamOptions::separationsOnKeptFactor).
+// --whole-repair: the fold repair scans the whole mesh (LocalParamOptions::scopedRepair off).
 // --stitch-rings: the patch reaches the margin by rings from the mean uv edge length
 // (PatchReach::MeanEdgeRings) instead of by uv distance.
 #include <algorithm>
@@ -110,7 +111,7 @@ int usage() {
                "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n"
                "                   [--complex | --warm] [--grow R] [--centre F] [--supernodal] [--no-absorb]\n"
                "                   [--fold-reach U] [--fold-margin U] [--stitch-margin U] [--stitch-rings]\n"
-               "                   [--kept-separations]\n"
+               "                   [--kept-separations] [--whole-repair]\n"
                "  --complex: the local field by the Dirichlet complex solve (Knoppel et al.), --warm: MIQ warm-started\n");
   return 2;
 }
@@ -132,6 +133,7 @@ int main(int argc, char** argv) {
   double stitchMargin = StitchOptions{}.marginGridUnits;
   PatchReach stitchReach = StitchOptions{}.reach;
   bool keptSeparations = LocalParamOptions{}.separationsOnKeptFactor;
+  bool scopedRepair = LocalParamOptions{}.scopedRepair;
   std::vector<int> sizes = {2800, 5500, 11000, 22000};
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
@@ -154,6 +156,7 @@ int main(int argc, char** argv) {
     else if (arg == "--stitch-margin" && (value = next())) stitchMargin = std::atof(value);
     else if (arg == "--stitch-rings") stitchReach = PatchReach::MeanEdgeRings;
     else if (arg == "--kept-separations") keptSeparations = true;
+    else if (arg == "--whole-repair") scopedRepair = false;
     else if (arg == "--regions" && (value = next())) {
       sizes.clear();
       std::stringstream list(value);
@@ -240,6 +243,7 @@ int main(int argc, char** argv) {
         options.stitch.marginGridUnits = stitchMargin;
         options.stitch.reach = stitchReach;
         options.param.separationsOnKeptFactor = keptSeparations;
+        options.param.scopedRepair = scopedRepair;
         if (complexField) options.field.field.solver = FieldSolverKind::Complex;
         options.field.field.warmStart = warmStart;
         if (supernodal) options.field.simplicialFactor = options.param.simplicialFactor = false;
@@ -334,9 +338,9 @@ int main(int argc, char** argv) {
         for (size_t k = 0; k < result.attempts.size(); ++k) {
           const LocalRemeshTimings& a = result.attempts[k];
           std::printf("  attempt %zu map solves: %d solvers built, %d calls, %d factorisations (%d fixings on the relaxed "
-                      "factor); s: param %.4f, factorisations %.4f, elimination+reduction+analysis %.4f\n",
+                      "factor); s: param %.4f, factorisations %.4f, elimination+reduction+analysis %.4f, repair %.4f\n",
                       k + 1, a.mapSolversBuilt, a.mapSolverCalls, a.mapFactorisations, a.mapFixedOnRelaxedFactor, a.param,
-                      a.mapSecondsFactorisation, a.mapSecondsSetup);
+                      a.mapSecondsFactorisation, a.mapSecondsSetup, a.mapSecondsRepair);
         }
         for (size_t k = 0; k < result.failures.size(); ++k)
           std::printf("  attempt %zu failed: %s\n", k + 1, result.failures[k].c_str());

@@ -601,6 +601,10 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
       if (!movable[v] || singular[v]) fixedVertices.push_back(v);
     FoldoverRepairOptions repair = options.repair;
     if (repair.alignedEdges.empty()) repair.alignedEdges = options.miq.featureEdges;
+    // The repair's scans visit the region only (the faces outside keep their corners).
+    if (options.scopedRepair)
+      for (int v : region.vertices)
+        if (movable[v]) repair.movableVertices.push_back(v);
     result.repair = repairFoldovers(mesh, result.map, fixedVertices, repair);
     for (int h : region.innerHalfedges) instanceUv[instanceOf(h)] = result.map.cornerUv[h];
     result.flipped = countFlips();

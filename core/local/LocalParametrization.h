@@ -44,6 +44,10 @@ struct LocalParamOptions {
   // 5e-11, 7e-14; bench_local's decision hashes unchanged at 5.8k/11.5k/22.8k), not bit
   // for bit, so it is off by default: the local results stay bit for bit as before.
   bool separationsOnKeptFactor = false;
+  // The fold repair's scans for flipped faces and movable vertices restricted to the
+  // region (FoldoverRepairOptions::movableVertices): the same map bit for bit, O(region)
+  // instead of O(mesh) per sweep (false: the whole-mesh scans, the reference path).
+  bool scopedRepair = true;
 };
 
 struct LocalParamResult {

@@ -153,6 +153,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       t.mapFixedOnRelaxedFactor = result.param.fixedOnRelaxedFactor;
       t.mapSecondsFactorisation = result.param.secondsSolverFactorisation;
       t.mapSecondsSetup = result.param.secondsSolverSetup;
+      t.mapSecondsRepair = result.param.secondsRepair;
       next.combed = std::move(result.param.combed);
       next.map = std::move(result.param.map);
       t.param = since(t3);

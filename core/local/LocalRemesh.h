@@ -92,6 +92,7 @@ struct LocalRemeshTimings {
   // result.param is the last attempt's only.
   int mapSolversBuilt = 0, mapSolverCalls = 0, mapFactorisations = 0, mapFixedOnRelaxedFactor = 0;
   double mapSecondsFactorisation = 0, mapSecondsSetup = 0;
+  double mapSecondsRepair = 0;  // the fold repair of the attempt's map
 };
 
 struct LocalRemeshResult {

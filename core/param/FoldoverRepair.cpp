@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "mesh/FaceRings.h"
+#include "param/FoldScope.h"
 #include "param/VertexFan.h"
 
 namespace quadcage {
@@ -93,12 +94,8 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
                                      const FoldoverRepairOptions& options) {
   auto t0 = std::chrono::steady_clock::now();
   FoldoverRepairResult result;
-  auto flippedFaces = [&]() {
-    std::vector<int> faces;
-    for (auto f : mesh.faces())
-      if (faceHasArea(mesh, f) && !(cornerSignedArea(map, f) > 0)) faces.push_back(f.idx());
-    return faces;
-  };
+  const FoldScope scope = makeFoldScope(mesh, map, options.movableVertices);
+  auto flippedFaces = [&]() { return foldedFaces(mesh, map, scope); };
   std::vector<int> flipped = flippedFaces();
   result.flippedBefore = result.flippedAfter = static_cast<int>(flipped.size());
   if (flipped.empty()) return result;
@@ -106,6 +103,7 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
     MapUntangleOptions untangler = options.untangler;
     untangler.alignedEdges = options.alignedEdges;
     untangler.vertexIndex4 = options.vertexIndex4;
+    untangler.movableVertices = options.movableVertices;
     result.untangle = untangleMap(mesh, map, fixedVertices, untangler);
     flipped = flippedFaces();
     result.flippedAfter = static_cast<int>(flipped.size());
@@ -115,12 +113,36 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
     }
   }
 
-  std::vector<char> pinned(mesh.n_vertices(), 0);
+  // Outside a scope every vertex is pinned (as if listed in fixedVertices).
+  std::vector<char> pinned(mesh.n_vertices(), scope.whole ? 0 : 1);
+  for (int v : scope.vertices) pinned[size_t(v)] = 0;
   for (int v : fixedVertices)
     if (v >= 0 && v < static_cast<int>(mesh.n_vertices())) pinned[v] = 1;
   std::vector<char> moved(mesh.n_vertices(), 0);
-  // Smoothing can also fold a region whose rim is far from convex: keep the best map.
-  std::vector<Uv> best = map.cornerUv;
+  const std::vector<int> candidates = scopeVertices(mesh, scope);
+  // Smoothing can also fold a region whose rim is far from convex: keep the best map
+  // (the corners of the scope's faces, the only ones that move).
+  std::vector<int> scopeCorners;
+  for (int f : scope.faces)
+    for (auto h : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges())
+      scopeCorners.push_back(h.idx());
+  std::vector<Uv> best;
+  auto keepBest = [&]() {
+    if (scope.whole) {
+      best = map.cornerUv;
+      return;
+    }
+    best.resize(scopeCorners.size());
+    for (size_t k = 0; k < scopeCorners.size(); ++k) best[k] = map.cornerUv[size_t(scopeCorners[k])];
+  };
+  auto restoreBest = [&]() {
+    if (scope.whole) {
+      map.cornerUv = best;
+      return;
+    }
+    for (size_t k = 0; k < scopeCorners.size(); ++k) map.cornerUv[size_t(scopeCorners[k])] = best[k];
+  };
+  keepBest();
   size_t bestFlipped = flipped.size();
 
   for (int round = 0; round < options.growthRounds && !flipped.empty(); ++round) {
@@ -128,7 +150,8 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
     // Region: the flipped faces grown by round + 2 rings of faces.
     const std::vector<char> inRegion = facesWithinVertexRings(mesh, flipped, round + 2);
     std::vector<MovableVertex> free;
-    for (auto v : mesh.vertices()) {
+    for (int vi : candidates) {
+      auto v = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(vi)), mesh);
       if (pinned[v.idx()]) continue;
       bool inside = true;
       for (auto f : v.faces()) inside = inside && inRegion[f.idx()];
@@ -166,10 +189,10 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
     flipped = flippedFaces();
     if (flipped.size() < bestFlipped) {
       bestFlipped = flipped.size();
-      best = map.cornerUv;
+      keepBest();
     }
   }
-  if (flipped.size() > bestFlipped) map.cornerUv = best;
+  if (flipped.size() > bestFlipped) restoreBest();
 
   // Then kernel moves: a vertex of a flipped face (or a neighbour of one, whose move can
   // open that vertex's kernel) goes to a point of its link's kernel, near the average of
@@ -184,7 +207,8 @@ FoldoverRepairResult repairFoldovers(const TriMesh& mesh, IntegerGridMap& map, c
         candidate[v.idx()] = 1;
         for (auto w : v.vertices()) candidate[w.idx()] = 1;
       }
-    for (auto v : mesh.vertices()) {
+    for (int vi : candidates) {
+      auto v = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(vi)), mesh);
       if (!candidate[v.idx()] || pinned[v.idx()]) continue;
       MovableVertex fv;
       if (!makeMovableVertex(mesh, map, v, options.alignedEdges, fv)) continue;

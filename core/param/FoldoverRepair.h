@@ -26,6 +26,11 @@ struct FoldoverRepairOptions {
   std::vector<char> alignedEdges;
   // Per vertex: 4 x the field's index, for the untangler (empty: unknown).
   std::vector<int> vertexIndex4;
+  // The only vertices that may move (any order; empty: every vertex). With them the
+  // scans for flipped faces and movable vertices visit these vertices' faces only
+  // (param/FoldScope.h; O(region) for a local map): the same result, bit for bit, as
+  // listing every other vertex in fixedVertices.
+  std::vector<int> movableVertices;
 };
 
 struct FoldoverRepairResult {

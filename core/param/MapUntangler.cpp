@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "mesh/FaceRings.h"
+#include "param/FoldScope.h"
 #include "param/UntangleEnergy.h"
 #include "param/UntangleProblem.h"
 #include "param/VertexFan.h"
@@ -16,13 +17,7 @@ namespace quadcage {
 namespace {
 
 bool folded(const TriMesh& mesh, const IntegerGridMap& map, OpenMesh::SmartFaceHandle f) {
-  return faceHasArea(mesh, f) && !(cornerSignedArea(map, f) > 0);
-}
-
-int countFolded(const TriMesh& mesh, const IntegerGridMap& map) {
-  int count = 0;
-  for (auto f : mesh.faces()) count += folded(mesh, map, f);
-  return count;
+  return foldedFace(mesh, map, f);
 }
 
 struct SolveCounts {
@@ -136,8 +131,12 @@ MapUntangleResult untangleMap(const TriMesh& mesh, IntegerGridMap& map, const st
                               const MapUntangleOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   MapUntangleResult result;
-  result.flippedBefore = result.flippedAfter = countFolded(mesh, map);
-  std::vector<char> pinned(mesh.n_vertices(), 0);
+  const FoldScope scope = makeFoldScope(mesh, map, options.movableVertices);
+  const std::vector<int> candidates = scopeVertices(mesh, scope);
+  result.flippedBefore = result.flippedAfter = countFoldedFaces(mesh, map, scope);
+  // Outside a scope every vertex is pinned (as if listed in fixedVertices).
+  std::vector<char> pinned(mesh.n_vertices(), scope.whole ? 0 : 1);
+  for (int v : scope.vertices) pinned[size_t(v)] = 0;
   for (int v : fixedVertices)
     if (v >= 0 && v < static_cast<int>(mesh.n_vertices())) pinned[v] = 1;
 
@@ -145,12 +144,10 @@ MapUntangleResult untangleMap(const TriMesh& mesh, IntegerGridMap& map, const st
   for (int round = 0; round < options.growthRounds && result.flippedAfter > 0; ++round, rings *= 2) {
     ++result.rounds;
     // Region: the folded faces grown by `rings` vertex rings.
-    std::vector<int> foldedFaces;
-    for (auto f : mesh.faces())
-      if (folded(mesh, map, f)) foldedFaces.push_back(f.idx());
-    const std::vector<char> inRegion = facesWithinVertexRings(mesh, foldedFaces, rings);
+    const std::vector<char> inRegion = facesWithinVertexRings(mesh, foldedFaces(mesh, map, scope), rings);
     std::vector<MovableVertex> movable;
-    for (auto v : mesh.vertices()) {
+    for (int vi : candidates) {
+      auto v = OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(vi)), mesh);
       if (pinned[v.idx()]) continue;
       bool inside = true;
       for (auto f : v.faces()) inside = inside && inRegion[f.idx()];
@@ -202,7 +199,7 @@ MapUntangleResult untangleMap(const TriMesh& mesh, IntegerGridMap& map, const st
       if (!keepsTurning || problem.foldedTriangles(map) >= folds)
         UntangleProblem::restore(map, before);  // no better: exactly as it was
     }
-    result.flippedAfter = countFolded(mesh, map);
+    result.flippedAfter = countFoldedFaces(mesh, map, scope);
     if (result.flippedAfter >= flippedBefore) break;  // growing will not help either
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

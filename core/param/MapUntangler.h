@@ -26,6 +26,8 @@ struct MapUntangleOptions {
   // Per vertex: 4 x the field's index (empty: unknown). A fixed interior vertex left
   // unfolded must turn by (4 - index4) quarter turns, as its cone in the cage has.
   std::vector<int> vertexIndex4;
+  // The only vertices that may move (empty: every vertex), as FoldoverRepairOptions'.
+  std::vector<int> movableVertices;
 };
 
 struct MapUntangleResult {
