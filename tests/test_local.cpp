@@ -15,6 +15,7 @@
 #include "TestMeshes.h"
 #include "TestPaths.h"
 #include "local/LocalRemesh.h"
+#include "local/LocalResiduals.h"
 #include "local/SlottedMatrix.h"
 #include "mesh/MeshIO.h"
 #include "quality/MapQuality.h"
@@ -655,6 +656,9 @@ TEST(LocalRemesh, ScopedFoldRepairGivesTheWholeMeshRepairBitForBit) {
               << a.param.repair.flippedAfter << " flipped, repair " << a.param.secondsRepair << " -> "
               << b.param.secondsRepair << " s\n";
     if (a.param.repair.flippedBefore > 0) ++repaired;
+    // On the grid at every singular vertex: the repair is not skipped.
+    EXPECT_FALSE(a.param.repairSkipped) << what;
+    EXPECT_FALSE(b.param.repairSkipped) << what;
     EXPECT_EQ(a.success, b.success) << what;
     EXPECT_EQ(a.message, b.message) << what;
     EXPECT_EQ(a.param.repair.flippedBefore, b.param.repair.flippedBefore) << what;
@@ -670,4 +674,90 @@ TEST(LocalRemesh, ScopedFoldRepairGivesTheWholeMeshRepairBitForBit) {
   }
   EXPECT_GT(repaired, 0);
   std::cout << "[ scoped repair ] " << succeeded << " of 3 operations succeeded\n";
+}
+
+TEST(LocalRemesh, SeparatingBeforeTheStiffeningKeepsTheOutcome) {
+  // Operations whose first integer map folds (bench_local --turn 0.9 centres, as the
+  // separation test, and more centres): the first map's collapsed pairs separated before
+  // its stiffening (LocalParamOptions::separateBeforeStiffening) against after it. Where
+  // the first map's pairs are the stiffened map's the map is the same bit for bit (spot
+  // 2110, fertility 1200); elsewhere the operation still succeeds, but not necessarily
+  // on the same attempt (fertility 5880: another grow round, so other singularities):
+  // why the option is off by default.
+  struct Case {
+    const char* file;
+    int targetFaces, centre, faces;
+  };
+  int identical = 0, identicalDeferred = 0, deferredCases = 0, operations = 0, factorisations[2] = {0, 0};
+  std::vector<Case> cases = {Case{"spot.obj", 800, 2110, 2000}, Case{"fertility.obj", 800, 5880, 4000},
+                             Case{"kitten.obj", 800, 300, 1500}, Case{"spot.obj", 800, 700, 2500},
+                             Case{"fertility.obj", 800, 1200, 3000}};
+  for (const Case& c : cases) {
+    Fixture s = setupSample(c.file, c.targetFaces);
+    std::vector<int> faces = {c.centre};
+    while (static_cast<int>(faces.size()) < c.faces) faces = growFaces(s.mesh, faces, 1);
+    LocalRemeshResult results[2];
+    LocalState states[2] = {s.state, s.state};
+    for (int first = 0; first < 2; ++first) {
+      LocalRemeshOptions options = remeshOptions(s, faces);
+      options.directions = turnedDirections(s.mesh, s.state, c.centre, 2, 0.9);
+      options.param.separateBeforeStiffening = first == 1;
+      results[first] = localRemesh(s.mesh, s.stage.geometry, states[first], options);
+      for (const LocalRemeshTimings& t : results[first].attempts) factorisations[first] += t.mapFactorisations;
+    }
+    ++operations;
+    const std::string what = std::string(c.file) + " centre " + std::to_string(c.centre);
+    const LocalRemeshResult &a = results[0], &b = results[1];
+    if (a.param.flippedBeforeStiffening > 0) ++deferredCases;
+    const bool same = a.success && b.success ? states[0].map.cornerUv == states[1].map.cornerUv
+                                             : a.message == b.message;
+    if (same) ++identical;
+    std::cout << "[ separate first ] " << what << ": " << (a.success ? "success" : "rolled back") << ", "
+              << a.param.flippedBeforeStiffening << " flipped before stiffening, pairs "
+              << a.param.separatedSingularPairs << " -> " << b.param.separatedSingularPairs << ", stiffening rounds "
+              << a.param.stiffeningRoundsUsed << " -> " << b.param.stiffeningRoundsUsed << (same ? ", same map" : ", other map")
+              << "\n";
+    EXPECT_EQ(a.success, b.success) << what;
+    EXPECT_EQ(a.validation.flippedInner, b.validation.flippedInner) << what;
+    if (a.grown == b.grown) {
+      EXPECT_EQ(a.innerFaces, b.innerFaces) << what;
+      EXPECT_EQ(a.field.solve.field.periodJump, b.field.solve.field.periodJump) << what;
+      EXPECT_EQ(states[0].singularVertices, states[1].singularVertices) << what;
+    }
+    if (a.param.flippedBeforeStiffening > 0 && same) ++identicalDeferred;
+    if (b.success) {
+      EXPECT_LE(b.validation.seamlessResidual, 1e-9) << what;
+      EXPECT_LE(b.validation.integerResidual, 1e-9) << what;
+      expectValidState(s, states[1], what, &b.innerFaces);
+      expectOutsideUnchanged(s.mesh, s.state, states[1], b.innerFaces);
+    }
+  }
+  std::cout << "[ separate first ] " << identical << " of " << operations << " the same, " << deferredCases
+            << " with a folding first map; map factorisations " << factorisations[0] << " -> " << factorisations[1]
+            << "\n";
+  EXPECT_GE(deferredCases, 3);
+  EXPECT_GE(identicalDeferred, 2);
+  EXPECT_LT(factorisations[1], factorisations[0]);
+}
+
+TEST(LocalResiduals, SingularGridResidualReadsInnerCornersOfRegionSingularities) {
+  Fixture s = setupSample("spot.obj", 800);
+  ASSERT_FALSE(s.state.singularVertices.empty());
+  const int v = s.state.singularVertices.front();
+  auto vh = OpenMesh::make_smart(s.mesh.vertex_handle(static_cast<unsigned>(v)), s.mesh);
+  std::vector<int> faces;
+  for (auto f : vh.faces()) faces.push_back(f.idx());
+  faces = growFaces(s.mesh, faces, 2);
+  const Region region = makeRegion(s.mesh, faces);
+  IntegerGridMap map = s.state.map;
+  EXPECT_LE(singularGridResidual(s.mesh, region, map, s.state.singularVertices), 1e-9);
+  // One inner corner of the singularity moved off the grid by 0.25 (max norm).
+  auto h = *vh.incoming_halfedges().begin();
+  while (h.is_boundary()) h = h.next().opp();
+  map.cornerUv[h.idx()][1] += 0.25;
+  EXPECT_NEAR(singularGridResidual(s.mesh, region, map, s.state.singularVertices), 0.25, 1e-9);
+  // Not a singular vertex of the list, or not in the region: not read.
+  EXPECT_LE(singularGridResidual(s.mesh, region, map, {}), 0.0);
+  const Region elsewhere = makeRegion(s.mesh, {faces.back() == 0 ? 1 : 0});
+  if (!elsewhere.isRegionVertex[v]) EXPECT_LE(singularGridResidual(s.mesh, elsewhere, map, s.state.singularVertices), 1e-9);
 }

@@ -22,6 +22,8 @@
 // --kept-separations: separation rows on the kept solver's factor
 // (LocalParamOptions::separationsOnKeptFactor).
 // --whole-repair: the fold repair scans the whole mesh (LocalParamOptions::scopedRepair off).
+// --separate-first: a folding first map's pairs separated before its stiffening
+// (LocalParamOptions::separateBeforeStiffening).
 // --stitch-rings: the patch reaches the margin by rings from the mean uv edge length
 // (PatchReach::MeanEdgeRings) instead of by uv distance.
 #include <algorithm>
@@ -111,7 +113,7 @@ int usage() {
                "usage: bench_local MESH [--faces N] [--regions A,B,...] [--repeat K] [--turn ANGLE] [--no-extract]\n"
                "                   [--complex | --warm] [--grow R] [--centre F] [--supernodal] [--no-absorb]\n"
                "                   [--fold-reach U] [--fold-margin U] [--stitch-margin U] [--stitch-rings]\n"
-               "                   [--kept-separations] [--whole-repair]\n"
+               "                   [--kept-separations] [--whole-repair] [--separate-first]\n"
                "  --complex: the local field by the Dirichlet complex solve (Knoppel et al.), --warm: MIQ warm-started\n");
   return 2;
 }
@@ -134,6 +136,7 @@ int main(int argc, char** argv) {
   PatchReach stitchReach = StitchOptions{}.reach;
   bool keptSeparations = LocalParamOptions{}.separationsOnKeptFactor;
   bool scopedRepair = LocalParamOptions{}.scopedRepair;
+  bool separateFirst = LocalParamOptions{}.separateBeforeStiffening;
   std::vector<int> sizes = {2800, 5500, 11000, 22000};
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
@@ -157,6 +160,7 @@ int main(int argc, char** argv) {
     else if (arg == "--stitch-rings") stitchReach = PatchReach::MeanEdgeRings;
     else if (arg == "--kept-separations") keptSeparations = true;
     else if (arg == "--whole-repair") scopedRepair = false;
+    else if (arg == "--separate-first") separateFirst = true;
     else if (arg == "--regions" && (value = next())) {
       sizes.clear();
       std::stringstream list(value);
@@ -244,6 +248,7 @@ int main(int argc, char** argv) {
         options.stitch.reach = stitchReach;
         options.param.separationsOnKeptFactor = keptSeparations;
         options.param.scopedRepair = scopedRepair;
+        options.param.separateBeforeStiffening = separateFirst;
         if (complexField) options.field.field.solver = FieldSolverKind::Complex;
         options.field.field.warmStart = warmStart;
         if (supernodal) options.field.simplicialFactor = options.param.simplicialFactor = false;

@@ -10,6 +10,7 @@
 #include <queue>
 #include <stdexcept>
 
+#include "local/LocalResiduals.h"
 #include "local/SlottedMatrix.h"
 #include "mesh/UnionFind.h"
 #include "param/MapElement.h"
@@ -451,12 +452,21 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
     // Kept across the separation passes when they solve on its factor (below); otherwise
     // each integer map builds its own.
     std::unique_ptr<MixedIntegerSolver> keptSolver;
-    auto integerMap = [&](bool relaxedRounds, int* flipsOut) {
+    // One integer map and its stiffening: the map solved last, the round with the fewest
+    // flips and its flip count.
+    struct StiffenedMap {
+      MixedIntegerResult solved, best;
+      int bestFlips = 0;
+    };
+    auto solverForMap = [&]() -> MixedIntegerSolver& {
       if (!keptSolver) {
         keptSolver = std::make_unique<MixedIntegerSolver>(n, constraints, integers, solverOptions);
         ++result.solversBuilt;
       }
-      MixedIntegerSolver& solver = *keptSolver;
+      return *keptSolver;
+    };
+    auto firstIntegerMap = [&](bool relaxedRounds) {
+      MixedIntegerSolver& solver = solverForMap();
       if (relaxedRounds && options.miq.relaxedStiffeningRounds > 0) {
         MixedIntegerResult relaxed = check(solver.solveRelaxed(A, b));
         for (int round = 0; round < options.miq.relaxedStiffeningRounds; ++round) {
@@ -475,35 +485,59 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
         solved = check(solver.solve(A, b));
       }
       extract(solved.x);
-      int bestFlips = countFlips();
-      if (firstMap) result.flippedBeforeStiffening = bestFlips;
+      StiffenedMap m;
+      m.bestFlips = countFlips();
+      if (firstMap) result.flippedBeforeStiffening = m.bestFlips;
       firstMap = false;
-      MixedIntegerResult best = solved;
-      for (int round = 0; round < options.miq.stiffeningRounds && bestFlips > 0; ++round) {
+      m.best = solved;
+      m.solved = std::move(solved);
+      return m;
+    };
+    auto stiffenMap = [&](StiffenedMap& m) {
+      MixedIntegerSolver& solver = solverForMap();
+      for (int round = 0; round < options.miq.stiffeningRounds && m.bestFlips > 0; ++round) {
         stiffen();
         assemble();
         MixedIntegerResult next = options.miq.stiffeningSolve == StiffeningSolve::Reround
                                       ? tally(solver.solve(A, b))
-                                      : fixedSolve(solver, solved.x);
+                                      : fixedSolve(solver, m.solved.x);
         if (!next.success) break;
         ++result.stiffeningRoundsUsed;
         if (!integral(next)) {
-          next = fixedSolve(solver, solved.x);
+          next = fixedSolve(solver, m.solved.x);
           if (!next.success) break;
         }
         extract(next.x);
         const int flips = countFlips();
-        if (flips < bestFlips) {
-          bestFlips = flips;
-          best = next;
+        if (flips < m.bestFlips) {
+          m.bestFlips = flips;
+          m.best = next;
         }
-        solved = std::move(next);
+        m.solved = std::move(next);
       }
-      *flipsOut = bestFlips;
-      return best;
     };
-    int flips = 0;
-    result.solver = integerMap(true, &flips);
+    auto integerMap = [&](bool relaxedRounds, int* flipsOut) {
+      StiffenedMap m = firstIntegerMap(relaxedRounds);
+      stiffenMap(m);
+      *flipsOut = m.bestFlips;
+      return m.best;
+    };
+    // With separateBeforeStiffening the first map's stiffening waits until its collapsed
+    // pairs are known: none, or a separated pass refused, and it runs as it would have.
+    StiffenedMap first = firstIntegerMap(true);
+    bool deferred = options.separateBeforeStiffening && first.bestFlips > 0;
+    if (!deferred) stiffenMap(first);
+    int flips = first.bestFlips;
+    result.solver = first.best;
+    // The deferred stiffening, on the constraints and weights it would have had (the
+    // solver anew: the separation pass may have replaced or extended it).
+    auto stiffenDeferred = [&](bool freshSolver) {
+      deferred = false;
+      if (freshSolver) keptSolver.reset();
+      stiffenMap(first);
+      flips = first.bestFlips;
+      result.solver = first.best;
+    };
 
     // A map that still folds may have put nearby singular vertices onto one grid point
     // (several cones close together, e.g. the +1 a hard loop's interior needs): as the
@@ -530,7 +564,9 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
       else row.constant += coef * fixedValue(i)[c];
     };
     const int maxSeparationPasses = 3;
+    UnionFind groupsBeforeDeferred(0);
     for (int pass = 0; pass < maxSeparationPasses && flips > 0; ++pass) {
+      if (deferred) groupsBeforeDeferred = separatedGroup;
       extract(result.solver.x);
       IntegerGridMap probe = currentMap;
       for (int h : region.innerHalfedges) probe.cornerUv[h] = instanceUv[instanceOf(h)];
@@ -551,7 +587,14 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
           constraints.push_back(std::move(row));
         }
       }
-      if (constraints.size() == previousConstraints) break;
+      if (constraints.size() == previousConstraints) {
+        if (!deferred) break;
+        // No collapsed pairs in the unstiffened map: stiffen it, then look again.
+        separatedGroup = groupsBeforeDeferred;
+        stiffenDeferred(false);
+        --pass;
+        continue;
+      }
       // The rows on the factor of the system without them (MixedIntegerSolver::
       // appendConstraints: no new elimination, reduction map and analysis), or a new
       // solver with all rows: the same map up to round-off (as the global map's option).
@@ -572,8 +615,14 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
         weight = previousWeight;
         assemble();
         ++result.refusedSeparations;
-        break;
+        if (!deferred) break;
+        // The unstiffened map's pairs refused: its stiffening as without the option.
+        separatedGroup = groupsBeforeDeferred;
+        stiffenDeferred(true);
+        --pass;
+        continue;
       }
+      deferred = false;
       result.separatedSingularPairs += static_cast<int>(constraints.size() - previousConstraints) / 2;
       result.solver = std::move(separated);
       flips = separatedFlips;
@@ -589,7 +638,11 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
   result.map = currentMap;
   for (int h : region.innerHalfedges) result.map.cornerUv[h] = instanceUv[instanceOf(h)];
 
-  if (result.flipped > 0 && options.repairFolds) {
+  // Singular vertices off the grid stay off it through the repair (it fixes them).
+  result.repairSkipped = result.flipped > 0 && options.repairFolds && options.repairIntegerTolerance > 0 &&
+                         !(singularGridResidual(mesh, region, result.map, singularVertices) <=
+                           options.repairIntegerTolerance);
+  if (result.flipped > 0 && options.repairFolds && !result.repairSkipped) {
     auto t3 = Clock::now();
     // Only vertices strictly inside the region may move (all their corners are inner).
     std::vector<char> movable(mesh.n_vertices(), 0);

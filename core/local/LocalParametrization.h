@@ -48,6 +48,19 @@ struct LocalParamOptions {
   // region (FoldoverRepairOptions::movableVertices): the same map bit for bit, O(region)
   // instead of O(mesh) per sweep (false: the whole-mesh scans, the reference path).
   bool scopedRepair = true;
+  // A first integer map that folds gets its collapsed singular pairs separated before
+  // its stiffening instead of after it (the stiffened map's pairs; MiqOptions::
+  // separateBeforeStiffening for the local map): the stiffening rounds of a map that the
+  // separation pass replaces anyway are not solved. Without pairs, or with the pass
+  // refused, the stiffening runs as without the option. The same map where the first
+  // map's pairs are the stiffened map's, unless the stiffening alone would have removed
+  // every fold (then the separated pass's map).
+  bool separateBeforeStiffening = false;
+  // A map whose singular vertices are off the grid by more than this (the validation's
+  // integer residual, local/LocalResiduals.h) is not repaired: the repair keeps singular
+  // vertices fixed, so the map fails validation with or without it (the attempt's
+  // outcome is the same; its flip count is the unrepaired one). <= 0: always repaired.
+  double repairIntegerTolerance = 0;
 };
 
 struct LocalParamResult {
@@ -66,6 +79,7 @@ struct LocalParamResult {
   int separatedSingularPairs = 0, refusedSeparations = 0;
   int separationsOnKeptFactor = 0;  // row sets solved on the kept factor (separationsOnKeptFactor)
   FoldoverRepairResult repair;
+  bool repairSkipped = false;  // a folded map left unrepaired (repairIntegerTolerance)
   MixedIntegerResult solver;
   // Every map solve of the operation (bench_local's per-call breakdown): solver objects
   // built (one per integer map), calls, numeric factorisations, solves with the integers

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "local/LocalResiduals.h"
 #include "quality/MapQuality.h"
 
 namespace quadcage {
@@ -12,8 +13,6 @@ namespace quadcage {
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-double gridDistance(const Uv& p) { return std::max(std::fabs(p[0] - std::round(p[0])), std::fabs(p[1] - std::round(p[1]))); }
 }  // namespace
 
 FieldConstraints changedConstraints(const FieldConstraints& current, const Region& region,
@@ -145,6 +144,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       // The untangler checks the map's turning at the region's cones against these.
       if (result.field.solve.indices.index4.size() == mesh.n_vertices())
         param.repair.vertexIndex4 = result.field.solve.indices.index4;
+      param.repairIntegerTolerance = options.integerTolerance;
       result.param = computeLocalParametrization(mesh, geometry, region, next.field, next.cut, next.singularVertices,
                                                  state.combed, state.map, param);
       t.mapSolversBuilt = result.param.solversBuilt;
@@ -179,12 +179,7 @@ LocalRemeshResult localRemesh(const TriMesh& mesh, const SurfaceGeometry& geomet
       };
       for (int e : region.innerEdges) seam(e);
       for (int e : region.boundaryEdges) seam(e);
-      for (int v : next.singularVertices) {
-        if (!region.isRegionVertex[v]) continue;
-        for (auto h : OpenMesh::make_smart(mesh.vertex_handle(static_cast<unsigned>(v)), mesh).incoming_halfedges())
-          if (!h.is_boundary() && region.faceRole[h.face().idx()] == RegionRole::Inner)
-            check.integerResidual = std::max(check.integerResidual, gridDistance(next.map.cornerUv[h.idx()]));
-      }
+      check.integerResidual = singularGridResidual(mesh, region, next.map, next.singularVertices);
       if (!next.constraints.lineEdge.empty())
         for (int f : region.innerFaces)
           for (auto hh : OpenMesh::make_smart(mesh.face_handle(static_cast<unsigned>(f)), mesh).halfedges()) {
