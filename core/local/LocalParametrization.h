@@ -44,6 +44,23 @@ struct LocalParamOptions {
   // 5e-11, 7e-14; bench_local's decision hashes unchanged at 5.8k/11.5k/22.8k), not bit
   // for bit, so it is off by default: the local results stay bit for bit as before.
   bool separationsOnKeptFactor = false;
+  // The fold repair's scans for flipped faces and movable vertices restricted to the
+  // region (FoldoverRepairOptions::movableVertices): the same map bit for bit, O(region)
+  // instead of O(mesh) per sweep (false: the whole-mesh scans, the reference path).
+  bool scopedRepair = true;
+  // A first integer map that folds gets its collapsed singular pairs separated before
+  // its stiffening instead of after it (the stiffened map's pairs; MiqOptions::
+  // separateBeforeStiffening for the local map): the stiffening rounds of a map that the
+  // separation pass replaces anyway are not solved. Without pairs, or with the pass
+  // refused, the stiffening runs as without the option. The same map where the first
+  // map's pairs are the stiffened map's, unless the stiffening alone would have removed
+  // every fold (then the separated pass's map).
+  bool separateBeforeStiffening = false;
+  // A map whose singular vertices are off the grid by more than this (the validation's
+  // integer residual, local/LocalResiduals.h) is not repaired: the repair keeps singular
+  // vertices fixed, so the map fails validation with or without it (the attempt's
+  // outcome is the same; its flip count is the unrepaired one). <= 0: always repaired.
+  double repairIntegerTolerance = 0;
 };
 
 struct LocalParamResult {
@@ -62,6 +79,7 @@ struct LocalParamResult {
   int separatedSingularPairs = 0, refusedSeparations = 0;
   int separationsOnKeptFactor = 0;  // row sets solved on the kept factor (separationsOnKeptFactor)
   FoldoverRepairResult repair;
+  bool repairSkipped = false;  // a folded map left unrepaired (repairIntegerTolerance)
   MixedIntegerResult solver;
   // Every map solve of the operation (bench_local's per-call breakdown): solver objects
   // built (one per integer map), calls, numeric factorisations, solves with the integers
