@@ -438,3 +438,62 @@ TEST(FeatureLine, FailedLineLeavesTheSessionBitIdentical) {
   EXPECT_TRUE(s.undo.empty());
   EXPECT_EQ(serializeSession(s), bytes) << "a failed line left the session changed";
 }
+
+// Spot at 300 quads: the path's edges are a good part of a target edge, and the hard
+// line along the field with a region of 9 target edges folds with the chord directions
+// (every attempt). The line is tried again with the smoothed tangent
+// (FeatureLineOptions::retryOtherDirections) and applies, with everything the other
+// hard-line tests check; without the retry it rolls back and changes nothing.
+TEST(FeatureLine, HardLineAtALargeRadiusThatRolledBackWithTheChordAppliesWithTheSmoothedTangent) {
+  SessionSettings settings;
+  settings.targetFaces = 300;
+  const Session base = createSession(loadTriMesh(quadcage::test::samplePath("spot.obj")).mesh, settings);
+  const int centre = sideVertex(base);
+  const FeatureLinePath path = snap(base, linePoints(base, centre, fieldTurn(base, centre), 3 * edgeLength(base)));
+  ASSERT_FALSE(path.closed);
+  FeatureLineOptions o;
+  o.hard = true;
+  o.radius = 9 * edgeLength(base);
+  {
+    Session s = base;
+    const std::string bytes = serializeSession(s);
+    FeatureLineOptions chordOnly = o;
+    chordOnly.retryOtherDirections = false;
+    FeatureLineResult r = applyFeatureLine(s, path, chordOnly);
+    ASSERT_FALSE(r.remesh.success) << "expected the chord directions to roll back, to test the retry";
+    EXPECT_EQ(r.directionsKind, "chord");
+    EXPECT_EQ(r.directionTries, 1);
+    EXPECT_EQ(serializeSession(s), bytes);
+  }
+  Session s = base;
+  const LocalState before = s.state;
+  FeatureLineResult r = applyFeatureLine(s, path, o);
+  ASSERT_TRUE(r.remesh.success) << r.remesh.message;
+  EXPECT_EQ(r.directionsKind, "smoothed");
+  EXPECT_EQ(r.directionTries, 2);
+  const std::vector<FaceDirection> smoothed =
+      smoothedFeatureLineDirections(s.mesh, s.geometry, path, edgeLength(s), o.maxEdgeOffsetDegrees * M_PI / 180);
+  ASSERT_EQ(r.directions.size(), smoothed.size());
+  for (size_t i = 0; i < smoothed.size(); ++i) {
+    EXPECT_EQ(r.directions[i].face, smoothed[i].face);
+    EXPECT_EQ(r.directions[i].theta, smoothed[i].theta) << "face " << smoothed[i].face;
+  }
+  EXPECT_EQ(s.state.constraints.count(ConstraintSource::FeatureLine), static_cast<int>(smoothed.size()));
+  EXPECT_EQ(r.newLineEdges, static_cast<int>(path.edges.size()));
+  EXPECT_EQ(s.state.constraints.lineEdges(), static_cast<int>(path.edges.size()));
+  EXPECT_LE(isoLineResidual(s.mesh, s.state.map, path.edges), 1e-9) << "every path edge on an integer iso-line";
+  EXPECT_EQ(r.remesh.validation.flippedInner, 0);
+  expectValidSessionMap(s, "hard line at a large radius");
+  const std::vector<int> chain = cageVerticesOnPath(s.mesh, s.quads, path);
+  ASSERT_GE(chain.size(), 3u);
+  for (size_t i = 0; i + 1 < chain.size(); ++i)
+    EXPECT_TRUE(cageEdge(s.quads, chain[i], chain[i + 1]))
+        << "cage vertices " << chain[i] << " and " << chain[i + 1] << " on the line are not joined";
+  // Undo / redo bit for bit.
+  const LocalState after = s.state;
+  ASSERT_EQ(s.undo.size(), 1u);
+  ASSERT_TRUE(undo(s));
+  EXPECT_TRUE(identicalStates(s.state, before));
+  ASSERT_TRUE(redo(s));
+  EXPECT_TRUE(identicalStates(s.state, after));
+}

@@ -93,6 +93,53 @@ void printRun(const char* name, double radius, const LocalRemeshResult& m, doubl
   for (size_t k = 0; k < m.failures.size(); ++k) std::printf("             attempt %zu failed: %s\n", k + 1, m.failures[k].c_str());
 }
 
+// Why a hard line rolled back: per path edge the angle between it and its faces'
+// combed directions (mod 90, folded to [0, 45]), the iso-line coordinate switches
+// along the path (which axis of the combed frame each edge follows, compared through
+// the frames' period jumps where faces share an edge), and the flipped faces' edge
+// distance to the path and to the new field's singularities.
+void printLineFailure(const Session& s, const FeatureLinePath& path, const FeatureLineResult& r, double h) {
+  const TriMesh& mesh = s.mesh;
+  const SurfaceGeometry& g = s.geometry;
+  const CrossField& combed = r.remesh.field.solve.field;  // (the combed one was moved into the state: the same mod 90)
+  if (combed.theta.empty()) return;
+  const size_t n = path.vertices.size();
+  int over30 = 0, over40 = 0, over45 = 0;
+  double worst = 0;
+  for (size_t i = 0; i < path.edges.size(); ++i) {
+    auto hh = mesh.find_halfedge(mesh.vertex_handle(path.vertices[i]), mesh.vertex_handle(path.vertices[(i + 1) % n]));
+    const Vec3 E = mesh.point(mesh.to_vertex_handle(hh)) - mesh.point(mesh.from_vertex_handle(hh));
+    for (auto x : {hh, mesh.opposite_halfedge_handle(hh)}) {
+      if (mesh.is_boundary(x)) continue;
+      const int f = mesh.face_handle(x).idx();
+      double d = std::fmod(std::fabs(angleInFace(g.frames[f], E) - combed.theta[f]), M_PI_2);
+      d = std::min(d, M_PI_2 - d) * 180 / M_PI;
+      worst = std::max(worst, d);
+      over30 += d > 30, over40 += d > 40, over45 += d > 44.9;
+      if (std::getenv("QC_LINE_DIAG")) {
+        const bool flipped = std::binary_search(r.remesh.validation.flippedFaces.begin(), r.remesh.validation.flippedFaces.end(), f);
+        double signedOffset = angleInFace(g.frames[f], E) - combed.theta[f];
+        signedOffset -= M_PI_2 * std::round(signedOffset / M_PI_2);
+        std::printf("               edge %2zu face %6d offset %+6.1f deg len %.3fh%s\n", i, f, signedOffset * 180 / M_PI, E.norm() / h, flipped ? " FLIPPED" : "");
+      }
+    }
+  }
+  const std::vector<double> toPath = edgeDistances(mesh, path.vertices, 20 * h);
+  const std::vector<int>& sing = r.remesh.field.singularVertices;
+  const std::vector<double> toSing = sing.empty() ? std::vector<double>(mesh.n_vertices(), 1e300) : edgeDistances(mesh, sing, 20 * h);
+  std::printf("             path %zu edges; edge vs combed direction: worst %.1f deg, >30: %d, >40: %d, >=45: %d; field singularities %zu (before %zu)\n",
+              path.edges.size(), worst, over30, over40, over45, sing.size(), s.state.singularVertices.size());
+  std::printf("             flipped (to path, to singularity):");
+  int shown = 0;
+  for (int f : r.remesh.validation.flippedFaces) {
+    double l = 1e300, c = 1e300;
+    for (auto v : OpenMesh::make_smart(mesh.face_handle(f), mesh).vertices())
+      l = std::min(l, toPath[v.idx()]), c = std::min(c, toSing[v.idx()]);
+    if (shown++ < 10) std::printf(" f%d (%.2f, %.2f)", f, l / h, c / h);
+  }
+  std::printf("\n");
+}
+
 // The session operations at each radius (see the header comment).
 int runSessionOps(const TriMesh& input, int targetFaces, double distance, const std::vector<double>& radii,
                   bool keepSingularities) {
@@ -228,6 +275,8 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
         auto start = Clock::now();
         FeatureLineResult r = applyFeatureLine(s, line, o);
         printRun(hard ? "hard line" : "soft line", radius, r.remesh, since(start));
+        if (hard) std::printf("             directions: %s (%d tried)\n", r.directionsKind.c_str(), r.directionTries);
+        if (hard && (std::getenv("QC_LINE_DIAG") || !r.remesh.success) && r.remesh.regionFaces > 0) printLineFailure(s, line, r, h);
       }
   }
   return 0;

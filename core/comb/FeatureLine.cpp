@@ -263,6 +263,15 @@ std::vector<FaceDirection> smoothedFeatureLineDirections(const TriMesh& mesh, co
   return result;
 }
 
+namespace {
+
+bool sameDirections(const std::vector<FaceDirection>& a, const std::vector<FaceDirection>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const FaceDirection& x, const FaceDirection& y) { return x.face == y.face && x.theta == y.theta; });
+}
+
+}  // namespace
+
 FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
                                    const FeatureLinePath& path, const FeatureLineOptions& options) {
   if (path.edges.empty()) throw std::invalid_argument("the feature line has no edge");
@@ -270,13 +279,19 @@ FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& g
   result.radius = options.radius > 0 ? options.radius : defaultStrokeRadius(1.0 / state.map.scale);
   const double h = 1.0 / state.map.scale;
   const bool hardLoop = options.hard && path.closed;
-  if (hardLoop && options.smoothing < 0)
-    result.directions = smoothedFeatureLineDirections(
-        mesh, geometry, path, options.loopSmoothingLength > 0 ? options.loopSmoothingLength : h,
-        options.maxEdgeOffsetDegrees * M_PI / 180);
-  else
-    result.directions =
-        featureLineDirections(mesh, geometry, path, options.smoothing >= 0 ? options.smoothing : options.hard ? 2 : 0);
+  // The two ways of giving a hard line's faces directions (see the header); the loop's
+  // first, a line's second. An explicit smoothing picks the chord alone.
+  auto smoothedDirections = [&] {
+    return smoothedFeatureLineDirections(mesh, geometry, path,
+                                         options.loopSmoothingLength > 0 ? options.loopSmoothingLength : h,
+                                         options.maxEdgeOffsetDegrees * M_PI / 180);
+  };
+  auto chordDirections = [&] {
+    return featureLineDirections(mesh, geometry, path, options.smoothing >= 0 ? options.smoothing : options.hard ? 2 : 0);
+  };
+  const bool smoothedFirst = hardLoop && options.smoothing < 0;
+  result.directions = smoothedFirst ? smoothedDirections() : chordDirections();
+  result.directionsKind = smoothedFirst ? "smoothed" : "chord";
   std::vector<SurfaceSample> roots;
   for (const FaceDirection& d : result.directions) roots.push_back({d.face, {1.0 / 3, 1.0 / 3, 1.0 / 3}});
   result.region = strokeRegion(mesh, roots, result.radius);
@@ -353,6 +368,27 @@ FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& g
   };
   if (!placements) {
     result.remesh = localRemesh(mesh, geometry, target, remesh);
+    ++result.directionTries;
+    // A hard line that rolled back: once more with the other directions (same path, same
+    // region: both give exactly the faces along the path), when they differ.
+    if (!result.remesh.success && !result.remesh.cancelled && options.hard && options.smoothing < 0 &&
+        options.retryOtherDirections) {
+      std::vector<FaceDirection> other = smoothedFirst ? chordDirections() : smoothedDirections();
+      if (!sameDirections(other, result.directions)) {
+        LocalRemeshOptions retry = remesh;
+        retry.directions = other;
+        LocalRemeshResult second = localRemesh(mesh, geometry, target, retry);
+        ++result.directionTries;
+        if (second.success || second.cancelled) {
+          result.directions = std::move(other);
+          result.directionsKind = smoothedFirst ? "chord" : "smoothed";
+          result.remesh = std::move(second);
+        } else {
+          result.remesh.message = "both directions rolled back (" + result.directionsKind + ": " + result.remesh.message +
+                                  "; " + (smoothedFirst ? "chord" : "smoothed") + ": " + second.message + ")";
+        }
+      }
+    }
     return commit();
   }
   std::string failures;

@@ -81,6 +81,16 @@ struct FeatureLineOptions {
   // edge length), edges at most maxEdgeOffsetDegrees off their faces' direction.
   double loopSmoothingLength = 0;
   double maxEdgeOffsetDegrees = 40;
+  // A hard line (not a loop that places cones) with the default smoothing that rolls
+  // back is tried once more with the other directions: the smoothed tangent for a line
+  // (the chord for a loop solved as a line). Which one fits depends on how the snapped
+  // path zigzags against the grid, not on the line's size: on a mesh whose edges are a
+  // good part of a target edge (armadillo @2000, 0.15-0.6 h), a long edge 43 degrees off
+  // the chord folds its two faces, while the smoothed tangent turns it to 40 and the
+  // line applies. The first directions are kept wherever they apply (nothing changes
+  // there); the second try costs a second local remeshing only for a line that
+  // rolled back.
+  bool retryOtherDirections = true;
   // Singularities of the region farther than keepBeyond (edge distance; <= 0: one target
   // edge length) from the path keep their index: a line moves or cancels only the ones
   // next to it, never an unrelated pair a grown region happens to reach.
@@ -100,6 +110,8 @@ struct FeatureLineResult {
   double radius = 0;
   StrokeRegion region;                    // pathFaces: the faces along the path
   std::vector<FaceDirection> directions;  // the new constraints
+  std::string directionsKind;             // "chord" (featureLineDirections) or "smoothed" (smoothedFeatureLineDirections)
+  int directionTries = 0;                 // direction sets solved (not a placed loop: 1, or 2 after a retry)
   int clearedConstraints = 0;
   int newLineEdges = 0;                   // hard: path edges that were not line edges yet
   bool loop = false;                      // a closed hard line: loopTargets / loopMessage hold
@@ -115,7 +127,8 @@ struct FeatureLineResult {
 
 // `state` changes only when the operation succeeded. A hard loop tries the placements
 // of options.loopPlacements in turn (each a full local remeshing with its growing) and
-// keeps the first that applies. Throws std::invalid_argument for an empty path.
+// keeps the first that applies; any other hard line tries its two directions in turn
+// (retryOtherDirections). Throws std::invalid_argument for an empty path.
 FeatureLineResult applyFeatureLine(const TriMesh& mesh, const SurfaceGeometry& geometry, LocalState& state,
                                    const FeatureLinePath& path, const FeatureLineOptions& options);
 
