@@ -44,6 +44,8 @@ TEST(CliFeatureLine, HardLinesJsonExport) {
   EXPECT_EQ(j["line_edges"], j["path_edges"]);
   EXPECT_EQ(j["new_line_edges"], j["path_edges"]);
   EXPECT_GE(j["constrained_faces"].get<int>(), j["path_edges"].get<int>());
+  EXPECT_EQ(j["directions"], "chord") << "applied with the first directions: no retry";
+  EXPECT_EQ(j["directions_tried"], 1);
   EXPECT_EQ(j["feature_line_constraints"], j["constrained_faces"]);
   EXPECT_GT(j["region_faces"].get<int>(), 0);
   EXPECT_LE(j["line_residual"].get<double>(), 1e-9);

@@ -214,6 +214,8 @@ Outcome runFeatureLineEdit(Session& session, const EditOptions& o, const Stroke&
                  {"closed", path.closed},
                  {"radius", r.radius},
                  {"constrained_faces", r.directions.size()},
+                 {"directions", r.directionsKind},
+                 {"directions_tried", r.directionTries},
                  {"new_line_edges", r.newLineEdges},
                  {"cleared_constraints", r.clearedConstraints},
                  {"line_residual", r.remesh.validation.lineResidual},
