@@ -23,6 +23,7 @@
 // line's chord directions (K >= 1) leave the relaxed map of the grown region turned
 // against its frames (9 of its 12 cones a full turn short, ~450 relaxed flips); with
 // K = 0 the same hard line fails on 3 flips at its zigzag corners only.
+// --no-line-retry: hard lines without FeatureLineOptions::retryOtherDirections.
 // --loop-placements circle,spread,merged,inset: the placements the loops try
 // (FeatureLineOptions::loopPlacements; default: defaultLoopPlacements(), no merged).
 #include <algorithm>
@@ -55,6 +56,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // its reach and margin (grid units) for the session operations.
 bool gAbsorb = true;
 int gLineSmoothing = -1;  // --line-smoothing
+bool gLineRetry = true;   // --no-line-retry: FeatureLineOptions::retryOtherDirections off
 FoldAbsorptionOptions gFolds;
 std::vector<LoopPlacement> gLoopPlacements = defaultLoopPlacements();
 void foldOptions(LocalRemeshOptions& o) {
@@ -63,7 +65,7 @@ void foldOptions(LocalRemeshOptions& o) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K] [--loop-placements circle,spread,merged,inset] [--line-smoothing K]\n");
+  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K] [--loop-placements circle,spread,merged,inset] [--line-smoothing K] [--no-line-retry]\n");
   return 2;
 }
 
@@ -271,6 +273,7 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
         o.radius = radius * h;
         o.keepSingularities = keepSingularities;
         o.smoothing = gLineSmoothing;
+        o.retryOtherDirections = gLineRetry;
         foldOptions(o.remesh);
         auto start = Clock::now();
         FeatureLineResult r = applyFeatureLine(s, line, o);
@@ -380,6 +383,7 @@ int runLoopSweep(const TriMesh& input, int targetFaces, int count, const std::ve
       FeatureLineOptions o;
       o.hard = true;
       o.loopPlacements = gLoopPlacements;
+      o.retryOtherDirections = gLineRetry;
       const auto start = Clock::now();
       FeatureLineResult r;
       try {
@@ -423,6 +427,10 @@ int main(int argc, char** argv) {
   int loopSweep = 0;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
+    if (arg == "--no-line-retry") {  // the one flag without a value
+      gLineRetry = false;
+      continue;
+    }
     const char* value = k + 1 < argc ? argv[k + 1] : nullptr;
     if (!value) return usage();
     ++k;
