@@ -23,6 +23,7 @@
 // line's chord directions (K >= 1) leave the relaxed map of the grown region turned
 // against its frames (9 of its 12 cones a full turn short, ~450 relaxed flips); with
 // K = 0 the same hard line fails on 3 flips at its zigzag corners only.
+// --no-line-retry: hard lines without FeatureLineOptions::retryOtherDirections.
 // --loop-placements circle,spread,merged,inset: the placements the loops try
 // (FeatureLineOptions::loopPlacements; default: defaultLoopPlacements(), no merged).
 #include <algorithm>
@@ -55,6 +56,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // its reach and margin (grid units) for the session operations.
 bool gAbsorb = true;
 int gLineSmoothing = -1;  // --line-smoothing
+bool gLineRetry = true;   // --no-line-retry: FeatureLineOptions::retryOtherDirections off
 FoldAbsorptionOptions gFolds;
 std::vector<LoopPlacement> gLoopPlacements = defaultLoopPlacements();
 void foldOptions(LocalRemeshOptions& o) {
@@ -63,7 +65,7 @@ void foldOptions(LocalRemeshOptions& o) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K] [--loop-placements circle,spread,merged,inset] [--line-smoothing K]\n");
+  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K] [--loop-placements circle,spread,merged,inset] [--line-smoothing K] [--no-line-retry]\n");
   return 2;
 }
 
@@ -91,6 +93,53 @@ void printRun(const char* name, double radius, const LocalRemeshResult& m, doubl
                 m.cagePatch.patchTriangles, m.cagePatch.rounds, m.cagePatch.secondsPatch,
                 m.cagePatch.secondsExtraction, m.cagePatch.secondsBalls);
   for (size_t k = 0; k < m.failures.size(); ++k) std::printf("             attempt %zu failed: %s\n", k + 1, m.failures[k].c_str());
+}
+
+// Why a hard line rolled back: per path edge the angle between it and its faces'
+// combed directions (mod 90, folded to [0, 45]), the iso-line coordinate switches
+// along the path (which axis of the combed frame each edge follows, compared through
+// the frames' period jumps where faces share an edge), and the flipped faces' edge
+// distance to the path and to the new field's singularities.
+void printLineFailure(const Session& s, const FeatureLinePath& path, const FeatureLineResult& r, double h) {
+  const TriMesh& mesh = s.mesh;
+  const SurfaceGeometry& g = s.geometry;
+  const CrossField& combed = r.remesh.field.solve.field;  // (the combed one was moved into the state: the same mod 90)
+  if (combed.theta.empty()) return;
+  const size_t n = path.vertices.size();
+  int over30 = 0, over40 = 0, over45 = 0;
+  double worst = 0;
+  for (size_t i = 0; i < path.edges.size(); ++i) {
+    auto hh = mesh.find_halfedge(mesh.vertex_handle(path.vertices[i]), mesh.vertex_handle(path.vertices[(i + 1) % n]));
+    const Vec3 E = mesh.point(mesh.to_vertex_handle(hh)) - mesh.point(mesh.from_vertex_handle(hh));
+    for (auto x : {hh, mesh.opposite_halfedge_handle(hh)}) {
+      if (mesh.is_boundary(x)) continue;
+      const int f = mesh.face_handle(x).idx();
+      double d = std::fmod(std::fabs(angleInFace(g.frames[f], E) - combed.theta[f]), M_PI_2);
+      d = std::min(d, M_PI_2 - d) * 180 / M_PI;
+      worst = std::max(worst, d);
+      over30 += d > 30, over40 += d > 40, over45 += d > 44.9;
+      if (std::getenv("QC_LINE_DIAG")) {
+        const bool flipped = std::binary_search(r.remesh.validation.flippedFaces.begin(), r.remesh.validation.flippedFaces.end(), f);
+        double signedOffset = angleInFace(g.frames[f], E) - combed.theta[f];
+        signedOffset -= M_PI_2 * std::round(signedOffset / M_PI_2);
+        std::printf("               edge %2zu face %6d offset %+6.1f deg len %.3fh%s\n", i, f, signedOffset * 180 / M_PI, E.norm() / h, flipped ? " FLIPPED" : "");
+      }
+    }
+  }
+  const std::vector<double> toPath = edgeDistances(mesh, path.vertices, 20 * h);
+  const std::vector<int>& sing = r.remesh.field.singularVertices;
+  const std::vector<double> toSing = sing.empty() ? std::vector<double>(mesh.n_vertices(), 1e300) : edgeDistances(mesh, sing, 20 * h);
+  std::printf("             path %zu edges; edge vs combed direction: worst %.1f deg, >30: %d, >40: %d, >=45: %d; field singularities %zu (before %zu)\n",
+              path.edges.size(), worst, over30, over40, over45, sing.size(), s.state.singularVertices.size());
+  std::printf("             flipped (to path, to singularity):");
+  int shown = 0;
+  for (int f : r.remesh.validation.flippedFaces) {
+    double l = 1e300, c = 1e300;
+    for (auto v : OpenMesh::make_smart(mesh.face_handle(f), mesh).vertices())
+      l = std::min(l, toPath[v.idx()]), c = std::min(c, toSing[v.idx()]);
+    if (shown++ < 10) std::printf(" f%d (%.2f, %.2f)", f, l / h, c / h);
+  }
+  std::printf("\n");
 }
 
 // The session operations at each radius (see the header comment).
@@ -224,10 +273,13 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
         o.radius = radius * h;
         o.keepSingularities = keepSingularities;
         o.smoothing = gLineSmoothing;
+        o.retryOtherDirections = gLineRetry;
         foldOptions(o.remesh);
         auto start = Clock::now();
         FeatureLineResult r = applyFeatureLine(s, line, o);
         printRun(hard ? "hard line" : "soft line", radius, r.remesh, since(start));
+        if (hard) std::printf("             directions: %s (%d tried)\n", r.directionsKind.c_str(), r.directionTries);
+        if (hard && (std::getenv("QC_LINE_DIAG") || !r.remesh.success) && r.remesh.regionFaces > 0) printLineFailure(s, line, r, h);
       }
   }
   return 0;
@@ -331,6 +383,7 @@ int runLoopSweep(const TriMesh& input, int targetFaces, int count, const std::ve
       FeatureLineOptions o;
       o.hard = true;
       o.loopPlacements = gLoopPlacements;
+      o.retryOtherDirections = gLineRetry;
       const auto start = Clock::now();
       FeatureLineResult r;
       try {
@@ -374,6 +427,10 @@ int main(int argc, char** argv) {
   int loopSweep = 0;
   for (int k = 2; k < argc; ++k) {
     const std::string arg = argv[k];
+    if (arg == "--no-line-retry") {  // the one flag without a value
+      gLineRetry = false;
+      continue;
+    }
     const char* value = k + 1 < argc ? argv[k + 1] : nullptr;
     if (!value) return usage();
     ++k;
