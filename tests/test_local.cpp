@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <set>
 
 #include "TestMeshes.h"
@@ -554,6 +555,41 @@ TEST(LocalRemesh, FixingOnTheRelaxedFactorGivesTheSameResultBitForBit) {
   EXPECT_GT(fixings, 0);
 }
 
+namespace {
+
+// An operation on a sample whose map folds (bench_local --turn 0.9 at `centre`: the
+// field turned by 0.9 rad within 2 rings), run twice from the same state on the same
+// region, with `configure(options, run)` setting run 0 and run 1 apart.
+struct FoldingCase {
+  const char* file;
+  int targetFaces, centre, faces;
+};
+struct TwinRuns {
+  Fixture s;
+  LocalRemeshResult results[2];
+  LocalState states[2];
+  std::string what;
+};
+template <class Configure>
+std::unique_ptr<TwinRuns> runTwice(const FoldingCase& c, Configure configure) {
+  auto runs = std::make_unique<TwinRuns>();
+  Fixture& s = runs->s;
+  s = setupSample(c.file, c.targetFaces);
+  std::vector<int> faces = {c.centre};
+  while (static_cast<int>(faces.size()) < c.faces) faces = growFaces(s.mesh, faces, 1);
+  for (int run = 0; run < 2; ++run) {
+    runs->states[run] = s.state;
+    LocalRemeshOptions options = remeshOptions(s, faces);
+    options.directions = turnedDirections(s.mesh, s.state, c.centre, 2, 0.9);
+    configure(options, run);
+    runs->results[run] = localRemesh(s.mesh, s.stage.geometry, runs->states[run], options);
+  }
+  runs->what = std::string(c.file) + " centre " + std::to_string(c.centre);
+  return runs;
+}
+
+}  // namespace
+
 // Separation rows of a map that still folds solved on the kept solver's factor
 // (LocalParamOptions::separationsOnKeptFactor) give the operation a new elimination
 // gives: the same outcome (success, grown rounds, flips, separated pairs, refusals),
@@ -564,29 +600,19 @@ TEST(LocalRemesh, SeparationsOnTheKeptFactorGiveTheReEliminatedMap) {
   // Operations whose map still folds after the stiffening (found with bench_local
   // --turn 0.9: spot @800 separates one pair, fertility @800 two, on a grown region),
   // and two that need no separation (the option must not matter there).
-  struct Case {
-    const char* file;
-    int targetFaces, centre, faces;
-  };
   int rowSets = 0, operations = 0;
-  for (const Case& c : {Case{"spot.obj", 800, 2110, 2000}, Case{"fertility.obj", 800, 5880, 4000},
-                        Case{"kitten.obj", 800, 300, 1500}}) {
-    Fixture s = setupSample(c.file, c.targetFaces);
-    std::vector<int> faces = {c.centre};
-    while (static_cast<int>(faces.size()) < c.faces) faces = growFaces(s.mesh, faces, 1);
-    LocalRemeshResult results[2];
-    LocalState states[2] = {s.state, s.state};
-    for (int kept = 0; kept < 2; ++kept) {
-      LocalRemeshOptions options = remeshOptions(s, faces);
-      options.directions = turnedDirections(s.mesh, s.state, c.centre, 2, 0.9);
+  for (const FoldingCase& c : {FoldingCase{"spot.obj", 800, 2110, 2000}, FoldingCase{"fertility.obj", 800, 5880, 4000},
+                               FoldingCase{"kitten.obj", 800, 300, 1500}}) {
+    auto runs = runTwice(c, [](LocalRemeshOptions& options, int kept) {
       options.param.miq.mixedInteger.regularization = 1e-15;
       options.param.miq.mixedInteger.settleTolerance = 1e-14;
       options.param.separationsOnKeptFactor = kept == 1;
-      results[kept] = localRemesh(s.mesh, s.stage.geometry, states[kept], options);
-    }
+    });
+    const Fixture& s = runs->s;
+    const LocalState* states = runs->states;
+    const std::string& what = runs->what;
     ++operations;
-    const std::string what = std::string(c.file) + " centre " + std::to_string(c.centre);
-    const LocalRemeshResult &a = results[0], &b = results[1];
+    const LocalRemeshResult &a = runs->results[0], &b = runs->results[1];
     EXPECT_EQ(a.param.separationsOnKeptFactor, 0) << what;
     rowSets += b.param.separationsOnKeptFactor;
     // The results' map and combed field were moved into the states.
@@ -629,29 +655,18 @@ TEST(LocalRemesh, ScopedFoldRepairGivesTheWholeMeshRepairBitForBit) {
   // Operations whose map folds (no stiffening, directions turned by 0.9), so that the
   // fold repair runs: its scans over the region only (LocalParamOptions::scopedRepair)
   // against the whole-mesh scans.
-  struct Case {
-    const char* file;
-    int targetFaces, centre, faces;
-  };
   int repaired = 0, succeeded = 0;
-  for (const Case& c : {Case{"spot.obj", 800, 2110, 2000}, Case{"fertility.obj", 800, 5880, 4000},
-                        Case{"kitten.obj", 800, 300, 1500}}) {
-    Fixture s = setupSample(c.file, c.targetFaces);
-    std::vector<int> faces = {c.centre};
-    while (static_cast<int>(faces.size()) < c.faces) faces = growFaces(s.mesh, faces, 1);
-    LocalRemeshResult results[2];
-    LocalState states[2] = {s.state, s.state};
-    for (int scoped = 0; scoped < 2; ++scoped) {
-      LocalRemeshOptions options = remeshOptions(s, faces);
-      options.directions = turnedDirections(s.mesh, s.state, c.centre, 2, 0.9);
+  for (const FoldingCase& c : {FoldingCase{"spot.obj", 800, 2110, 2000}, FoldingCase{"fertility.obj", 800, 5880, 4000},
+                               FoldingCase{"kitten.obj", 800, 300, 1500}}) {
+    auto runs = runTwice(c, [](LocalRemeshOptions& options, int scoped) {
       options.param.miq.stiffeningRounds = 0;
       options.param.miq.relaxedStiffeningRounds = 0;
       options.maxGrowRounds = 0;
       options.param.scopedRepair = scoped == 1;
-      results[scoped] = localRemesh(s.mesh, s.stage.geometry, states[scoped], options);
-    }
-    const std::string what = std::string(c.file) + " centre " + std::to_string(c.centre);
-    const LocalRemeshResult &a = results[0], &b = results[1];
+    });
+    const LocalState* states = runs->states;
+    const std::string& what = runs->what;
+    const LocalRemeshResult &a = runs->results[0], &b = runs->results[1];
     std::cout << "[ scoped repair ] " << what << ": " << a.param.repair.flippedBefore << " -> "
               << a.param.repair.flippedAfter << " flipped, repair " << a.param.secondsRepair << " -> "
               << b.param.secondsRepair << " s\n";
@@ -684,30 +699,21 @@ TEST(LocalRemesh, SeparatingBeforeTheStiffeningKeepsTheOutcome) {
   // 2110, fertility 1200); elsewhere the operation still succeeds, but not necessarily
   // on the same attempt (fertility 5880: another grow round, so other singularities):
   // why the option is off by default.
-  struct Case {
-    const char* file;
-    int targetFaces, centre, faces;
-  };
   int identical = 0, identicalDeferred = 0, deferredCases = 0, operations = 0, factorisations[2] = {0, 0};
-  std::vector<Case> cases = {Case{"spot.obj", 800, 2110, 2000}, Case{"fertility.obj", 800, 5880, 4000},
-                             Case{"kitten.obj", 800, 300, 1500}, Case{"spot.obj", 800, 700, 2500},
-                             Case{"fertility.obj", 800, 1200, 3000}};
-  for (const Case& c : cases) {
-    Fixture s = setupSample(c.file, c.targetFaces);
-    std::vector<int> faces = {c.centre};
-    while (static_cast<int>(faces.size()) < c.faces) faces = growFaces(s.mesh, faces, 1);
-    LocalRemeshResult results[2];
-    LocalState states[2] = {s.state, s.state};
-    for (int first = 0; first < 2; ++first) {
-      LocalRemeshOptions options = remeshOptions(s, faces);
-      options.directions = turnedDirections(s.mesh, s.state, c.centre, 2, 0.9);
+  const std::vector<FoldingCase> cases = {FoldingCase{"spot.obj", 800, 2110, 2000}, FoldingCase{"fertility.obj", 800, 5880, 4000},
+                                          FoldingCase{"kitten.obj", 800, 300, 1500}, FoldingCase{"spot.obj", 800, 700, 2500},
+                                          FoldingCase{"fertility.obj", 800, 1200, 3000}};
+  for (const FoldingCase& c : cases) {
+    auto runs = runTwice(c, [](LocalRemeshOptions& options, int first) {
       options.param.separateBeforeStiffening = first == 1;
-      results[first] = localRemesh(s.mesh, s.stage.geometry, states[first], options);
-      for (const LocalRemeshTimings& t : results[first].attempts) factorisations[first] += t.mapFactorisations;
-    }
+    });
+    const Fixture& s = runs->s;
+    const LocalState* states = runs->states;
+    const std::string& what = runs->what;
+    for (int first = 0; first < 2; ++first)
+      for (const LocalRemeshTimings& t : runs->results[first].attempts) factorisations[first] += t.mapFactorisations;
     ++operations;
-    const std::string what = std::string(c.file) + " centre " + std::to_string(c.centre);
-    const LocalRemeshResult &a = results[0], &b = results[1];
+    const LocalRemeshResult &a = runs->results[0], &b = runs->results[1];
     if (a.param.flippedBeforeStiffening > 0) ++deferredCases;
     const bool same = a.success && b.success ? states[0].map.cornerUv == states[1].map.cornerUv
                                              : a.message == b.message;
@@ -759,5 +765,7 @@ TEST(LocalResiduals, SingularGridResidualReadsInnerCornersOfRegionSingularities)
   // Not a singular vertex of the list, or not in the region: not read.
   EXPECT_LE(singularGridResidual(s.mesh, region, map, {}), 0.0);
   const Region elsewhere = makeRegion(s.mesh, {faces.back() == 0 ? 1 : 0});
-  if (!elsewhere.isRegionVertex[v]) EXPECT_LE(singularGridResidual(s.mesh, elsewhere, map, s.state.singularVertices), 1e-9);
+  if (!elsewhere.isRegionVertex[v]) {
+    EXPECT_LE(singularGridResidual(s.mesh, elsewhere, map, s.state.singularVertices), 1e-9);
+  }
 }
