@@ -1,7 +1,7 @@
 # Unit, property and end-to-end tests. Every tests/test_*.cpp goes into one binary
 # (no OpenImageIO there: linking it costs ~0.5 s per process start).
 file(GLOB QUADCAGE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(quadcage_tests ${QUADCAGE_TEST_SOURCES} TestPaths.cpp TestMeshes.cpp)
+add_executable(quadcage_tests ${QUADCAGE_TEST_SOURCES} TestPaths.cpp TestMeshes.cpp SampleMaps.cpp)
 target_link_libraries(quadcage_tests PRIVATE quadcage_core GTest::gtest_main OpenMP::OpenMP_CXX)
 target_include_directories(quadcage_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(quadcage_tests PRIVATE

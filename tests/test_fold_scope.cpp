@@ -7,22 +7,17 @@
 #include <algorithm>
 #include <string>
 
-#include "TestPaths.h"
-#include "mesh/MeshIO.h"
+#include "SampleMaps.h"
 #include "param/FoldScope.h"
 #include "param/FoldoverRepair.h"
 #include "param/MapUntangler.h"
 #include "param/VertexFan.h"
-#include "session/Pipeline.h"
 
 using namespace quadcage;
 
 namespace {
 
-struct ThrownMap {
-  TriMesh mesh;
-  IntegerGridMap map;
-  std::vector<int> singular;
+struct ThrownMap : quadcage::test::SampleMap {
   std::vector<int> thrown;  // the vertices thrown (folds around each)
 };
 
@@ -30,12 +25,7 @@ struct ThrownMap {
 // way beyond one of its neighbours (folds around it).
 ThrownMap throwVertices(const std::string& file, int faces, int count) {
   ThrownMap t;
-  t.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
-  FieldStage field = runFieldStage(t.mesh, {});
-  MiqOptions options;
-  options.targetFaces = faces;
-  t.map = runMapStage(t.mesh, field, options, false).miq.map;
-  t.singular = field.singularVertices;
+  static_cast<quadcage::test::SampleMap&>(t) = quadcage::test::sampleMap(file, faces);
   std::vector<char> singular(t.mesh.n_vertices(), 0);
   for (int v : t.singular) singular[v] = 1;
   const int nv = static_cast<int>(t.mesh.n_vertices());

@@ -8,15 +8,13 @@
 #include <cmath>
 #include <random>
 
+#include "SampleMaps.h"
 #include "TestMeshes.h"
-#include "TestPaths.h"
-#include "mesh/MeshIO.h"
 #include "param/MapUntangler.h"
 #include "param/UntangleEnergy.h"
 #include "param/UntangleProblem.h"
 #include "param/VertexFan.h"
 #include "quality/MapQuality.h"
-#include "session/Pipeline.h"
 
 using namespace quadcage;
 
@@ -29,22 +27,8 @@ Eigen::Matrix2d mat(const Eigen::Vector4d& x) {
 }
 
 // A sample's MIQ map (cones, seams with quarter turns) and its singular vertices.
-struct SampleMap {
-  TriMesh mesh;
-  IntegerGridMap map;
-  std::vector<int> singular;
-};
-
-SampleMap sampleMap(const std::string& file, int faces) {
-  SampleMap s;
-  s.mesh = loadTriMesh(quadcage::test::samplePath(file)).mesh;
-  FieldStage field = runFieldStage(s.mesh, {});
-  MiqOptions options;
-  options.targetFaces = faces;
-  s.map = runMapStage(s.mesh, field, options, false).miq.map;
-  s.singular = field.singularVertices;
-  return s;
-}
+using quadcage::test::SampleMap;
+using quadcage::test::sampleMap;
 
 std::vector<MovableVertex> movableNear(const SampleMap& s, int centre, int rings) {
   std::vector<char> near(s.mesh.n_vertices(), 0), pinned(s.mesh.n_vertices(), 0);
