@@ -24,6 +24,8 @@
 // against its frames (9 of its 12 cones a full turn short, ~450 relaxed flips); with
 // K = 0 the same hard line fails on 3 flips at its zigzag corners only.
 // --no-line-retry: hard lines without FeatureLineOptions::retryOtherDirections.
+// --cancel-pairs D: the sessions' pair cancellation distance (SessionSettings::cancelPairs;
+// default defaultPairCancellationDistance, 0 off).
 // --loop-placements circle,spread,merged,inset: the placements the loops try
 // (FeatureLineOptions::loopPlacements; default: defaultLoopPlacements(), no merged).
 #include <algorithm>
@@ -57,6 +59,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 bool gAbsorb = true;
 int gLineSmoothing = -1;  // --line-smoothing
 bool gLineRetry = true;   // --no-line-retry: FeatureLineOptions::retryOtherDirections off
+double gCancelPairs = SessionSettings{}.cancelPairs;  // --cancel-pairs
 FoldAbsorptionOptions gFolds;
 std::vector<LoopPlacement> gLoopPlacements = defaultLoopPlacements();
 void foldOptions(LocalRemeshOptions& o) {
@@ -65,7 +68,7 @@ void foldOptions(LocalRemeshOptions& o) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K] [--loop-placements circle,spread,merged,inset] [--line-smoothing K] [--no-line-retry]\n");
+  std::fprintf(stderr, "usage: bench_edit MESH [--faces N] [--radii R1,R2,...] [--distance D] [--repeat K] [--ops move,merge] [--sweep K] [--session-ops R1,R2,...] [--loop-sweep K] [--loop-placements circle,spread,merged,inset] [--line-smoothing K] [--no-line-retry] [--cancel-pairs D]\n");
   return 2;
 }
 
@@ -147,6 +150,7 @@ int runSessionOps(const TriMesh& input, int targetFaces, double distance, const 
                   bool keepSingularities) {
   SessionSettings settings;
   settings.targetFaces = targetFaces;
+  settings.cancelPairs = gCancelPairs;
   auto t = Clock::now();
   const Session base = createSession(input, settings);
   const TriMesh& mesh = base.mesh;
@@ -343,6 +347,7 @@ void printLoopFailure(const Session& s, const FeatureLinePath& path, const Featu
 int runLoopSweep(const TriMesh& input, int targetFaces, int count, const std::vector<double>& radii) {
   SessionSettings settings;
   settings.targetFaces = targetFaces;
+  settings.cancelPairs = gCancelPairs;
   auto t = Clock::now();
   const Session base = createSession(input, settings);
   const TriMesh& mesh = base.mesh;
@@ -445,6 +450,7 @@ int main(int argc, char** argv) {
     else if (arg == "--fold-margin") gFolds.marginGridUnits = std::atof(value);
     else if (arg == "--absorb") gAbsorb = std::atoi(value) != 0;
     else if (arg == "--line-smoothing") gLineSmoothing = std::atoi(value);
+    else if (arg == "--cancel-pairs") gCancelPairs = std::atof(value);
     else if (arg == "--loop-placements") {
       std::string why;
       if (!parseLoopPlacements(value, gLoopPlacements, why)) {
