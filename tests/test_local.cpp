@@ -16,6 +16,7 @@
 #include "TestMeshes.h"
 #include "TestPaths.h"
 #include "local/LocalRemesh.h"
+#include "param/MapSize.h"
 #include "local/LocalResiduals.h"
 #include "local/SlottedMatrix.h"
 #include "mesh/MeshIO.h"
@@ -325,6 +326,22 @@ TEST(LocalRemesh, WholeMeshRegionIsTheGlobalPipeline) {
   StateDiff d = diffStates(state, s.state);
   EXPECT_TRUE(d.halfedges.empty()) << d.halfedges.size() << " corners differ";
   EXPECT_TRUE(d.faces.empty());
+}
+
+// camelhead's relaxed map is ~15% small at 2000 quads, so the global pipeline scaled h
+// (param/MapSize.h): a whole-mesh operation solves at the map's h, not the request's.
+TEST(LocalRemesh, WholeMeshRegionKeepsThePrescaledSize) {
+  Fixture s = setupSample("camelhead.obj", 2000);
+  ASSERT_TRUE(s.map.size.prescaled);
+  std::vector<int> all(s.mesh.n_faces());
+  for (int f = 0; f < static_cast<int>(all.size()); ++f) all[f] = f;
+  LocalState state = s.state;
+  LocalRemeshResult r = localRemesh(s.mesh, s.stage.geometry, state, remeshOptions(s, all));
+  EXPECT_TRUE(r.param.global);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_NEAR(state.map.scale, s.state.map.scale, 1e-12 * s.state.map.scale);
+  EXPECT_NEAR(mapAreaInCells(s.mesh, state.map), mapAreaInCells(s.mesh, s.state.map),
+              0.01 * mapAreaInCells(s.mesh, s.state.map));
 }
 
 class LocalOperation : public ::testing::TestWithParam<const char*> {};

@@ -118,7 +118,12 @@ LocalParamResult computeLocalParametrization(const TriMesh& mesh, const SurfaceG
   if (region.innerFaces.size() == mesh.n_faces()) {
     // The whole mesh: the global problem (as runMapStage: map, then the fold repair).
     auto t = Clock::now();
-    MiqResult miq = computeMiqParametrization(mesh, geometry, field, cut, singularVertices, options.miq);
+    // At the current map's size: the global pipeline may have scaled h from the request
+    // (param/MapSize.h), which the options still ask for unscaled.
+    MiqOptions sized = options.miq;
+    if (currentMap.scale > 0 && 1.0 / miqEdgeLength(geometry, sized) != currentMap.scale)
+      sized.edgeLength = 1.0 / currentMap.scale;
+    MiqResult miq = computeMiqParametrization(mesh, geometry, field, cut, singularVertices, sized);
     result.global = true;
     result.secondsSolve = since(t);
     result.map = std::move(miq.map);
